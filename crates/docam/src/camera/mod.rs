@@ -1,0 +1,1 @@
+//! The pinhole camera of Sec. 5.

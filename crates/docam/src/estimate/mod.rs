@@ -1,0 +1,1 @@
+//! Homography estimation (App. A).

@@ -1,0 +1,9 @@
+//! docam: the pinhole camera model, homography estimation and camera document scanning, built on
+//! the operator algebra of [`hom`] (Juarez-Salazar & Diaz-Ramirez, Opt. Eng. 56(7) 070801, 2017).
+//!
+//! The library never prints and never exits the process; every failure a user can cause is an
+//! error value of the module it comes from.
+#![deny(missing_docs)]
+
+pub mod camera;
+pub mod estimate;
