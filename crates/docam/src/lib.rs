@@ -7,3 +7,4 @@
 
 pub mod camera;
 pub mod estimate;
+pub mod paper;
