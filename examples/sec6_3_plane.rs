@@ -12,12 +12,13 @@ use std::error::Error;
 use std::process::ExitCode;
 
 use docam::camera::{Camera, EulerZyz, Extrinsics, Intrinsics, NormalizedFrame, focal_from_k};
+use docam::paper;
 use nalgebra::{Matrix3, Vector3};
 
 /// The tolerance of the Π check: Eq. 118 is printed to 4 decimals.
 const PI_TOLERANCE: f64 = 1e-4;
 
-fn print_side_by_side(title: &str, computed: &Matrix3<f64>, paper: &Matrix3<f64>) -> f64 {
+fn print_side_by_side(title: &str, computed: &Matrix3<f64>, published: &Matrix3<f64>) -> f64 {
     println!("{title}");
     println!("  {:<36}  {:<30}", "computed", "paper");
     for i in 0..3 {
@@ -27,41 +28,21 @@ fn print_side_by_side(title: &str, computed: &Matrix3<f64>, paper: &Matrix3<f64>
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        println!("  {}    {}", row(computed, 6), row(paper, 4));
+        println!("  {}    {}", row(computed, 6), row(published, 4));
     }
-    let diff = (computed - paper).amax();
+    let diff = (computed - published).amax();
     println!("  max |computed − paper| = {diff:.3e}");
     diff
 }
 
 fn run() -> Result<ExitCode, Box<dyn Error>> {
-    // Eq. 117
-    let s = Vector3::new(-0.2289, 0.0561, 2.9236);
-    let angles = EulerZyz {
-        phi: 0.6776,
-        theta: 0.9879,
-        gamma: 2.3041,
-    };
-    // Eq. 118
-    let pi_paper = Matrix3::new(
-        -0.7528, 0.1010, -0.2289, //
-        0.3478, -0.7779, 0.0561, //
-        0.5588, 0.6202, 2.9236,
-    );
-    // Eq. 119
-    let g_paper = Matrix3::new(
-        -2.0219, 0.2429, -0.7272, //
-        0.9237, -2.0786, 0.1298, //
-        0.5588, 0.6202, 2.9236,
-    );
+    let s = Vector3::from(paper::SEC63_TRANSLATION); // Eq. 117
+    let [phi, theta, gamma] = paper::SEC63_EULER;
+    let angles = EulerZyz { phi, theta, gamma };
+    let pi_paper = paper::matrix(&paper::SEC63_PLANE); // Eq. 118
+    let g_paper = paper::matrix(&paper::SEC63_HOMOGRAPHY); // Eq. 119
     // Eq. 156, in the normalized units of a 752 × 480 image (App. B.3)
-    let k156 = Intrinsics {
-        fx: 2.6563,
-        fy: 2.6674,
-        skew: -0.0103,
-        cx: -0.0419,
-        cy: -0.0059,
-    };
+    let k156 = Intrinsics::from_matrix(&paper::matrix(&paper::APPB_K))?;
 
     println!(
         "Sec. 6.3, Eq. 117: s = [{:.4}, {:.4}, {:.4}]^T, φ = {}, θ = {}, γ = {}",
@@ -106,8 +87,9 @@ fn run() -> Result<ExitCode, Box<dyn Error>> {
     let unit = NormalizedFrame::new(752, 480)?.unit_length(6e-3);
     let f = focal_from_k(&k156, unit, unit, 0.0)?;
     println!(
-        "f (Eq. 148, K of Eq. 156, s_x = s_y = {unit:.4} mm, σ = 0) = {f:.4} mm; paper: 6.0032 mm; difference {:+.4} mm",
-        f - 6.0032
+        "f (Eq. 148, K of Eq. 156, s_x = s_y = {unit:.4} mm, σ = 0) = {f:.4} mm; paper: {:.4} mm; difference {:+.4} mm",
+        paper::APPB_FOCAL_MM,
+        f - paper::APPB_FOCAL_MM
     );
     if let Some(m) = implied {
         // Its entries below the diagonal are only rounding-level (~1e-5), not zero, so the upper

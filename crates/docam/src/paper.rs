@@ -51,8 +51,6 @@ pub const APPB_K: [[f64; 3]; 3] = [
     [0.0, 2.6674, -0.0059],
     [0.0, 0.0, 1.0],
 ];
-/// The pixel size of App. B.3 in normalized units (Eq. 157): s_x = s_y = 752/2 · 6e-3 mm.
-pub const APPB_PIXEL_MM: f64 = 752.0 / 2.0 * 6e-3;
 /// The focal length the paper obtains from Eq. 148 with Eq. 156 (mm).
 pub const APPB_FOCAL_MM: f64 = 6.0032;
 

@@ -3,12 +3,13 @@
 
 use std::f64::consts::PI;
 
+use docam::paper;
 use docam::camera::{
     Camera, CameraError, EulerZyz, Extrinsics, Intrinsics, NormalizedFrame, PhysicalIntrinsics,
     Sampling, focal_from_k, physical_from_k, rodrigues_from_rotation, rotation_from_rodrigues,
     rotation_z,
 };
-use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
+use nalgebra::{Rotation3, Vector2, Vector3};
 use proptest::prelude::*;
 
 fn vec3(range: f64) -> impl Strategy<Value = Vector3<f64>> {
@@ -334,13 +335,13 @@ fn extrinsic_matrix_is_r_transpose_and_minus_r_transpose_t() {
 
 /// Eq. 156, in the normalized units of a 752 × 480 image.
 fn k_eq156() -> Intrinsics {
-    Intrinsics {
-        fx: 2.6563,
-        fy: 2.6674,
-        skew: -0.0103,
-        cx: -0.0419,
-        cy: -0.0059,
-    }
+    Intrinsics::from_matrix(&paper::matrix(&paper::APPB_K)).unwrap()
+}
+
+/// s, and Q = Q_z(φ) Q_y(θ) Q_z(γ), of Eq. 117.
+fn sec63_pose() -> (Rotation3<f64>, Vector3<f64>) {
+    let [phi, theta, gamma] = paper::SEC63_EULER;
+    (EulerZyz { phi, theta, gamma }.rotation(), Vector3::from(paper::SEC63_TRANSLATION))
 }
 
 #[test]
@@ -354,41 +355,27 @@ fn focal_of_eq_156_is_six_millimetres_as_in_app_b3() {
     // The paper reports 6.0032 mm. Eq. 156 as printed gives 6.0051 mm: they agree to the three
     // significant figures of "≈ 6.00 mm", not to four decimals (the 4-decimal rounding of K moves f
     // by at most 1e-4 mm, so the gap of 1.9e-3 mm is not rounding of Eq. 156).
-    assert!((f - 6.0032).abs() < 2.5e-3, "f = {f}");
+    assert!((f - paper::APPB_FOCAL_MM).abs() < 2.5e-3, "f = {f}");
     assert!((f - 6.0).abs() < 0.01);
 }
 
 #[test]
 fn sec_6_3_reference_plane_matches_eq_118() {
     // Eq. 117 → Q (Eq. 107) → Π = [q1 q2 s] (Eq. 84), against Eq. 118 printed to 4 decimals.
-    let s = Vector3::new(-0.2289, 0.0561, 2.9236);
-    let q = EulerZyz {
-        phi: 0.6776,
-        theta: 0.9879,
-        gamma: 2.3041,
-    }
-    .rotation();
+    let (q, s) = sec63_pose();
     let pi = hom::reference_plane(&q, &s);
-    let eq118 = Matrix3::new(
-        -0.7528, 0.1010, -0.2289, 0.3478, -0.7779, 0.0561, 0.5588, 0.6202, 2.9236,
-    );
-    assert!((pi - eq118).amax() <= 1e-4, "{pi}");
+    assert!((pi - paper::matrix(&paper::SEC63_PLANE)).amax() <= 1e-4, "{pi}");
 }
 
 #[test]
 fn sec_6_3_homography_of_the_centred_camera_is_k_times_pi() {
     // Eq. 86 with R = I, t = 0: G = K Π.
-    let s = Vector3::new(-0.2289, 0.0561, 2.9236);
-    let q = EulerZyz {
-        phi: 0.6776,
-        theta: 0.9879,
-        gamma: 2.3041,
-    }
-    .rotation();
+    let (q, s) = sec63_pose();
     let camera = Camera::new(&k_eq156(), Extrinsics::identity()).unwrap();
     let g = camera.plane_homography(&q, &s).unwrap();
     let expected = k_eq156().matrix() * hom::reference_plane(&q, &s);
     assert!((g.matrix() - expected).norm() < 1e-12);
     // Its third row is that of Π (K's third row is [0 0 1]), as in Eq. 119.
-    assert!((g.matrix().row(2) - Vector3::new(0.5588, 0.6202, 2.9236).transpose()).amax() <= 1e-4);
+    let eq119 = paper::matrix(&paper::SEC63_HOMOGRAPHY);
+    assert!((g.matrix().row(2) - eq119.row(2)).amax() <= 1e-4);
 }
