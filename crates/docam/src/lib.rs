@@ -7,4 +7,6 @@
 
 pub mod camera;
 pub mod estimate;
+pub mod image;
 pub mod paper;
+pub mod warp;
