@@ -1,0 +1,1 @@
+//! Hartley's normalization of a point set.
