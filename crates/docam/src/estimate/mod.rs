@@ -90,25 +90,105 @@ pub const NEAR_SINGULAR_DLT: f64 = 1e-6;
 /// Threshold (b) of [`Homography::near_singular`] on σ_9 / σ_8 of the normalized DLT matrix.
 pub const NEAR_SINGULAR_GAP: f64 = 0.5;
 
-/// Estimates the homography G with `dst ≈ P_G[src]` (Eq. 85) by `opts.method`, then optionally
-/// refines it, and reports its inliers, RMS and whether it is near-singular.
+/// Estimates the homography G with `dst ≈ P_G[src]` (Eq. 85) by `opts.method`, optionally refines
+/// it on the inliers ([`refine`] with `opts.refine`), and reports its inliers, its reprojection
+/// RMS and whether it is near-singular (see [`Homography::near_singular`] for the rule).
+///
+/// # Errors
+/// Those of the method ([`dlt`], [`dlt_normalized`], [`ransac`], [`lmeds`]) and of [`refine`].
+///
+/// ```
+/// use docam::estimate::{find_homography, HomographyOptions};
+/// use nalgebra::{Matrix3, Vector2};
+/// // the unit square to a quadrilateral of the image
+/// let src = [Vector2::new(0.0, 0.0), Vector2::new(1.0, 0.0), Vector2::new(1.0, 1.0), Vector2::new(0.0, 1.0)];
+/// let dst = [Vector2::new(102.0, 54.0), Vector2::new(520.0, 80.0), Vector2::new(560.0, 420.0), Vector2::new(60.0, 400.0)];
+/// let h = find_homography(&src, &dst, &HomographyOptions::default())?;
+/// assert!(h.rms < 1e-9 && !h.near_singular && h.inliers == [true; 4]);
+/// let centre = hom::project(&h.matrix, &Vector2::new(0.5, 0.5)).unwrap(); // where the diagonals meet
+/// assert!((centre - Vector2::new(313.92, 223.36)).norm() < 0.01);
+/// # Ok::<(), docam::estimate::EstimateError>(())
+/// ```
 pub fn find_homography(
     src: &[Vector2<f64>],
     dst: &[Vector2<f64>],
     opts: &HomographyOptions,
 ) -> Result<Homography, EstimateError> {
-    let _ = (src, dst, opts);
-    todo!()
+    let all = || vec![true; src.len()];
+    let (mut matrix, inliers, mut singular_values) = match opts.method {
+        Method::Dlt => (dlt(src, dst)?, all(), None),
+        Method::Normalized => {
+            validate::validate(src, dst)?;
+            let solution = dlt::solve_normalized(src, dst)?;
+            (solution.matrix, all(), Some(solution.singular_values))
+        }
+        Method::Ransac => {
+            let fit = ransac(src, dst, &opts.robust)?;
+            (fit.matrix, fit.inliers, None)
+        }
+        Method::Lmeds => {
+            let fit = lmeds(src, dst, &opts.robust)?;
+            (fit.matrix, fit.inliers, None)
+        }
+    };
+    let (inlier_src, inlier_dst) = select(src, dst, &inliers);
+    if let Some(cost) = opts.refine {
+        let refined = refine(&matrix, &inlier_src, &inlier_dst, &RefineOptions { cost, ..RefineOptions::default() })?;
+        matrix = refined.matrix;
+    }
+    let matrix = dlt::orient(&matrix, &inlier_src);
+    if singular_values.is_none() {
+        singular_values = dlt::solve_normalized(&inlier_src, &inlier_dst).ok().map(|s| s.singular_values);
+    }
+    let g_sv = matrix.singular_values();
+    let g_near_singular = !(g_sv.min() >= NEAR_SINGULAR_G * g_sv.max());
+    let dlt_near_singular =
+        singular_values.is_none_or(|sv| !(sv[7] >= NEAR_SINGULAR_DLT * sv[0] && sv[8] < NEAR_SINGULAR_GAP * sv[7]));
+    Ok(Homography {
+        rms: reprojection_rms(&matrix, src, dst, Some(&inliers)),
+        matrix,
+        inliers,
+        near_singular: g_near_singular || dlt_near_singular,
+    })
 }
 
-/// The one-sided reprojection RMS √(mean ‖P_G[ρ_k] − μ_k‖²) in `dst` units over the pairs
-/// selected by `mask` (all pairs when `None`).
+/// The correspondences selected by `mask`.
+fn select(src: &[Vector2<f64>], dst: &[Vector2<f64>], mask: &[bool]) -> (Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
+    src.iter().zip(dst).zip(mask).filter(|(_, keep)| **keep).map(|((s, d), _)| (*s, *d)).unzip()
+}
+
+/// The one-sided reprojection RMS √(mean_k ‖P_G[ρ_k] − μ_k‖²) of G (Eq. 85) in `dst` units, over
+/// the pairs (`src[k]`, `dst[k]`) with `mask[k]` true (all pairs when `mask` is `None`; a mask
+/// shorter than the points leaves the rest out). Pairs beyond the shorter of `src` and `dst`
+/// are ignored. +∞ if G sends a selected point of `src` to infinity; NaN if no pair is selected.
+///
+/// ```
+/// use docam::estimate::reprojection_rms;
+/// use nalgebra::{Matrix3, Vector2};
+/// let shift = Matrix3::new(1.0, 0.0, 3.0, 0.0, 1.0, 4.0, 0.0, 0.0, 1.0);
+/// let src = [Vector2::new(0.0, 0.0), Vector2::new(1.0, 1.0)];
+/// let dst = [Vector2::new(3.0, 4.0), Vector2::new(1.0, 1.0)]; // the second pair is 5 off
+/// assert!((reprojection_rms(&shift, &src, &dst, None) - (12.5f64).sqrt()).abs() < 1e-12);
+/// assert_eq!(reprojection_rms(&shift, &src, &dst, Some(&[true, false])), 0.0);
+/// ```
+#[must_use]
 pub fn reprojection_rms(
     g: &Matrix3<f64>,
     src: &[Vector2<f64>],
     dst: &[Vector2<f64>],
     mask: Option<&[bool]>,
 ) -> f64 {
-    let _ = (g, src, dst, mask);
-    todo!()
+    let mut sum = 0.0;
+    let mut count = 0usize;
+    for (k, (rho, mu)) in src.iter().zip(dst).enumerate() {
+        if mask.is_some_and(|m| !m.get(k).copied().unwrap_or(false)) {
+            continue;
+        }
+        match hom::project(g, rho) {
+            Some(p) => sum += (p - mu).norm_squared(),
+            None => return f64::INFINITY,
+        }
+        count += 1;
+    }
+    if count == 0 { f64::NAN } else { (sum / count as f64).sqrt() }
 }
