@@ -97,7 +97,8 @@ pub(crate) fn solve_normalized(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Re
     let t_dst = Similarity::of(dst).ok_or_else(|| coincide("dst"))?;
     let normalized = null_vector(&t_src.apply_all(src), &t_dst.apply_all(dst))?;
     let sv = normalized.singular_values;
-    if !(sv[7] > RANK_TOLERANCE * sv[0]) {
+    let full_rank = sv[7] > RANK_TOLERANCE * sv[0]; // false for NaN too
+    if !full_rank {
         return Err(EstimateError::Degenerate(
             "the DLT matrix has rank below 8: the correspondences do not determine a unique homography".into(),
         ));

@@ -29,6 +29,8 @@ mod validate;
 
 use nalgebra::{Matrix3, Vector2};
 
+use normalize::Similarity;
+
 pub use dlt::{dlt, dlt_normalized};
 pub use error::{EstimateError, PointSet};
 pub use refine::{refine, Cost, RefineOptions, Refinement};
@@ -73,9 +75,10 @@ pub struct Homography {
     /// The one-sided reprojection RMS, √(mean ‖P_G[ρ_k] − μ_k‖²) over the inliers, in `dst`
     /// units (see [`reprojection_rms`]).
     pub rms: f64,
-    /// The estimate is unreliable. Set when (a) G itself is nearly singular,
-    /// σ_min(G) / σ_max(G) < [`NEAR_SINGULAR_G`] (the pinhole is nearly on the reference plane,
-    /// Sec. 5.3), or (b) the inliers nearly fail to determine G: with σ_1 ≥ … ≥ σ_9 the singular
+    /// The estimate is unreliable. Set when (a) G is nearly singular as seen in the
+    /// Hartley-normalized coordinates of the inliers (so that units and offsets do not count):
+    /// σ_min(Ĝ) / σ_max(Ĝ) < [`NEAR_SINGULAR_G`] with Ĝ = T_dst G T_src⁻¹ (the pinhole is nearly on
+    /// the reference plane, Sec. 5.3, or the points are nearly collinear in one set), or (b) the inliers nearly fail to determine G: with σ_1 ≥ … ≥ σ_9 the singular
     /// values of the Hartley-normalized DLT matrix 𝔸 (Eq. 126) of the inliers,
     /// σ_8 < [`NEAR_SINGULAR_DLT`] · σ_1 (a nearly degenerate configuration) or
     /// σ_9 ≥ [`NEAR_SINGULAR_GAP`] · σ_8 (the two smallest are nearly equal: the solution is not
@@ -83,11 +86,13 @@ pub struct Homography {
     pub near_singular: bool,
 }
 
-/// Threshold (a) of [`Homography::near_singular`] on σ_min(G) / σ_max(G).
-pub const NEAR_SINGULAR_G: f64 = 1e-9;
-/// Threshold (b) of [`Homography::near_singular`] on σ_8 / σ_1 of the normalized DLT matrix.
+/// Threshold (a) of [`Homography::near_singular`] on σ_min(Ĝ) / σ_max(Ĝ) (dimensionless).
+pub const NEAR_SINGULAR_G: f64 = 1e-6;
+/// Threshold (b) of [`Homography::near_singular`] on σ_8 / σ_1 of the normalized DLT matrix
+/// (dimensionless).
 pub const NEAR_SINGULAR_DLT: f64 = 1e-6;
-/// Threshold (b) of [`Homography::near_singular`] on σ_9 / σ_8 of the normalized DLT matrix.
+/// Threshold (b) of [`Homography::near_singular`] on σ_9 / σ_8 of the normalized DLT matrix
+/// (dimensionless).
 pub const NEAR_SINGULAR_GAP: f64 = 0.5;
 
 /// Estimates the homography G with `dst ≈ P_G[src]` (Eq. 85) by `opts.method`, optionally refines
@@ -140,8 +145,14 @@ pub fn find_homography(
     if singular_values.is_none() {
         singular_values = dlt::solve_normalized(&inlier_src, &inlier_dst).ok().map(|s| s.singular_values);
     }
-    let g_sv = matrix.singular_values();
-    let g_near_singular = !(g_sv.min() >= NEAR_SINGULAR_G * g_sv.max());
+    let g_near_singular = match (Similarity::of(&inlier_src), Similarity::of(&inlier_dst)) {
+        (Some(t_src), Some(t_dst)) => {
+            let sv = (t_dst.matrix() * matrix * t_src.inverse_matrix()).singular_values();
+            let well_conditioned = sv.min() >= NEAR_SINGULAR_G * sv.max(); // false for NaN too
+            !well_conditioned
+        }
+        _ => true,
+    };
     let dlt_near_singular =
         singular_values.is_none_or(|sv| !(sv[7] >= NEAR_SINGULAR_DLT * sv[0] && sv[8] < NEAR_SINGULAR_GAP * sv[7]));
     Ok(Homography {

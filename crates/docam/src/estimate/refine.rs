@@ -387,9 +387,8 @@ mod tests {
                 let t = p.point_terms(&g, inv.as_ref(), rho, mu).expect("finite");
                 assert_eq!(t.rows, if cost == Cost::Reprojection { 2 } else { 4 });
                 let numeric = numeric_jacobian(&p, &g, rho, mu);
-                for r in 0..t.rows {
-                    for k in 0..9 {
-                        let (a, n) = (t.jacobian[r][k], numeric[r][k]);
+                for (r, (analytic, numeric)) in t.jacobian.iter().zip(&numeric).take(t.rows).enumerate() {
+                    for (k, (&a, &n)) in analytic.iter().zip(numeric).enumerate() {
                         assert!((a - n).abs() <= 1e-7 * (1.0 + n.abs()), "{cost:?} row {r} entry {k}: analytic {a}, numeric {n}");
                     }
                 }

@@ -125,10 +125,11 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
 /// used.
 ///
 /// LMedS needs at least 50 % inliers: with more outliers than that the median is an outlier's
-/// error and the fit breaks down. The number of samples is
-/// N = ⌈log(1 − confidence) / log(1 − w⁴)⌉ with w the inlier ratio of the best model so far, but
-/// never less than 0.5, at most `opts.max_iterations`. With exactly four points the (exact) fit
-/// has every point as inlier.
+/// error and the fit breaks down. It draws as many samples as that worst case needs,
+/// N = ⌈log(1 − confidence) / log(1 − 0.5⁴)⌉ (83 for confidence 0.995), at most
+/// `opts.max_iterations`. (The inlier ratio of the best model so far cannot shorten this as in
+/// RANSAC: a bad model has a large σ and would count almost every point as an inlier.) With
+/// exactly four points the (exact) fit has every point as inlier.
 ///
 /// # Errors
 /// As [`ransac`] (without the threshold check).
@@ -156,16 +157,13 @@ pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -
     let mut r2 = vec![0.0; n];
     let mut scratch = vec![0.0; n];
     let mut best: Option<(f64, Matrix3<f64>)> = None;
-    let mut needed = adaptive_samples(opts.confidence, 0.5, opts.max_iterations);
+    let needed = adaptive_samples(opts.confidence, LMEDS_INLIER_RATIO, opts.max_iterations);
     while sampler.drawn < needed {
         let Some(g) = sampler.draw() else { continue };
         squared_residuals(&g, src, dst, &mut r2);
         let median = lower_median(&r2, &mut scratch);
         if best.as_ref().is_none_or(|&(m, _)| median < m) {
             best = Some((median, g));
-            let inliers = lmeds_inliers(&r2, median, floor).iter().filter(|&&i| i).count();
-            let w = (inliers as f64 / n as f64).max(0.5);
-            needed = adaptive_samples(opts.confidence, w, opts.max_iterations);
         }
     }
     let (_, g) = best.ok_or(EstimateError::NoConsensus)?;
@@ -176,6 +174,9 @@ pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -
     };
     Ok(refit(src, dst, &g, classify, &mut r2, sampler.drawn))
 }
+
+/// The smallest inlier ratio LMedS is built for (its breakdown point).
+const LMEDS_INLIER_RATIO: f64 = 0.5;
 
 /// LMedS's σ never drops below this times the diagonal of the bounding box of `dst`.
 const LMEDS_SIGMA_FLOOR: f64 = 1e-9;
