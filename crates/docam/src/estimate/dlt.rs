@@ -28,7 +28,7 @@ pub(crate) struct DltSolution {
 ///
 /// `src` are the points ρ_k of the reference plane, `dst` the points μ_k of the image (any units);
 /// the result maps `src` to `dst`: `dst ≈ hom::project(&g, &src)` (Eq. 85). G has unit Frobenius
-/// norm and the sign that gives the points positive scale, Σ_k S[G H[ρ_k]] > 0 (Eq. 88; if
+/// norm and the sign that gives the points positive scale, Σ_k S\[G H\[ρ_k]] > 0 (Eq. 88; if
 /// that sum vanishes, the entry of largest magnitude is positive).
 ///
 /// With four points 𝔸 is 8×9; it is padded with a zero row so that the SVD yields the full 9×9
@@ -109,6 +109,8 @@ pub(crate) fn solve_normalized(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Re
 
 /// Builds 𝔸 (Eq. 126, rows A_k of Eq. 127), padded with zero rows to at least 9, and returns the
 /// right-singular vector of its smallest singular value as G (rows ḡ_1, ḡ_2, ḡ_3, Eq. 120).
+/// A taller 𝔸 is first reduced to the 9×9 R of its Householder QR decomposition, which has the
+/// same singular values and right-singular vectors (and is cheaper to decompose).
 fn null_vector(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<DltSolution, EstimateError> {
     let rows = (2 * src.len()).max(9);
     let mut a = DMatrix::<f64>::zeros(rows, 9);
@@ -121,6 +123,7 @@ fn null_vector(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<DltSolution
             a[(2 * k + 1, 6 + j)] = -mu.y * hj;
         }
     }
+    let a = if rows > 9 { a.qr().r() } else { a };
     let svd = a
         .try_svd(false, true, f64::EPSILON, MAX_SVD_ITERATIONS)
         .ok_or_else(|| EstimateError::Degenerate("the SVD of the DLT matrix did not converge".into()))?;
@@ -142,7 +145,7 @@ fn null_vector(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<DltSolution
 }
 
 /// G scaled to unit Frobenius norm, with the sign that gives `points` positive scale
-/// Σ_k S[G H[ρ_k]] > 0 (Eq. 88); when that sum is negligible, the entry of largest magnitude is
+/// Σ_k S\[G H\[ρ_k]] > 0 (Eq. 88); when that sum is negligible, the entry of largest magnitude is
 /// made positive.
 pub(crate) fn orient<'a>(g: &Matrix3<f64>, points: impl IntoIterator<Item = &'a Vector2<f64>>) -> Matrix3<f64> {
     let g = g / g.norm();

@@ -1,4 +1,4 @@
-//! Homography estimation (App. A, Sec. 5.3): find G with μ ≈ P_G[ρ] (Eq. 85) from point
+//! Homography estimation (App. A, Sec. 5.3): find G with μ ≈ P_G\[ρ] (Eq. 85) from point
 //! correspondences (ρ_k, μ_k).
 //!
 //! Conventions: `src` holds the points ρ of the reference plane, `dst` the points μ of the image;
@@ -67,12 +67,12 @@ pub struct HomographyOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Homography {
     /// G, with `dst ≈ P_G[src]` (Eq. 85), scaled to unit Frobenius norm, its sign chosen so that
-    /// the inliers have positive scale λ = S[G H[ρ]] (Eq. 88: they are in front of the camera).
+    /// the inliers have positive scale λ = S\[G H\[ρ]] (Eq. 88: they are in front of the camera).
     pub matrix: Matrix3<f64>,
     /// Which correspondences the estimate was computed from: all `true` unless the method is
     /// robust.
     pub inliers: Vec<bool>,
-    /// The one-sided reprojection RMS, √(mean ‖P_G[ρ_k] − μ_k‖²) over the inliers, in `dst`
+    /// The one-sided reprojection RMS, √(mean ‖P_G\[ρ_k] − μ_k‖²) over the inliers, in `dst`
     /// units (see [`reprojection_rms`]).
     pub rms: f64,
     /// The estimate is unreliable. Set when (a) G is nearly singular as seen in the
@@ -168,7 +168,7 @@ fn select(src: &[Vector2<f64>], dst: &[Vector2<f64>], mask: &[bool]) -> (Vec<Vec
     src.iter().zip(dst).zip(mask).filter(|(_, keep)| **keep).map(|((s, d), _)| (*s, *d)).unzip()
 }
 
-/// The one-sided reprojection RMS √(mean_k ‖P_G[ρ_k] − μ_k‖²) of G (Eq. 85) in `dst` units, over
+/// The one-sided reprojection RMS √(mean_k ‖P_G\[ρ_k] − μ_k‖²) of G (Eq. 85) in `dst` units, over
 /// the pairs (`src[k]`, `dst[k]`) with `mask[k]` true (all pairs when `mask` is `None`; a mask
 /// shorter than the points leaves the rest out). Pairs beyond the shorter of `src` and `dst`
 /// are ignored. +∞ if G sends a selected point of `src` to infinity; NaN if no pair is selected.

@@ -36,13 +36,13 @@ impl Similarity {
         points.iter().map(|p| self.apply(p)).collect()
     }
 
-    /// The 3×3 matrix of T acting on H[p].
+    /// The 3×3 matrix of T acting on H\[p].
     pub fn matrix(&self) -> Matrix3<f64> {
         let (s, c) = (self.scale, self.centroid);
         Matrix3::new(s, 0.0, -s * c.x, 0.0, s, -s * c.y, 0.0, 0.0, 1.0)
     }
 
-    /// The 3×3 matrix of T⁻¹ acting on H[p].
+    /// The 3×3 matrix of T⁻¹ acting on H\[p].
     pub fn inverse_matrix(&self) -> Matrix3<f64> {
         let (r, c) = (1.0 / self.scale, self.centroid);
         Matrix3::new(r, 0.0, c.x, 0.0, r, c.y, 0.0, 0.0, 1.0)

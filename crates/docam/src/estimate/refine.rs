@@ -19,11 +19,11 @@ type Vector9 = SVector<f64, 9>;
 /// The geometric error minimized by [`refine`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Cost {
-    /// One-sided reprojection error Σ_k ‖P_G[ρ_k] − μ_k‖² (residuals in `dst` units): the
+    /// One-sided reprojection error Σ_k ‖P_G\[ρ_k] − μ_k‖² (residuals in `dst` units): the
     /// maximum-likelihood cost when only the image points μ_k are noisy (the default).
     #[default]
     Reprojection,
-    /// Symmetric transfer error Σ_k ‖P_G[ρ_k] − μ_k‖² + ‖P_{G⁻¹}[μ_k] − ρ_k‖² (Eq. 85 and 89;
+    /// Symmetric transfer error Σ_k ‖P_G\[ρ_k] − μ_k‖² + ‖P_{G⁻¹}\[μ_k] − ρ_k‖² (Eq. 85 and 89;
     /// forward residuals in `dst` units, backward ones in `src` units): for noise in both sets.
     SymmetricTransfer,
 }
@@ -203,9 +203,9 @@ const LAMBDA_MAX: f64 = 1e12;
 
 impl Problem {
     /// The residuals of one correspondence at G (and G⁻¹ for the symmetric cost), with their
-    /// analytic Jacobian. With y = G H[ρ] = (a, b, w) and P_G[ρ] = (u, v) = (a/w, b/w):
-    /// ∂u/∂ḡ_1 = H[ρ]ᵀ/w, ∂u/∂ḡ_3 = −u H[ρ]ᵀ/w, ∂v/∂ḡ_2 = H[ρ]ᵀ/w, ∂v/∂ḡ_3 = −v H[ρ]ᵀ/w.
-    /// Backward, with M = G⁻¹, z = M H[μ], ρ' = H⁻¹[z] and dM = −M dG M:
+    /// analytic Jacobian. With y = G H\[ρ] = (a, b, w) and P_G\[ρ] = (u, v) = (a/w, b/w):
+    /// ∂u/∂ḡ_1 = H\[ρ]ᵀ/w, ∂u/∂ḡ_3 = −u H\[ρ]ᵀ/w, ∂v/∂ḡ_2 = H\[ρ]ᵀ/w, ∂v/∂ḡ_3 = −v H\[ρ]ᵀ/w.
+    /// Backward, with M = G⁻¹, z = M H\[μ], ρ' = H⁻¹\[z] and dM = −M dG M:
     /// ∂ρ'/∂g_ij = −(z_j / z_3) (M_{1i} − ρ'_x M_{3i}, M_{2i} − ρ'_y M_{3i}) (1-based indices).
     /// `None` when a point goes to infinity.
     fn point_terms(

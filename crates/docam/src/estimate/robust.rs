@@ -18,7 +18,7 @@ use super::EstimateError;
 /// Options of [`ransac`] and [`lmeds`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobustOptions {
-    /// RANSAC's inlier threshold on the one-sided reprojection error ‖P_G[ρ] − μ‖, in `dst` units
+    /// RANSAC's inlier threshold on the one-sided reprojection error ‖P_G\[ρ] − μ‖, in `dst` units
     /// (pixels for image points); default 3. Ignored by [`lmeds`], which needs no threshold.
     pub threshold: f64,
     /// The probability, in (0, 1], that at least one drawn sample is outlier-free; sets the
@@ -54,7 +54,7 @@ pub struct RobustFit {
 const MAX_REFITS: usize = 10;
 
 /// RANSAC: draws minimal samples, keeps the model with the most correspondences whose
-/// reprojection error ‖P_G[ρ_k] − μ_k‖ is at most `opts.threshold` (ties: the smaller sum of
+/// reprojection error ‖P_G\[ρ_k] − μ_k‖ is at most `opts.threshold` (ties: the smaller sum of
 /// their squared errors), and re-fits it on those inliers with the normalized DLT.
 ///
 /// The number of samples adapts to the best inlier ratio w found so far:
@@ -118,7 +118,7 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
 }
 
 /// Least median of squares: draws minimal samples and keeps the model with the smallest median
-/// of the squared reprojection errors r_k² = ‖P_G[ρ_k] − μ_k‖² (the lower median, the
+/// of the squared reprojection errors r_k² = ‖P_G\[ρ_k] − μ_k‖² (the lower median, the
 /// ⌈n/2⌉-th smallest). Its inliers are the r_k ≤ 2.5 σ with Rousseeuw's robust scale
 /// σ = 1.4826 (1 + 5 / (n − 4)) √median (floored at 10⁻⁹ × the size of `dst`, the rounding of an
 /// exact fit); the model is re-fitted on them with the normalized DLT. `opts.threshold` is not
@@ -157,7 +157,12 @@ pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -
     let mut r2 = vec![0.0; n];
     let mut scratch = vec![0.0; n];
     let mut best: Option<(f64, Matrix3<f64>)> = None;
-    let needed = adaptive_samples(opts.confidence, LMEDS_INLIER_RATIO, opts.max_iterations);
+    // with four points every sample is the same set: one draw decides
+    let needed = if n == MIN_POINTS {
+        opts.max_iterations.min(1)
+    } else {
+        adaptive_samples(opts.confidence, LMEDS_INLIER_RATIO, opts.max_iterations)
+    };
     while sampler.drawn < needed {
         let Some(g) = sampler.draw() else { continue };
         squared_residuals(&g, src, dst, &mut r2);
@@ -220,7 +225,7 @@ fn adaptive_samples(confidence: f64, w: f64, max: usize) -> usize {
     if n.is_finite() && n >= 0.0 { (n.ceil() as usize).min(max) } else { max }
 }
 
-/// r_k² = ‖P_G[ρ_k] − μ_k‖² into `out`; +∞ for a point sent to infinity.
+/// r_k² = ‖P_G\[ρ_k] − μ_k‖² into `out`; +∞ for a point sent to infinity.
 fn squared_residuals(g: &Matrix3<f64>, src: &[Vector2<f64>], dst: &[Vector2<f64>], out: &mut [f64]) {
     for ((rho, mu), r) in src.iter().zip(dst).zip(out.iter_mut()) {
         *r = hom::project(g, rho).map_or(f64::INFINITY, |p| (p - mu).norm_squared());
