@@ -147,6 +147,20 @@ fn find_homography_on_exact_data_has_zero_rms_all_inliers_and_is_not_near_singul
     }
 }
 
+#[test]
+fn fig12_corners_give_the_homography_of_eq_130() {
+    // App. A: ρ_k = (±1, ±1.2941) (Eq. 128, signs as derived in examples/fig12_homography.rs),
+    // μ_k of Eq. 129, G of Eq. 130 (printed with four decimals, unit Frobenius norm, g33 > 0)
+    let a = 1.2941;
+    let rho = [v(1.0, a), v(-1.0, a), v(-1.0, -a), v(1.0, -a)];
+    let mu = [v(-0.2858, 0.5661), v(0.3826, -0.0938), v(-0.2884, -0.5403), v(-0.8479, -0.1135)];
+    let paper = Matrix3::new(-0.2437, 0.2292, -0.2442, 0.2258, 0.1870, -0.0888, -0.0524, -0.0989, 0.8497);
+    for g in [dlt(&rho, &mu).expect("ok"), dlt_normalized(&rho, &mu).expect("ok")] {
+        assert!(g[(2, 2)] > 0.0, "the positive-scale sign convention gives g33 > 0 here");
+        assert!((g - paper).abs().max() < 1e-4, "{g}");
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Noise
 
@@ -340,8 +354,21 @@ fn ransac_and_lmeds_recover_g_exactly_from_exact_inliers_with_30_percent_outlier
 }
 
 #[test]
+fn ransac_inliers_are_exactly_the_points_within_the_threshold_of_the_returned_matrix() {
+    for seed in 36..40 {
+        let data = contaminated(seed, 120, 0.3, 1.0);
+        let opts = RobustOptions { seed, threshold: 2.5, ..RobustOptions::default() };
+        let fit = ransac(&data.src, &data.dst, &opts).expect("a model");
+        for (k, inlier) in fit.inliers.iter().enumerate() {
+            let r = (hom::project(&fit.matrix, &data.src[k]).expect("finite") - data.dst[k]).norm();
+            assert_eq!(*inlier, r <= opts.threshold, "point {k}: residual {r}");
+        }
+    }
+}
+
+#[test]
 fn lmeds_tolerates_45_percent_outliers() {
-    for seed in 40..45 {
+    for seed in 40..50 {
         let data = contaminated(seed, 200, 0.45, 0.5);
         let fit = lmeds(&data.src, &data.dst, &RobustOptions { seed, ..RobustOptions::default() }).expect("a model");
         check_robust_fit("lmeds", &data, &fit, 1.0);

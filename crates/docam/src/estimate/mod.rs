@@ -77,9 +77,11 @@ pub struct Homography {
     pub rms: f64,
     /// The estimate is unreliable. Set when (a) G is nearly singular as seen in the
     /// Hartley-normalized coordinates of the inliers (so that units and offsets do not count):
-    /// σ_min(Ĝ) / σ_max(Ĝ) < [`NEAR_SINGULAR_G`] with Ĝ = T_dst G T_src⁻¹ (the pinhole is nearly on
-    /// the reference plane, Sec. 5.3, or the points are nearly collinear in one set), or (b) the inliers nearly fail to determine G: with σ_1 ≥ … ≥ σ_9 the singular
-    /// values of the Hartley-normalized DLT matrix 𝔸 (Eq. 126) of the inliers,
+    /// σ_min(Ĝ) / σ_max(Ĝ) < [`NEAR_SINGULAR_G`] with Ĝ = T_dst G T_src⁻¹ (the pinhole is nearly
+    /// on the reference plane, Sec. 5.3, or the points of one set are nearly collinear — with
+    /// four points, the DLT system stays well conditioned and only this test sees it), or (b) the
+    /// inliers nearly fail to determine G: with σ_1 ≥ … ≥ σ_9 the singular values of the
+    /// Hartley-normalized DLT matrix 𝔸 (Eq. 126) of the inliers,
     /// σ_8 < [`NEAR_SINGULAR_DLT`] · σ_1 (a nearly degenerate configuration) or
     /// σ_9 ≥ [`NEAR_SINGULAR_GAP`] · σ_8 (the two smallest are nearly equal: the solution is not
     /// separated from the next candidate).

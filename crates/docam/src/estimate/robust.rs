@@ -39,12 +39,14 @@ impl Default for RobustOptions {
 /// The result of [`ransac`] and [`lmeds`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobustFit {
-    /// G, with `dst ≈ P_G[src]` on the inliers (Eq. 85): the normalized DLT of the inliers, unit
-    /// Frobenius norm, the sign that gives the inliers positive scale (as [`dlt`](super::dlt)).
+    /// G, with `dst ≈ P_G[src]` on the inliers (Eq. 85): the normalized DLT of the inliers of the
+    /// best sample's model, re-fitted on the inliers of each re-fit while they change and the
+    /// method's criterion does not get worse (at most 10 times; usually this ends at a fit of its
+    /// own inliers). Unit Frobenius norm, the sign that gives the inliers positive scale (as
+    /// [`dlt`](super::dlt)).
     pub matrix: Matrix3<f64>,
-    /// The correspondences `matrix` was fitted on: the inliers of the best sample's model, grown
-    /// by re-fitting while that gains inliers (so a point whose residual under the final matrix
-    /// is just across the inlier rule may remain on either side).
+    /// The inliers of `matrix` by the method's rule: for [`ransac`] the correspondences with
+    /// ‖P_G\[ρ_k] − μ_k‖ ≤ threshold, for [`lmeds`] those within 2.5 σ.
     pub inliers: Vec<bool>,
     /// The number of samples drawn (degenerate ones included).
     pub iterations: usize,
@@ -110,11 +112,15 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
         }
     }
     let (_, _, g) = best.ok_or(EstimateError::NoConsensus)?;
-    let classify = |g: &Matrix3<f64>, r2: &mut [f64]| -> Vec<bool> {
+    // RANSAC's own criterion: more inliers, then a smaller sum of their squared errors
+    let evaluate = |g: &Matrix3<f64>, r2: &mut [f64]| -> (Vec<bool>, Score) {
         squared_residuals(g, src, dst, r2);
-        r2.iter().map(|&r| r <= threshold2).collect()
+        let mask: Vec<bool> = r2.iter().map(|&r| r <= threshold2).collect();
+        let count = mask.iter().filter(|&&i| i).count();
+        let sse = r2.iter().filter(|&&r| r <= threshold2).sum();
+        (mask, (-(count as f64), sse))
     };
-    Ok(refit(src, dst, &g, classify, &mut r2, sampler.drawn))
+    Ok(refit(src, dst, &g, evaluate, &mut r2, sampler.drawn))
 }
 
 /// Least median of squares: draws minimal samples and keeps the model with the smallest median
@@ -172,12 +178,13 @@ pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -
         }
     }
     let (_, g) = best.ok_or(EstimateError::NoConsensus)?;
-    let classify = |g: &Matrix3<f64>, r2: &mut [f64]| -> Vec<bool> {
+    // LMedS's own criterion: a smaller median
+    let evaluate = |g: &Matrix3<f64>, r2: &mut [f64]| -> (Vec<bool>, Score) {
         squared_residuals(g, src, dst, r2);
         let median = lower_median(r2, &mut scratch);
-        lmeds_inliers(r2, median, floor)
+        (lmeds_inliers(r2, median, floor), (median, 0.0))
     };
-    Ok(refit(src, dst, &g, classify, &mut r2, sampler.drawn))
+    Ok(refit(src, dst, &g, evaluate, &mut r2, sampler.drawn))
 }
 
 /// The smallest inlier ratio LMedS is built for (its breakdown point).
@@ -232,30 +239,38 @@ fn squared_residuals(g: &Matrix3<f64>, src: &[Vector2<f64>], dst: &[Vector2<f64>
     }
 }
 
-/// Re-fits `g` on its inliers by the normalized DLT, and again on the re-fit's inliers while
-/// that gains inliers (at most [`MAX_REFITS`] times). If a re-fit fails, the last model stands.
+/// How well a model fits by the robust method's own criterion, compared lexicographically,
+/// smaller is better.
+type Score = (f64, f64);
+
+/// Re-fits the best sample's model `g` on its inliers by the normalized DLT (always), then again
+/// on the re-fit's inliers while they change and the method's score does not get worse (at most
+/// [`MAX_REFITS`] times). `evaluate` gives a model's inliers and score. Returns the last accepted
+/// re-fit (or `g` itself if the first re-fit fails) with its own inliers.
 fn refit(
     src: &[Vector2<f64>],
     dst: &[Vector2<f64>],
     g: &Matrix3<f64>,
-    mut classify: impl FnMut(&Matrix3<f64>, &mut [f64]) -> Vec<bool>,
+    mut evaluate: impl FnMut(&Matrix3<f64>, &mut [f64]) -> (Vec<bool>, Score),
     r2: &mut [f64],
     iterations: usize,
 ) -> RobustFit {
-    let count = |mask: &[bool]| mask.iter().filter(|&&i| i).count();
-    let mut mask = classify(g, r2);
-    let mut matrix = fit_subset(src, dst, &mask).unwrap_or(*g);
+    let (mut fitted_on, _) = evaluate(g, r2);
+    let mut matrix = fit_subset(src, dst, &fitted_on).unwrap_or(*g);
+    let (mut inliers, mut score) = evaluate(&matrix, r2);
     for _ in 0..MAX_REFITS {
-        let next = classify(&matrix, r2);
-        if next == mask || count(&next) < count(&mask) {
+        if inliers == fitted_on {
+            break; // a fixed point: the matrix is the fit of its own inliers
+        }
+        let Some(h) = fit_subset(src, dst, &inliers) else { break };
+        let (h_inliers, h_score) = evaluate(&h, r2);
+        if h_score > score {
             break;
         }
-        let Some(h) = fit_subset(src, dst, &next) else { break };
-        matrix = h;
-        mask = next;
+        (matrix, fitted_on, inliers, score) = (h, inliers, h_inliers, h_score);
     }
-    let inlier_src = src.iter().zip(&mask).filter(|(_, i)| **i).map(|(p, _)| p);
-    RobustFit { matrix: orient(&matrix, inlier_src), inliers: mask, iterations }
+    let inlier_src = src.iter().zip(&inliers).filter(|(_, i)| **i).map(|(p, _)| p);
+    RobustFit { matrix: orient(&matrix, inlier_src), inliers, iterations }
 }
 
 /// The normalized DLT of the correspondences selected by `mask`.
