@@ -13,7 +13,12 @@ use nalgebra::{Matrix3, Vector2};
 const ASPECT: f64 = 1.2941;
 
 /// The imaged corners μ_k of Eq. 129, in the paper's normalized image units (App. B, Eq. 157).
-const MU: [[f64; 2]; 4] = [[-0.2858, 0.5661], [0.3826, -0.0938], [-0.2884, -0.5403], [-0.8479, -0.1135]];
+const MU: [[f64; 2]; 4] = [
+    [-0.2858, 0.5661],
+    [0.3826, -0.0938],
+    [-0.2884, -0.5403],
+    [-0.8479, -0.1135],
+];
 
 /// Eq. 128, the corners ρ_k of the page, is missing from the text: only "ρ_k = (±1, ±1.2941)" can
 /// be read from it. The signs follow from the paper's own G (Eq. 130): mapping the μ_k back to
@@ -22,7 +27,12 @@ const MU: [[f64; 2]; 4] = [[-0.2858, 0.5661], [0.3826, -0.0938], [-0.2884, -0.54
 /// which round to the signs below (checked again at run time). This also agrees with the corner
 /// numbering of Sec. 6.2 (Fig. 10): ρ_2 is ρ_1 mirrored about the y axis, ρ_4 is ρ_3 mirrored,
 /// and 1–3, 2–4 are the diagonals.
-const RHO: [[f64; 2]; 4] = [[1.0, ASPECT], [-1.0, ASPECT], [-1.0, -ASPECT], [1.0, -ASPECT]];
+const RHO: [[f64; 2]; 4] = [
+    [1.0, ASPECT],
+    [-1.0, ASPECT],
+    [-1.0, -ASPECT],
+    [1.0, -ASPECT],
+];
 
 /// Eq. 130 as printed.
 #[rustfmt::skip]
@@ -41,7 +51,9 @@ fn main() -> ExitCode {
 
     println!("Fig. 12 (App. A): homography of a letter-size page from its four imaged corners");
     println!();
-    println!("Eq. 128 reconstructed: rho_k from P_{{G^-1}}[mu_k] with the paper's G (Eq. 89), rounded");
+    println!(
+        "Eq. 128 reconstructed: rho_k from P_{{G^-1}}[mu_k] with the paper's G (Eq. 89), rounded"
+    );
     println!("  k   mu_k (Eq. 129)        P_{{G^-1}}[mu_k]         rho_k used");
     let Some(paper_inv) = paper.try_inverse() else {
         eprintln!("Eq. 130 is singular");
@@ -84,12 +96,15 @@ fn main() -> ExitCode {
     println!();
     println!("G by the DLT (unit Frobenius norm, g33 > 0)      G of Eq. 130");
     for i in 0..3 {
-        let row = |m: &Matrix3<f64>| format!("{:8.4} {:8.4} {:8.4}", m[(i, 0)], m[(i, 1)], m[(i, 2)]);
+        let row =
+            |m: &Matrix3<f64>| format!("{:8.4} {:8.4} {:8.4}", m[(i, 0)], m[(i, 1)], m[(i, 2)]);
         println!("  [{}]              [{}]", row(&g), row(&paper));
     }
     let diff = (g - paper).abs().max();
     println!();
-    println!("max |G - G_paper| = {diff:.2e} (tolerance {TOLERANCE:.0e}; the paper prints 4 decimals)");
+    println!(
+        "max |G - G_paper| = {diff:.2e} (tolerance {TOLERANCE:.0e}; the paper prints 4 decimals)"
+    );
     println!(
         "reprojection RMS of the corners: computed G {:.1e}, Eq. 130 {:.1e} (normalized image units)",
         reprojection_rms(&g, &rho, &mu, None),

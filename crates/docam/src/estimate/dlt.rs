@@ -3,9 +3,9 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector2, Vector3};
 
+use super::EstimateError;
 use super::normalize::Similarity;
 use super::validate::validate;
-use super::EstimateError;
 
 /// Iteration limit handed to nalgebra's SVD (it converges in a few dozen sweeps on a 9-column
 /// matrix; the limit only turns a pathological input into an error instead of a hang).
@@ -83,7 +83,10 @@ pub fn dlt(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<Matrix3<f64>, E
 /// }
 /// # Ok::<(), docam::estimate::EstimateError>(())
 /// ```
-pub fn dlt_normalized(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<Matrix3<f64>, EstimateError> {
+pub fn dlt_normalized(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+) -> Result<Matrix3<f64>, EstimateError> {
     validate(src, dst)?;
     Ok(solve_normalized(src, dst)?.matrix)
 }
@@ -91,7 +94,10 @@ pub fn dlt_normalized(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<Matr
 /// The normalized DLT without the input checks (the caller has made them, or knows the points
 /// contain four in general position): G oriented as by [`dlt`], and the singular values of the
 /// normalized system.
-pub(crate) fn solve_normalized(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<DltSolution, EstimateError> {
+pub(crate) fn solve_normalized(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+) -> Result<DltSolution, EstimateError> {
     let coincide = |set| EstimateError::Degenerate(format!("all points of {set} coincide"));
     let t_src = Similarity::of(src).ok_or_else(|| coincide("src"))?;
     let t_dst = Similarity::of(dst).ok_or_else(|| coincide("dst"))?;
@@ -104,7 +110,10 @@ pub(crate) fn solve_normalized(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Re
         ));
     }
     let g = t_dst.inverse_matrix() * normalized.matrix * t_src.matrix();
-    Ok(DltSolution { matrix: orient(&g, src), singular_values: sv })
+    Ok(DltSolution {
+        matrix: orient(&g, src),
+        singular_values: sv,
+    })
 }
 
 /// Builds 𝔸 (Eq. 126, rows A_k of Eq. 127), padded with zero rows to at least 9, and returns the
@@ -126,10 +135,12 @@ fn null_vector(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<DltSolution
     let a = if rows > 9 { a.qr().r() } else { a };
     let svd = a
         .try_svd(false, true, f64::EPSILON, MAX_SVD_ITERATIONS)
-        .ok_or_else(|| EstimateError::Degenerate("the SVD of the DLT matrix did not converge".into()))?;
-    let v_t = svd
-        .v_t
-        .ok_or_else(|| EstimateError::Degenerate("the SVD of the DLT matrix returned no V".into()))?;
+        .ok_or_else(|| {
+            EstimateError::Degenerate("the SVD of the DLT matrix did not converge".into())
+        })?;
+    let v_t = svd.v_t.ok_or_else(|| {
+        EstimateError::Degenerate("the SVD of the DLT matrix returned no V".into())
+    })?;
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
     let mut singular_values = [0.0; 9];
@@ -139,15 +150,23 @@ fn null_vector(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<DltSolution
     let smallest = order[order.len() - 1];
     let g = Matrix3::from_row_iterator(v_t.row(smallest).iter().copied());
     if !g.iter().all(|x| x.is_finite()) {
-        return Err(EstimateError::Degenerate("the DLT solution is not finite".into()));
+        return Err(EstimateError::Degenerate(
+            "the DLT solution is not finite".into(),
+        ));
     }
-    Ok(DltSolution { matrix: g, singular_values })
+    Ok(DltSolution {
+        matrix: g,
+        singular_values,
+    })
 }
 
 /// G scaled to unit Frobenius norm, with the sign that gives `points` positive scale
 /// Σ_k S\[G H\[ρ_k]] > 0 (Eq. 88); when that sum is negligible, the entry of largest magnitude is
 /// made positive.
-pub(crate) fn orient<'a>(g: &Matrix3<f64>, points: impl IntoIterator<Item = &'a Vector2<f64>>) -> Matrix3<f64> {
+pub(crate) fn orient<'a>(
+    g: &Matrix3<f64>,
+    points: impl IntoIterator<Item = &'a Vector2<f64>>,
+) -> Matrix3<f64> {
     let g = g / g.norm();
     let third = g.row(2);
     let (sum, abs_sum) = points.into_iter().fold((0.0, 0.0), |(s, a), p| {
@@ -157,7 +176,10 @@ pub(crate) fn orient<'a>(g: &Matrix3<f64>, points: impl IntoIterator<Item = &'a 
     let negative = if sum.abs() > 1e-12 * abs_sum {
         sum < 0.0
     } else {
-        g.iter().copied().max_by(|a, b| a.abs().total_cmp(&b.abs())).is_some_and(|m| m < 0.0)
+        g.iter()
+            .copied()
+            .max_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .is_some_and(|m| m < 0.0)
     };
     if negative { -g } else { g }
 }
@@ -171,7 +193,10 @@ pub(crate) fn four_point(src: &[Vector2<f64>; 4], dst: &[Vector2<f64>; 4]) -> Op
         let h = |q: &Vector2<f64>| Vector3::new(q.x, q.y, 1.0);
         let m = Matrix3::from_columns(&[h(&p[0]), h(&p[1]), h(&p[2])]);
         let lambda = m.lu().solve(&h(&p[3]))?;
-        lambda.iter().all(|l| *l != 0.0).then(|| m * Matrix3::from_diagonal(&lambda))
+        lambda
+            .iter()
+            .all(|l| *l != 0.0)
+            .then(|| m * Matrix3::from_diagonal(&lambda))
     }
     let g = basis(dst)? * basis(src)?.try_inverse()?;
     g.iter().all(|x| x.is_finite()).then_some(g)
@@ -184,7 +209,12 @@ mod tests {
     #[test]
     fn four_point_solution_maps_the_four_points_exactly() {
         let g = Matrix3::new(1.2, -0.3, 40.0, 0.2, 0.9, -15.0, 1e-3, -2e-3, 1.0);
-        let src = [Vector2::new(10.0, 20.0), Vector2::new(300.0, 30.0), Vector2::new(280.0, 400.0), Vector2::new(5.0, 350.0)];
+        let src = [
+            Vector2::new(10.0, 20.0),
+            Vector2::new(300.0, 30.0),
+            Vector2::new(280.0, 400.0),
+            Vector2::new(5.0, 350.0),
+        ];
         let dst = src.map(|p| hom::project(&g, &p).unwrap_or_default());
         let h = four_point(&src, &dst).expect("general position");
         let h = h / h[(2, 2)];
@@ -193,8 +223,18 @@ mod tests {
 
     #[test]
     fn four_point_solution_fails_with_three_collinear_points() {
-        let src = [Vector2::new(0.0, 0.0), Vector2::new(1.0, 1.0), Vector2::new(2.0, 2.0), Vector2::new(0.0, 1.0)];
-        let dst = [Vector2::new(0.0, 0.0), Vector2::new(1.0, 0.0), Vector2::new(1.0, 1.0), Vector2::new(0.0, 1.0)];
+        let src = [
+            Vector2::new(0.0, 0.0),
+            Vector2::new(1.0, 1.0),
+            Vector2::new(2.0, 2.0),
+            Vector2::new(0.0, 1.0),
+        ];
+        let dst = [
+            Vector2::new(0.0, 0.0),
+            Vector2::new(1.0, 0.0),
+            Vector2::new(1.0, 1.0),
+            Vector2::new(0.0, 1.0),
+        ];
         assert_eq!(four_point(&src, &dst), None);
     }
 

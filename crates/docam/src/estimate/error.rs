@@ -59,7 +59,10 @@ pub enum EstimateError {
     /// All points, or all points but one, of one set lie on a line (within a relative tolerance
     /// of [`DEGENERACY_TOLERANCE`](super::DEGENERACY_TOLERANCE)); with four points this is "3 of 4
     /// collinear". No four of them are in general position, so the homography is not determined.
-    #[error("{} of {set} are collinear: no four points in general position", describe(indices))]
+    #[error(
+        "{} of {set} are collinear: no four points in general position",
+        describe(indices)
+    )]
     Collinear {
         /// The point set the collinear points belong to.
         set: PointSet,
@@ -86,7 +89,11 @@ pub enum EstimateError {
 /// "points 0, 1, 3" — at most eight indices, then the count.
 fn describe(indices: &[usize]) -> String {
     const SHOWN: usize = 8;
-    let head: Vec<String> = indices.iter().take(SHOWN).map(ToString::to_string).collect();
+    let head: Vec<String> = indices
+        .iter()
+        .take(SHOWN)
+        .map(ToString::to_string)
+        .collect();
     if indices.len() > SHOWN {
         format!("{} points ({}, …)", indices.len(), head.join(", "))
     } else {
@@ -100,12 +107,21 @@ mod tests {
 
     #[test]
     fn collinear_message_lists_few_indices_and_counts_many() {
-        let few = EstimateError::Collinear { set: PointSet::Dst, indices: vec![0, 1, 3] };
+        let few = EstimateError::Collinear {
+            set: PointSet::Dst,
+            indices: vec![0, 1, 3],
+        };
         assert_eq!(
             few.to_string(),
             "points 0, 1, 3 of dst are collinear: no four points in general position"
         );
-        let many = EstimateError::Collinear { set: PointSet::Src, indices: (0..20).collect() };
-        assert!(many.to_string().starts_with("20 points (0, 1, 2, 3, 4, 5, 6, 7, …) of src"));
+        let many = EstimateError::Collinear {
+            set: PointSet::Src,
+            indices: (0..20).collect(),
+        };
+        assert!(
+            many.to_string()
+                .starts_with("20 points (0, 1, 2, 3, 4, 5, 6, 7, …) of src")
+        );
     }
 }

@@ -33,8 +33,8 @@ use normalize::Similarity;
 
 pub use dlt::{dlt, dlt_normalized};
 pub use error::{EstimateError, PointSet};
-pub use refine::{refine, Cost, RefineOptions, Refinement};
-pub use robust::{lmeds, ransac, RobustFit, RobustOptions};
+pub use refine::{Cost, RefineOptions, Refinement, refine};
+pub use robust::{RobustFit, RobustOptions, lmeds, ransac};
 pub use validate::DEGENERACY_TOLERANCE;
 
 /// The estimator used by [`find_homography`].
@@ -140,12 +140,22 @@ pub fn find_homography(
     };
     let (inlier_src, inlier_dst) = select(src, dst, &inliers);
     if let Some(cost) = opts.refine {
-        let refined = refine(&matrix, &inlier_src, &inlier_dst, &RefineOptions { cost, ..RefineOptions::default() })?;
+        let refined = refine(
+            &matrix,
+            &inlier_src,
+            &inlier_dst,
+            &RefineOptions {
+                cost,
+                ..RefineOptions::default()
+            },
+        )?;
         matrix = refined.matrix;
     }
     let matrix = dlt::orient(&matrix, &inlier_src);
     if singular_values.is_none() {
-        singular_values = dlt::solve_normalized(&inlier_src, &inlier_dst).ok().map(|s| s.singular_values);
+        singular_values = dlt::solve_normalized(&inlier_src, &inlier_dst)
+            .ok()
+            .map(|s| s.singular_values);
     }
     let g_near_singular = match (Similarity::of(&inlier_src), Similarity::of(&inlier_dst)) {
         (Some(t_src), Some(t_dst)) => {
@@ -155,8 +165,9 @@ pub fn find_homography(
         }
         _ => true,
     };
-    let dlt_near_singular =
-        singular_values.is_none_or(|sv| !(sv[7] >= NEAR_SINGULAR_DLT * sv[0] && sv[8] < NEAR_SINGULAR_GAP * sv[7]));
+    let dlt_near_singular = singular_values.is_none_or(|sv| {
+        !(sv[7] >= NEAR_SINGULAR_DLT * sv[0] && sv[8] < NEAR_SINGULAR_GAP * sv[7])
+    });
     Ok(Homography {
         rms: reprojection_rms(&matrix, src, dst, Some(&inliers)),
         matrix,
@@ -166,8 +177,17 @@ pub fn find_homography(
 }
 
 /// The correspondences selected by `mask`.
-fn select(src: &[Vector2<f64>], dst: &[Vector2<f64>], mask: &[bool]) -> (Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
-    src.iter().zip(dst).zip(mask).filter(|(_, keep)| **keep).map(|((s, d), _)| (*s, *d)).unzip()
+fn select(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    mask: &[bool],
+) -> (Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
+    src.iter()
+        .zip(dst)
+        .zip(mask)
+        .filter(|(_, keep)| **keep)
+        .map(|((s, d), _)| (*s, *d))
+        .unzip()
 }
 
 /// The one-sided reprojection RMS √(mean_k ‖P_G\[ρ_k] − μ_k‖²) of G (Eq. 85) in `dst` units, over
@@ -203,5 +223,9 @@ pub fn reprojection_rms(
         }
         count += 1;
     }
-    if count == 0 { f64::NAN } else { (sum / count as f64).sqrt() }
+    if count == 0 {
+        f64::NAN
+    } else {
+        (sum / count as f64).sqrt()
+    }
 }

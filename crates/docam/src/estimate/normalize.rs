@@ -55,7 +55,11 @@ mod tests {
 
     #[test]
     fn normalized_points_have_zero_centroid_and_mean_distance_root_two() {
-        let pts = [Vector2::new(100.0, 20.0), Vector2::new(640.0, 0.0), Vector2::new(300.0, 480.0)];
+        let pts = [
+            Vector2::new(100.0, 20.0),
+            Vector2::new(640.0, 0.0),
+            Vector2::new(300.0, 480.0),
+        ];
         let t = Similarity::of(&pts).expect("distinct points");
         let q = t.apply_all(&pts);
         let centroid = q.iter().sum::<Vector2<f64>>() / 3.0;

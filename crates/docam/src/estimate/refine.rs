@@ -9,9 +9,9 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector2, Vector3};
 
+use super::EstimateError;
 use super::normalize::Similarity;
 use super::validate::check_structure;
-use super::EstimateError;
 
 type Matrix9 = SMatrix<f64, 9, 9>;
 type Vector9 = SVector<f64, 9>;
@@ -44,7 +44,11 @@ pub struct RefineOptions {
 
 impl Default for RefineOptions {
     fn default() -> Self {
-        RefineOptions { cost: Cost::Reprojection, max_iterations: 100, tolerance: 1e-10 }
+        RefineOptions {
+            cost: Cost::Reprojection,
+            max_iterations: 100,
+            tolerance: 1e-10,
+        }
     }
 }
 
@@ -99,10 +103,15 @@ pub fn refine(
 ) -> Result<Refinement, EstimateError> {
     check_structure(src, dst)?;
     if !(opts.tolerance >= 0.0 && opts.tolerance.is_finite()) {
-        return Err(EstimateError::InvalidOption { name: "tolerance", value: opts.tolerance });
+        return Err(EstimateError::InvalidOption {
+            name: "tolerance",
+            value: opts.tolerance,
+        });
     }
     if !g.iter().all(|x| x.is_finite()) {
-        return Err(EstimateError::Degenerate("the homography to refine has a non-finite entry".into()));
+        return Err(EstimateError::Degenerate(
+            "the homography to refine has a non-finite entry".into(),
+        ));
     }
     let initial_rms = cost_rms(g, src, dst, opts.cost).ok_or_else(|| {
         EstimateError::Degenerate(match opts.cost {
@@ -112,7 +121,12 @@ pub fn refine(
             }
         })
     })?;
-    let unchanged = |iterations| Refinement { matrix: *g, iterations, initial_rms, final_rms: initial_rms };
+    let unchanged = |iterations| Refinement {
+        matrix: *g,
+        iterations,
+        initial_rms,
+        final_rms: initial_rms,
+    };
 
     let coincide = |set| EstimateError::Degenerate(format!("all points of {set} coincide"));
     let t_src = Similarity::of(src).ok_or_else(|| coincide("src"))?;
@@ -141,13 +155,23 @@ pub fn refine(
     // The cost was lowered in the normalized frame, which equals the caller's cost exactly in
     // arithmetic; recheck in the caller's frame so that rounding can never make it worse.
     match cost_rms(&matrix, src, dst, opts.cost) {
-        Some(final_rms) if final_rms <= initial_rms => Ok(Refinement { matrix, iterations, initial_rms, final_rms }),
+        Some(final_rms) if final_rms <= initial_rms => Ok(Refinement {
+            matrix,
+            iterations,
+            initial_rms,
+            final_rms,
+        }),
         _ => Ok(unchanged(iterations)),
     }
 }
 
 /// √(cost / m) of [`Refinement::initial_rms`] in the caller's frame; `None` when undefined.
-fn cost_rms(g: &Matrix3<f64>, src: &[Vector2<f64>], dst: &[Vector2<f64>], cost: Cost) -> Option<f64> {
+fn cost_rms(
+    g: &Matrix3<f64>,
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    cost: Cost,
+) -> Option<f64> {
     let mut sum = 0.0;
     for (rho, mu) in src.iter().zip(dst) {
         sum += (hom::project(g, rho)? - mu).norm_squared();
@@ -322,7 +346,9 @@ impl Problem {
             match self.cost_at(&candidate) {
                 Some(c) if c < cost => {
                     let decrease = (cost - c) / cost;
-                    let Some(linear) = self.linearize(&candidate) else { break };
+                    let Some(linear) = self.linearize(&candidate) else {
+                        break;
+                    };
                     (jtj, jtr, cost) = linear;
                     g = candidate;
                     accepted += 1;
@@ -339,7 +365,11 @@ impl Problem {
                 }
             }
         }
-        Some(Minimum { matrix: g, accepted, iterations })
+        Some(Minimum {
+            matrix: g,
+            accepted,
+            iterations,
+        })
     }
 }
 
@@ -348,14 +378,27 @@ mod tests {
     use super::*;
 
     fn problem(cost: Cost) -> Problem {
-        Problem { src: Vec::new(), dst: Vec::new(), forward_weight: 0.7, backward_weight: 1.3, cost }
+        Problem {
+            src: Vec::new(),
+            dst: Vec::new(),
+            forward_weight: 0.7,
+            backward_weight: 1.3,
+            cost,
+        }
     }
 
     /// Central differences of the residuals of `point_terms` with respect to g_ij.
-    fn numeric_jacobian(p: &Problem, g: &Matrix3<f64>, rho: &Vector2<f64>, mu: &Vector2<f64>) -> [[f64; 9]; 4] {
+    fn numeric_jacobian(
+        p: &Problem,
+        g: &Matrix3<f64>,
+        rho: &Vector2<f64>,
+        mu: &Vector2<f64>,
+    ) -> [[f64; 9]; 4] {
         let residuals = |g: &Matrix3<f64>| {
             let inv = p.inverse_if_needed(g).expect("invertible");
-            p.point_terms(g, inv.as_ref(), rho, mu).expect("finite").residuals
+            p.point_terms(g, inv.as_ref(), rho, mu)
+                .expect("finite")
+                .residuals
         };
         let mut jac = [[0.0; 9]; 4];
         for k in 0..9 {
@@ -387,9 +430,14 @@ mod tests {
                 let t = p.point_terms(&g, inv.as_ref(), rho, mu).expect("finite");
                 assert_eq!(t.rows, if cost == Cost::Reprojection { 2 } else { 4 });
                 let numeric = numeric_jacobian(&p, &g, rho, mu);
-                for (r, (analytic, numeric)) in t.jacobian.iter().zip(&numeric).take(t.rows).enumerate() {
+                for (r, (analytic, numeric)) in
+                    t.jacobian.iter().zip(&numeric).take(t.rows).enumerate()
+                {
                     for (k, (&a, &n)) in analytic.iter().zip(numeric).enumerate() {
-                        assert!((a - n).abs() <= 1e-7 * (1.0 + n.abs()), "{cost:?} row {r} entry {k}: analytic {a}, numeric {n}");
+                        assert!(
+                            (a - n).abs() <= 1e-7 * (1.0 + n.abs()),
+                            "{cost:?} row {r} entry {k}: analytic {a}, numeric {n}"
+                        );
                     }
                 }
             }
@@ -402,7 +450,14 @@ mod tests {
         let gv = Vector9::from_iterator(g.transpose().iter().copied()); // row-major
         let p = problem(Cost::SymmetricTransfer);
         let inv = p.inverse_if_needed(&g).expect("invertible");
-        let t = p.point_terms(&g, inv.as_ref(), &Vector2::new(0.4, 0.2), &Vector2::new(0.1, 0.3)).expect("finite");
+        let t = p
+            .point_terms(
+                &g,
+                inv.as_ref(),
+                &Vector2::new(0.4, 0.2),
+                &Vector2::new(0.1, 0.3),
+            )
+            .expect("finite");
         for row in &t.jacobian {
             assert!(Vector9::from_row_slice(row).dot(&gv).abs() < 1e-12);
         }

@@ -11,9 +11,9 @@ use nalgebra::{Matrix3, Vector2};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::dlt::{four_point, orient, solve_normalized};
-use super::validate::{extent, general_position4, validate_robust, MIN_POINTS};
 use super::EstimateError;
+use super::dlt::{four_point, orient, solve_normalized};
+use super::validate::{MIN_POINTS, extent, general_position4, validate_robust};
 
 /// Options of [`ransac`] and [`lmeds`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -32,7 +32,12 @@ pub struct RobustOptions {
 
 impl Default for RobustOptions {
     fn default() -> Self {
-        RobustOptions { threshold: 3.0, confidence: 0.995, max_iterations: 2000, seed: 0 }
+        RobustOptions {
+            threshold: 3.0,
+            confidence: 0.995,
+            max_iterations: 2000,
+            seed: 0,
+        }
     }
 }
 
@@ -86,11 +91,18 @@ const MAX_REFITS: usize = 10;
 /// assert!(!fit.inliers[3] && !fit.inliers[30]);
 /// # Ok::<(), docam::estimate::EstimateError>(())
 /// ```
-pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -> Result<RobustFit, EstimateError> {
+pub fn ransac(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    opts: &RobustOptions,
+) -> Result<RobustFit, EstimateError> {
     validate_robust(src, dst)?;
     check_confidence(opts.confidence)?;
     if !(opts.threshold > 0.0 && opts.threshold.is_finite()) {
-        return Err(EstimateError::InvalidOption { name: "threshold", value: opts.threshold });
+        return Err(EstimateError::InvalidOption {
+            name: "threshold",
+            value: opts.threshold,
+        });
     }
     let threshold2 = opts.threshold * opts.threshold;
     let n = src.len();
@@ -105,10 +117,16 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
             .iter()
             .filter(|&&r| r <= threshold2)
             .fold((0, 0.0), |(c, s), r| (c + 1, s + r));
-        let better = best.as_ref().is_none_or(|&(bc, bs, _)| count > bc || (count == bc && sse < bs));
+        let better = best
+            .as_ref()
+            .is_none_or(|&(bc, bs, _)| count > bc || (count == bc && sse < bs));
         if better {
             best = Some((count, sse, g));
-            needed = adaptive_samples(opts.confidence, count as f64 / n as f64, opts.max_iterations);
+            needed = adaptive_samples(
+                opts.confidence,
+                count as f64 / n as f64,
+                opts.max_iterations,
+            );
         }
     }
     let (_, _, g) = best.ok_or(EstimateError::NoConsensus)?;
@@ -154,7 +172,11 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
 /// assert!(!fit.inliers[11] && !fit.inliers[17]);
 /// # Ok::<(), docam::estimate::EstimateError>(())
 /// ```
-pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -> Result<RobustFit, EstimateError> {
+pub fn lmeds(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    opts: &RobustOptions,
+) -> Result<RobustFit, EstimateError> {
     validate_robust(src, dst)?;
     check_confidence(opts.confidence)?;
     let n = src.len();
@@ -217,7 +239,10 @@ fn check_confidence(confidence: f64) -> Result<(), EstimateError> {
     if confidence > 0.0 && confidence <= 1.0 {
         Ok(())
     } else {
-        Err(EstimateError::InvalidOption { name: "confidence", value: confidence })
+        Err(EstimateError::InvalidOption {
+            name: "confidence",
+            value: confidence,
+        })
     }
 }
 
@@ -229,11 +254,20 @@ fn adaptive_samples(confidence: f64, w: f64, max: usize) -> usize {
         return max.min(1);
     }
     let n = (1.0 - confidence).ln() / (-good).ln_1p();
-    if n.is_finite() && n >= 0.0 { (n.ceil() as usize).min(max) } else { max }
+    if n.is_finite() && n >= 0.0 {
+        (n.ceil() as usize).min(max)
+    } else {
+        max
+    }
 }
 
 /// r_k² = ‖P_G\[ρ_k] − μ_k‖² into `out`; +∞ for a point sent to infinity.
-fn squared_residuals(g: &Matrix3<f64>, src: &[Vector2<f64>], dst: &[Vector2<f64>], out: &mut [f64]) {
+fn squared_residuals(
+    g: &Matrix3<f64>,
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    out: &mut [f64],
+) {
     for ((rho, mu), r) in src.iter().zip(dst).zip(out.iter_mut()) {
         *r = hom::project(g, rho).map_or(f64::INFINITY, |p| (p - mu).norm_squared());
     }
@@ -262,25 +296,42 @@ fn refit(
         if inliers == fitted_on {
             break; // a fixed point: the matrix is the fit of its own inliers
         }
-        let Some(h) = fit_subset(src, dst, &inliers) else { break };
+        let Some(h) = fit_subset(src, dst, &inliers) else {
+            break;
+        };
         let (h_inliers, h_score) = evaluate(&h, r2);
         if h_score > score {
             break;
         }
         (matrix, fitted_on, inliers, score) = (h, inliers, h_inliers, h_score);
     }
-    let inlier_src = src.iter().zip(&inliers).filter(|(_, i)| **i).map(|(p, _)| p);
-    RobustFit { matrix: orient(&matrix, inlier_src), inliers, iterations }
+    let inlier_src = src
+        .iter()
+        .zip(&inliers)
+        .filter(|(_, i)| **i)
+        .map(|(p, _)| p);
+    RobustFit {
+        matrix: orient(&matrix, inlier_src),
+        inliers,
+        iterations,
+    }
 }
 
 /// The normalized DLT of the correspondences selected by `mask`.
 fn fit_subset(src: &[Vector2<f64>], dst: &[Vector2<f64>], mask: &[bool]) -> Option<Matrix3<f64>> {
-    let (s, d): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) =
-        src.iter().zip(dst).zip(mask).filter(|(_, i)| **i).map(|((s, d), _)| (*s, *d)).unzip();
+    let (s, d): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) = src
+        .iter()
+        .zip(dst)
+        .zip(mask)
+        .filter(|(_, i)| **i)
+        .map(|((s, d), _)| (*s, *d))
+        .unzip();
     if s.len() < MIN_POINTS {
         return None;
     }
-    solve_normalized(&s, &d).ok().map(|solution| solution.matrix)
+    solve_normalized(&s, &d)
+        .ok()
+        .map(|solution| solution.matrix)
 }
 
 /// Draws minimal samples: four distinct indices by a partial Fisher–Yates shuffle of a
@@ -296,7 +347,13 @@ struct Sampler<'a> {
 
 impl<'a> Sampler<'a> {
     fn new(src: &'a [Vector2<f64>], dst: &'a [Vector2<f64>], seed: u64) -> Self {
-        Sampler { src, dst, rng: ChaCha8Rng::seed_from_u64(seed), order: (0..src.len()).collect(), drawn: 0 }
+        Sampler {
+            src,
+            dst,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            order: (0..src.len()).collect(),
+            drawn: 0,
+        }
     }
 
     /// The exact homography of the next sample, `None` if the sample is degenerate.
@@ -307,7 +364,9 @@ impl<'a> Sampler<'a> {
             let j = self.rng.random_range(k..n);
             self.order.swap(k, j);
         }
-        let pick = |points: &[Vector2<f64>]| -> [Vector2<f64>; 4] { std::array::from_fn(|k| points[self.order[k]]) };
+        let pick = |points: &[Vector2<f64>]| -> [Vector2<f64>; 4] {
+            std::array::from_fn(|k| points[self.order[k]])
+        };
         let (s, d) = (pick(self.src), pick(self.dst));
         if !(general_position4(&s) && general_position4(&d)) {
             return None;
@@ -344,14 +403,29 @@ mod tests {
         let median: f64 = 4.0;
         let sigma = 1.4826 * 2.0 * median.sqrt();
         let edge = 2.5 * sigma;
-        let r2 = [0.0, 1.0, 4.0, 4.0, 4.0, 9.0, (edge * 0.999).powi(2), (edge * 1.001).powi(2), 1e6];
+        let r2 = [
+            0.0,
+            1.0,
+            4.0,
+            4.0,
+            4.0,
+            9.0,
+            (edge * 0.999).powi(2),
+            (edge * 1.001).powi(2),
+            1e6,
+        ];
         let mask = lmeds_inliers(&r2, median, 0.0);
-        assert_eq!(mask, [true, true, true, true, true, true, true, false, false]);
+        assert_eq!(
+            mask,
+            [true, true, true, true, true, true, true, false, false]
+        );
     }
 
     #[test]
     fn sampler_draws_four_distinct_indices() {
-        let pts: Vec<Vector2<f64>> = (0..6).map(|k| Vector2::new(k as f64, (k * k) as f64)).collect();
+        let pts: Vec<Vector2<f64>> = (0..6)
+            .map(|k| Vector2::new(k as f64, (k * k) as f64))
+            .collect();
         let mut s = Sampler::new(&pts, &pts, 7);
         for _ in 0..200 {
             let _ = s.draw();

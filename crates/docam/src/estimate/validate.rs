@@ -17,12 +17,21 @@ pub const DEGENERACY_TOLERANCE: f64 = 1e-9;
 pub(crate) const MIN_POINTS: usize = 4;
 
 /// Equal lengths, at least four correspondences, finite coordinates.
-pub(crate) fn check_structure(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<(), EstimateError> {
+pub(crate) fn check_structure(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+) -> Result<(), EstimateError> {
     if src.len() != dst.len() {
-        return Err(EstimateError::LengthMismatch { src: src.len(), dst: dst.len() });
+        return Err(EstimateError::LengthMismatch {
+            src: src.len(),
+            dst: dst.len(),
+        });
     }
     if src.len() < MIN_POINTS {
-        return Err(EstimateError::TooFewPoints { needed: MIN_POINTS, got: src.len() });
+        return Err(EstimateError::TooFewPoints {
+            needed: MIN_POINTS,
+            got: src.len(),
+        });
     }
     if let Some(index) = src
         .iter()
@@ -47,7 +56,10 @@ pub(crate) fn validate(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<(),
 /// The checks of the robust estimators: as [`validate`], but with more than four points repeated
 /// points are allowed (a sample containing them is degenerate and skipped; with real matches a
 /// point matched twice is an outlier, not an error).
-pub(crate) fn validate_robust(src: &[Vector2<f64>], dst: &[Vector2<f64>]) -> Result<(), EstimateError> {
+pub(crate) fn validate_robust(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+) -> Result<(), EstimateError> {
     check_structure(src, dst)?;
     if src.len() == MIN_POINTS {
         return validate(src, dst);
@@ -64,7 +76,11 @@ pub(crate) fn extent(points: &[Vector2<f64>]) -> f64 {
         lo = lo.inf(p);
         hi = hi.sup(p);
     }
-    if points.is_empty() { 0.0 } else { (hi - lo).norm() }
+    if points.is_empty() {
+        0.0
+    } else {
+        (hi - lo).norm()
+    }
 }
 
 /// `Err(RepeatedPoint)` naming the smallest index pair of coinciding points, if any. A sweep over
@@ -114,9 +130,11 @@ fn collinear_subset(points: &[Vector2<f64>]) -> Option<Vec<usize>> {
     }
     let centroid = points.iter().sum::<Vector2<f64>>() / n as f64;
     let farthest = |from: &Vector2<f64>, skip: Option<usize>| -> Option<usize> {
-        (0..n)
-            .filter(|&i| Some(i) != skip)
-            .max_by(|&i, &j| (points[i] - from).norm_squared().total_cmp(&(points[j] - from).norm_squared()))
+        (0..n).filter(|&i| Some(i) != skip).max_by(|&i, &j| {
+            (points[i] - from)
+                .norm_squared()
+                .total_cmp(&(points[j] - from).norm_squared())
+        })
     };
     let pair_without = |skip: Option<usize>| -> Option<(usize, usize)> {
         let a = farthest(&centroid, skip)?;
@@ -124,8 +142,13 @@ fn collinear_subset(points: &[Vector2<f64>]) -> Option<Vec<usize>> {
         Some((a, b))
     };
     let (a, b) = pair_without(None)?;
-    for (p, q) in [Some((a, b)), pair_without(Some(a)), pair_without(Some(b))].into_iter().flatten() {
-        let on: Vec<usize> = (0..n).filter(|&i| near_line(&points[p], &points[q], &points[i])).collect();
+    for (p, q) in [Some((a, b)), pair_without(Some(a)), pair_without(Some(b))]
+        .into_iter()
+        .flatten()
+    {
+        let on: Vec<usize> = (0..n)
+            .filter(|&i| near_line(&points[p], &points[q], &points[i]))
+            .collect();
         if on.len() + 1 >= n {
             return Some(on);
         }
@@ -144,7 +167,11 @@ fn near_line(p: &Vector2<f64>, q: &Vector2<f64>, r: &Vector2<f64>) -> bool {
 /// Three points are collinear (or two of them coincide), judged against the line through the
 /// farthest pair.
 pub(crate) fn collinear3(a: &Vector2<f64>, b: &Vector2<f64>, c: &Vector2<f64>) -> bool {
-    let (ab, ac, bc) = ((b - a).norm_squared(), (c - a).norm_squared(), (c - b).norm_squared());
+    let (ab, ac, bc) = (
+        (b - a).norm_squared(),
+        (c - a).norm_squared(),
+        (c - b).norm_squared(),
+    );
     if ab >= ac && ab >= bc {
         near_line(a, b, c)
     } else if ac >= bc {
@@ -172,7 +199,9 @@ mod tests {
 
     #[test]
     fn collinear_subset_finds_all_but_one_whichever_point_is_off() {
-        let line: Vec<Vector2<f64>> = (0..6).map(|k| v(k as f64 * 10.0, 5.0 + k as f64 * 3.0)).collect();
+        let line: Vec<Vector2<f64>> = (0..6)
+            .map(|k| v(k as f64 * 10.0, 5.0 + k as f64 * 3.0))
+            .collect();
         for off in 0..=line.len() {
             let mut pts = line.clone();
             // an off-line point far away, in the middle, or close: each position in the list
@@ -195,14 +224,34 @@ mod tests {
     fn collinearity_tolerance_is_relative_to_the_size_of_the_points() {
         for scale in [1e-6, 1.0, 1e6] {
             let (a, b) = (v(0.0, 0.0), v(scale, 0.0));
-            assert!(collinear3(&a, &b, &v(0.5 * scale, 0.1 * DEGENERACY_TOLERANCE * scale)));
-            assert!(!collinear3(&a, &b, &v(0.5 * scale, 10.0 * DEGENERACY_TOLERANCE * scale)));
+            assert!(collinear3(
+                &a,
+                &b,
+                &v(0.5 * scale, 0.1 * DEGENERACY_TOLERANCE * scale)
+            ));
+            assert!(!collinear3(
+                &a,
+                &b,
+                &v(0.5 * scale, 10.0 * DEGENERACY_TOLERANCE * scale)
+            ));
         }
     }
 
     #[test]
     fn repeated_point_reports_the_smallest_pair() {
-        let pts = [v(0.0, 0.0), v(3.0, 1.0), v(1.0, 1.0), v(3.0, 1.0), v(1.0, 1.0)];
-        assert_eq!(check_repeated(&pts), Err(EstimateError::RepeatedPoint { first: 1, second: 3 }));
+        let pts = [
+            v(0.0, 0.0),
+            v(3.0, 1.0),
+            v(1.0, 1.0),
+            v(3.0, 1.0),
+            v(1.0, 1.0),
+        ];
+        assert_eq!(
+            check_repeated(&pts),
+            Err(EstimateError::RepeatedPoint {
+                first: 1,
+                second: 3
+            })
+        );
     }
 }
