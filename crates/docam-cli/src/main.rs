@@ -1,1 +1,64 @@
-fn main() {}
+//! `docam`: the command-line front end of the docam library.
+//!
+//! Exit codes: 0 success; 1 the input was read but the computation failed (e.g. a degenerate
+//! point configuration); 2 bad arguments.
+
+mod homography;
+mod points;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// docam: camera document scanning and camera calibration on operator-based homogeneous coordinates.
+#[derive(Parser)]
+#[command(name = "docam", version, about, long_about = None)]
+#[command(after_help = "Exit codes: 0 success, 1 computation failed (e.g. degenerate points), 2 bad arguments.")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Estimate the homography G that maps --src points to --dst points (dst = P_G[src]).
+    Homography(homography::Args),
+}
+
+/// A failure of a subcommand: a one-line message and the exit code it maps to.
+pub enum Failure {
+    /// Bad arguments (exit code 2).
+    Usage(String),
+    /// The computation failed on valid arguments (exit code 1).
+    Compute(String),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(err) if !err.use_stderr() => {
+            // --help and --version
+            let _ = err.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(err) => {
+            let text = err.to_string();
+            eprintln!("{}", text.lines().next().unwrap_or("error: bad arguments"));
+            return ExitCode::from(2);
+        }
+    };
+    let result = match cli.command {
+        Command::Homography(args) => homography::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Usage(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Compute(msg)) => {
+            eprintln!("error: {msg}");
+            ExitCode::from(1)
+        }
+    }
+}

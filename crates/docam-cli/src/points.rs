@@ -14,7 +14,7 @@ pub fn parse_points(text: &str) -> Result<Vec<Vector2<f64>>, String> {
 
 fn parse_point(item: &str) -> Option<Vector2<f64>> {
     let (x, y) = item.split_once(',')?;
-    let p = Vector2::new(x.trim().parse().ok()?, y.trim().parse().ok()?);
+    let p = Vector2::new(x.trim().parse::<f64>().ok()?, y.trim().parse::<f64>().ok()?);
     (p.x.is_finite() && p.y.is_finite()).then_some(p)
 }
 
