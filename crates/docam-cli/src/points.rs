@@ -3,12 +3,13 @@
 use nalgebra::Vector2;
 
 /// Parses `"x,y x,y ..."` (points separated by whitespace or `;`, coordinates by a comma) into
-/// points. The error names the offending point by its 1-based position.
+/// points. The error names the offending point by its position, numbered from 0 as in the
+/// library's messages.
 pub fn parse_points(text: &str) -> Result<Vec<Vector2<f64>>, String> {
     text.split(|c: char| c.is_whitespace() || c == ';')
         .filter(|s| !s.is_empty())
         .enumerate()
-        .map(|(i, item)| parse_point(item).ok_or_else(|| format!("point {} '{item}' is not of the form x,y", i + 1)))
+        .map(|(i, item)| parse_point(item).ok_or_else(|| format!("point {i} (numbered from 0) '{item}' is not of the form x,y")))
         .collect()
 }
 
@@ -30,8 +31,8 @@ mod tests {
 
     #[test]
     fn names_the_bad_point() {
-        assert_eq!(parse_points("1,2 3;4").unwrap_err(), "point 2 '3' is not of the form x,y");
-        assert_eq!(parse_points("1,2 x,4").unwrap_err(), "point 2 'x,4' is not of the form x,y");
+        assert_eq!(parse_points("1,2 3;4").unwrap_err(), "point 1 (numbered from 0) '3' is not of the form x,y");
+        assert_eq!(parse_points("1,2 x,4").unwrap_err(), "point 1 (numbered from 0) 'x,4' is not of the form x,y");
         assert!(parse_points("1,2 nan,4").is_err());
         assert!(parse_points("1,2,3").is_err());
     }

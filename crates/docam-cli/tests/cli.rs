@@ -75,7 +75,7 @@ fn assert_usage_error(args: &[&str], needle: &str) {
 #[test]
 fn bad_arguments_give_one_line_and_exit_code_2() {
     assert_usage_error(&["homography", "--src", FIG12_SRC], "--dst");
-    assert_usage_error(&["homography", "--src", "1,2 3", "--dst", FIG12_DST], "point 2 '3'");
+    assert_usage_error(&["homography", "--src", "1,2 3", "--dst", FIG12_DST], "point 1 (numbered from 0) '3'");
     assert_usage_error(&["homography", "--src", FIG12_SRC, "--dst", "0,0 1,1 2,0"], "4 points but --dst has 3");
     assert_usage_error(&["homography", "--sample", "--method", "best"], "best");
     assert_usage_error(&["frobnicate"], "frobnicate");

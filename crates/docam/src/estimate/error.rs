@@ -42,14 +42,14 @@ pub enum EstimateError {
         dst: usize,
     },
     /// A coordinate of correspondence `index` (in `src` or `dst`) is NaN or infinite.
-    #[error("correspondence {index} has a non-finite coordinate")]
+    #[error("correspondence {index} (numbered from 0) has a non-finite coordinate")]
     NonFinite {
         /// The index of the correspondence.
         index: usize,
     },
     /// Two points of `src`, or two points of `dst`, coincide (within a relative tolerance of
     /// [`DEGENERACY_TOLERANCE`](super::DEGENERACY_TOLERANCE) of the point set's size).
-    #[error("points {first} and {second} coincide (in src or dst)")]
+    #[error("points {first} and {second} (numbered from 0) coincide in src or dst")]
     RepeatedPoint {
         /// The smaller index.
         first: usize,
@@ -60,7 +60,7 @@ pub enum EstimateError {
     /// of [`DEGENERACY_TOLERANCE`](super::DEGENERACY_TOLERANCE)); with four points this is "3 of 4
     /// collinear". No four of them are in general position, so the homography is not determined.
     #[error(
-        "{} of {set} are collinear: no four points in general position",
+        "{} (numbered from 0) of {set} are collinear: no four points in general position",
         describe(indices)
     )]
     Collinear {
@@ -113,7 +113,7 @@ mod tests {
         };
         assert_eq!(
             few.to_string(),
-            "points 0, 1, 3 of dst are collinear: no four points in general position"
+            "points 0, 1, 3 (numbered from 0) of dst are collinear: no four points in general position"
         );
         let many = EstimateError::Collinear {
             set: PointSet::Src,
@@ -121,7 +121,7 @@ mod tests {
         };
         assert!(
             many.to_string()
-                .starts_with("20 points (0, 1, 2, 3, 4, 5, 6, 7, …) of src")
+                .starts_with("20 points (0, 1, 2, 3, 4, 5, 6, 7, …) (numbered from 0) of src")
         );
     }
 }
