@@ -21,7 +21,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Estimate the homography G that maps --src points to --dst points (dst = P_G[src]).
+    /// Estimate the homography G that maps --src points to --dst points (dst = P_G(src)).
     Homography(homography::Args),
 }
 

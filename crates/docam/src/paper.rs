@@ -5,7 +5,7 @@
 
 /// ρ_k, the corners of the letter-size page of Fig. 12 on the reference plane (Eq. 128, aspect
 /// 1:1.2941). Eq. 128 itself is lost from the published text; this order is the one the paper's
-/// G (Eq. 130) implies: P_{G^-1}[μ_k] rounds to these (to 5e-4). It is the corner numbering of
+/// G (Eq. 130) implies: `P_{G^-1}[μ_k]` rounds to these (to 5e-4). It is the corner numbering of
 /// Sec. 6.2: ρ_2 = Tρ_1, ρ_4 = Tρ_3 (Eq. 91), so 1–3 and 2–4 are the diagonals.
 pub const FIG12_PAGE_CORNERS: [[f64; 2]; 4] =
     [[1.0, 1.2941], [-1.0, 1.2941], [-1.0, -1.2941], [1.0, -1.2941]];

@@ -10,7 +10,7 @@ use crate::operators::{from_homogeneous, to_homogeneous, truncate};
 /// A line of the plane in homogeneous form, `l^T H[x] = 0` (Eq. 32).
 pub type Line = Vector3<f64>;
 
-/// l_∞ = H[0_2] = [0, 0, 1] (Eq. 46), the line at infinity: every ideal point lies on it.
+/// `l_∞ = H[0_2] = [0, 0, 1]` (Eq. 46), the line at infinity: every ideal point lies on it.
 pub const LINE_AT_INFINITY: Line = Vector3::new(0.0, 0.0, 1.0);
 
 /// The line through two points (Eq. 33): `l = H[x1] × H[x2]`. The zero vector if `x1 = x2`.
@@ -52,8 +52,10 @@ pub fn meet(l1: &Line, l2: &Line) -> Vector3<f64> {
     l1.cross(l2)
 }
 
-/// The intersection point of two lines, `x = H^-1[l1 × l2]` (Eq. 35); `None` when they are
-/// parallel (or the same line).
+/// The intersection point of two lines, `x = H^-1[l1 × l2]` (Eq. 35); `None` when their meet is
+/// exactly ideal (or zero: the same line). Lines that are parallel only up to rounding meet at a
+/// huge finite point: where that matters, test [`meet`] with [`is_ideal`](crate::is_ideal) and a
+/// tolerance.
 ///
 /// ```
 /// use nalgebra::{Vector2, Vector3};

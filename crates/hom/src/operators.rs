@@ -156,7 +156,7 @@ pub fn from_homogeneous_into<D1>(
     }
 }
 
-/// Xi_s (Eq. 13): the (n+1)×(n+1) matrix diag(1, …, 1, s), so that H_s[x] = Xi_s H[x] (Eq. 12,
+/// Xi_s (Eq. 13): the (n+1)×(n+1) matrix diag(1, …, 1, s), so that `H_s[x] = Xi_s H[x]` (Eq. 12,
 /// P14). The type parameter is the point dimension n.
 ///
 /// ```

@@ -32,7 +32,7 @@ pub fn reference_line_distance(pi1: &Matrix2<f64>) -> f64 {
     pi1.determinant()
 }
 
-/// The 1-D projection α = P_{Π_1}[x] = H^-1[Π_1 H[x]] (Eq. 27): the point of the real line y = 0 seen
+/// The 1-D projection `α = P_{Π_1}[x] = H^-1[Π_1 H[x]]` (Eq. 27): the point of the real line y = 0 seen
 /// from the origin, on the projective line y = 1. `None` when the ray through the image of x is
 /// parallel to y = 1.
 ///
