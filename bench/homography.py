@@ -260,13 +260,14 @@ def run_opencv(data: PointSets, method: int, repeats: int) -> Estimates:
     return Estimates(matrices, inliers, times, failures)
 
 
-def python_loop_overhead(data: PointSets, repeats: int) -> float:
-    """Seconds per call that the Python loop around cv2 costs, measured with a trivial cv2 call."""
+def python_call_overhead(data: PointSets, repeats: int) -> float:
+    """Seconds per call that the Python loop and OpenCV's binding cost: timed with `cv2.absdiff`
+    on the same two arrays, a call that converts them like findHomography's but computes ~nothing."""
     pairs = [(data.src[i], data.dst_obs[i]) for i in range(data.src.shape[0])]
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
-        _ = [cv2.getTickCount() for s, d in pairs]
+        _ = [cv2.absdiff(s, d) for s, d in pairs]
         times.append(time.perf_counter() - start)
     return float(np.median(times)) / len(pairs)
 
@@ -425,7 +426,7 @@ def build_table(lines: list[tuple[Row, Score, Score]], sets: int, repeats: int, 
         "given to the tools, 'true' against the noise-free positions P_G[src]. Recall and precision of "
         "the returned inlier mask against the true inliers, mean over the sets. Time: the whole batch of "
         f"{sets} fits, median of {repeats} runs, one thread; OpenCV timed from Python "
-        f"(its loop and call overhead ≈ {overhead_s * 1e6:.2f} µs per fit is included).",
+        f"(the loop and binding overhead, ≈ {overhead_s * 1e6:.2f} µs per call timed with cv2.absdiff on the same arrays, is included).",
         f"Threshold {THRESHOLD} px, confidence {CONFIDENCE}, at most {MAX_ITERATIONS} iterations for both "
         f"tools. OpenCV {cv2.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
         f"{platform.machine()}.",
@@ -463,7 +464,7 @@ def main() -> int:
         key = (row.case.name, row.cv_method)
         if key not in opencv:
             opencv[key] = run_opencv(data[row.case.name], row.cv_method, args.repeats)
-    overhead = python_loop_overhead(data[CASES[-1].name], args.repeats)
+    overhead = python_call_overhead(data[CASES[-1].name], args.repeats)
 
     lines = []
     for row in rows:
