@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import platform
 import struct
 import subprocess
@@ -42,6 +43,7 @@ THRESHOLD = 3.0  # pixels, inlier threshold of both tools' robust methods
 CONFIDENCE = 0.995  # OpenCV's default, given to both tools
 MAX_ITERATIONS = 2000  # OpenCV's default, given to both tools
 OUTLIER_MIN_DISTANCE = 20.0  # pixels: a gross outlier lies at least this far from its true position
+BROKEN_RMS = 10.0  # pixels: a fit whose RMS against the true positions exceeds this is broken
 POINTS_MAGIC = b"DOCAMPT1"
 
 
@@ -331,6 +333,8 @@ class Score:
     recall: float  # mean over successful sets
     precision: float
     failures: int
+    broken: int  # successful fits with rms_true > BROKEN_RMS
+    near_singular: int
     median_time_s: float
 
 
@@ -356,6 +360,8 @@ def score(est: Estimates, data: PointSets) -> Score:
         float(np.mean(recall)) if recall else math.nan,
         float(np.mean(precision)) if precision else math.nan,
         est.failures,
+        int(np.count_nonzero(~(true_a <= BROKEN_RMS))),
+        est.near_singular,
         float(np.median(est.times_s)),
     )
 
@@ -395,6 +401,8 @@ def build_table(lines: list[tuple[Row, Score, Score]], sets: int, repeats: int, 
         "OpenCV RMS noisy (med / p95)",
         "OpenCV RMS true (med / p95)",
         "fail d / cv",
+        "broken d / cv",
+        "docam near-singular",
         "recall d / cv",
         "precision d / cv",
         "time docam ms",
@@ -413,6 +421,8 @@ def build_table(lines: list[tuple[Row, Score, Score]], sets: int, repeats: int, 
             fmt_stats(c.rms_noisy),
             fmt_stats(c.rms_true),
             f"{d.failures} / {c.failures}",
+            f"{d.broken} / {c.broken}",
+            str(d.near_singular),
             f"{d.recall:.4f} / {c.recall:.4f}" if robust else "—",
             f"{d.precision:.4f} / {c.precision:.4f}" if robust else "—",
             fmt_ms(d.median_time_s),
@@ -421,15 +431,18 @@ def build_table(lines: list[tuple[Row, Score, Score]], sets: int, repeats: int, 
         ]) + " |")
     notes = [
         "",
-        f"{sets} point sets per case, the same sets for both tools. RMS in pixels over the true inliers "
-        "(median / 95th percentile over the sets that did not fail): 'noisy' against the observations "
-        "given to the tools, 'true' against the noise-free positions P_G[src]. Recall and precision of "
-        "the returned inlier mask against the true inliers, mean over the sets. Time: the whole batch of "
-        f"{sets} fits, median of {repeats} runs, one thread; OpenCV timed from Python "
-        f"(the loop and binding overhead, ≈ {overhead_s * 1e6:.2f} µs per call timed with cv2.absdiff on the same arrays, is included).",
-        f"Threshold {THRESHOLD} px, confidence {CONFIDENCE}, at most {MAX_ITERATIONS} iterations for both "
-        f"tools. OpenCV {cv2.__version__}, numpy {np.__version__}, Python {platform.python_version()}, "
-        f"{platform.machine()}.",
+        f"- {sets} point sets per case, the same sets for both tools.",
+        "- RMS in pixels over the true inliers, median / 95th percentile over the sets that did not fail: "
+        "'noisy' against the observations given to the tools, 'true' against the noise-free P_G[src].",
+        f"- fail: the tool returned no G; broken: a G whose 'true' RMS exceeds {BROKEN_RMS:g} px; "
+        "docam near-singular: fits docam flagged itself (Homography::near_singular).",
+        "- recall / precision: of the returned inlier mask against the true inliers, mean over the sets.",
+        f"- time: the whole batch of {sets} fits in ms (= µs per fit for 1000 sets), median of {repeats} runs, "
+        "one thread. docam timed inside Rust; OpenCV from a Python loop, whose loop and binding overhead "
+        f"(≈ {overhead_s * 1e6:.2f} µs per call, timed with cv2.absdiff on the same arrays) is included.",
+        f"- threshold {THRESHOLD:g} px, confidence {CONFIDENCE}, at most {MAX_ITERATIONS} samples for both "
+        f"tools' robust methods. OpenCV {cv2.__version__}, numpy {np.__version__}, "
+        f"Python {platform.python_version()}, {platform.machine()}, {os.cpu_count()} logical CPUs.",
     ]
     return "\n".join(out + notes) + "\n"
 
@@ -471,8 +484,6 @@ def main() -> int:
         d = docam[row.task_name]
         c = opencv[(row.case.name, row.cv_method)]
         lines.append((row, score(d, data[row.case.name]), score(c, data[row.case.name])))
-        if d.near_singular:
-            print(f"note: docam flagged {d.near_singular} fits near-singular in '{row.task_name}'", file=sys.stderr)
 
     table = build_table(lines, args.sets, args.repeats, overhead)
     print(table)
