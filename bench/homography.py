@@ -239,17 +239,16 @@ class Estimates:
     near_singular: int = 0  # docam only: fits it flagged as near-singular
 
 
-def run_opencv(data: PointSets, method: int, repeats: int) -> Estimates:
+def run_opencv(data: PointSets, method: int) -> Estimates:
+    """One timed batch of cv2.findHomography over every set."""
     sets, n, _ = data.src.shape
     pairs = [(np.ascontiguousarray(data.src[i]), np.ascontiguousarray(data.dst_obs[i])) for i in range(sets)]
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        results = [
-            cv2.findHomography(s, d, method, THRESHOLD, maxIters=MAX_ITERATIONS, confidence=CONFIDENCE)
-            for s, d in pairs
-        ]
-        times.append(time.perf_counter() - start)
+    start = time.perf_counter()
+    results = [
+        cv2.findHomography(s, d, method, THRESHOLD, maxIters=MAX_ITERATIONS, confidence=CONFIDENCE)
+        for s, d in pairs
+    ]
+    times = [time.perf_counter() - start]
     matrices = np.full((sets, 3, 3), np.nan)
     inliers = np.zeros((sets, n), dtype=bool)
     failures = 0
@@ -262,19 +261,20 @@ def run_opencv(data: PointSets, method: int, repeats: int) -> Estimates:
     return Estimates(matrices, inliers, times, failures)
 
 
-def python_call_overhead(data: PointSets, repeats: int) -> float:
+def python_call_overhead(data: PointSets, rounds: int) -> float:
     """Seconds per call that the Python loop and OpenCV's binding cost: timed with `cv2.absdiff`
     on the same two arrays, a call that converts them like findHomography's but computes ~nothing."""
     pairs = [(data.src[i], data.dst_obs[i]) for i in range(data.src.shape[0])]
     times = []
-    for _ in range(repeats):
+    for _ in range(rounds):
         start = time.perf_counter()
         _ = [cv2.absdiff(s, d) for s, d in pairs]
         times.append(time.perf_counter() - start)
     return float(np.median(times)) / len(pairs)
 
 
-def run_docam(binary: Path, rows: list[Row], points_files: dict[str, Path], repeats: int) -> dict[str, Estimates]:
+def run_docam(binary: Path, rows: list[Row], points_files: dict[str, Path]) -> dict[str, Estimates]:
+    """One docam-bench process: per row, one untimed warm-up batch, then one timed batch."""
     tasks = [
         {
             "name": row.task_name,
@@ -290,7 +290,7 @@ def run_docam(binary: Path, rows: list[Row], points_files: dict[str, Path], repe
     ]
     job = WORK_DIR / "job.json"
     results_path = WORK_DIR / "docam-results.json"
-    job.write_text(json.dumps({"repeats": repeats, "tasks": tasks}, indent=1))
+    job.write_text(json.dumps({"warmup": 1, "repeats": 1, "tasks": tasks}, indent=1))
     subprocess.run([str(binary), "homography", "--job", str(job), "--output", str(results_path)], check=True)
     results = json.loads(results_path.read_text())
 
@@ -391,7 +391,7 @@ def fmt_ms(seconds: float) -> str:
     return f"{seconds * 1e3:.1f}"
 
 
-def build_table(lines: list[tuple[Row, Score, Score]], sets: int, repeats: int, overhead_s: float) -> str:
+def build_table(lines: list[tuple[Row, Score, Score]], sets: int, rounds: int, overhead_s: float) -> str:
     header = [
         "case",
         "docam method",
@@ -437,8 +437,9 @@ def build_table(lines: list[tuple[Row, Score, Score]], sets: int, repeats: int, 
         f"- fail: the tool returned no G; broken: a G whose 'true' RMS exceeds {BROKEN_RMS:g} px; "
         "docam near-singular: fits docam flagged itself (Homography::near_singular).",
         "- recall / precision: of the returned inlier mask against the true inliers, mean over the sets.",
-        f"- time: the whole batch of {sets} fits in ms (= µs per fit for 1000 sets), median of {repeats} runs, "
-        "one thread. docam timed inside Rust; OpenCV from a Python loop, whose loop and binding overhead "
+        f"- time: the whole batch of {sets} fits in ms (= µs per fit for 1000 sets), median of {rounds} rounds, "
+        "one thread; each round times every docam row, then every OpenCV method, so load drifts hit both. "
+        "docam timed inside Rust after a warm-up batch; OpenCV from a Python loop, whose loop and binding overhead "
         f"(≈ {overhead_s * 1e6:.2f} µs per call, timed with cv2.absdiff on the same arrays) is included.",
         f"- threshold {THRESHOLD:g} px, confidence {CONFIDENCE}, at most {MAX_ITERATIONS} samples for both "
         f"tools' robust methods. OpenCV {cv2.__version__}, numpy {np.__version__}, "
@@ -454,10 +455,10 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--docam-bench", type=Path, required=True, help="path to the docam-bench binary")
     parser.add_argument("--sets", type=int, default=1000, help="point sets per case (default 1000)")
-    parser.add_argument("--repeats", type=int, default=5, help="timed runs of each batch (default 5)")
+    parser.add_argument("--rounds", type=int, default=7, help="timing rounds, each timing every batch once (default 7)")
     args = parser.parse_args()
-    if args.sets < 1 or args.repeats < 1:
-        parser.error("--sets and --repeats must be at least 1")
+    if args.sets < 1 or args.rounds < 1:
+        parser.error("--sets and --rounds must be at least 1")
 
     cv2.setNumThreads(1)
     WORK_DIR.mkdir(parents=True, exist_ok=True)
@@ -470,14 +471,19 @@ def main() -> int:
         write_points(files[case.name], data[case.name])
 
     rows = table_rows()
-    docam = run_docam(args.docam_bench, rows, files, args.repeats)
-
+    cv_keys = list(dict.fromkeys((row.case.name, row.cv_method) for row in rows))
+    docam: dict[str, Estimates] = {}
     opencv: dict[tuple[str, int], Estimates] = {}
-    for row in rows:
-        key = (row.case.name, row.cv_method)
-        if key not in opencv:
-            opencv[key] = run_opencv(data[row.case.name], row.cv_method, args.repeats)
-    overhead = python_call_overhead(data[CASES[-1].name], args.repeats)
+    for _ in range(args.rounds):
+        # The estimates of the last round are scored; the times of all rounds are kept.
+        for name, est in run_docam(args.docam_bench, rows, files).items():
+            est.times_s = (docam[name].times_s if name in docam else []) + est.times_s
+            docam[name] = est
+        for key in cv_keys:
+            est = run_opencv(data[key[0]], key[1])
+            est.times_s = (opencv[key].times_s if key in opencv else []) + est.times_s
+            opencv[key] = est
+    overhead = python_call_overhead(data[CASES[-1].name], args.rounds)
 
     lines = []
     for row in rows:
@@ -485,7 +491,7 @@ def main() -> int:
         c = opencv[(row.case.name, row.cv_method)]
         lines.append((row, score(d, data[row.case.name]), score(c, data[row.case.name])))
 
-    table = build_table(lines, args.sets, args.repeats, overhead)
+    table = build_table(lines, args.sets, args.rounds, overhead)
     print(table)
     (OUT_DIR / "homography.md").write_text(table)
     return 0

@@ -13,10 +13,13 @@ use thiserror::Error;
 
 use crate::points::{self, PointSet, PointsError};
 
-/// The job file: how often to time each batch, and the tasks.
+/// The job file: how often to run each batch, and the tasks.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Job {
+    /// Untimed runs of each task's whole batch before the timed ones (default 0).
+    #[serde(default)]
+    warmup: usize,
     /// Timed runs of each task's whole batch (at least 1).
     repeats: usize,
     /// The tasks, run in order.
@@ -187,7 +190,7 @@ pub fn run(job: &Path, output: &Path) -> Result<(), HomographyBenchError> {
             Entry::Occupied(entry) => entry.into_mut(),
             Entry::Vacant(entry) => entry.insert(points::read(Path::new(&task.points))?),
         };
-        results.push(run_task(task, sets, job.repeats));
+        results.push(run_task(task, sets, job.warmup, job.repeats));
     }
 
     let json = serde_json::to_string(&Results { tasks: results }).map_err(HomographyBenchError::Serialize)?;
@@ -195,19 +198,25 @@ pub fn run(job: &Path, output: &Path) -> Result<(), HomographyBenchError> {
         .map_err(|source| HomographyBenchError::Io { path: output.display().to_string(), source })
 }
 
-/// Times `repeats` runs of the whole batch and keeps the estimates of the last run.
-fn run_task(task: &Task, sets: &[PointSet], repeats: usize) -> TaskResult {
+/// Runs the whole batch `warmup` times untimed, then times `repeats` runs of it, and keeps the
+/// estimates of the last run.
+fn run_task(task: &Task, sets: &[PointSet], warmup: usize, repeats: usize) -> TaskResult {
     let options = task.options();
+    let batch = || -> Vec<_> {
+        sets.iter()
+            .map(|set| find_homography(black_box(&set.src), black_box(&set.dst), &options))
+            .collect()
+    };
+    for _ in 0..warmup {
+        black_box(batch());
+    }
     let mut times_s = Vec::with_capacity(repeats);
     let mut fits = Vec::new();
     for _ in 0..repeats {
         let start = Instant::now();
-        let batch: Vec<_> = sets
-            .iter()
-            .map(|set| find_homography(black_box(&set.src), black_box(&set.dst), &options))
-            .collect();
+        let run = batch();
         times_s.push(start.elapsed().as_secs_f64());
-        fits = black_box(batch);
+        fits = black_box(run);
     }
     TaskResult {
         name: task.name.clone(),
