@@ -7,47 +7,23 @@
 use std::process::ExitCode;
 
 use docam::estimate::{dlt, reprojection_rms};
-use nalgebra::{Matrix3, Vector2};
+use docam::paper;
+use nalgebra::Matrix3;
 
-/// Height / width of letter paper (11 in / 8.5 in), App. A.
-const ASPECT: f64 = 1.2941;
-
-/// The imaged corners μ_k of Eq. 129, in the paper's normalized image units (App. B, Eq. 157).
-const MU: [[f64; 2]; 4] = [
-    [-0.2858, 0.5661],
-    [0.3826, -0.0938],
-    [-0.2884, -0.5403],
-    [-0.8479, -0.1135],
-];
-
-/// Eq. 128, the corners ρ_k of the page, is missing from the text: only "ρ_k = (±1, ±1.2941)" can
-/// be read from it. The signs follow from the paper's own G (Eq. 130): mapping the μ_k back to
-/// the page by Eq. 89, ρ_k = P_{G⁻¹}[μ_k], gives
-///   (0.9998, 1.2939), (−1.0001, 1.2942), (−0.9999, −1.2939), (1.0000, −1.2943),
-/// which round to the signs below (checked again at run time). This also agrees with the corner
-/// numbering of Sec. 6.2 (Fig. 10): ρ_2 is ρ_1 mirrored about the y axis, ρ_4 is ρ_3 mirrored,
-/// and 1–3, 2–4 are the diagonals.
-const RHO: [[f64; 2]; 4] = [
-    [1.0, ASPECT],
-    [-1.0, ASPECT],
-    [-1.0, -ASPECT],
-    [1.0, -ASPECT],
-];
-
-/// Eq. 130 as printed.
-#[rustfmt::skip]
-const G_PAPER: [f64; 9] = [
-    -0.2437,  0.2292, -0.2442,
-     0.2258,  0.1870, -0.0888,
-    -0.0524, -0.0989,  0.8497,
-];
+// Eq. 128, the corners ρ_k of the page, is missing from the text: only "ρ_k = (±1, ±1.2941)" can
+// be read from it. The signs follow from the paper's own G (Eq. 130): mapping the μ_k back to the
+// page by Eq. 89, ρ_k = P_{G⁻¹}[μ_k], gives
+//   (0.9998, 1.2939), (−1.0001, 1.2942), (−0.9999, −1.2939), (1.0000, −1.2943),
+// which round to `paper::FIG12_PAGE_CORNERS` (checked again at run time below). This also agrees
+// with the corner numbering of Sec. 6.2 (Fig. 10): ρ_2 is ρ_1 mirrored about the y axis, ρ_4 is ρ_3
+// mirrored, and 1–3, 2–4 are the diagonals.
 
 const TOLERANCE: f64 = 2e-3;
 
 fn main() -> ExitCode {
-    let mu: Vec<Vector2<f64>> = MU.iter().map(|&[u, v]| Vector2::new(u, v)).collect();
-    let rho: Vec<Vector2<f64>> = RHO.iter().map(|&[x, y]| Vector2::new(x, y)).collect();
-    let paper = Matrix3::from_row_slice(&G_PAPER);
+    let mu = paper::points(&paper::FIG12_IMAGE_CORNERS); // Eq. 129
+    let rho = paper::points(&paper::FIG12_PAGE_CORNERS); // Eq. 128, reconstructed
+    let published = paper::matrix(&paper::FIG12_HOMOGRAPHY); // Eq. 130
 
     println!("Fig. 12 (App. A): homography of a letter-size page from its four imaged corners");
     println!();
@@ -55,7 +31,7 @@ fn main() -> ExitCode {
         "Eq. 128 reconstructed: rho_k from P_{{G^-1}}[mu_k] with the paper's G (Eq. 89), rounded"
     );
     println!("  k   mu_k (Eq. 129)        P_{{G^-1}}[mu_k]         rho_k used");
-    let Some(paper_inv) = paper.try_inverse() else {
+    let Some(paper_inv) = published.try_inverse() else {
         eprintln!("Eq. 130 is singular");
         return ExitCode::FAILURE;
     };
@@ -98,9 +74,9 @@ fn main() -> ExitCode {
     for i in 0..3 {
         let row =
             |m: &Matrix3<f64>| format!("{:8.4} {:8.4} {:8.4}", m[(i, 0)], m[(i, 1)], m[(i, 2)]);
-        println!("  [{}]              [{}]", row(&g), row(&paper));
+        println!("  [{}]              [{}]", row(&g), row(&published));
     }
-    let diff = (g - paper).abs().max();
+    let diff = (g - published).abs().max();
     println!();
     println!(
         "max |G - G_paper| = {diff:.2e} (tolerance {TOLERANCE:.0e}; the paper prints 4 decimals)"
@@ -108,7 +84,7 @@ fn main() -> ExitCode {
     println!(
         "reprojection RMS of the corners: computed G {:.1e}, Eq. 130 {:.1e} (normalized image units)",
         reprojection_rms(&g, &rho, &mu, None),
-        reprojection_rms(&paper, &rho, &mu, None)
+        reprojection_rms(&published, &rho, &mu, None)
     );
     if diff > TOLERANCE {
         eprintln!("FAIL: the computed G differs from Eq. 130 by more than {TOLERANCE:e}");

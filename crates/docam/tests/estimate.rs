@@ -199,19 +199,11 @@ fn find_homography_on_exact_data_has_zero_rms_all_inliers_and_is_not_near_singul
 
 #[test]
 fn fig12_corners_give_the_homography_of_eq_130() {
-    // App. A: ρ_k = (±1, ±1.2941) (Eq. 128, signs as derived in examples/fig12_homography.rs),
-    // μ_k of Eq. 129, G of Eq. 130 (printed with four decimals, unit Frobenius norm, g33 > 0)
-    let a = 1.2941;
-    let rho = [v(1.0, a), v(-1.0, a), v(-1.0, -a), v(1.0, -a)];
-    let mu = [
-        v(-0.2858, 0.5661),
-        v(0.3826, -0.0938),
-        v(-0.2884, -0.5403),
-        v(-0.8479, -0.1135),
-    ];
-    let paper = Matrix3::new(
-        -0.2437, 0.2292, -0.2442, 0.2258, 0.1870, -0.0888, -0.0524, -0.0989, 0.8497,
-    );
+    // App. A: ρ_k of Eq. 128 (reconstructed, see docam::paper), μ_k of Eq. 129, G of Eq. 130
+    // (printed with four decimals, unit Frobenius norm, g33 > 0)
+    let rho = docam::paper::points(&docam::paper::FIG12_PAGE_CORNERS);
+    let mu = docam::paper::points(&docam::paper::FIG12_IMAGE_CORNERS);
+    let paper = docam::paper::matrix(&docam::paper::FIG12_HOMOGRAPHY);
     for g in [
         dlt(&rho, &mu).expect("ok"),
         dlt_normalized(&rho, &mu).expect("ok"),
