@@ -328,14 +328,20 @@ impl Intrinsics {
         if diagonal_min <= SINGULAR_TOLERANCE * scale {
             return Err(CameraError::SingularIntrinsics);
         }
+        Ok(Self::from_upper_triangle(k))
+    }
+
+    /// The parameters read from the upper triangle of `k`, scaled so that k_33 = 1; the caller has
+    /// checked that `k` is a valid K.
+    pub(crate) fn from_upper_triangle(k: &Matrix3<f64>) -> Self {
         let k33 = k[(2, 2)];
-        Ok(Self {
+        Self {
             fx: k[(0, 0)] / k33,
             fy: k[(1, 1)] / k33,
             skew: k[(0, 1)] / k33,
             cx: k[(0, 2)] / k33,
             cy: k[(1, 2)] / k33,
-        })
+        }
     }
 
     /// K^-1 in closed form, or `None` when `fx` or `fy` is zero or the result is not finite.

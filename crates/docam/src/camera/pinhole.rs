@@ -105,14 +105,7 @@ impl Camera {
     /// ```
     #[must_use]
     pub fn intrinsics(&self) -> Intrinsics {
-        let (k, k33) = (&self.k, self.k[(2, 2)]);
-        Intrinsics {
-            fx: k[(0, 0)] / k33,
-            fy: k[(1, 1)] / k33,
-            skew: k[(0, 1)] / k33,
-            cx: k[(0, 2)] / k33,
-            cy: k[(1, 2)] / k33,
-        }
+        Intrinsics::from_upper_triangle(&self.k)
     }
 
     /// The extrinsics R, t.
