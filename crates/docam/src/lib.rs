@@ -8,3 +8,4 @@
 pub mod camera;
 pub mod estimate;
 pub mod paper;
+pub mod rectify;
