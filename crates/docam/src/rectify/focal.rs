@@ -108,10 +108,18 @@ pub struct FocalOptions {
     pub max_relative_sigma: f64,
 }
 
-/// The default limit on σ_f / f per pixel of corner noise: 0.01, i.e. f to 1 % when the
-/// corners are good to a pixel. Beyond it a view is "too frontal" (or tilted about one of the
-/// page's axes, which puts a vanishing point near infinity).
-pub const DEFAULT_MAX_RELATIVE_SIGMA: f64 = 0.01;
+/// The default limit on σ_f / f per pixel of corner noise: 0.1, i.e. f to 10 % when the corners
+/// are good to a pixel — better than a prior (phone main cameras span 23–28 mm equivalent, and
+/// crops or zoom move them further). Beyond it a view is "too frontal" (or tilted about one of
+/// the page's axes, which puts a vanishing point near infinity).
+///
+/// The limit is loose on purpose: the nearer a view is to frontal, the less f matters for the
+/// aspect ratio, so a weakly determined f from the page still gives a good aspect. On generated
+/// A4 pages (4000 × 3000, f = 3000 px, tilt uniform in 0–60°, σ = 0.5 px), with the rejected
+/// pages falling back to an f 15 % off, the aspect error p90 is 3.6 % with a limit of 0.01,
+/// 0.36 % with 0.05 and 0.30 % with 0.1 (test `focal_guard_limit_trades_rejections_for_aspect`
+/// in `tests/rectify.rs`).
+pub const DEFAULT_MAX_RELATIVE_SIGMA: f64 = 0.1;
 
 impl Default for FocalOptions {
     fn default() -> Self {

@@ -3,6 +3,7 @@
 mod corners;
 mod error;
 mod focal;
+mod paper_size;
 mod pose;
 mod refine;
 mod sec6;
@@ -13,6 +14,9 @@ pub use focal::{
     DEFAULT_MAX_RELATIVE_SIGMA, FULL_FRAME_DIAGONAL_MM, FocalConstraint, FocalEstimate, FocalOptions,
     FocalRejection, FocalSource, JointFocal, JointFocalOptions, PRIOR_FOCAL_35MM, focal_constraint,
     focal_from_page, focal_from_pages, focal_prior,
+};
+pub use paper_size::{
+    DEFAULT_SNAP_TOLERANCE, Paper, PaperFit, RECEIPT_MIN_ASPECT, UnknownPaper, snap,
 };
 pub use pose::PagePose;
 pub use refine::{RefineOptions, RefinedPose, refine_pose};
