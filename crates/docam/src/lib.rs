@@ -6,6 +6,7 @@
 #![deny(missing_docs)]
 
 pub mod camera;
+pub mod detect;
 pub mod estimate;
 pub mod image;
 pub mod paper;

@@ -1,0 +1,293 @@
+//! The image kernels of detection, over plain row-major buffers: area-average downscale of
+//! interleaved 8-bit pixels to f32 planes, separable Gaussian blur, and the multi-channel Scharr
+//! gradient (Di Zenzo's structure tensor). Every kernel runs row by row over buffers allocated
+//! once per call, with inner loops the compiler vectorizes.
+
+/// A borrowed interleaved 8-bit image: `channels` bytes per pixel, rows `stride` bytes apart.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct View<'a> {
+    pub data: &'a [u8],
+    pub width: usize,
+    pub height: usize,
+    pub stride: usize,
+    pub channels: usize,
+}
+
+impl View<'_> {
+    /// Whether the buffer holds `height` rows of `width` pixels of `channels` (1 to 4) bytes.
+    pub fn is_consistent(&self) -> bool {
+        (1..=4).contains(&self.channels)
+            && self.width > 0
+            && self.height > 0
+            && self
+                .width
+                .checked_mul(self.channels)
+                .is_some_and(|row| row <= self.stride)
+            && (self.height - 1)
+                .checked_mul(self.stride)
+                .and_then(|n| n.checked_add(self.width * self.channels))
+                .is_some_and(|n| n <= self.data.len())
+    }
+}
+
+/// Planes of f32 samples (grey levels 0–255), `width × height`, row-major without padding.
+#[derive(Debug, Clone)]
+pub(crate) struct Planes {
+    pub width: usize,
+    pub height: usize,
+    /// One plane (grey) or three (red, green, blue).
+    pub planes: Vec<Vec<f32>>,
+}
+
+/// Area-average downscale by an integer `factor` ≥ 1: output pixel (i, j) is the mean of the
+/// `factor × factor` input pixels [i·f, i·f + f) × [j·f, j·f + f), so its centre is the input
+/// point (i·f + (f − 1)/2, j·f + (f − 1)/2). Input columns and rows beyond the last full block
+/// are dropped. Grey input gives one plane; RGB and RGBA give three (alpha is ignored).
+///
+/// The caller guarantees a consistent view, `factor ≥ 1`, at least one output pixel, and
+/// factor² · 255 < 2³² (factor ≤ 4096).
+pub(crate) fn downscale(view: &View<'_>, factor: usize) -> Planes {
+    let (w, h) = (view.width / factor, view.height / factor);
+    let c = view.channels;
+    let nplanes = if c >= 3 { 3 } else { 1 };
+    let mut planes = vec![vec![0f32; w * h]; nplanes];
+    let row_len = w * factor * c;
+    let mut acc = vec![0u32; row_len];
+    let scale = 1.0 / (factor * factor) as f32;
+    for by in 0..h {
+        acc.fill(0);
+        for r in 0..factor {
+            let start = (by * factor + r) * view.stride;
+            let row = &view.data[start..start + row_len];
+            for (a, &v) in acc.iter_mut().zip(row) {
+                *a += u32::from(v);
+            }
+        }
+        let out = by * w;
+        if nplanes == 1 {
+            // Grey, or grey + alpha: the first byte of each pixel.
+            for (bx, block) in acc.chunks_exact(factor * c).enumerate() {
+                let s: u32 = block.iter().step_by(c).sum();
+                planes[0][out + bx] = s as f32 * scale;
+            }
+        } else {
+            let (p0, rest) = planes.split_at_mut(1);
+            let (p1, p2) = rest.split_at_mut(1);
+            let (p0, p1, p2) = (&mut p0[0][out..out + w], &mut p1[0][out..out + w], &mut p2[0][out..out + w]);
+            for (bx, block) in acc.chunks_exact(factor * c).enumerate() {
+                let (mut r, mut g, mut b) = (0u32, 0u32, 0u32);
+                for px in block.chunks_exact(c) {
+                    r += px[0];
+                    g += px[1];
+                    b += px[2];
+                }
+                p0[bx] = r as f32 * scale;
+                p1[bx] = g as f32 * scale;
+                p2[bx] = b as f32 * scale;
+            }
+        }
+    }
+    Planes {
+        width: w,
+        height: h,
+        planes,
+    }
+}
+
+/// The normalized Gaussian kernel of standard deviation `sigma` (pixels, > 0), radius
+/// ⌈3σ⌉, sampled at the integers.
+pub(crate) fn gaussian_kernel(sigma: f32) -> Vec<f32> {
+    let radius = (3.0 * sigma).ceil().max(1.0) as usize;
+    let mut k: Vec<f32> = (0..=2 * radius)
+        .map(|i| {
+            let x = i as f32 - radius as f32;
+            (-0.5 * x * x / (sigma * sigma)).exp()
+        })
+        .collect();
+    let sum: f32 = k.iter().sum();
+    k.iter_mut().for_each(|v| *v /= sum);
+    k
+}
+
+/// Separable convolution of `src` (`width × height`) with the odd-length `kernel` in x and in
+/// y, borders replicated, into `dst`. `scratch` holds the horizontal pass.
+pub(crate) fn blur(
+    src: &[f32],
+    dst: &mut [f32],
+    scratch: &mut Vec<f32>,
+    width: usize,
+    height: usize,
+    kernel: &[f32],
+) {
+    let r = kernel.len() / 2;
+    scratch.clear();
+    scratch.resize(width * height, 0.0);
+    let mut pad = vec![0f32; width + 2 * r];
+    for (row, out) in src.chunks_exact(width).zip(scratch.chunks_exact_mut(width)) {
+        let (first, last) = (row[0], row[width - 1]);
+        pad[..r].fill(first);
+        pad[r..r + width].copy_from_slice(row);
+        pad[r + width..].fill(last);
+        out.fill(0.0);
+        for (i, &k) in kernel.iter().enumerate() {
+            for (o, &p) in out.iter_mut().zip(&pad[i..i + width]) {
+                *o += k * p;
+            }
+        }
+    }
+    for (y, out) in dst.chunks_exact_mut(width).enumerate().take(height) {
+        out.fill(0.0);
+        for (i, &k) in kernel.iter().enumerate() {
+            let sy = (y + i).saturating_sub(r).min(height - 1);
+            let row = &scratch[sy * width..(sy + 1) * width];
+            for (o, &p) in out.iter_mut().zip(row) {
+                *o += k * p;
+            }
+        }
+    }
+}
+
+/// The gradient field of a multi-channel image (grey levels per pixel): for each pixel, the
+/// magnitude and an orientation of the strongest change.
+#[derive(Debug, Clone)]
+pub(crate) struct Gradient {
+    pub width: usize,
+    pub height: usize,
+    /// x component of the equivalent gradient (magnitude × unit direction).
+    pub gx: Vec<f32>,
+    /// y component of the equivalent gradient.
+    pub gy: Vec<f32>,
+    /// Magnitude √λ_max of the structure tensor; 0 on the one-pixel border.
+    pub mag: Vec<f32>,
+}
+
+/// The Scharr derivative of a plane at interior pixel `i` (row length `w`), normalized so a
+/// unit ramp gives 1: (3, 10, 3) smoothing across, central difference along, over 32.
+#[inline(always)]
+fn scharr(p: &[f32], i: usize, w: usize) -> (f32, f32) {
+    let (a00, a01, a02) = (p[i - w - 1], p[i - w], p[i - w + 1]);
+    let (a10, a12) = (p[i - 1], p[i + 1]);
+    let (a20, a21, a22) = (p[i + w - 1], p[i + w], p[i + w + 1]);
+    let gx = (3.0 * (a02 - a00) + 10.0 * (a12 - a10) + 3.0 * (a22 - a20)) / 32.0;
+    let gy = (3.0 * (a20 - a00) + 10.0 * (a21 - a01) + 3.0 * (a22 - a02)) / 32.0;
+    (gx, gy)
+}
+
+/// The multi-channel gradient of Di Zenzo ("A note on the gradient of a multi-image", CVGIP
+/// 33, 1986): the structure tensor J = Σ_c w_c ∇I_c ∇I_cᵀ over the planes, its largest
+/// eigenvalue λ_max (magnitude √λ_max) and eigenvector (the orientation, defined up to sign; the
+/// sign is chosen to agree with the first plane's gradient). For one plane this is the ordinary
+/// Scharr gradient. All planes are `width × height` with width, height ≥ 3.
+pub(crate) fn gradient(planes: &[&[f32]], weights: &[f32], width: usize, height: usize) -> Gradient {
+    let n = width * height;
+    let mut gx = vec![0f32; n];
+    let mut gy = vec![0f32; n];
+    let mut mag = vec![0f32; n];
+    let w = width;
+    for y in 1..height - 1 {
+        for x in 1..width - 1 {
+            let i = y * w + x;
+            let (mut jxx, mut jxy, mut jyy) = (0f32, 0f32, 0f32);
+            let (mut fx, mut fy) = (0f32, 0f32);
+            for (c, (p, &wc)) in planes.iter().zip(weights).enumerate() {
+                let (dx, dy) = scharr(p, i, w);
+                if c == 0 {
+                    (fx, fy) = (dx, dy);
+                }
+                jxx += wc * dx * dx;
+                jxy += wc * dx * dy;
+                jyy += wc * dy * dy;
+            }
+            if planes.len() == 1 {
+                gx[i] = fx;
+                gy[i] = fy;
+                mag[i] = (jxx + jyy).sqrt();
+                continue;
+            }
+            let half = 0.5 * (jxx - jyy);
+            let lambda = 0.5 * (jxx + jyy) + (half * half + jxy * jxy).sqrt();
+            // Eigenvector (λ − J_yy, J_xy) or (J_xy, λ − J_xx), whichever is better conditioned.
+            let (ax, ay) = (lambda - jyy, jxy);
+            let (bx, by) = (jxy, lambda - jxx);
+            let (mut vx, mut vy) = if ax * ax + ay * ay >= bx * bx + by * by {
+                (ax, ay)
+            } else {
+                (bx, by)
+            };
+            let norm = (vx * vx + vy * vy).sqrt();
+            let m = lambda.max(0.0).sqrt();
+            if norm > 0.0 && m > 0.0 {
+                if vx * fx + vy * fy < 0.0 {
+                    vx = -vx;
+                    vy = -vy;
+                }
+                gx[i] = vx / norm * m;
+                gy[i] = vy / norm * m;
+                mag[i] = m;
+            }
+        }
+    }
+    Gradient {
+        width,
+        height,
+        gx,
+        gy,
+        mag,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn downscale_averages_blocks_and_drops_the_partial_ones() {
+        // 5 × 3 RGB, factor 2 → 2 × 1.
+        let data: Vec<u8> = (0..45).map(|i| i as u8).collect();
+        let view = View {
+            data: &data,
+            width: 5,
+            height: 3,
+            stride: 15,
+            channels: 3,
+        };
+        let p = downscale(&view, 2);
+        assert_eq!((p.width, p.height, p.planes.len()), (2, 1, 3));
+        // Red of block (0, 0): pixels (0,0), (1,0), (0,1), (1,1) → bytes 0, 3, 15, 18.
+        assert_eq!(p.planes[0][0], (3 + 15 + 18) as f32 / 4.0); // bytes 0, 3, 15, 18
+        // Blue of block (1, 0): pixels (2,0), (3,0), (2,1), (3,1) → bytes 8, 11, 23, 26.
+        assert_eq!(p.planes[2][1], (8 + 11 + 23 + 26) as f32 / 4.0);
+    }
+
+    #[test]
+    fn blur_preserves_a_constant_and_the_mean_of_an_impulse() {
+        let k = gaussian_kernel(1.3);
+        assert!((k.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+        let (w, h) = (21, 17);
+        let mut img = vec![0f32; w * h];
+        img[8 * w + 10] = 100.0;
+        let mut out = vec![0f32; w * h];
+        let mut scratch = Vec::new();
+        blur(&img, &mut out, &mut scratch, w, h, &k);
+        assert!((out.iter().sum::<f32>() - 100.0).abs() < 1e-3);
+        assert!(out[8 * w + 10] > out[8 * w + 11] && out[8 * w + 11] > out[8 * w + 12]);
+        let flat = vec![7f32; w * h];
+        blur(&flat, &mut out, &mut scratch, w, h, &k);
+        assert!(out.iter().all(|v| (v - 7.0).abs() < 1e-4));
+    }
+
+    #[test]
+    fn gradient_of_a_ramp_is_its_slope_in_every_channel_combination() {
+        let (w, h) = (8, 6);
+        let ramp: Vec<f32> = (0..w * h).map(|i| 2.0 * (i % w) as f32 + 0.5 * (i / w) as f32).collect();
+        let flat = vec![3f32; w * h];
+        let one = gradient(&[&ramp], &[1.0], w, h);
+        let three = gradient(&[&ramp, &flat, &flat], &[1.0, 1.0, 1.0], w, h);
+        for g in [&one, &three] {
+            let i = 3 * w + 4;
+            assert!((g.gx[i] - 2.0).abs() < 1e-5 && (g.gy[i] - 0.5).abs() < 1e-5);
+            assert!((g.mag[i] - 4.25f32.sqrt()).abs() < 1e-5);
+            assert_eq!(g.mag[0], 0.0);
+        }
+    }
+}

@@ -1,0 +1,458 @@
+//! Page detection, first version: the four corners of a page in a clean photo (a page that
+//! contrasts with its background, little clutter), with a confidence.
+//!
+//! The method ([`detect_page`]):
+//! 1. **Working copy.** An area-average downscale by the smallest integer factor k that brings
+//!    the long side to at most [`DetectOptions::working_size`] pixels. RGB becomes luma and two
+//!    chroma planes (BT.601 Y, Cb, Cr), each blurred by a separable Gaussian of
+//!    [`DetectOptions::blur_sigma`].
+//! 2. **Edges.** The Scharr gradient of the three planes combined by Di Zenzo's structure tensor
+//!    (so an edge between colours of equal luma still counts), non-maximum suppression across
+//!    the edge and hysteresis between [`DetectOptions::low_threshold`] and
+//!    [`DetectOptions::high_threshold`] (Canny).
+//! 3. **Lines.** A Hough transform in which every edge point votes only near its own normal
+//!    direction, its peaks refitted by total least squares to the edge points along them:
+//!    up to [`DetectOptions::max_lines`] lines.
+//! 4. **Quadrilaterals.** Every four of the lines, in each of their three cyclic orders, whose
+//!    consecutive intersections form a convex quadrilateral with corner angles above 17°,
+//!    corners at most 10% of the frame outside it (a corner slightly out of view is still found:
+//!    corners are line intersections) and an area between [`DetectOptions::min_area_fraction`]
+//!    and [`DetectOptions::max_area_fraction`] of the frame. Each is scored by its
+//!    [`Evidence`]: edge support along its sides, the part of its outline inside the frame, the
+//!    contrast across its sides, and whether it can be the image of a rectangle (asked of
+//!    [`crate::rectify`], see [`Evidence::plausibility`]). The best is the one of highest
+//!    confidence × (area fraction)^¼ — between equally convincing outlines, the page is the
+//!    larger one (a table or a text block on a page also has four straight sides).
+//! 5. **Refinement** at full resolution: along each side, the strongest rise of the colour
+//!    projection that best separates the page from the background, located to a fraction of a
+//!    pixel in a band about the side; a robust (Tukey) total-least-squares line through those
+//!    points, twice with a narrowing band; the corners where neighbouring lines meet.
+//!
+//! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
+//! (0, 0) the centre of the top-left pixel), ordered TL, TR, BR, BL as the page appears: the
+//! side nearest the top of the photo is the top side, and the corners run clockwise on the
+//! screen. When nothing is convincing the result is [`DetectError::NoPageFound`] — never the
+//! whole frame.
+//!
+//! The confidence is the product of factors in [0, 1], each nondecreasing in its evidence (see
+//! [`Evidence`] for the definitions):
+//! `edge · contrast · in_frame · plausibility · refined`, with
+//! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
+//! `contrast = c² / (c² + 10²)` for the consistent contrast c in grey levels (0 for c ≤ 0),
+//! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
+//! refinement).
+
+mod edges;
+mod error;
+mod geometry;
+mod hough;
+mod kernels;
+mod plausibility;
+mod quad;
+mod refine;
+
+use nalgebra::Vector2;
+
+pub use error::DetectError;
+pub use geometry::convex_iou;
+
+use crate::camera::Intrinsics;
+use crate::image::Image;
+use edges::edge_points;
+use geometry::{Line, report_order};
+use hough::find_lines;
+use kernels::{View, blur, downscale, gaussian_kernel, gradient};
+use quad::{Candidate, QuadLimits, candidates, contrast, coverage};
+use refine::{Projection, refine};
+
+/// The shorter side of the working copy must have at least this many pixels.
+pub const MIN_WORKING_SIDE: u32 = 32;
+
+/// The largest downscale factor (an image up to 4096 × [`DetectOptions::working_size`] pixels
+/// on its long side); beyond it the block sums of the downscale could overflow.
+pub const MAX_DOWNSCALE_FACTOR: u32 = 4096;
+
+/// A line must be supported by at least this fraction of the working copy's long side in edge
+/// points (and at least [`MIN_LINE_VOTES`]).
+const MIN_LINE_FRACTION: f32 = 0.06;
+const MIN_LINE_VOTES: f32 = 15.0;
+/// Edge support along a side: the gradient within 20° of the side's normal (cos 20°).
+const SUPPORT_COS: f32 = 0.939_692_6;
+/// Candidates kept after the cheap ranking (before contrast and plausibility).
+const TOP_CANDIDATES: usize = 64;
+/// Half-saturation contrast of [`Evidence::contrast`] in the confidence (grey levels).
+const CONTRAST_HALF: f64 = 10.0;
+/// A side's colour difference below this (grey levels) leaves its refinement on luma, polarity
+/// unknown.
+const MIN_PROJECTION_CONTRAST: f32 = 2.0;
+
+/// Parameters of [`detect_page`]. [`Default`] gives the values documented per field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetectOptions {
+    /// Upper bound on the long side of the working copy (pixels; default 640, at least 64).
+    /// The downscale factor is the smallest integer that meets it.
+    pub working_size: u32,
+    /// Standard deviation of the Gaussian blur of the working copy (working pixels; default
+    /// 1.0, in (0, 8]).
+    pub blur_sigma: f32,
+    /// Hysteresis thresholds on the gradient magnitude of the working copy (grey levels per
+    /// working pixel; defaults 2 and 5; 0 < low ≤ high). `low` also decides which samples of a
+    /// side count as supported.
+    pub low_threshold: f32,
+    /// See [`DetectOptions::low_threshold`].
+    pub high_threshold: f32,
+    /// The number of strongest lines from which quadrilaterals are formed (default 30, 4 to
+    /// 60; the work grows as its fourth power).
+    pub max_lines: usize,
+    /// The smallest and largest page area as a fraction of the frame (defaults 0.15 and 0.95;
+    /// 0 ≤ min < max ≤ 1).
+    pub min_area_fraction: f64,
+    /// See [`DetectOptions::min_area_fraction`].
+    pub max_area_fraction: f64,
+    /// Below this confidence the result is [`DetectError::NoPageFound`] (default 0.25, in
+    /// [0, 1]).
+    pub min_confidence: f64,
+    /// The camera's intrinsics in pixels of this image, when known: the plausibility check then
+    /// uses this K instead of a range of focal lengths (default `None`).
+    pub intrinsics: Option<Intrinsics>,
+    /// Whether to refine the corners at full resolution (default `true`); without it they are
+    /// the working copy's line intersections, scaled up.
+    pub refine: bool,
+}
+
+impl Default for DetectOptions {
+    fn default() -> Self {
+        Self {
+            working_size: 640,
+            blur_sigma: 1.0,
+            low_threshold: 2.0,
+            high_threshold: 5.0,
+            max_lines: 30,
+            min_area_fraction: 0.15,
+            max_area_fraction: 0.95,
+            min_confidence: 0.25,
+            intrinsics: None,
+            refine: true,
+        }
+    }
+}
+
+impl DetectOptions {
+    /// The first option outside its range, as an error.
+    fn validate(&self) -> Result<(), DetectError> {
+        let bad = |name, value: f64| Err(DetectError::InvalidOption { name, value });
+        if self.working_size < 64 {
+            return bad("working_size", f64::from(self.working_size));
+        }
+        if !(self.blur_sigma > 0.0 && self.blur_sigma <= 8.0) {
+            return bad("blur_sigma", f64::from(self.blur_sigma));
+        }
+        if !(self.low_threshold > 0.0 && self.low_threshold.is_finite()) {
+            return bad("low_threshold", f64::from(self.low_threshold));
+        }
+        if !(self.high_threshold >= self.low_threshold && self.high_threshold.is_finite()) {
+            return bad("high_threshold", f64::from(self.high_threshold));
+        }
+        if !(4..=60).contains(&self.max_lines) {
+            return bad("max_lines", self.max_lines as f64);
+        }
+        if !(self.min_area_fraction >= 0.0 && self.min_area_fraction < 1.0) {
+            return bad("min_area_fraction", self.min_area_fraction);
+        }
+        if !(self.max_area_fraction > self.min_area_fraction && self.max_area_fraction <= 1.0) {
+            return bad("max_area_fraction", self.max_area_fraction);
+        }
+        if !(0.0..=1.0).contains(&self.min_confidence) {
+            return bad("min_confidence", self.min_confidence);
+        }
+        Ok(())
+    }
+}
+
+/// What a detection rests on. Side k runs from corner k to corner k + 1 of
+/// [`PageDetection::corners`] (0: TL–TR, 1: TR–BR, 2: BR–BL, 3: BL–TL).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    /// Per side, the fraction of its samples inside the frame (one per working pixel, its ends
+    /// left out) with a gradient of at least [`DetectOptions::low_threshold`] within 20° of the
+    /// side's normal, within one working pixel of the side.
+    pub edge_support: [f64; 4],
+    /// The fraction of the outline's length inside the frame (1 when all corners are in view).
+    pub in_frame: f64,
+    /// The consistent contrast (grey levels, 0–255 per channel): with D_k the mean colour just
+    /// inside minus just outside side k (RGB, or grey), the smallest over the sides of D_k's
+    /// component along the mean of the D_k. Large when every side separates the same page from
+    /// the same background; negative when a side has the opposite polarity.
+    pub contrast: f64,
+    /// Whether the coarse quadrilateral can be a rectangle seen by a pinhole camera, in [0, 1]:
+    /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
+    /// square pixels), or the given [`DetectOptions::intrinsics`], makes the page's two axes
+    /// perpendicular within |cos| ≤ 0.1 by Sec. 6 ([`crate::rectify::estimate_pose`]), falling
+    /// linearly to 0 at |cos| = 0.35.
+    pub plausibility: f64,
+    /// The quadrilateral's area over the frame's.
+    pub area_fraction: f64,
+    /// Per side, the fraction of the refinement's sample positions whose edge point lies within
+    /// 1 pixel of the refined side (1 each without refinement).
+    pub refined_inliers: [f64; 4],
+}
+
+/// A detected page.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PageDetection {
+    /// The corners TL, TR, BR, BL (full-resolution pixels, DESIGN.md convention; they may lie
+    /// slightly outside the image when a corner is out of view).
+    pub corners: [Vector2<f64>; 4],
+    /// The confidence in [0, 1] (see the [module documentation](self)).
+    pub confidence: f64,
+    /// The evidence the confidence is made of.
+    pub evidence: Evidence,
+}
+
+/// Finds the page in a photo: the four corners, TL, TR, BR, BL, in full-resolution pixels, and a
+/// confidence (method and confidence in the [module documentation](self)). Grey, RGB and RGBA
+/// images are accepted (alpha is ignored).
+///
+/// ```
+/// use docam::detect::{DetectOptions, detect_page};
+/// use docam::image::{Image, PixelFormat};
+/// // A light page with corners (100, 80), (520, 100), (500, 400), (120, 380) on a dark desk.
+/// let corners = [(100.0, 80.0), (520.0, 100.0), (500.0, 400.0), (120.0, 380.0)];
+/// let inside = |x: f64, y: f64| {
+///     (0..4).all(|k| {
+///         let (a, b) = (corners[k], corners[(k + 1) % 4]);
+///         (b.0 - a.0) * (y - a.1) - (b.1 - a.1) * (x - a.0) >= 0.0
+///     })
+/// };
+/// let photo = Image::from_fn(640, 480, PixelFormat::Gray, |x, y, p| {
+///     p[0] = if inside(f64::from(x), f64::from(y)) { 210 } else { 60 };
+/// })?;
+/// let page = detect_page(&photo, &DetectOptions::default())?;
+/// for (found, want) in page.corners.iter().zip(corners) {
+///     assert!((found.x - want.0).abs() < 1.0 && (found.y - want.1).abs() < 1.0);
+/// }
+/// assert!(page.confidence > 0.8);
+///
+/// let blank = Image::filled(640, 480, PixelFormat::Gray, &[128])?;
+/// assert!(detect_page(&blank, &DetectOptions::default()).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`DetectError::NoPageFound`] when no candidate is convincing, [`DetectError::ImageTooSmall`]
+/// / [`DetectError::ImageTooLarge`] for images outside the working range,
+/// [`DetectError::InvalidOption`] for an option outside its range.
+pub fn detect_page(image: &Image, options: &DetectOptions) -> Result<PageDetection, DetectError> {
+    options.validate()?;
+    let view = View {
+        data: image.data(),
+        width: image.width() as usize,
+        height: image.height() as usize,
+        stride: image.stride(),
+        channels: image.channels(),
+    };
+    if !view.is_consistent() {
+        // An `Image` always is; this guards the kernels' slicing all the same.
+        return Err(DetectError::ImageTooSmall {
+            width: image.width(),
+            height: image.height(),
+        });
+    }
+    detect(&view, options)
+}
+
+/// A candidate with its contrast and the confidence before plausibility and refinement.
+struct Scored {
+    candidate: Candidate,
+    contrast: quad::Contrast,
+    /// edge · contrast · in_frame.
+    partial: f64,
+}
+
+fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectError> {
+    let (w, h) = (view.width, view.height);
+    let factor = w.max(h).div_ceil(o.working_size as usize).max(1);
+    let too_small = DetectError::ImageTooSmall {
+        width: w as u32,
+        height: h as u32,
+    };
+    if factor > MAX_DOWNSCALE_FACTOR as usize {
+        return Err(DetectError::ImageTooLarge {
+            width: w as u32,
+            height: h as u32,
+        });
+    }
+    if (w / factor).min(h / factor) < MIN_WORKING_SIDE as usize {
+        return Err(too_small);
+    }
+    let planes = downscale(view, factor);
+    let (pw, ph) = (planes.width, planes.height);
+
+    // Edge channels: Y, Cb, Cr (BT.601) for colour, the grey plane otherwise; blurred.
+    let kernel = gaussian_kernel(o.blur_sigma);
+    let mut scratch = Vec::new();
+    let channels = edge_channels(&planes.planes);
+    let blurred: Vec<Vec<f32>> = channels
+        .iter()
+        .map(|c| {
+            let mut out = vec![0f32; pw * ph];
+            blur(c, &mut out, &mut scratch, pw, ph, &kernel);
+            out
+        })
+        .collect();
+    let refs: Vec<&[f32]> = blurred.iter().map(Vec::as_slice).collect();
+    let grad = gradient(&refs, &[1.0; 3][..refs.len()], pw, ph);
+
+    let points = edge_points(&grad, o.low_threshold, o.high_threshold);
+    let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
+    let lines: Vec<Line> = find_lines(&points, pw, ph, min_votes, o.max_lines)
+        .iter()
+        .map(|f| f.line)
+        .collect();
+    let coverages: Vec<_> = lines
+        .iter()
+        .map(|l| coverage(l, &grad, o.low_threshold, SUPPORT_COS))
+        .collect();
+    let limits = QuadLimits {
+        min_area_fraction: o.min_area_fraction,
+        max_area_fraction: o.max_area_fraction,
+    };
+    let mut cands = candidates(&lines, &coverages, pw, ph, &limits);
+    if cands.is_empty() {
+        return Err(DetectError::NoPageFound {
+            best_confidence: None,
+        });
+    }
+    let cheap = |c: &Candidate| edge_term(&c.support) * c.in_frame * area_weight(c.area_fraction);
+    if cands.len() > TOP_CANDIDATES {
+        cands.select_nth_unstable_by(TOP_CANDIDATES - 1, |a, b| cheap(b).total_cmp(&cheap(a)));
+        cands.truncate(TOP_CANDIDATES);
+    }
+    let mut scored: Vec<Scored> = cands
+        .into_iter()
+        .map(|candidate| {
+            let contrast = contrast(&candidate, &planes);
+            let partial = edge_term(&candidate.support)
+                * contrast_term(contrast.consistent)
+                * candidate.in_frame;
+            Scored {
+                candidate,
+                contrast,
+                partial,
+            }
+        })
+        .collect();
+    let bound = |s: &Scored| s.partial * area_weight(s.candidate.area_fraction);
+    scored.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
+
+    // Plausibility ≤ 1, so candidates are visited by their bound and the search stops once
+    // no later one can beat the best.
+    let to_full = |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
+    let mut best: Option<(usize, f64, f64)> = None; // (index, score, plausibility)
+    for (i, s) in scored.iter().enumerate() {
+        let b = bound(s);
+        if best.is_some_and(|(_, score, _)| score >= b) || b <= 0.0 {
+            break;
+        }
+        let full = s.candidate.corners.map(|p| to_full(&p));
+        let p = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
+        let score = b * p;
+        if p > 0.0 && best.is_none_or(|(_, bs, _)| score > bs) {
+            best = Some((i, score, p));
+        }
+    }
+    // Every candidate has confidence 0: no contrast, or no rectangle a camera could see.
+    let Some((index, _, plaus)) = best else {
+        return Err(DetectError::NoPageFound {
+            best_confidence: Some(0.0),
+        });
+    };
+    let chosen = &scored[index];
+    let cand = &chosen.candidate;
+    let coarse_full = cand.corners.map(|p| to_full(&p));
+
+    let (corners, inliers) = if o.refine {
+        let projections = [0, 1, 2, 3].map(|k| projection(&chosen.contrast.difference[k], planes.planes.len()));
+        let r = refine(view, &coarse_full, &projections, factor);
+        (r.corners, r.inliers)
+    } else {
+        (coarse_full, [1.0; 4])
+    };
+    let refined_term = inliers.iter().product::<f64>().powf(0.25);
+    let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
+    if confidence < o.min_confidence || !confidence.is_finite() {
+        return Err(DetectError::NoPageFound {
+            best_confidence: Some(confidence),
+        });
+    }
+    let (corners, shift) = report_order(corners);
+    let side = |a: [f64; 4]| [0, 1, 2, 3].map(|k| a[(k + shift) % 4]);
+    Ok(PageDetection {
+        corners,
+        confidence,
+        evidence: Evidence {
+            edge_support: side(cand.support),
+            in_frame: cand.in_frame,
+            contrast: chosen.contrast.consistent,
+            plausibility: plaus,
+            area_fraction: cand.area_fraction,
+            refined_inliers: side(inliers),
+        },
+    })
+}
+
+/// The planes the edges are computed on: Y, Cb, Cr (BT.601) of RGB planes, or the grey plane.
+fn edge_channels(planes: &[Vec<f32>]) -> Vec<Vec<f32>> {
+    match planes {
+        [r, g, b] => {
+            let n = r.len();
+            let (mut y, mut cb, mut cr) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+            for i in 0..n {
+                let luma = 0.299 * r[i] + 0.587 * g[i] + 0.114 * b[i];
+                y[i] = luma;
+                cb[i] = 0.564 * (b[i] - luma);
+                cr[i] = 0.713 * (r[i] - luma);
+            }
+            vec![y, cb, cr]
+        }
+        other => other.to_vec(),
+    }
+}
+
+/// √(s₁ s₂ s₃ s₄): the squared geometric mean of the side supports.
+fn edge_term(support: &[f64; 4]) -> f64 {
+    support.iter().product::<f64>().max(0.0).sqrt()
+}
+
+/// c² / (c² + 10²) for c > 0, else 0.
+fn contrast_term(c: f64) -> f64 {
+    if c > 0.0 { c * c / (c * c + CONTRAST_HALF * CONTRAST_HALF) } else { 0.0 }
+}
+
+/// The ranking's preference for larger outlines: (area fraction)^¼.
+fn area_weight(area_fraction: f64) -> f64 {
+    area_fraction.max(0.0).powf(0.25)
+}
+
+/// The channel weights for refining a side whose inside − outside colour difference is `d`:
+/// d / |d| (the value then rises inward), or luma with unknown polarity when |d| is tiny.
+fn projection(d: &[f32; 3], nplanes: usize) -> Projection {
+    let d = if nplanes == 1 { [d[0], 0.0, 0.0] } else { *d };
+    let norm = d.iter().map(|v| v * v).sum::<f32>().sqrt();
+    if norm >= MIN_PROJECTION_CONTRAST {
+        Projection {
+            weights: d.map(|v| v / norm),
+            signed: true,
+        }
+    } else if nplanes == 1 {
+        Projection {
+            weights: [1.0, 0.0, 0.0],
+            signed: false,
+        }
+    } else {
+        Projection {
+            weights: [0.299, 0.587, 0.114],
+            signed: false,
+        }
+    }
+}

@@ -1,0 +1,329 @@
+//! Candidate quadrilaterals from four lines, and the evidence that scores them: edge support
+//! along the sides, the part of the outline inside the frame, the area, and the contrast between
+//! the two sides of each side.
+
+use nalgebra::Vector2;
+
+use super::geometry::{Line, is_convex, signed_area};
+use super::kernels::{Gradient, Planes};
+
+/// A line's edge support, sampled once per working pixel along its whole length: prefix counts
+/// of the samples that lie inside the image and of those with a strong aligned gradient.
+#[derive(Debug, Clone)]
+pub(crate) struct Coverage {
+    /// Abscissa ([`Line::abscissa`]) of sample 0.
+    start: f64,
+    /// `covered[k]`: supported samples among the first k.
+    covered: Vec<u32>,
+    /// `inside[k]`: samples inside the image among the first k.
+    inside: Vec<u32>,
+}
+
+/// A sample of a line counts as supported when a pixel within one pixel of it across the line
+/// has gradient magnitude ≥ `threshold` (grey levels per pixel) and a gradient within the angle
+/// whose cosine is `cos_tol` of the line's normal (either sign).
+pub(crate) fn coverage(line: &Line, g: &Gradient, threshold: f32, cos_tol: f32) -> Coverage {
+    let (w, h) = (g.width as f64, g.height as f64);
+    let ts = [(0.0, 0.0), (w - 1.0, 0.0), (0.0, h - 1.0), (w - 1.0, h - 1.0)]
+        .map(|(x, y)| line.abscissa(&Vector2::new(x, y)));
+    let lo = ts.iter().copied().fold(f64::INFINITY, f64::min).floor() - 1.0;
+    let hi = ts.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 1.0;
+    let n = (hi - lo).max(0.0) as usize + 1;
+    let mut covered = Vec::with_capacity(n + 1);
+    let mut inside = Vec::with_capacity(n + 1);
+    let (mut nc, mut ni) = (0u32, 0u32);
+    covered.push(0);
+    inside.push(0);
+    let (nx, ny) = (line.n.x as f32, line.n.y as f32);
+    for k in 0..n {
+        let p = line.point_at(lo + k as f64);
+        if pixel(p.x, p.y, g.width, g.height).is_some() {
+            ni += 1;
+            let supported = (-1..=1).any(|off| {
+                let q = p + line.n * f64::from(off);
+                pixel(q.x, q.y, g.width, g.height).is_some_and(|i| {
+                    let m = g.mag[i];
+                    m >= threshold && (g.gx[i] * nx + g.gy[i] * ny).abs() >= cos_tol * m
+                })
+            });
+            if supported {
+                nc += 1;
+            }
+        }
+        covered.push(nc);
+        inside.push(ni);
+    }
+    Coverage {
+        start: lo,
+        covered,
+        inside,
+    }
+}
+
+/// The index of the pixel nearest to (x, y), or `None` outside a `w × h` image.
+#[inline]
+fn pixel(x: f64, y: f64, w: usize, h: usize) -> Option<usize> {
+    let (fx, fy) = ((x + 0.5).floor(), (y + 0.5).floor());
+    (fx >= 0.0 && fy >= 0.0 && fx < w as f64 && fy < h as f64).then(|| fy as usize * w + fx as usize)
+}
+
+impl Coverage {
+    /// Over the abscissae [ta, tb]: (supported samples / samples inside the image, samples inside
+    /// / all samples, samples inside). The first two are 0 when there are no samples.
+    fn support(&self, ta: f64, tb: f64) -> (f64, f64, u32) {
+        let (ta, tb) = if ta <= tb { (ta, tb) } else { (tb, ta) };
+        let n = self.covered.len() - 1;
+        let a = ((ta - self.start).ceil().max(0.0) as usize).min(n);
+        let b = (((tb - self.start).floor() + 1.0).max(0.0) as usize).min(n);
+        if b <= a {
+            return (0.0, 0.0, 0);
+        }
+        let inside = self.inside[b] - self.inside[a];
+        let covered = self.covered[b] - self.covered[a];
+        let support = if inside > 0 {
+            f64::from(covered) / f64::from(inside)
+        } else {
+            0.0
+        };
+        (support, f64::from(inside) / (b - a) as f64, inside)
+    }
+}
+
+/// Limits on the candidates (working pixels, fractions of the frame).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct QuadLimits {
+    pub min_area_fraction: f64,
+    pub max_area_fraction: f64,
+}
+
+/// Adjacent sides must meet at an angle whose sine is at least this (about 17.5°).
+const MIN_CORNER_SINE: f64 = 0.3;
+/// Corners may lie outside the frame by this fraction of its width or height.
+const FRAME_MARGIN: f64 = 0.1;
+/// At least this fraction of each side's samples must lie inside the frame.
+const MIN_SIDE_IN_FRAME: f64 = 0.5;
+/// Each side, at least this many samples inside the frame.
+const MIN_SIDE_SAMPLES: u32 = 12;
+/// A side whose support is below this cannot belong to the best candidate.
+const MIN_SIDE_SUPPORT: f64 = 0.25;
+/// Side supports are measured without this fraction of the side's length at each end (and at
+/// least [`END_SKIP_PX`]), where the neighbouring side's edge and the rounded corner interfere.
+const END_SKIP: f64 = 0.05;
+const END_SKIP_PX: f64 = 2.0;
+
+/// A convex quadrilateral from four lines (working pixels), corners clockwise on the screen;
+/// side k runs from corner k to corner k + 1 on `lines[k]`.
+#[derive(Debug, Clone)]
+pub(crate) struct Candidate {
+    pub corners: [Vector2<f64>; 4],
+    pub lines: [Line; 4],
+    /// Per side, the fraction of its samples inside the frame that have edge support.
+    pub support: [f64; 4],
+    /// The fraction of the outline's samples inside the frame.
+    pub in_frame: f64,
+    /// Area over the frame's area.
+    pub area_fraction: f64,
+}
+
+/// Every convex quadrilateral of four of `lines` (each unordered four tried in its three
+/// cyclic orders) that passes the geometric limits, with its edge support.
+pub(crate) fn candidates(
+    lines: &[Line],
+    coverages: &[Coverage],
+    width: usize,
+    height: usize,
+    limits: &QuadLimits,
+) -> Vec<Candidate> {
+    let n = lines.len();
+    let (w, h) = (width as f64, height as f64);
+    let frame_area = w * h;
+    let mut out = Vec::new();
+    for a in 0..n {
+        for b in a + 1..n {
+            for c in b + 1..n {
+                for d in c + 1..n {
+                    for order in [[a, b, c, d], [a, b, d, c], [a, c, b, d]] {
+                        if let Some(cand) =
+                            candidate(order, lines, coverages, w, h, frame_area, limits)
+                        {
+                            out.push(cand);
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn candidate(
+    order: [usize; 4],
+    lines: &[Line],
+    coverages: &[Coverage],
+    w: f64,
+    h: f64,
+    frame_area: f64,
+    limits: &QuadLimits,
+) -> Option<Candidate> {
+    let l = order.map(|i| lines[i]);
+    // Corner k where the lines of sides k − 1 and k meet.
+    let mut corners = [Vector2::zeros(); 4];
+    for k in 0..4 {
+        let (p, q) = (&l[(k + 3) % 4], &l[k]);
+        if p.n.perp(&q.n).abs() < MIN_CORNER_SINE {
+            return None;
+        }
+        let x = p.meet(q)?;
+        if x.x < -FRAME_MARGIN * w
+            || x.x > (1.0 + FRAME_MARGIN) * w
+            || x.y < -FRAME_MARGIN * h
+            || x.y > (1.0 + FRAME_MARGIN) * h
+        {
+            return None;
+        }
+        corners[k] = x;
+    }
+    if !is_convex(&corners) {
+        return None;
+    }
+    let area = signed_area(&corners);
+    let area_fraction = area.abs() / frame_area;
+    if area_fraction < limits.min_area_fraction || area_fraction > limits.max_area_fraction {
+        return None;
+    }
+    let (corners, l, idx) = if area < 0.0 {
+        let [c0, c1, c2, c3] = corners;
+        let [l0, l1, l2, l3] = l;
+        let [i0, i1, i2, i3] = order;
+        ([c0, c3, c2, c1], [l3, l2, l1, l0], [i3, i2, i1, i0])
+    } else {
+        (corners, l, order)
+    };
+    let mut support = [0.0; 4];
+    let (mut inside_total, mut all_total) = (0.0, 0.0);
+    for k in 0..4 {
+        let line = &l[k];
+        let (ta, tb) = (line.abscissa(&corners[k]), line.abscissa(&corners[(k + 1) % 4]));
+        let len = (tb - ta).abs();
+        let skip = (END_SKIP * len).max(END_SKIP_PX);
+        let (ta, tb) = if ta < tb { (ta + skip, tb - skip) } else { (ta - skip, tb + skip) };
+        let (s, frac, inside) = coverages[idx[k]].support(ta, tb);
+        if frac < MIN_SIDE_IN_FRAME || inside < MIN_SIDE_SAMPLES || s < MIN_SIDE_SUPPORT {
+            return None;
+        }
+        support[k] = s;
+        inside_total += frac * len;
+        all_total += len;
+    }
+    Some(Candidate {
+        corners,
+        lines: l,
+        support,
+        in_frame: inside_total / all_total,
+        area_fraction,
+    })
+}
+
+/// Contrast across the sides: the mean colour just inside and just outside each side.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Contrast {
+    /// Per side, mean inside − mean outside (grey levels per channel; unused channels 0).
+    pub difference: [[f32; 3]; 4],
+    /// The smallest, over the sides, component of the difference along the sides' mean
+    /// difference (grey levels): large when every side separates the same two colours, negative
+    /// when a side has the opposite polarity.
+    pub consistent: f64,
+}
+
+/// Samples per side for the contrast, and their distance from the side (working pixels).
+const CONTRAST_SAMPLES: usize = 16;
+const CONTRAST_OFFSET: f64 = 3.0;
+
+/// The contrast of a candidate's sides on the (unblurred) working planes.
+pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
+    let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
+    let mut difference = [[0f32; 3]; 4];
+    for (k, diff) in difference.iter_mut().enumerate() {
+        let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
+        let mut normal = c.lines[k].n;
+        if normal.dot(&(centroid - a)) < 0.0 {
+            normal = -normal;
+        }
+        let (mut sum_in, mut sum_out, mut count) = ([0f32; 3], [0f32; 3], 0u32);
+        for j in 0..CONTRAST_SAMPLES {
+            let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
+            let p = a + (b - a) * t;
+            let (pi, po) = (p + normal * CONTRAST_OFFSET, p - normal * CONTRAST_OFFSET);
+            if let (Some(vi), Some(vo)) = (bilinear(planes, pi), bilinear(planes, po)) {
+                for ch in 0..3 {
+                    sum_in[ch] += vi[ch];
+                    sum_out[ch] += vo[ch];
+                }
+                count += 1;
+            }
+        }
+        if count > 0 {
+            for (ch, dc) in diff.iter_mut().enumerate() {
+                *dc = (sum_in[ch] - sum_out[ch]) / count as f32;
+            }
+        }
+    }
+    let mean: [f32; 3] = [0, 1, 2].map(|ch| difference.iter().map(|d| d[ch]).sum::<f32>() / 4.0);
+    let norm = mean.iter().map(|v| v * v).sum::<f32>().sqrt();
+    let consistent = if norm > 0.0 {
+        difference
+            .iter()
+            .map(|d| d.iter().zip(&mean).map(|(a, b)| a * b).sum::<f32>() / norm)
+            .fold(f32::INFINITY, f32::min)
+    } else {
+        0.0
+    };
+    Contrast {
+        difference,
+        consistent: f64::from(consistent),
+    }
+}
+
+/// Bilinear sample of every plane at p; `None` outside [0, w − 1] × [0, h − 1].
+fn bilinear(planes: &Planes, p: Vector2<f64>) -> Option<[f32; 3]> {
+    let (w, h) = (planes.width, planes.height);
+    if !(p.x >= 0.0 && p.y >= 0.0 && p.x <= (w - 1) as f64 && p.y <= (h - 1) as f64) {
+        return None;
+    }
+    let x0 = (p.x.floor() as usize).min(w.saturating_sub(2));
+    let y0 = (p.y.floor() as usize).min(h.saturating_sub(2));
+    let (fx, fy) = ((p.x - x0 as f64) as f32, (p.y - y0 as f64) as f32);
+    let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
+    let mut out = [0f32; 3];
+    for (o, plane) in out.iter_mut().zip(&planes.planes) {
+        let v00 = plane[y0 * w + x0];
+        let v01 = plane[y0 * w + x1];
+        let v10 = plane[y1 * w + x0];
+        let v11 = plane[y1 * w + x1];
+        let top = v00 + (v01 - v00) * fx;
+        let bottom = v10 + (v11 - v10) * fx;
+        *o = top + (bottom - top) * fy;
+    }
+    Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn support_counts_only_samples_inside_the_frame() {
+        let cov = Coverage {
+            start: -2.0,
+            // samples at t = −2, −1, 0, 1, 2, 3: inside from t = 0, supported at t = 1 and 2
+            covered: vec![0, 0, 0, 0, 1, 2, 2],
+            inside: vec![0, 0, 0, 1, 2, 3, 4],
+        };
+        let (s, frac, inside) = cov.support(-2.0, 3.0);
+        assert_eq!(inside, 4);
+        assert!((s - 0.5).abs() < 1e-12 && (frac - 4.0 / 6.0).abs() < 1e-12);
+        let (s, frac, _) = cov.support(2.5, 0.5);
+        assert_eq!((s, frac), (1.0, 1.0));
+        assert_eq!(cov.support(10.0, 20.0), (0.0, 0.0, 0));
+    }
+}
