@@ -1,0 +1,407 @@
+//! The renderer: each pixel of the displayed image averages samples of the scene. A sample at the
+//! pixel position μ looks up the desk point ρ = P_{G^-1}\[μ\] (Eq. 89) and takes the printed page's
+//! colour there when ρ is on the page, else the desk's; both are lit by the light on the desk.
+//! Samples are mixed in linear light, then blurred, encoded to sRGB and given sensor noise.
+//!
+//! Sampling is adaptive but exact where it matters: pixels that meet the page's edge or any
+//! printed mark's bounding box get n × n samples (`RenderOptions::supersampling`), pixels that see
+//! only the desk get `background_samples`², and pixels that see only bare paper one (bare paper
+//! under a linear light has no detail to lose).
+
+use nalgebra::{Matrix3, Vector2};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+
+use docam::image::{Image, PixelFormat};
+
+use crate::SceneError;
+use crate::background::BackgroundRaster;
+use crate::color::{Encoder, Linear};
+use crate::page::PageRaster;
+use crate::scene::SceneSpec;
+
+/// The half diagonal of a pixel: the farthest a point of the pixel is from its centre.
+const HALF_DIAGONAL: f64 = std::f64::consts::FRAC_1_SQRT_2 + 1e-9;
+
+/// The largest number of samples per pixel side accepted.
+pub const MAX_SAMPLES: u32 = 16;
+
+/// Everything a row of pixels needs.
+struct Ctx<'a> {
+    /// G^-1 scaled to give ρ in mm: row-major.
+    hinv: [f64; 9],
+    /// |det| of `hinv`, for the footprint.
+    det: f64,
+    page: &'a PageRaster,
+    desk: &'a BackgroundRaster,
+    horizon: Linear,
+    /// The page's edges in the image as lines (a, b, c) with a x + b y + c the signed distance in
+    /// pixels, negative inside.
+    edges: [[f64; 3]; 4],
+    exposure: f64,
+    gradient: f64,
+    gradient_dir: (f64, f64),
+    page_centre_mm: (f64, f64),
+    half_diagonal_mm: f64,
+    vignette: f64,
+    principal: (f64, f64),
+    inv_r2max: f64,
+    n: u32,
+    nb: u32,
+    uniform: bool,
+}
+
+impl Ctx<'_> {
+    /// ρ (mm) and w for the pixel position (u, v), `None` beyond the horizon.
+    #[inline]
+    fn map(&self, u: f64, v: f64) -> Option<(f64, f64, f64)> {
+        let h = &self.hinv;
+        let w = h[6] * u + h[7] * v + h[8];
+        if w <= 0.0 {
+            return None;
+        }
+        let x = h[0] * u + h[1] * v + h[2];
+        let y = h[3] * u + h[4] * v + h[5];
+        Some((x / w, y / w, w))
+    }
+
+    /// The light falling on the desk at (x, y) (mm).
+    #[inline]
+    fn light(&self, x: f64, y: f64) -> f32 {
+        let along = (x - self.page_centre_mm.0) * self.gradient_dir.0
+            + (y - self.page_centre_mm.1) * self.gradient_dir.1;
+        (self.exposure * (1.0 + self.gradient * along / self.half_diagonal_mm).max(0.05)) as f32
+    }
+
+    /// The desk's footprint (mm across) of the pixel at (u, v): √|det J| of the map to the desk,
+    /// |det J| = |det G^-1| / w³.
+    #[inline]
+    fn footprint(&self, u: f64, v: f64) -> f64 {
+        match self.map(u, v) {
+            Some((_, _, w)) => (self.det / (w * w * w)).sqrt(),
+            None => f64::INFINITY,
+        }
+    }
+
+    /// The largest signed distance from (u, v) to the page's edge lines (pixels, negative inside).
+    #[inline]
+    fn edge_distance(&self, u: f64, v: f64) -> f64 {
+        self.edges
+            .iter()
+            .map(|e| e[0] * u + e[1] * v + e[2])
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The lit colour of the scene at (u, v), page or desk.
+    #[inline]
+    fn sample_any(&self, u: f64, v: f64, footprint: f64) -> Linear {
+        match self.map(u, v) {
+            None => self.horizon.map(|c| c * self.exposure as f32),
+            Some((x, y, _)) => {
+                let c = if self.page.contains(x, y) {
+                    self.page.sample(x, y)
+                } else {
+                    self.desk.sample(x, y, footprint)
+                };
+                let l = self.light(x, y);
+                c.map(|c| c * l)
+            }
+        }
+    }
+
+    /// The lit colour of the page at (u, v), a point known to be on the page.
+    #[inline]
+    fn sample_page(&self, u: f64, v: f64) -> Linear {
+        match self.map(u, v) {
+            Some((x, y, _)) => {
+                let l = self.light(x, y);
+                self.page.sample(x, y).map(|c| c * l)
+            }
+            None => self.horizon,
+        }
+    }
+
+    /// The lit colour of the desk at (u, v), a point known to be off the page.
+    #[inline]
+    fn sample_desk(&self, u: f64, v: f64, footprint: f64) -> Linear {
+        match self.map(u, v) {
+            Some((x, y, _)) => {
+                let l = self.light(x, y);
+                self.desk.sample(x, y, footprint).map(|c| c * l)
+            }
+            None => self.horizon.map(|c| c * self.exposure as f32),
+        }
+    }
+
+    /// Whether the pixel at (u, v), known to be inside the page, may show ink.
+    fn pixel_may_ink(&self, u: f64, v: f64) -> bool {
+        let mut b = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        for (du, dv) in [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
+            let Some((x, y, _)) = self.map(u + du, v + dv) else {
+                return true;
+            };
+            b = (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y));
+        }
+        self.page.may_ink(b.0, b.2, b.1, b.3)
+    }
+
+    /// The mean of `n` × `n` samples of `f` spread evenly over the pixel at (u, v).
+    #[inline]
+    fn supersample(&self, u: f64, v: f64, n: u32, f: impl Fn(f64, f64) -> Linear) -> Linear {
+        let mut acc = [0.0f32; 3];
+        let step = 1.0 / f64::from(n);
+        for j in 0..n {
+            let sv = v - 0.5 + (f64::from(j) + 0.5) * step;
+            for i in 0..n {
+                let su = u - 0.5 + (f64::from(i) + 0.5) * step;
+                let c = f(su, sv);
+                for (a, c) in acc.iter_mut().zip(c) {
+                    *a += c;
+                }
+            }
+        }
+        let inv = 1.0 / (n * n) as f32;
+        acc.map(|a| a * inv)
+    }
+
+    /// The colour of pixel (u, v) in linear light, vignetting included.
+    fn pixel(&self, u: f64, v: f64) -> Linear {
+        let fp = self.footprint(u, v);
+        let c = if self.uniform {
+            self.supersample(u, v, self.n, |su, sv| self.sample_any(su, sv, fp))
+        } else {
+            let d = self.edge_distance(u, v);
+            if d > HALF_DIAGONAL {
+                self.supersample(u, v, self.nb, |su, sv| self.sample_desk(su, sv, fp))
+            } else if d < -HALF_DIAGONAL {
+                if self.pixel_may_ink(u, v) {
+                    self.supersample(u, v, self.n, |su, sv| self.sample_page(su, sv))
+                } else {
+                    match self.map(u, v) {
+                        Some((x, y, _)) => {
+                            let l = self.light(x, y);
+                            self.page.paper().map(|c| c * l)
+                        }
+                        None => self.horizon,
+                    }
+                }
+            } else {
+                self.supersample(u, v, self.n, |su, sv| self.sample_any(su, sv, fp))
+            }
+        };
+        let (du, dv) = (u - self.principal.0, v - self.principal.1);
+        let vig = (1.0 - self.vignette * (du * du + dv * dv) * self.inv_r2max) as f32;
+        c.map(|c| c * vig)
+    }
+}
+
+/// Renders `spec` (see the module docs).
+pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
+    let ro = spec.render;
+    if !(1..=MAX_SAMPLES).contains(&ro.supersampling)
+        || !(1..=MAX_SAMPLES).contains(&ro.background_samples)
+    {
+        return Err(SceneError::InvalidOptions(
+            "samples per pixel side must be in 1..=16",
+        ));
+    }
+    let ph = spec.photometric;
+    let finite = [
+        ph.exposure,
+        ph.gradient,
+        ph.gradient_angle,
+        ph.vignette,
+        ph.blur_sigma_px,
+        ph.noise_sigma,
+    ];
+    if !finite.iter().all(|v| v.is_finite()) || ph.blur_sigma_px < 0.0 || ph.noise_sigma < 0.0 {
+        return Err(SceneError::InvalidOptions(
+            "photometric parameters must be finite, blur and noise non-negative",
+        ));
+    }
+    // An image of this size must exist before anything large is allocated.
+    Image::new(spec.width, spec.height, PixelFormat::Rgb)?;
+    let page = PageRaster::new(&spec.page)?;
+    let desk = BackgroundRaster::new(&spec.background);
+    let g = spec.homography()?;
+    let to_mm = Matrix3::from_diagonal(&nalgebra::Vector3::new(1000.0, 1000.0, 1.0));
+    let hinv_m = to_mm * g.inverse_matrix();
+    let truth = spec.ground_truth()?;
+    let corners = truth.corners.map(|c| Vector2::new(c[0], c[1]));
+
+    let (wmm, hmm) = page.size_mm();
+    let (w, h) = (spec.width as usize, spec.height as usize);
+    let principal = (spec.camera.cx, spec.camera.cy);
+    let r2max = [(0.0, 0.0), (w as f64 - 1.0, 0.0), (0.0, h as f64 - 1.0), (w as f64 - 1.0, h as f64 - 1.0)]
+        .iter()
+        .map(|&(x, y)| (x - principal.0).powi(2) + (y - principal.1).powi(2))
+        .fold(1.0, f64::max);
+    let ctx = Ctx {
+        hinv: [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|i| hinv_m[(i / 3, i % 3)]),
+        det: hinv_m.determinant().abs(),
+        page: &page,
+        desk: &desk,
+        horizon: spec.horizon.to_linear(),
+        edges: edge_lines(&corners),
+        exposure: ph.exposure,
+        gradient: ph.gradient,
+        gradient_dir: (ph.gradient_angle.cos(), ph.gradient_angle.sin()),
+        page_centre_mm: (wmm / 2.0, hmm / 2.0),
+        half_diagonal_mm: wmm.hypot(hmm) / 2.0,
+        vignette: ph.vignette,
+        principal,
+        inv_r2max: 1.0 / r2max,
+        n: ro.supersampling,
+        nb: ro.background_samples,
+        uniform: ro.uniform,
+    };
+
+    let stride = w * 3;
+    let mut linear = vec![0.0f32; stride * h];
+    linear
+        .par_chunks_mut(stride)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for (x, px) in row.chunks_exact_mut(3).enumerate() {
+                px.copy_from_slice(&ctx.pixel(x as f64, y as f64));
+            }
+        });
+    if ph.blur_sigma_px > 0.0 {
+        linear = gaussian_blur(&linear, w, h, ph.blur_sigma_px);
+    }
+    let bytes = encode(&linear, stride, ph.noise_sigma, ph.noise_seed);
+    Ok(Image::from_vec(spec.width, spec.height, PixelFormat::Rgb, bytes)?)
+}
+
+/// The lines of the quadrilateral's sides as (a, b, c), with a² + b² = 1 and the inside negative.
+fn edge_lines(c: &[Vector2<f64>; 4]) -> [[f64; 3]; 4] {
+    let centroid = (c[0] + c[1] + c[2] + c[3]) / 4.0;
+    [0, 1, 2, 3].map(|i| {
+        let (p, q) = (c[i], c[(i + 1) % 4]);
+        let d = q - p;
+        let len = d.norm().max(f64::MIN_POSITIVE);
+        let (a, b) = (d.y / len, -d.x / len);
+        let cc = -(a * p.x + b * p.y);
+        if a * centroid.x + b * centroid.y + cc > 0.0 {
+            [-a, -b, -cc]
+        } else {
+            [a, b, cc]
+        }
+    })
+}
+
+/// The image blurred by a Gaussian of standard deviation `sigma` pixels (separable, borders
+/// clamped), kernel radius ⌈3σ⌉.
+fn gaussian_blur(src: &[f32], w: usize, h: usize, sigma: f64) -> Vec<f32> {
+    let radius = (3.0 * sigma).ceil() as usize;
+    let weights: Vec<f32> = (0..=2 * radius)
+        .map(|i| {
+            let x = i as f64 - radius as f64;
+            (-x * x / (2.0 * sigma * sigma)).exp()
+        })
+        .map(|v| v as f32)
+        .collect();
+    let sum: f32 = weights.iter().sum();
+    let weights: Vec<f32> = weights.iter().map(|v| v / sum).collect();
+    let stride = w * 3;
+    let mut horizontal = vec![0.0f32; src.len()];
+    horizontal
+        .par_chunks_mut(stride)
+        .zip(src.par_chunks(stride))
+        .for_each(|(out, row)| {
+            for x in 0..w {
+                let mut acc = [0.0f32; 3];
+                for (k, wt) in weights.iter().enumerate() {
+                    let sx = (x + k).saturating_sub(radius).min(w - 1);
+                    for (c, a) in acc.iter_mut().enumerate() {
+                        *a += wt * row[sx * 3 + c];
+                    }
+                }
+                out[x * 3..x * 3 + 3].copy_from_slice(&acc);
+            }
+        });
+    let mut out = vec![0.0f32; src.len()];
+    out.par_chunks_mut(stride).enumerate().for_each(|(y, row)| {
+        for (k, wt) in weights.iter().enumerate() {
+            let sy = (y + k).saturating_sub(radius).min(h - 1);
+            let s = &horizontal[sy * stride..(sy + 1) * stride];
+            for (o, v) in row.iter_mut().zip(s) {
+                *o += wt * v;
+            }
+        }
+    });
+    out
+}
+
+/// sRGB bytes of the linear image, with Gaussian noise of `sigma` code values drawn from a
+/// ChaCha8 stream per row (so rows can be encoded in parallel and still repeat exactly).
+fn encode(linear: &[f32], stride: usize, sigma: f64, seed: u64) -> Vec<u8> {
+    let enc = Encoder::new();
+    let sigma = sigma as f32;
+    let mut out = vec![0u8; linear.len()];
+    out.par_chunks_mut(stride)
+        .zip(linear.par_chunks(stride))
+        .enumerate()
+        .for_each(|(y, (dst, src))| {
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            rng.set_stream(y as u64);
+            let mut spare: Option<f32> = None;
+            for (d, &v) in dst.iter_mut().zip(src) {
+                let mut code = enc.encode(v);
+                if sigma > 0.0 {
+                    let n = match spare.take() {
+                        Some(n) => n,
+                        None => {
+                            let (a, b) = gaussian_pair(&mut rng);
+                            spare = Some(b);
+                            a
+                        }
+                    };
+                    code += sigma * n;
+                }
+                *d = code.round().clamp(0.0, 255.0) as u8;
+            }
+        });
+    out
+}
+
+/// Two independent standard normal values (Box–Muller).
+fn gaussian_pair(rng: &mut ChaCha8Rng) -> (f32, f32) {
+    let scale = 1.0 / (1u64 << 53) as f64;
+    // u1 in (0, 1], so its logarithm is finite.
+    let u1 = ((rng.next_u64() >> 11) + 1) as f64 * scale;
+    let u2 = (rng.next_u64() >> 11) as f64 * scale;
+    let r = (-2.0 * u1.ln()).sqrt();
+    let a = std::f64::consts::TAU * u2;
+    ((r * a.cos()) as f32, (r * a.sin()) as f32)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blur_keeps_a_constant_image_constant_and_spreads_a_point() {
+        let (w, h) = (9, 7);
+        let flat = vec![0.5f32; w * h * 3];
+        let blurred = gaussian_blur(&flat, w, h, 1.0);
+        assert!(blurred.iter().all(|v| (v - 0.5).abs() < 1e-6));
+        let mut dot = vec![0.0f32; w * h * 3];
+        dot[(3 * w + 4) * 3] = 1.0;
+        let spread = gaussian_blur(&dot, w, h, 1.0);
+        let total: f32 = spread.iter().sum();
+        assert!((total - 1.0).abs() < 1e-5);
+        assert!(spread[(3 * w + 4) * 3] < 0.2 && spread[(3 * w + 5) * 3] > 0.05);
+    }
+
+    #[test]
+    fn noise_has_the_requested_spread() {
+        let linear = vec![0.2f32; 3 * 20_000];
+        let noisy = encode(&linear, 3 * 200, 2.0, 1);
+        let m = noisy.iter().map(|&v| f64::from(v)).sum::<f64>() / noisy.len() as f64;
+        let var = noisy.iter().map(|&v| (f64::from(v) - m).powi(2)).sum::<f64>() / noisy.len() as f64;
+        // Rounding adds 1/12 to the variance of 4.
+        assert!((var.sqrt() - (4.0f64 + 1.0 / 12.0).sqrt()).abs() < 0.1, "{}", var.sqrt());
+    }
+}

@@ -1,0 +1,629 @@
+//! A scene: every parameter of one synthetic photo (camera, pose, page, desk, light, optics,
+//! sensor, EXIF), drawn from a seed by [`SceneSpec::generate`]. A spec renders to the same pixels
+//! every time ([`SceneSpec::render`]) and yields its exact ground truth
+//! ([`SceneSpec::ground_truth`]); serialized to JSON and back it renders the same bytes.
+//!
+//! Frames and units: the page's frame has its origin at the page's top-left corner (as printed),
+//! x along the top edge, y down the left edge, z = x × y into the desk; plane points ρ are in
+//! metres there (page content is laid out in mm). The desk is the plane z = 0 and the camera is on
+//! the side z < 0. Pixels follow DESIGN.md: x right, y down, (0, 0) at the centre of the top-left
+//! pixel, in the displayed image.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use docam::camera::{Camera, EulerZyz, Extrinsics, Intrinsics, PlaneHomography};
+
+use crate::SceneError;
+use crate::background::Background;
+use crate::color::Rgb8;
+use crate::content;
+use crate::exif::{Exif, Orientation, focal_35mm};
+use crate::page::{Page, PageKind};
+use crate::random::Draw;
+
+/// What a scene is meant to test. Variants are added as the generator learns harder cases
+/// (light desks, wood, cloth, clutter, shadows, glare, an occluded corner).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum Category {
+    /// A document page (A4, Letter, Legal, A5) on a dark, contrasting desk (solid, wood-like or
+    /// cloth), all four corners in view, no clutter.
+    Clean,
+    /// A till receipt (about 80 mm wide, 200–320 mm long) on a contrasting desk.
+    Receipt,
+    /// An ID-1 card on a contrasting desk.
+    Card,
+}
+
+impl Category {
+    /// Every category the generator can make, in a fixed order.
+    pub const ALL: [Category; 3] = [Category::Clean, Category::Receipt, Category::Card];
+
+    /// The lower-case name used in file names and on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Category::Clean => "clean",
+            Category::Receipt => "receipt",
+            Category::Card => "card",
+        }
+    }
+
+    /// The category named `name` (as [`Category::name`] spells it).
+    ///
+    /// ```
+    /// use docam_scenes::Category;
+    /// assert_eq!(Category::from_name("receipt"), Some(Category::Receipt));
+    /// assert_eq!(Category::from_name("glare"), None);
+    /// ```
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Category> {
+        Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// Pixel-unit pinhole intrinsics (K of Eq. 146, k_33 = 1), serializable.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pinhole {
+    /// Focal length along x (pixels).
+    pub fx: f64,
+    /// Focal length along y (pixels).
+    pub fy: f64,
+    /// Principal point x (pixels).
+    pub cx: f64,
+    /// Principal point y (pixels).
+    pub cy: f64,
+    /// Skew (pixels); 0 for square pixels.
+    pub skew: f64,
+}
+
+impl Pinhole {
+    /// As `docam::camera::Intrinsics`.
+    #[must_use]
+    pub fn intrinsics(&self) -> Intrinsics {
+        Intrinsics {
+            fx: self.fx,
+            fy: self.fy,
+            skew: self.skew,
+            cx: self.cx,
+            cy: self.cy,
+        }
+    }
+}
+
+/// The camera's pose in the page's frame (Eq. 80–82): orientation R = Q_z(φ) Q_y(θ) Q_z(γ)
+/// (Eq. 107, [`EulerZyz`]), whose columns are the camera axes in page coordinates, and position t.
+/// θ is the tilt: the angle between the optical axis and the page's normal; φ its azimuth; γ the
+/// in-plane rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// φ (radians).
+    pub phi: f64,
+    /// θ, the tilt (radians).
+    pub theta: f64,
+    /// γ (radians).
+    pub gamma: f64,
+    /// The pinhole's position t in the page's frame (metres).
+    pub position_m: [f64; 3],
+}
+
+impl Pose {
+    /// R, the camera axes as columns in page coordinates.
+    #[must_use]
+    pub fn rotation(&self) -> Rotation3<f64> {
+        EulerZyz {
+            phi: self.phi,
+            theta: self.theta,
+            gamma: self.gamma,
+        }
+        .rotation()
+    }
+
+    /// The extrinsics (R, t).
+    #[must_use]
+    pub fn extrinsics(&self) -> Extrinsics {
+        Extrinsics::new(self.rotation(), Vector3::from(self.position_m))
+    }
+}
+
+/// Light, optics and sensor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Photometric {
+    /// The light's overall strength (a factor on linear reflectance; 1 maps white paper to white).
+    pub exposure: f64,
+    /// A linear illumination gradient on the desk: the light changes by this fraction from the
+    /// page's centre to its corners' distance along `gradient_angle`.
+    pub gradient: f64,
+    /// The direction in which the light grows, from the page's x axis (radians).
+    pub gradient_angle: f64,
+    /// Lens vignetting: the light falls by this fraction at the image corner farthest from the
+    /// principal point, quadratically in the distance.
+    pub vignette: f64,
+    /// The standard deviation of a Gaussian lens blur (pixels); 0 for none.
+    pub blur_sigma_px: f64,
+    /// The standard deviation of Gaussian sensor noise (8-bit code values); 0 for none.
+    pub noise_sigma: f64,
+    /// The seed of the sensor noise.
+    pub noise_seed: u64,
+    /// The JPEG quality the photo is meant to be saved at, for writers that can encode JPEG (the
+    /// hook for `docam::io`); `None` for a lossless photo. The ground truth's `file.format`
+    /// says what was written.
+    pub jpeg_quality: Option<u8>,
+}
+
+/// How finely the renderer samples each pixel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RenderOptions {
+    /// n for the n × n samples of pixels that see the page's edge or printed ink.
+    pub supersampling: u32,
+    /// n for the n × n samples of pixels that see only the desk.
+    pub background_samples: u32,
+    /// Supersample every pixel (slow; for checking the adaptive sampling).
+    pub uniform: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self {
+            supersampling: 4,
+            background_samples: 2,
+            uniform: false,
+        }
+    }
+}
+
+/// Every parameter of one synthetic photo.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SceneSpec {
+    /// The seed the scene was drawn from.
+    pub seed: u64,
+    /// What the scene tests.
+    pub category: Category,
+    /// The displayed image width (pixels).
+    pub width: u32,
+    /// The displayed image height (pixels).
+    pub height: u32,
+    /// K in the displayed image.
+    pub camera: Pinhole,
+    /// The camera's pose in the page's frame.
+    pub pose: Pose,
+    /// The page and its print.
+    pub page: Page,
+    /// The desk.
+    pub background: Background,
+    /// The colour seen beyond the desk's horizon (sRGB), where a ray misses the desk plane.
+    pub horizon: Rgb8,
+    /// Light, optics and sensor.
+    pub photometric: Photometric,
+    /// The EXIF the photo would carry.
+    pub exif: Exif,
+    /// Sampling of the renderer.
+    pub render: RenderOptions,
+}
+
+/// The ranges scenes are drawn from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GenerateOptions {
+    /// A fixed stored image size (width, height, pixels, landscape as a sensor stores it); `None`
+    /// draws one of 1600×1200, 2048×1536, 2592×1944, 3264×2448, 4000×3000.
+    pub size: Option<(u32, u32)>,
+    /// A fixed page kind; `None` lets the category choose.
+    pub page: Option<PageKind>,
+    /// The largest tilt θ (degrees).
+    pub max_tilt_deg: f64,
+    /// The page's share of the image area: (least, most).
+    pub fill: (f64, f64),
+    /// The least distance from a page corner to the image border, as a fraction of the image's
+    /// short side.
+    pub corner_margin: f64,
+    /// Whether scenes may carry EXIF tags (orientation, 35 mm focal length).
+    pub exif: bool,
+    /// Whether to add sensor noise.
+    pub noise: bool,
+    /// Whether to add lens blur.
+    pub blur: bool,
+    /// Whether a JPEG quality is drawn (see [`Photometric::jpeg_quality`]).
+    pub jpeg: bool,
+}
+
+impl Default for GenerateOptions {
+    fn default() -> Self {
+        Self {
+            size: None,
+            page: None,
+            max_tilt_deg: 60.0,
+            fill: (0.15, 0.95),
+            corner_margin: 0.02,
+            exif: true,
+            noise: true,
+            blur: true,
+            jpeg: true,
+        }
+    }
+}
+
+const SIZES: [(u32, u32); 5] = [
+    (1600, 1200),
+    (2048, 1536),
+    (2592, 1944),
+    (3264, 2448),
+    (4000, 3000),
+];
+
+/// Pose draws before giving up on placing the page.
+const PLACEMENT_ATTEMPTS: usize = 400;
+
+impl SceneSpec {
+    /// The scene of `category` drawn from `seed` within `options`.
+    ///
+    /// Errors: [`SceneError::InvalidOptions`] for ranges that cannot be drawn from (a fill outside
+    /// (0, 1], a negative tilt, an image under 16 pixels a side); [`SceneError::NoPlacement`] when
+    /// no pose within the options fits the page in the image.
+    ///
+    /// ```
+    /// use docam_scenes::{Category, GenerateOptions, SceneSpec};
+    /// let options = GenerateOptions { size: Some((320, 240)), ..GenerateOptions::default() };
+    /// let a = SceneSpec::generate(Category::Clean, 7, &options)?;
+    /// assert_eq!(a, SceneSpec::generate(Category::Clean, 7, &options)?);
+    /// let truth = a.ground_truth()?;
+    /// assert!(truth.corners.iter().all(|c| c[0] > 0.0 && c[1] > 0.0));
+    /// # Ok::<(), docam_scenes::SceneError>(())
+    /// ```
+    pub fn generate(
+        category: Category,
+        seed: u64,
+        options: &GenerateOptions,
+    ) -> Result<SceneSpec, SceneError> {
+        check_options(options)?;
+        let mut draw = Draw::new(seed);
+
+        let kind = options.page.unwrap_or_else(|| page_kind(category, &mut draw));
+        let page = content::page(kind, &mut draw);
+        let background = contrasting_desk(&mut draw);
+        let horizon = Rgb8([38, 40, 44]);
+
+        let orientation = if options.exif && draw.chance(0.5) {
+            let o = [
+                Orientation::Normal,
+                Orientation::Normal,
+                Orientation::Rotate90Cw,
+                Orientation::Rotate90Cw,
+                Orientation::Rotate90Ccw,
+                Orientation::Rotate180,
+            ];
+            draw.pick(&o).copied()
+        } else {
+            None
+        };
+        let (sw, sh) = match options.size {
+            Some(s) => s,
+            None => draw.pick(&SIZES).copied().unwrap_or(SIZES[0]),
+        };
+        let (width, height) = if orientation.is_some_and(Orientation::swaps_axes) {
+            (sh, sw)
+        } else {
+            (sw, sh)
+        };
+        let long = f64::from(width.max(height));
+        let f = draw.uniform(0.7, 1.6) * long;
+        let camera = Pinhole {
+            fx: f,
+            fy: f,
+            cx: (f64::from(width) - 1.0) / 2.0 + draw.uniform(-0.015, 0.015) * f64::from(width),
+            cy: (f64::from(height) - 1.0) / 2.0 + draw.uniform(-0.015, 0.015) * f64::from(height),
+            skew: 0.0,
+        };
+        let focal_length_35mm = if options.exif && draw.chance(0.6) {
+            let f35 = focal_35mm(f, width, height).round();
+            (f35 >= 1.0 && f35 <= f64::from(u16::MAX)).then_some(f35 as u16)
+        } else {
+            None
+        };
+
+        let pose = place(&camera, width, height, kind, options, &mut draw)?;
+
+        let photometric = Photometric {
+            exposure: draw.uniform(0.85, 1.0),
+            gradient: draw.uniform(0.0, 0.25),
+            gradient_angle: draw.uniform(-PI, PI),
+            vignette: draw.uniform(0.0, 0.15),
+            blur_sigma_px: if options.blur {
+                draw.uniform(0.0, 0.8)
+            } else {
+                0.0
+            },
+            noise_sigma: if options.noise {
+                draw.uniform(0.5, 2.5)
+            } else {
+                0.0
+            },
+            noise_seed: draw.seed(),
+            jpeg_quality: if options.jpeg && draw.chance(0.7) {
+                Some(draw.int(75, 95) as u8)
+            } else {
+                None
+            },
+        };
+        Ok(SceneSpec {
+            seed,
+            category,
+            width,
+            height,
+            camera,
+            pose,
+            page,
+            background,
+            horizon,
+            photometric,
+            exif: Exif {
+                orientation,
+                focal_length_35mm,
+            },
+            render: RenderOptions::default(),
+        })
+    }
+
+    /// The camera (K and pose).
+    ///
+    /// Errors: [`SceneError::Camera`] for a K or pose `docam::camera` refuses (singular,
+    /// non-finite).
+    pub fn docam_camera(&self) -> Result<Camera, SceneError> {
+        Ok(Camera::new(
+            &self.camera.intrinsics(),
+            self.pose.extrinsics(),
+        )?)
+    }
+
+    /// G, the homography from the page's frame (metres) to pixels: G = K R^T Π̄ (Eq. 86–87) with
+    /// the page's plane Π through the origin with Q = I (Eq. 84).
+    ///
+    /// Errors: as [`SceneSpec::docam_camera`], and [`SceneError::Camera`] when the pinhole lies on
+    /// the page's plane.
+    pub fn homography(&self) -> Result<PlaneHomography, SceneError> {
+        Ok(self
+            .docam_camera()?
+            .plane_homography(&Rotation3::identity(), &Vector3::zeros())?)
+    }
+
+    /// The page's corners in the page's frame (metres): TL, TR, BR, BL as printed.
+    #[must_use]
+    pub fn page_corners_m(&self) -> [Vector2<f64>; 4] {
+        let (w, h) = self.page.kind.size_mm();
+        corners_m(w, h)
+    }
+}
+
+fn corners_m(width_mm: f64, height_mm: f64) -> [Vector2<f64>; 4] {
+    let (w, h) = (width_mm / 1000.0, height_mm / 1000.0);
+    [
+        Vector2::new(0.0, 0.0),
+        Vector2::new(w, 0.0),
+        Vector2::new(w, h),
+        Vector2::new(0.0, h),
+    ]
+}
+
+fn check_options(o: &GenerateOptions) -> Result<(), SceneError> {
+    let (lo, hi) = o.fill;
+    if !(lo > 0.0 && lo <= hi && hi <= 1.0) {
+        return Err(SceneError::InvalidOptions(
+            "fill must satisfy 0 < least <= most <= 1",
+        ));
+    }
+    if !(o.max_tilt_deg >= 0.0 && o.max_tilt_deg < 85.0) {
+        return Err(SceneError::InvalidOptions(
+            "max_tilt_deg must be in [0, 85)",
+        ));
+    }
+    if !(o.corner_margin >= 0.0 && o.corner_margin < 0.25) {
+        return Err(SceneError::InvalidOptions(
+            "corner_margin must be in [0, 0.25)",
+        ));
+    }
+    if let Some((w, h)) = o.size
+        && (w < 16 || h < 16)
+    {
+        return Err(SceneError::InvalidOptions(
+            "the image must be at least 16 pixels a side",
+        ));
+    }
+    if let Some(k) = o.page {
+        let (w, h) = k.size_mm();
+        if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
+            return Err(SceneError::InvalidPage("page size must be positive and finite"));
+        }
+    }
+    Ok(())
+}
+
+fn page_kind(category: Category, draw: &mut Draw) -> PageKind {
+    match category {
+        Category::Clean => {
+            let kinds = [
+                PageKind::A4,
+                PageKind::A4,
+                PageKind::A4,
+                PageKind::Letter,
+                PageKind::Letter,
+                PageKind::Legal,
+                PageKind::A5,
+                PageKind::A5,
+            ];
+            draw.pick(&kinds).copied().unwrap_or(PageKind::A4)
+        }
+        Category::Receipt => PageKind::Receipt {
+            width_mm: draw.uniform(76.0, 80.0),
+            length_mm: draw.uniform(200.0, 320.0),
+        },
+        Category::Card => PageKind::Card,
+    }
+}
+
+/// A dark desk that contrasts with paper: solid, wood-like or cloth.
+fn contrasting_desk(draw: &mut Draw) -> Background {
+    let dark = |draw: &mut Draw, lo: f64, hi: f64| {
+        let v = draw.uniform(lo, hi);
+        let tint = [draw.uniform(0.8, 1.2), draw.uniform(0.8, 1.2), draw.uniform(0.8, 1.2)];
+        Rgb8(tint.map(|t| (v * t).clamp(0.0, 255.0) as u8))
+    };
+    match draw.int(0, 2) {
+        0 => Background::Solid {
+            color: dark(draw, 25.0, 80.0),
+        },
+        1 => {
+            let base = draw.uniform(70.0, 115.0);
+            let light = Rgb8([base as u8, (base * 0.68) as u8, (base * 0.45) as u8]);
+            let d = draw.uniform(0.45, 0.65);
+            let dark = Rgb8([(base * d) as u8, (base * 0.68 * d) as u8, (base * 0.45 * d) as u8]);
+            Background::Wood {
+                light,
+                dark,
+                angle: draw.uniform(-PI, PI),
+                ring_mm: draw.uniform(3.0, 9.0),
+                warp: draw.uniform(0.5, 3.0),
+                seed: draw.seed(),
+            }
+        }
+        _ => Background::Cloth {
+            warp: dark(draw, 30.0, 85.0),
+            weft: dark(draw, 30.0, 85.0),
+            thread_mm: draw.uniform(0.6, 1.8),
+            angle: draw.uniform(-PI, PI),
+            seed: draw.seed(),
+        },
+    }
+}
+
+/// The image of the page's corners, or `None` when a corner is not in front of the camera.
+fn image_corners(
+    k: &Intrinsics,
+    r: &Rotation3<f64>,
+    t: &Vector3<f64>,
+    page: &[Vector2<f64>; 4],
+) -> Option<[Vector2<f64>; 4]> {
+    let camera = Camera::new(k, Extrinsics::new(*r, *t)).ok()?;
+    let mut out = [Vector2::zeros(); 4];
+    for (o, p) in out.iter_mut().zip(page) {
+        let p3 = Vector3::new(p.x, p.y, 0.0);
+        if camera.depth(&p3) <= 0.0 {
+            return None;
+        }
+        *o = camera.project(&p3)?;
+    }
+    Some(out)
+}
+
+/// The area of a simple polygon (shoelace formula, absolute value).
+pub(crate) fn polygon_area(p: &[Vector2<f64>]) -> f64 {
+    let n = p.len();
+    let twice: f64 = (0..n)
+        .map(|i| {
+            let (a, b) = (p[i], p[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum();
+    twice.abs() / 2.0
+}
+
+/// Draws a pose that shows the whole page within the margins at a drawn share of the image.
+///
+/// The tilt, azimuth and in-plane rotation are drawn, then a target share of the image; the camera
+/// is moved along its optical axis until the page's image has that area and across it until the
+/// image is where a drawn offset puts it within the free room. When the page does not fit, the
+/// target shrinks; when it falls below the least share, a new rotation is drawn.
+fn place(
+    pinhole: &Pinhole,
+    width: u32,
+    height: u32,
+    kind: PageKind,
+    options: &GenerateOptions,
+    draw: &mut Draw,
+) -> Result<Pose, SceneError> {
+    let k = pinhole.intrinsics();
+    let (wmm, hmm) = kind.size_mm();
+    let page = corners_m(wmm, hmm);
+    let centre = Vector3::new(wmm / 2000.0, hmm / 2000.0, 0.0);
+    let (wf, hf) = (f64::from(width), f64::from(height));
+    let image_area = wf * hf;
+    let margin = options.corner_margin * wf.min(hf);
+    let (lo, hi) = options.fill;
+    let f = pinhole.fx;
+
+    for _ in 0..PLACEMENT_ATTEMPTS {
+        let max_tilt = options.max_tilt_deg.to_radians();
+        let theta = draw.uniform(0.0, max_tilt);
+        let phi = draw.uniform(-PI, PI);
+        let gamma = draw.uniform(-PI, PI);
+        let r = EulerZyz { phi, theta, gamma }.rotation();
+        let axis = r * Vector3::z();
+        let mut target = draw.uniform(lo, hi);
+        let offset = (draw.uniform(-1.0, 1.0), draw.uniform(-1.0, 1.0));
+        while target >= lo {
+            // Start frontal-like: the page's area A images to f² A / d².
+            let mut d = f * (wmm * hmm * 1e-6 / (target * image_area)).sqrt();
+            let mut aim = centre;
+            let mut fits = None;
+            for _ in 0..12 {
+                let t = aim - d * axis;
+                let Some(c) = image_corners(&k, &r, &t, &page) else {
+                    d *= 1.5;
+                    continue;
+                };
+                let area = polygon_area(&c);
+                let (min_x, max_x, min_y, max_y) = bounds(&c);
+                let inside = min_x >= margin
+                    && min_y >= margin
+                    && max_x <= wf - 1.0 - margin
+                    && max_y <= hf - 1.0 - margin;
+                let share = area / image_area;
+                if inside && (lo..=hi).contains(&share) && (share / target - 1.0).abs() < 0.02 {
+                    fits = Some(t);
+                    break;
+                }
+                // Recentre: a shift of the camera by δ along its x axis moves the image of a point
+                // at depth z by −f δ / z.
+                let room_x = ((wf - 1.0 - 2.0 * margin) - (max_x - min_x)).max(0.0) / 2.0;
+                let room_y = ((hf - 1.0 - 2.0 * margin) - (max_y - min_y)).max(0.0) / 2.0;
+                let want_x = (wf - 1.0) / 2.0 + offset.0 * room_x;
+                let want_y = (hf - 1.0) / 2.0 + offset.1 * room_y;
+                let du = want_x - (min_x + max_x) / 2.0;
+                let dv = want_y - (min_y + max_y) / 2.0;
+                let z = (r.inverse() * (centre - t)).z;
+                let shift = r * Vector3::new(-du * z / f, -dv * z / f, 0.0);
+                let t = t + shift;
+                // The new aim is where the optical axis meets the desk.
+                let along = -t.z / axis.z;
+                aim = t + along * axis;
+                d = along * (share / target).sqrt();
+            }
+            if let Some(t) = fits {
+                return Ok(Pose {
+                    phi,
+                    theta,
+                    gamma,
+                    position_m: [t.x, t.y, t.z],
+                });
+            }
+            target *= 0.9;
+        }
+    }
+    Err(SceneError::NoPlacement {
+        attempts: PLACEMENT_ATTEMPTS,
+    })
+}
+
+fn bounds(c: &[Vector2<f64>; 4]) -> (f64, f64, f64, f64) {
+    c.iter().fold(
+        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+        |(a, b, e, g), p| (a.min(p.x), b.max(p.x), e.min(p.y), g.max(p.y)),
+    )
+}
+
+/// A 3×3 matrix as rows.
+pub(crate) fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]])
+}

@@ -1,0 +1,208 @@
+//! The ground truth of a scene, as saved beside its image: the page's corners in displayed pixels,
+//! K, the page's size and aspect, the pose both ways round (camera in the page's frame, page in the
+//! camera's frame with the paper's angles), G, the EXIF tags, the printed text, and the full
+//! [`SceneSpec`] that renders the image again.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+
+use docam::camera::EulerZyz;
+
+use crate::SceneError;
+use crate::exif::{Exif, FOCAL_35MM_RULE};
+use crate::page::TextLine;
+use crate::scene::{SceneSpec, polygon_area, rows};
+
+/// The version tag of the ground-truth format.
+pub const FORMAT: &str = "docam-scenes/1";
+
+/// The displayed image.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImageTruth {
+    /// Width (pixels, displayed).
+    pub width: u32,
+    /// Height (pixels, displayed).
+    pub height: u32,
+}
+
+/// The image file beside the ground truth.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FileTruth {
+    /// The file name, relative to the ground truth's folder.
+    pub name: String,
+    /// The encoding written: `png` (lossless).
+    pub format: String,
+    /// Whether the file's pixels are the displayed ones (true while EXIF is not written: the
+    /// orientation in `exif` is then what the photo would carry, not applied to the file).
+    pub displayed_pixels: bool,
+}
+
+/// The page.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PageTruth {
+    /// `a4`, `letter`, `legal`, `a5`, `receipt` or `card`.
+    pub kind: String,
+    /// Width as printed (mm).
+    pub width_mm: f64,
+    /// Height as printed (mm).
+    pub height_mm: f64,
+    /// height / width.
+    pub aspect: f64,
+}
+
+/// K in the displayed image (pixels).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CameraTruth {
+    /// Focal length along x (pixels).
+    pub fx: f64,
+    /// Focal length along y (pixels).
+    pub fy: f64,
+    /// Principal point x (pixels).
+    pub cx: f64,
+    /// Principal point y (pixels).
+    pub cy: f64,
+    /// Skew (pixels).
+    pub skew: f64,
+    /// K as rows (Eq. 146).
+    pub k: [[f64; 3]; 3],
+}
+
+/// The pose both ways round.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PoseTruth {
+    /// R as rows: the camera axes (columns) in the page's frame.
+    pub camera_rotation: [[f64; 3]; 3],
+    /// t: the pinhole in the page's frame (metres).
+    pub camera_position_m: [f64; 3],
+    /// Q = R^T as rows: the page's axes q_1, q_2, q_3 (columns) in the camera's frame, q_3 the
+    /// page's normal pointing away from the camera (Eq. 84).
+    pub plane_rotation: [[f64; 3]; 3],
+    /// s = −R^T t: the page's top-left corner in the camera's frame (metres).
+    pub plane_origin_m: [f64; 3],
+    /// The page's centre in the camera's frame (metres).
+    pub plane_centre_m: [f64; 3],
+    /// φ, θ, γ of Q = Q_z(φ) Q_y(θ) Q_z(γ) (Eq. 105–107, radians; θ ∈ [0, π], φ, γ ∈ (−π, π],
+    /// as `EulerZyz::from_rotation` gives them).
+    pub plane_euler_zyz: [f64; 3],
+    /// The tilt θ: the angle between the optical axis and the page's normal (degrees).
+    pub tilt_deg: f64,
+}
+
+/// The EXIF tags the photo would carry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ExifTruth {
+    /// The tags.
+    #[serde(flatten)]
+    pub tags: Exif,
+    /// The exact 35 mm-equivalent focal length (mm) behind `focal_length_35mm`.
+    pub focal_35mm_exact: f64,
+    /// How `focal_length_35mm` follows from the focal length in pixels.
+    pub focal_35mm_rule: String,
+}
+
+/// The ground truth of one scene.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GroundTruth {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The image file, once written ([`crate::write_scene`] fills it in).
+    pub file: Option<FileTruth>,
+    /// The displayed image.
+    pub image: ImageTruth,
+    /// The page's corners TL, TR, BR, BL (as printed) in displayed pixels, exact: μ = P_G\[ρ\]
+    /// (Eq. 85) of the corners ρ.
+    pub corners: [[f64; 2]; 4],
+    /// The page.
+    pub page: PageTruth,
+    /// K.
+    pub camera: CameraTruth,
+    /// The pose.
+    pub pose: PoseTruth,
+    /// G as rows: page frame (metres) → displayed pixels, G = K R^T Π̄ (Eq. 86–87), scaled so that
+    /// the third coordinate of G H\[ρ\] is the depth of ρ (metres).
+    pub homography: [[f64; 3]; 3],
+    /// The page's share of the image area.
+    pub page_fraction: f64,
+    /// EXIF.
+    pub exif: ExifTruth,
+    /// The printed text, in painting order.
+    pub text: Vec<TextLine>,
+    /// Every parameter of the scene.
+    pub scene: SceneSpec,
+}
+
+impl SceneSpec {
+    /// The exact ground truth of the scene.
+    ///
+    /// Errors: as [`SceneSpec::homography`]; [`SceneError::PageNotInView`] when a corner is not
+    /// in front of the camera (a hand-edited spec).
+    pub fn ground_truth(&self) -> Result<GroundTruth, SceneError> {
+        let g = self.homography()?;
+        let mut corners = [[0.0; 2]; 4];
+        let mut pts = [nalgebra::Vector2::zeros(); 4];
+        let camera = self.docam_camera()?;
+        for ((c, p), rho) in corners.iter_mut().zip(&mut pts).zip(self.page_corners_m()) {
+            if camera.depth(&Vector3::new(rho.x, rho.y, 0.0)) <= 0.0 {
+                return Err(SceneError::PageNotInView);
+            }
+            *p = g.project(&rho).ok_or(SceneError::PageNotInView)?;
+            *c = [p.x, p.y];
+        }
+        let (w, h) = self.page.kind.size_mm();
+        let r = self.pose.rotation();
+        let t = Vector3::from(self.pose.position_m);
+        let q = r.inverse();
+        let s = -(q * t);
+        let centre = q * (Vector3::new(w / 2000.0, h / 2000.0, 0.0) - t);
+        let e = EulerZyz::from_rotation(&q);
+        let k = self.camera.intrinsics().matrix();
+        let f35 = crate::exif::focal_35mm(self.camera.fx, self.width, self.height);
+        Ok(GroundTruth {
+            format: FORMAT.to_string(),
+            file: None,
+            image: ImageTruth {
+                width: self.width,
+                height: self.height,
+            },
+            corners,
+            page: PageTruth {
+                kind: self.page.kind.name().to_string(),
+                width_mm: w,
+                height_mm: h,
+                aspect: h / w,
+            },
+            camera: CameraTruth {
+                fx: self.camera.fx,
+                fy: self.camera.fy,
+                cx: self.camera.cx,
+                cy: self.camera.cy,
+                skew: self.camera.skew,
+                k: rows(&k),
+            },
+            pose: PoseTruth {
+                camera_rotation: rows(r.matrix()),
+                camera_position_m: self.pose.position_m,
+                plane_rotation: rows(q.matrix()),
+                plane_origin_m: [s.x, s.y, s.z],
+                plane_centre_m: [centre.x, centre.y, centre.z],
+                plane_euler_zyz: [e.phi, e.theta, e.gamma],
+                tilt_deg: self.pose.theta.to_degrees(),
+            },
+            homography: rows(g.matrix()),
+            page_fraction: polygon_area(&pts) / (f64::from(self.width) * f64::from(self.height)),
+            exif: ExifTruth {
+                tags: self.exif,
+                focal_35mm_exact: f35,
+                focal_35mm_rule: FOCAL_35MM_RULE.to_string(),
+            },
+            text: self.page.text_lines().cloned().collect(),
+            scene: self.clone(),
+        })
+    }
+}
+
+/// A 3×3 matrix from rows.
+#[must_use]
+pub fn matrix_from_rows(m: &[[f64; 3]; 3]) -> Matrix3<f64> {
+    Matrix3::from_fn(|i, j| m[i][j])
+}
