@@ -1,6 +1,6 @@
 //! Page detection on synthetic photos rendered here with exact corners: a light page (with
 //! lines of "text") seen by a pinhole camera over a darker textured desk, antialiased by
-//! supersampling, blurred, with noise.
+//! supersampling and blurred in linear light, encoded to sRGB, with noise.
 
 use docam::camera::EulerZyz;
 use docam::detect::{DetectError, DetectOptions, PageDetection, convex_iou, detect_page};
@@ -19,6 +19,7 @@ struct Scene {
     height: u32,
     g: Matrix3<f64>,
     half: (f64, f64),
+    /// sRGB colours (0–255) of the page and the desk.
     page: [f64; 3],
     desk: [f64; 3],
     /// Relative amplitude of the desk's value-noise texture.
@@ -132,6 +133,17 @@ impl ValueNoise {
         let bottom = g(i, j + 1) + (g(i + 1, j + 1) - g(i, j + 1)) * fx;
         top + (bottom - top) * fy
     }
+}
+
+/// sRGB decoding and encoding (IEC 61966-2-1), values 0–255.
+fn to_linear(v: f64) -> f64 {
+    let c = v / 255.0;
+    255.0 * if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+}
+
+fn to_srgb(v: f64) -> f64 {
+    let c = (v / 255.0).clamp(0.0, 1.0);
+    255.0 * if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
 }
 
 fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
@@ -248,14 +260,14 @@ fn render(s: &Scene) -> Image {
                 page = page.map(|c| c * shade * ink);
             }
             for c in 0..3 {
-                img[(y * w + x) * 3 + c] = cover * page[c] + (1.0 - cover) * desk[c];
+                img[(y * w + x) * 3 + c] = cover * to_linear(page[c]) + (1.0 - cover) * to_linear(desk[c]);
             }
         }
     }
     blur(&mut img, w, h, 3, s.blur);
     let rgb: Vec<u8> = img
         .iter()
-        .map(|v| (v + s.noise * gaussian(&mut rng)).round().clamp(0.0, 255.0) as u8)
+        .map(|&v| (to_srgb(v) + s.noise * gaussian(&mut rng)).round().clamp(0.0, 255.0) as u8)
         .collect();
     let data = match s.format {
         PixelFormat::Rgb => rgb,

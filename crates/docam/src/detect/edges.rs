@@ -3,14 +3,15 @@
 
 use super::kernels::Gradient;
 
-/// An edge pixel of the working image: its position and the unit normal of the edge there (the
-/// gradient direction, up to sign).
+/// An edge pixel of the working image: its position, the unit normal of the edge there (the
+/// gradient direction, up to sign) and the gradient magnitude (grey levels per pixel).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct EdgePoint {
     pub x: f32,
     pub y: f32,
     pub nx: f32,
     pub ny: f32,
+    pub mag: f32,
 }
 
 /// tan 22.5°: the bound between the horizontal, diagonal and vertical gradient sectors.
@@ -63,6 +64,7 @@ pub(crate) fn edge_points(g: &Gradient, low: f32, high: f32) -> Vec<EdgePoint> {
                 y: y as f32,
                 nx: g.gx[i] / m,
                 ny: g.gy[i] / m,
+                mag: m,
             });
             // Candidates are interior pixels, so every neighbour index is in range.
             for j in [i - w - 1, i - w, i - w + 1, i - 1, i + 1, i + w - 1, i + w, i + w + 1] {
@@ -85,9 +87,9 @@ mod tests {
     fn a_blurred_step_gives_one_thin_line_of_edge_points() {
         let (w, h) = (40, 30);
         let step: Vec<f32> = (0..w * h).map(|i| if i % w < 20 { 50.0 } else { 150.0 }).collect();
-        let mut smooth = vec![0f32; w * h];
-        blur(&step, &mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
-        let g = gradient(&[&smooth], &[1.0], w, h);
+        let mut smooth = step.clone();
+        blur(&mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
+        let g = gradient(&[&smooth], w, h);
         let pts = edge_points(&g, 2.0, 5.0);
         assert_eq!(pts.len(), h - 2);
         assert!(pts.iter().all(|p| (p.x == 19.0 || p.x == 20.0) && (p.nx - 1.0).abs() < 1e-6));

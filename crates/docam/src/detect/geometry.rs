@@ -13,6 +13,7 @@ pub(crate) struct Line {
 
 impl Line {
     /// The line with normal angle `theta` (radians) at offset `c`.
+    #[cfg(test)]
     pub fn from_angle(theta: f64, c: f64) -> Self {
         Self {
             n: Vector2::new(theta.cos(), theta.sin()),

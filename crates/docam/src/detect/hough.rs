@@ -8,11 +8,11 @@ use nalgebra::Vector2;
 use super::edges::EdgePoint;
 use super::geometry::Line;
 
-/// Angular resolution of the accumulator: bins over [0, π).
-const THETA_BINS: usize = 360;
-/// Each point votes in the bins within this many of its own normal angle (±6°: wide enough for
+/// Angular resolution of the accumulator: bins over [0, π) (1°; the refit does the rest).
+const THETA_BINS: usize = 180;
+/// Each point votes in the bins within this many of its own normal angle (±4°: wide enough for
 /// the gradient directions along an aliased staircase edge).
-const VOTE_SPREAD: isize = 12;
+const VOTE_SPREAD: isize = 4;
 /// Refit: points within this distance of the line (working pixels)…
 const FIT_DISTANCE: f64 = 1.5;
 /// …whose normal is within this angle of the line's (cos 10°).
@@ -22,22 +22,30 @@ const FIT_COS: f64 = 0.984_807_7;
 const SAME_LINE_DISTANCE: f64 = 3.0;
 const SAME_LINE_COS: f64 = 0.999_391;
 
-/// A line found in the working image, with the number of edge points that support it.
+/// A line found in the working image, with the edge points that support it.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct FoundLine {
     /// The line in working-image pixels.
     pub line: Line,
-    /// Edge points within [`FIT_DISTANCE`] and aligned with it.
+    /// The number of edge points within [`FIT_DISTANCE`] and aligned with it.
     pub support: usize,
+    /// The sum of their gradient magnitudes (grey levels per pixel).
+    pub strength: f32,
 }
 
+/// At most this many accumulator peaks per line asked for are refitted.
+const PEAKS_PER_LINE: usize = 8;
+
 /// Up to `max_lines` distinct lines through the edge points of a `width × height` image, each
-/// supported by at least `min_votes` points, strongest first.
+/// supported by at least `min_votes` points, strongest (by the sum of their gradient
+/// magnitudes) first. Votes are weighted by the gradient magnitude, so a long high-contrast edge
+/// outweighs texture; accumulator cells below `min_strength` are not peaks.
 pub(crate) fn find_lines(
     points: &[EdgePoint],
     width: usize,
     height: usize,
     min_votes: f32,
+    min_strength: f32,
     max_lines: usize,
 ) -> Vec<FoundLine> {
     let cx = (width as f64 - 1.0) / 2.0;
@@ -60,17 +68,18 @@ pub(crate) fn find_lines(
         if a < 0.0 {
             a += std::f32::consts::PI;
         }
-        let centre = (a / dtheta as f32).round() as isize;
+        // a ≥ 0, so truncation after adding ½ rounds (without a libm call).
+        let centre = (a / dtheta as f32 + 0.5) as isize;
         for dt in -VOTE_SPREAD..=VOTE_SPREAD {
             let t = (centre + dt).rem_euclid(THETA_BINS as isize) as usize;
             let (c, s) = table[t];
+            // ρ + r > 0 for points in the image: truncation is the floor.
             let rho = x * c + y * s + r as f32;
-            let i0 = rho.floor();
-            let frac = rho - i0;
-            let i0 = i0 as usize;
+            let i0 = rho as usize;
+            let frac = rho - i0 as f32;
             if i0 + 1 < nrho {
-                acc[t * nrho + i0] += 1.0 - frac;
-                acc[t * nrho + i0 + 1] += frac;
+                acc[t * nrho + i0] += (1.0 - frac) * p.mag;
+                acc[t * nrho + i0 + 1] += frac * p.mag;
             }
         }
     }
@@ -79,7 +88,7 @@ pub(crate) fn find_lines(
     for t in 0..THETA_BINS {
         for i in 2..nrho - 2 {
             let v = acc[t * nrho + i];
-            if v < min_votes {
+            if v < min_strength {
                 continue;
             }
             let mut is_max = true;
@@ -112,23 +121,34 @@ pub(crate) fn find_lines(
         }
     }
     peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
+    peaks.truncate(PEAKS_PER_LINE * max_lines);
+    let mut at = vec![u32::MAX; width * height];
+    for (k, p) in points.iter().enumerate() {
+        // Edge points sit on pixel centres of the image.
+        at[p.y as usize * width + p.x as usize] = k as u32;
+    }
+    let index = PointIndex {
+        points,
+        at: &at,
+        width,
+        height,
+    };
     let centre = Vector2::new(cx, cy);
-    let diag = radius;
     let mut lines: Vec<FoundLine> = Vec::new();
-    let mut near: Vec<Vector2<f64>> = Vec::new();
+    let mut near = Vec::new();
     for &(_, t, i) in &peaks {
         if lines.len() >= max_lines {
             break;
         }
         let theta = t as f64 * dtheta;
         let rho = i as f64 - r as f64;
-        let coarse = Line::from_angle(theta, rho);
+        let n = Vector2::new(theta.cos(), theta.sin());
         // Back to image coordinates: n · (p − centre) = ρ.
         let coarse = Line {
-            n: coarse.n,
-            c: rho + coarse.n.dot(&centre),
+            n,
+            c: rho + n.dot(&centre),
         };
-        let Some(found) = refit(points, &coarse, &mut near) else {
+        let Some(found) = refit(&index, &coarse, &mut near) else {
             continue;
         };
         if (found.support as f32) < min_votes {
@@ -136,34 +156,90 @@ pub(crate) fn find_lines(
         }
         if lines
             .iter()
-            .any(|l| same_line(&l.line, &found.line, &centre, diag))
+            .any(|l| same_line(&l.line, &found.line, &centre, radius))
         {
             continue;
         }
         lines.push(found);
     }
-    lines.sort_by_key(|l| std::cmp::Reverse(l.support));
+    lines.sort_by(|a, b| b.strength.total_cmp(&a.strength));
     lines
 }
 
-/// Two refits of `line` to the aligned edge points near it.
-fn refit(points: &[EdgePoint], line: &Line, near: &mut Vec<Vector2<f64>>) -> Option<FoundLine> {
-    let mut line = *line;
-    let mut support = 0;
-    for _ in 0..2 {
-        near.clear();
-        for p in points {
-            let q = Vector2::new(f64::from(p.x), f64::from(p.y));
-            let cos = line.n.x * f64::from(p.nx) + line.n.y * f64::from(p.ny);
-            if line.distance(&q).abs() <= FIT_DISTANCE && cos.abs() >= FIT_COS {
-                near.push(q);
+/// Edge points and, per pixel, the index of the point on it (`u32::MAX` for none).
+struct PointIndex<'a> {
+    points: &'a [EdgePoint],
+    at: &'a [u32],
+    width: usize,
+    height: usize,
+}
+
+impl PointIndex<'_> {
+    /// The points within [`FIT_DISTANCE`] of `line` whose normal is within the angle of
+    /// [`FIT_COS`] of the line's, found by walking the pixels of the band column by column (a
+    /// line nearer horizontal) or row by row: each pixel is visited once.
+    fn near(&self, line: &Line, out: &mut Vec<usize>) {
+        out.clear();
+        let (nx, ny) = (line.n.x, line.n.y);
+        let horizontal = ny.abs() >= nx.abs();
+        let (along, across, a, b) = if horizontal {
+            (self.width, self.height, nx, ny)
+        } else {
+            (self.height, self.width, ny, nx)
+        };
+        // Pixels (u, v) with u along the walk: the line is a·u + b·v = c, |b| ≥ 1/√2.
+        let half = FIT_DISTANCE / b.abs();
+        let top = across as f64 - 1.0;
+        for u in 0..along {
+            let v = (line.c - a * u as f64) / b;
+            let (lo, hi) = ((v - half).max(0.0), (v + half).min(top));
+            if !(hi >= 0.0 && lo <= top) {
+                continue;
+            }
+            // Non-negative, so truncation is the floor; the distance test below trims the
+            // range's ends.
+            for v in lo as usize..=hi as usize {
+                let pixel = if horizontal {
+                    v * self.width + u
+                } else {
+                    u * self.width + v
+                };
+                let k = self.at[pixel];
+                if k == u32::MAX {
+                    continue;
+                }
+                let p = &self.points[k as usize];
+                let q = Vector2::new(f64::from(p.x), f64::from(p.y));
+                let cos = nx * f64::from(p.nx) + ny * f64::from(p.ny);
+                if line.distance(&q).abs() <= FIT_DISTANCE && cos.abs() >= FIT_COS {
+                    out.push(k as usize);
+                }
             }
         }
-        support = near.len();
-        let fit = Line::fit(near, &vec![1.0; near.len()])?;
-        line = if fit.n.dot(&line.n) < 0.0 { fit.flipped() } else { fit };
     }
-    Some(FoundLine { line, support })
+}
+
+/// Two refits of `line` to the aligned edge points near it.
+fn refit(index: &PointIndex<'_>, line: &Line, near: &mut Vec<usize>) -> Option<FoundLine> {
+    let mut line = *line;
+    let mut pts = Vec::new();
+    let mut found = None;
+    for _ in 0..2 {
+        index.near(&line, near);
+        pts.clear();
+        pts.extend(near.iter().map(|&k| {
+            let p = &index.points[k];
+            Vector2::new(f64::from(p.x), f64::from(p.y))
+        }));
+        let fit = Line::fit(&pts, &vec![1.0; pts.len()])?;
+        line = if fit.n.dot(&line.n) < 0.0 { fit.flipped() } else { fit };
+        found = Some(FoundLine {
+            line,
+            support: near.len(),
+            strength: near.iter().map(|&k| index.points[k].mag).sum(),
+        });
+    }
+    found
 }
 
 /// Whether two lines are nearly parallel and within [`SAME_LINE_DISTANCE`] of each other over
@@ -196,6 +272,7 @@ mod tests {
                     y: (from.1 + t * dy).round(),
                     nx: -dy / len,
                     ny: dx / len,
+                    mag: 10.0,
                 }
             })
             .collect()
@@ -207,7 +284,7 @@ mod tests {
         pts.extend(segment((180.0, 10.0), (180.0, 120.0), 111));
         pts.extend(segment((180.0, 120.0), (20.0, 120.0), 161));
         pts.extend(segment((20.0, 120.0), (20.0, 10.0), 111));
-        let lines = find_lines(&pts, 200, 130, 40.0, 10);
+        let lines = find_lines(&pts, 200, 130, 40.0, 400.0, 10);
         assert_eq!(lines.len(), 4);
         for (n, c) in [((0.0, 1.0), 10.0), ((1.0, 0.0), 180.0), ((0.0, 1.0), 120.0), ((1.0, 0.0), 20.0)] {
             let want = Line {
@@ -230,14 +307,15 @@ mod tests {
             .map(|k| {
                 let t = k as f32 - 75.0;
                 EdgePoint {
-                    x: 100.0 - ny * t + nx * 3.0,
-                    y: 80.0 + nx * t + ny * 3.0,
+                    x: (100.0 - ny * t + nx * 3.0).round(),
+                    y: (80.0 + nx * t + ny * 3.0).round(),
                     nx,
                     ny,
+                    mag: 10.0,
                 }
             })
             .collect();
-        let lines = find_lines(&pts, 200, 160, 40.0, 10);
+        let lines = find_lines(&pts, 200, 160, 40.0, 400.0, 10);
         assert_eq!(lines.len(), 1);
         let l = lines[0].line;
         assert!(l.n.dot(&Vector2::new(f64::from(nx), f64::from(ny))).abs() > 0.9999);

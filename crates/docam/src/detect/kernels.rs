@@ -44,46 +44,61 @@ pub(crate) struct Planes {
 /// point (i·f + (f − 1)/2, j·f + (f − 1)/2). Input columns and rows beyond the last full block
 /// are dropped. Grey input gives one plane; RGB and RGBA give three (alpha is ignored).
 ///
-/// The caller guarantees a consistent view, `factor ≥ 1`, at least one output pixel, and
-/// factor² · 255 < 2³² (factor ≤ 4096).
+/// Rows are summed first, into 16-bit accumulators while f · 255 fits (f ≤ 257), then the
+/// blocks of each summed row. The caller guarantees a consistent view, `factor ≥ 1`, at least
+/// one output pixel, and factor² · 255 < 2³² (factor ≤ 4096).
 pub(crate) fn downscale(view: &View<'_>, factor: usize) -> Planes {
+    if factor <= 257 {
+        downscale_with::<u16>(view, factor)
+    } else {
+        downscale_with::<u32>(view, factor)
+    }
+}
+
+fn downscale_with<A>(view: &View<'_>, factor: usize) -> Planes
+where
+    A: Copy + Default + From<u8> + Into<u32> + std::ops::AddAssign,
+{
     let (w, h) = (view.width / factor, view.height / factor);
     let c = view.channels;
     let nplanes = if c >= 3 { 3 } else { 1 };
     let mut planes = vec![vec![0f32; w * h]; nplanes];
     let row_len = w * factor * c;
-    let mut acc = vec![0u32; row_len];
+    let mut acc = vec![A::default(); row_len];
     let scale = 1.0 / (factor * factor) as f32;
     for by in 0..h {
-        acc.fill(0);
+        acc.fill(A::default());
         for r in 0..factor {
             let start = (by * factor + r) * view.stride;
             let row = &view.data[start..start + row_len];
             for (a, &v) in acc.iter_mut().zip(row) {
-                *a += u32::from(v);
+                *a += A::from(v);
             }
         }
         let out = by * w;
         if nplanes == 1 {
             // Grey, or grey + alpha: the first byte of each pixel.
-            for (bx, block) in acc.chunks_exact(factor * c).enumerate() {
-                let s: u32 = block.iter().step_by(c).sum();
-                planes[0][out + bx] = s as f32 * scale;
+            for (o, block) in planes[0][out..out + w].iter_mut().zip(acc.chunks_exact(factor * c)) {
+                let s: u32 = block.iter().step_by(c).map(|&v| v.into()).sum();
+                *o = s as f32 * scale;
             }
         } else {
             let (p0, rest) = planes.split_at_mut(1);
             let (p1, p2) = rest.split_at_mut(1);
-            let (p0, p1, p2) = (&mut p0[0][out..out + w], &mut p1[0][out..out + w], &mut p2[0][out..out + w]);
-            for (bx, block) in acc.chunks_exact(factor * c).enumerate() {
+            let rows = p0[0][out..out + w]
+                .iter_mut()
+                .zip(&mut p1[0][out..out + w])
+                .zip(&mut p2[0][out..out + w]);
+            for (((o0, o1), o2), block) in rows.zip(acc.chunks_exact(factor * c)) {
                 let (mut r, mut g, mut b) = (0u32, 0u32, 0u32);
                 for px in block.chunks_exact(c) {
-                    r += px[0];
-                    g += px[1];
-                    b += px[2];
+                    r += px[0].into();
+                    g += px[1].into();
+                    b += px[2].into();
                 }
-                p0[bx] = r as f32 * scale;
-                p1[bx] = g as f32 * scale;
-                p2[bx] = b as f32 * scale;
+                *o0 = r as f32 * scale;
+                *o1 = g as f32 * scale;
+                *o2 = b as f32 * scale;
             }
         }
     }
@@ -109,11 +124,10 @@ pub(crate) fn gaussian_kernel(sigma: f32) -> Vec<f32> {
     k
 }
 
-/// Separable convolution of `src` (`width × height`) with the odd-length `kernel` in x and in
-/// y, borders replicated, into `dst`. `scratch` holds the horizontal pass.
+/// Separable convolution of `plane` (`width × height`) in place with the odd-length `kernel`
+/// in x and in y, borders replicated. `scratch` holds the horizontal pass.
 pub(crate) fn blur(
-    src: &[f32],
-    dst: &mut [f32],
+    plane: &mut [f32],
     scratch: &mut Vec<f32>,
     width: usize,
     height: usize,
@@ -123,7 +137,7 @@ pub(crate) fn blur(
     scratch.clear();
     scratch.resize(width * height, 0.0);
     let mut pad = vec![0f32; width + 2 * r];
-    for (row, out) in src.chunks_exact(width).zip(scratch.chunks_exact_mut(width)) {
+    for (row, out) in plane.chunks_exact(width).zip(scratch.chunks_exact_mut(width)) {
         let (first, last) = (row[0], row[width - 1]);
         pad[..r].fill(first);
         pad[r..r + width].copy_from_slice(row);
@@ -135,7 +149,7 @@ pub(crate) fn blur(
             }
         }
     }
-    for (y, out) in dst.chunks_exact_mut(width).enumerate().take(height) {
+    for (y, out) in plane.chunks_exact_mut(width).enumerate().take(height) {
         out.fill(0.0);
         for (i, &k) in kernel.iter().enumerate() {
             let sy = (y + i).saturating_sub(r).min(height - 1);
@@ -161,70 +175,80 @@ pub(crate) struct Gradient {
     pub mag: Vec<f32>,
 }
 
-/// The Scharr derivative of a plane at interior pixel `i` (row length `w`), normalized so a
-/// unit ramp gives 1: (3, 10, 3) smoothing across, central difference along, over 32.
-#[inline(always)]
-fn scharr(p: &[f32], i: usize, w: usize) -> (f32, f32) {
-    let (a00, a01, a02) = (p[i - w - 1], p[i - w], p[i - w + 1]);
-    let (a10, a12) = (p[i - 1], p[i + 1]);
-    let (a20, a21, a22) = (p[i + w - 1], p[i + w], p[i + w + 1]);
-    let gx = (3.0 * (a02 - a00) + 10.0 * (a12 - a10) + 3.0 * (a22 - a20)) / 32.0;
-    let gy = (3.0 * (a20 - a00) + 10.0 * (a21 - a01) + 3.0 * (a22 - a02)) / 32.0;
-    (gx, gy)
+/// The Scharr derivatives of the interior pixels of one row, from the rows above (`up`), at
+/// (`mid`) and below (`dn`), all of length m + 2, into `dx` and `dy` of length m: (3, 10, 3)
+/// smoothing across, central difference along, over 32, so a unit ramp gives 1.
+#[inline]
+fn scharr_row(up: &[f32], mid: &[f32], dn: &[f32], dx: &mut [f32], dy: &mut [f32]) {
+    let m = dx.len();
+    let (u0, u1, u2) = (&up[..m], &up[1..m + 1], &up[2..m + 2]);
+    let (m0, m2) = (&mid[..m], &mid[2..m + 2]);
+    let (d0, d1, d2) = (&dn[..m], &dn[1..m + 1], &dn[2..m + 2]);
+    let dy = &mut dy[..m];
+    const S: f32 = 1.0 / 32.0;
+    for i in 0..m {
+        dx[i] = (3.0 * (u2[i] - u0[i]) + 10.0 * (m2[i] - m0[i]) + 3.0 * (d2[i] - d0[i])) * S;
+        dy[i] = (3.0 * (d0[i] - u0[i]) + 10.0 * (d1[i] - u1[i]) + 3.0 * (d2[i] - u2[i])) * S;
+    }
 }
 
 /// The multi-channel gradient of Di Zenzo ("A note on the gradient of a multi-image", CVGIP
-/// 33, 1986): the structure tensor J = Σ_c w_c ∇I_c ∇I_cᵀ over the planes, its largest
+/// 33, 1986): the structure tensor J = Σ_c ∇I_c ∇I_cᵀ over the planes, its largest
 /// eigenvalue λ_max (magnitude √λ_max) and eigenvector (the orientation, defined up to sign; the
 /// sign is chosen to agree with the first plane's gradient). For one plane this is the ordinary
-/// Scharr gradient. All planes are `width × height` with width, height ≥ 3.
-pub(crate) fn gradient(planes: &[&[f32]], weights: &[f32], width: usize, height: usize) -> Gradient {
-    let n = width * height;
+/// Scharr gradient. All planes are `width × height` with width, height ≥ 3; the one-pixel
+/// border gets magnitude 0. Row by row, with row buffers allocated once.
+pub(crate) fn gradient(planes: &[&[f32]], width: usize, height: usize) -> Gradient {
+    let (w, n) = (width, width * height);
+    let m = w - 2;
     let mut gx = vec![0f32; n];
     let mut gy = vec![0f32; n];
     let mut mag = vec![0f32; n];
-    let w = width;
+    let mut dx = vec![0f32; m];
+    let mut dy = vec![0f32; m];
+    let (mut fx, mut fy) = (vec![0f32; m], vec![0f32; m]);
+    let (mut jxx, mut jxy, mut jyy) = (vec![0f32; m], vec![0f32; m], vec![0f32; m]);
     for y in 1..height - 1 {
-        for x in 1..width - 1 {
-            let i = y * w + x;
-            let (mut jxx, mut jxy, mut jyy) = (0f32, 0f32, 0f32);
-            let (mut fx, mut fy) = (0f32, 0f32);
-            for (c, (p, &wc)) in planes.iter().zip(weights).enumerate() {
-                let (dx, dy) = scharr(p, i, w);
-                if c == 0 {
-                    (fx, fy) = (dx, dy);
-                }
-                jxx += wc * dx * dx;
-                jxy += wc * dx * dy;
-                jyy += wc * dy * dy;
+        let out = y * w + 1..y * w + 1 + m;
+        let (ox, oy, om) = (&mut gx[out.clone()], &mut gy[out.clone()], &mut mag[out]);
+        let (a, b, c) = ((y - 1) * w, y * w, (y + 1) * w);
+        if let [p] = planes {
+            scharr_row(&p[a..a + w], &p[b..b + w], &p[c..c + w], ox, oy);
+            for ((m, &x), &y) in om.iter_mut().zip(ox.iter()).zip(oy.iter()) {
+                *m = (x * x + y * y).sqrt();
             }
-            if planes.len() == 1 {
-                gx[i] = fx;
-                gy[i] = fy;
-                mag[i] = (jxx + jyy).sqrt();
-                continue;
+            continue;
+        }
+        jxx.fill(0.0);
+        jxy.fill(0.0);
+        jyy.fill(0.0);
+        for (k, p) in planes.iter().enumerate() {
+            scharr_row(&p[a..a + w], &p[b..b + w], &p[c..c + w], &mut dx, &mut dy);
+            if k == 0 {
+                fx.copy_from_slice(&dx);
+                fy.copy_from_slice(&dy);
             }
-            let half = 0.5 * (jxx - jyy);
-            let lambda = 0.5 * (jxx + jyy) + (half * half + jxy * jxy).sqrt();
-            // Eigenvector (λ − J_yy, J_xy) or (J_xy, λ − J_xx), whichever is better conditioned.
-            let (ax, ay) = (lambda - jyy, jxy);
-            let (bx, by) = (jxy, lambda - jxx);
-            let (mut vx, mut vy) = if ax * ax + ay * ay >= bx * bx + by * by {
-                (ax, ay)
-            } else {
-                (bx, by)
-            };
+            for i in 0..m {
+                jxx[i] += dx[i] * dx[i];
+                jxy[i] += dx[i] * dy[i];
+                jyy[i] += dy[i] * dy[i];
+            }
+        }
+        for i in 0..m {
+            let (sxx, sxy, syy) = (jxx[i], jxy[i], jyy[i]);
+            let half = 0.5 * (sxx - syy);
+            let disc = (half * half + sxy * sxy).sqrt();
+            let lambda = 0.5 * (sxx + syy) + disc;
+            // Eigenvector (λ − J_yy, J_xy) when J_xx ≥ J_yy, else (J_xy, λ − J_xx): the
+            // better conditioned of the two.
+            let (vx, vy) = if sxx >= syy { (lambda - syy, sxy) } else { (sxy, lambda - sxx) };
             let norm = (vx * vx + vy * vy).sqrt();
-            let m = lambda.max(0.0).sqrt();
-            if norm > 0.0 && m > 0.0 {
-                if vx * fx + vy * fy < 0.0 {
-                    vx = -vx;
-                    vy = -vy;
-                }
-                gx[i] = vx / norm * m;
-                gy[i] = vy / norm * m;
-                mag[i] = m;
-            }
+            let mg = lambda.max(0.0).sqrt();
+            let sign = if vx * fx[i] + vy * fy[i] < 0.0 { -1.0 } else { 1.0 };
+            let scale = if norm > 0.0 { sign * mg / norm } else { 0.0 };
+            ox[i] = vx * scale;
+            oy[i] = vy * scale;
+            om[i] = if norm > 0.0 { mg } else { 0.0 };
         }
     }
     Gradient {
@@ -239,6 +263,21 @@ pub(crate) fn gradient(planes: &[&[f32]], weights: &[f32], width: usize, height:
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn downscale_with_wide_accumulators_agrees_with_narrow_ones() {
+        let data: Vec<u8> = (0..7 * 5 * 4).map(|i| (i * 37 % 256) as u8).collect();
+        let view = View {
+            data: &data,
+            width: 7,
+            height: 5,
+            stride: 28,
+            channels: 4,
+        };
+        let (a, b) = (downscale_with::<u16>(&view, 2), downscale_with::<u32>(&view, 2));
+        assert_eq!(a.planes, b.planes);
+        assert_eq!((a.width, a.height), (3, 2));
+    }
 
     #[test]
     fn downscale_averages_blocks_and_drops_the_partial_ones() {
@@ -264,16 +303,16 @@ mod tests {
         let k = gaussian_kernel(1.3);
         assert!((k.iter().sum::<f32>() - 1.0).abs() < 1e-6);
         let (w, h) = (21, 17);
-        let mut img = vec![0f32; w * h];
-        img[8 * w + 10] = 100.0;
         let mut out = vec![0f32; w * h];
+        out[8 * w + 10] = 100.0;
         let mut scratch = Vec::new();
-        blur(&img, &mut out, &mut scratch, w, h, &k);
+        blur(&mut out, &mut scratch, w, h, &k);
         assert!((out.iter().sum::<f32>() - 100.0).abs() < 1e-3);
         assert!(out[8 * w + 10] > out[8 * w + 11] && out[8 * w + 11] > out[8 * w + 12]);
-        let flat = vec![7f32; w * h];
-        blur(&flat, &mut out, &mut scratch, w, h, &k);
-        assert!(out.iter().all(|v| (v - 7.0).abs() < 1e-4));
+        assert!((out[8 * w + 11] - out[8 * w + 9]).abs() < 1e-4);
+        let mut flat = vec![7f32; w * h];
+        blur(&mut flat, &mut scratch, w, h, &k);
+        assert!(flat.iter().all(|v| (v - 7.0).abs() < 1e-4));
     }
 
     #[test]
@@ -281,8 +320,8 @@ mod tests {
         let (w, h) = (8, 6);
         let ramp: Vec<f32> = (0..w * h).map(|i| 2.0 * (i % w) as f32 + 0.5 * (i / w) as f32).collect();
         let flat = vec![3f32; w * h];
-        let one = gradient(&[&ramp], &[1.0], w, h);
-        let three = gradient(&[&ramp, &flat, &flat], &[1.0, 1.0, 1.0], w, h);
+        let one = gradient(&[&ramp], w, h);
+        let three = gradient(&[&ramp, &flat, &flat], w, h);
         for g in [&one, &three] {
             let i = 3 * w + 4;
             assert!((g.gx[i] - 2.0).abs() < 1e-5 && (g.gy[i] - 0.5).abs() < 1e-5);

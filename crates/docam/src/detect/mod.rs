@@ -23,9 +23,9 @@
 //!    [`crate::rectify`], see [`Evidence::plausibility`]). The best is the one of highest
 //!    confidence × (area fraction)^¼ — between equally convincing outlines, the page is the
 //!    larger one (a table or a text block on a page also has four straight sides).
-//! 5. **Refinement** at full resolution: along each side, the strongest rise of the colour
-//!    projection that best separates the page from the background, located to a fraction of a
-//!    pixel in a band about the side; a robust (Tukey) total-least-squares line through those
+//! 5. **Refinement** at full resolution: along normals across each side, the strongest change
+//!    of colour (the length of the colour derivative, of the side's polarity), located to a
+//!    fraction of a pixel in a band about the side; a robust (Tukey) total-least-squares line through those
 //!    points, twice with a narrowing band; the corners where neighbouring lines meet.
 //!
 //! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
@@ -38,7 +38,7 @@
 //! [`Evidence`] for the definitions):
 //! `edge · contrast · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
-//! `contrast = c² / (c² + 10²)` for the consistent contrast c in grey levels (0 for c ≤ 0),
+//! `contrast = min(1, c / 30)` for the contrast c of the outline's weakest part in grey levels,
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
 //! refinement).
 
@@ -63,7 +63,7 @@ use geometry::{Line, report_order};
 use hough::find_lines;
 use kernels::{View, blur, downscale, gaussian_kernel, gradient};
 use quad::{Candidate, QuadLimits, candidates, contrast, coverage};
-use refine::{Projection, refine};
+use refine::{Polarity, refine};
 
 /// The shorter side of the working copy must have at least this many pixels.
 pub const MIN_WORKING_SIDE: u32 = 32;
@@ -80,11 +80,15 @@ const MIN_LINE_VOTES: f32 = 15.0;
 const SUPPORT_COS: f32 = 0.939_692_6;
 /// Candidates kept after the cheap ranking (before contrast and plausibility).
 const TOP_CANDIDATES: usize = 64;
-/// Half-saturation contrast of [`Evidence::contrast`] in the confidence (grey levels).
-const CONTRAST_HALF: f64 = 10.0;
-/// A side's colour difference below this (grey levels) leaves its refinement on luma, polarity
-/// unknown.
-const MIN_PROJECTION_CONTRAST: f32 = 2.0;
+/// Contrast of [`Evidence::contrast`] from which an outline counts as fully contrasted
+/// (grey levels).
+const CONTRAST_FULL: f64 = 30.0;
+/// At most this many plausible candidates, those scoring at least [`VERIFY_RATIO`] times the
+/// best, are refined at full resolution before the choice.
+const VERIFIED: usize = 3;
+const VERIFY_RATIO: f64 = 0.5;
+/// A side's colour difference below this (grey levels) leaves its polarity unknown.
+const MIN_POLARITY_CONTRAST: f32 = 2.0;
 
 /// Parameters of [`detect_page`]. [`Default`] gives the values documented per field.
 #[derive(Debug, Clone, PartialEq)]
@@ -118,6 +122,10 @@ pub struct DetectOptions {
     /// Whether to refine the corners at full resolution (default `true`); without it they are
     /// the working copy's line intersections, scaled up.
     pub refine: bool,
+    /// Whether the pixel values are sRGB-encoded, as in JPEG and PNG photos (default `true`):
+    /// the refinement then locates edges in linear light, where a lens's blur is symmetric about
+    /// them. Set it to `false` for linear data.
+    pub srgb: bool,
 }
 
 impl Default for DetectOptions {
@@ -133,6 +141,7 @@ impl Default for DetectOptions {
             min_confidence: 0.25,
             intrinsics: None,
             refine: true,
+            srgb: true,
         }
     }
 }
@@ -179,10 +188,10 @@ pub struct Evidence {
     pub edge_support: [f64; 4],
     /// The fraction of the outline's length inside the frame (1 when all corners are in view).
     pub in_frame: f64,
-    /// The consistent contrast (grey levels, 0–255 per channel): with D_k the mean colour just
-    /// inside minus just outside side k (RGB, or grey), the smallest over the sides of D_k's
-    /// component along the mean of the D_k. Large when every side separates the same page from
-    /// the same background; negative when a side has the opposite polarity.
+    /// The contrast of the weakest part of the outline (grey levels, 0–255 per channel): each
+    /// side is cut into quarters, and for each quarter the mean over 4 points of the distance
+    /// (Euclidean over R, G, B, or grey) between the colours 3 working pixels inside and outside
+    /// the side; the smallest over the quarters in the frame.
     pub contrast: f64,
     /// Whether the coarse quadrilateral can be a rectangle seen by a pinhole camera, in [0, 1]:
     /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
@@ -269,6 +278,17 @@ struct Scored {
     partial: f64,
 }
 
+/// A candidate after refinement.
+struct Verified {
+    index: usize,
+    plausibility: f64,
+    confidence: f64,
+    /// confidence · (area fraction)^¼.
+    score: f64,
+    corners: [Vector2<f64>; 4],
+    inliers: [f64; 4],
+}
+
 fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectError> {
     let (w, h) = (view.width, view.height);
     let factor = w.max(h).div_ceil(o.working_size as usize).max(1);
@@ -291,21 +311,18 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     // Edge channels: Y, Cb, Cr (BT.601) for colour, the grey plane otherwise; blurred.
     let kernel = gaussian_kernel(o.blur_sigma);
     let mut scratch = Vec::new();
-    let channels = edge_channels(&planes.planes);
-    let blurred: Vec<Vec<f32>> = channels
-        .iter()
-        .map(|c| {
-            let mut out = vec![0f32; pw * ph];
-            blur(c, &mut out, &mut scratch, pw, ph, &kernel);
-            out
-        })
-        .collect();
-    let refs: Vec<&[f32]> = blurred.iter().map(Vec::as_slice).collect();
-    let grad = gradient(&refs, &[1.0; 3][..refs.len()], pw, ph);
+    let mut channels = edge_channels(&planes.planes);
+    for c in &mut channels {
+        blur(c, &mut scratch, pw, ph, &kernel);
+    }
+    drop(scratch);
+    let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
+    let grad = gradient(&refs, pw, ph);
 
     let points = edge_points(&grad, o.low_threshold, o.high_threshold);
     let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
-    let lines: Vec<Line> = find_lines(&points, pw, ph, min_votes, o.max_lines)
+    let min_strength = min_votes * o.low_threshold;
+    let lines: Vec<Line> = find_lines(&points, pw, ph, min_votes, min_strength, o.max_lines)
         .iter()
         .map(|f| f.line)
         .collect();
@@ -333,7 +350,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         .map(|candidate| {
             let contrast = contrast(&candidate, &planes);
             let partial = edge_term(&candidate.support)
-                * contrast_term(contrast.consistent)
+                * contrast_term(contrast.weakest)
                 * candidate.in_frame;
             Scored {
                 candidate,
@@ -345,46 +362,83 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     let bound = |s: &Scored| s.partial * area_weight(s.candidate.area_fraction);
     scored.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
 
-    // Plausibility ≤ 1, so candidates are visited by their bound and the search stops once
-    // no later one can beat the best.
+    // Plausibility ≤ 1, so candidates are visited by their bound and the search stops once the
+    // best VERIFIED scores found are above every later bound.
     let to_full = |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
-    let mut best: Option<(usize, f64, f64)> = None; // (index, score, plausibility)
+    let mut plausible: Vec<(usize, f64, f64)> = Vec::new(); // (index, score, plausibility)
     for (i, s) in scored.iter().enumerate() {
         let b = bound(s);
-        if best.is_some_and(|(_, score, _)| score >= b) || b <= 0.0 {
+        if b <= 0.0 || plausible.len() == VERIFIED && plausible[VERIFIED - 1].1 >= b {
             break;
         }
         let full = s.candidate.corners.map(|p| to_full(&p));
         let p = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
-        let score = b * p;
-        if p > 0.0 && best.is_none_or(|(_, bs, _)| score > bs) {
-            best = Some((i, score, p));
+        if p > 0.0 {
+            let score = b * p;
+            let at = plausible.partition_point(|e| e.1 >= score);
+            plausible.insert(at, (i, score, p));
+            plausible.truncate(VERIFIED);
         }
     }
     // Every candidate has confidence 0: no contrast, or no rectangle a camera could see.
-    let Some((index, _, plaus)) = best else {
+    let Some(&(_, top_score, _)) = plausible.first() else {
         return Err(DetectError::NoPageFound {
             best_confidence: Some(0.0),
         });
     };
-    let chosen = &scored[index];
-    let cand = &chosen.candidate;
-    let coarse_full = cand.corners.map(|p| to_full(&p));
-
-    let (corners, inliers) = if o.refine {
-        let projections = [0, 1, 2, 3].map(|k| projection(&chosen.contrast.difference[k], planes.planes.len()));
-        let r = refine(view, &coarse_full, &projections, factor);
-        (r.corners, r.inliers)
-    } else {
-        (coarse_full, [1.0; 4])
+    // The leading candidates are refined at full resolution, and the refinement's inliers
+    // decide between them (an outline that follows the desk's texture along part of a side
+    // loses them there).
+    let mut best: Option<Verified> = None;
+    for &(index, _, plaus) in plausible.iter().filter(|e| e.1 >= VERIFY_RATIO * top_score) {
+        let chosen = &scored[index];
+        let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
+        let (corners, inliers) = if o.refine {
+            let polarities = [0, 1, 2, 3]
+                .map(|k| polarity(&chosen.contrast.difference[k], planes.planes.len()));
+            let r = refine(view, &coarse_full, &polarities, factor, o.srgb);
+            (r.corners, r.inliers)
+        } else {
+            (coarse_full, [1.0; 4])
+        };
+        let refined_term = inliers.iter().product::<f64>().powf(0.25);
+        let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
+        let score = confidence * area_weight(chosen.candidate.area_fraction);
+            if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
+            best = Some(Verified {
+                index,
+                plausibility: plaus,
+                confidence,
+                score,
+                corners,
+                inliers,
+            });
+        }
+        if !o.refine {
+            // Without refinement nothing new is learnt: the highest-scoring candidate it is.
+            break;
+        }
+    }
+    let Some(Verified {
+        index,
+        plausibility: plaus,
+        confidence,
+        corners,
+        inliers,
+        ..
+    }) = best
+    else {
+        return Err(DetectError::NoPageFound {
+            best_confidence: Some(0.0),
+        });
     };
-    let refined_term = inliers.iter().product::<f64>().powf(0.25);
-    let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
-    if confidence < o.min_confidence || !confidence.is_finite() {
+    if confidence < o.min_confidence {
         return Err(DetectError::NoPageFound {
             best_confidence: Some(confidence),
         });
     }
+    let chosen = &scored[index];
+    let cand = &chosen.candidate;
     let (corners, shift) = report_order(corners);
     let side = |a: [f64; 4]| [0, 1, 2, 3].map(|k| a[(k + shift) % 4]);
     Ok(PageDetection {
@@ -393,7 +447,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         evidence: Evidence {
             edge_support: side(cand.support),
             in_frame: cand.in_frame,
-            contrast: chosen.contrast.consistent,
+            contrast: chosen.contrast.weakest,
             plausibility: plaus,
             area_fraction: cand.area_fraction,
             refined_inliers: side(inliers),
@@ -424,9 +478,9 @@ fn edge_term(support: &[f64; 4]) -> f64 {
     support.iter().product::<f64>().max(0.0).sqrt()
 }
 
-/// c² / (c² + 10²) for c > 0, else 0.
+/// min(1, c / 30) for c > 0, else 0.
 fn contrast_term(c: f64) -> f64 {
-    if c > 0.0 { c * c / (c * c + CONTRAST_HALF * CONTRAST_HALF) } else { 0.0 }
+    (c / CONTRAST_FULL).clamp(0.0, 1.0)
 }
 
 /// The ranking's preference for larger outlines: (area fraction)^¼.
@@ -434,25 +488,20 @@ fn area_weight(area_fraction: f64) -> f64 {
     area_fraction.max(0.0).powf(0.25)
 }
 
-/// The channel weights for refining a side whose inside − outside colour difference is `d`:
-/// d / |d| (the value then rises inward), or luma with unknown polarity when |d| is tiny.
-fn projection(d: &[f32; 3], nplanes: usize) -> Projection {
+/// The polarity for refining a side whose inside − outside colour difference is `d`: d / |d|,
+/// or unknown when |d| is tiny.
+fn polarity(d: &[f32; 3], nplanes: usize) -> Polarity {
     let d = if nplanes == 1 { [d[0], 0.0, 0.0] } else { *d };
     let norm = d.iter().map(|v| v * v).sum::<f32>().sqrt();
-    if norm >= MIN_PROJECTION_CONTRAST {
-        Projection {
-            weights: d.map(|v| v / norm),
-            signed: true,
-        }
-    } else if nplanes == 1 {
-        Projection {
-            weights: [1.0, 0.0, 0.0],
-            signed: false,
+    if norm >= MIN_POLARITY_CONTRAST {
+        Polarity {
+            direction: d.map(|v| v / norm),
+            known: true,
         }
     } else {
-        Projection {
-            weights: [0.299, 0.587, 0.114],
-            signed: false,
+        Polarity {
+            direction: [0.0; 3],
+            known: false,
         }
     }
 }

@@ -63,7 +63,8 @@ pub(crate) fn coverage(line: &Line, g: &Gradient, threshold: f32, cos_tol: f32) 
 /// The index of the pixel nearest to (x, y), or `None` outside a `w × h` image.
 #[inline]
 fn pixel(x: f64, y: f64, w: usize, h: usize) -> Option<usize> {
-    let (fx, fy) = ((x + 0.5).floor(), (y + 0.5).floor());
+    let (fx, fy) = (x + 0.5, y + 0.5);
+    // Non-negative, so truncation is the floor.
     (fx >= 0.0 && fy >= 0.0 && fx < w as f64 && fy < h as f64).then(|| fy as usize * w + fx as usize)
 }
 
@@ -125,8 +126,11 @@ pub(crate) struct Candidate {
     pub area_fraction: f64,
 }
 
-/// Every convex quadrilateral of four of `lines` (each unordered four tried in its three
-/// cyclic orders) that passes the geometric limits, with its edge support.
+/// Every convex quadrilateral of four of `lines` that passes the geometric limits, with its
+/// edge support. Quadrilaterals are 4-cycles of lines in which consecutive lines meet at a
+/// valid corner (an angle whose sine is at least [`MIN_CORNER_SINE`], in or near the frame);
+/// the cycles are walked from their smallest line, so each is met once per direction and kept
+/// once, and a path is abandoned as soon as one of its sides lacks support.
 pub(crate) fn candidates(
     lines: &[Line],
     coverages: &[Coverage],
@@ -136,18 +140,48 @@ pub(crate) fn candidates(
 ) -> Vec<Candidate> {
     let n = lines.len();
     let (w, h) = (width as f64, height as f64);
+    // corner[i * n + j]: where lines i and j meet, when that can be a corner.
+    let mut corner: Vec<Option<Vector2<f64>>> = vec![None; n * n];
+    for i in 0..n {
+        for j in i + 1..n {
+            let (p, q) = (&lines[i], &lines[j]);
+            if p.n.perp(&q.n).abs() < MIN_CORNER_SINE {
+                continue;
+            }
+            if let Some(x) = p.meet(q).filter(|x| in_margin(x, w, h)) {
+                corner[i * n + j] = Some(x);
+                corner[j * n + i] = Some(x);
+            }
+        }
+    }
+    let adjacent: Vec<Vec<usize>> = (0..n)
+        .map(|i| (0..n).filter(|&j| corner[i * n + j].is_some()).collect())
+        .collect();
+    // The side on line `j` between its corners with lines `i` and `k`, when supported.
+    let side = |i: usize, j: usize, k: usize| -> Option<(f64, f64, f64)> {
+        let (a, b) = (corner[j * n + i]?, corner[j * n + k]?);
+        side_support(&lines[j], &coverages[j], &a, &b)
+    };
     let frame_area = w * h;
     let mut out = Vec::new();
     for a in 0..n {
-        for b in a + 1..n {
-            for c in b + 1..n {
-                for d in c + 1..n {
-                    for order in [[a, b, c, d], [a, b, d, c], [a, c, b, d]] {
-                        if let Some(cand) =
-                            candidate(order, lines, coverages, w, h, frame_area, limits)
-                        {
-                            out.push(cand);
-                        }
+        for &b in &adjacent[a] {
+            if b <= a {
+                continue;
+            }
+            for &c in &adjacent[b] {
+                if c <= a || c == b || side(a, b, c).is_none() {
+                    continue;
+                }
+                for &d in &adjacent[c] {
+                    // d > b: the reverse walk a, d, c, b finds the same quadrilateral.
+                    if d <= b || corner[d * n + a].is_none() {
+                        continue;
+                    }
+                    if let Some(cand) =
+                        candidate([a, b, c, d], lines, coverages, w, h, frame_area, limits)
+                    {
+                        out.push(cand);
                     }
                 }
             }
@@ -156,6 +190,33 @@ pub(crate) fn candidates(
     out
 }
 
+/// Whether a corner lies in the frame widened by [`FRAME_MARGIN`].
+fn in_margin(x: &Vector2<f64>, w: f64, h: f64) -> bool {
+    x.x >= -FRAME_MARGIN * w
+        && x.x <= (1.0 + FRAME_MARGIN) * w
+        && x.y >= -FRAME_MARGIN * h
+        && x.y <= (1.0 + FRAME_MARGIN) * h
+}
+
+/// The support of the side of `line` from corner `a` to corner `b`, its ends left out: (support,
+/// fraction in the frame, length), or `None` when the side fails [`MIN_SIDE_IN_FRAME`],
+/// [`MIN_SIDE_SAMPLES`] or [`MIN_SIDE_SUPPORT`].
+fn side_support(
+    line: &Line,
+    coverage: &Coverage,
+    a: &Vector2<f64>,
+    b: &Vector2<f64>,
+) -> Option<(f64, f64, f64)> {
+    let (ta, tb) = (line.abscissa(a), line.abscissa(b));
+    let len = (tb - ta).abs();
+    let skip = (END_SKIP * len).max(END_SKIP_PX);
+    let (ta, tb) = if ta < tb { (ta + skip, tb - skip) } else { (ta - skip, tb + skip) };
+    let (s, frac, inside) = coverage.support(ta, tb);
+    (frac >= MIN_SIDE_IN_FRAME && inside >= MIN_SIDE_SAMPLES && s >= MIN_SIDE_SUPPORT)
+        .then_some((s, frac, len))
+}
+
+/// The quadrilateral of the lines `order` (side k on line `order[k]`), if it passes the limits.
 fn candidate(
     order: [usize; 4],
     lines: &[Line],
@@ -174,11 +235,7 @@ fn candidate(
             return None;
         }
         let x = p.meet(q)?;
-        if x.x < -FRAME_MARGIN * w
-            || x.x > (1.0 + FRAME_MARGIN) * w
-            || x.y < -FRAME_MARGIN * h
-            || x.y > (1.0 + FRAME_MARGIN) * h
-        {
+        if !in_margin(&x, w, h) {
             return None;
         }
         corners[k] = x;
@@ -202,15 +259,8 @@ fn candidate(
     let mut support = [0.0; 4];
     let (mut inside_total, mut all_total) = (0.0, 0.0);
     for k in 0..4 {
-        let line = &l[k];
-        let (ta, tb) = (line.abscissa(&corners[k]), line.abscissa(&corners[(k + 1) % 4]));
-        let len = (tb - ta).abs();
-        let skip = (END_SKIP * len).max(END_SKIP_PX);
-        let (ta, tb) = if ta < tb { (ta + skip, tb - skip) } else { (ta - skip, tb + skip) };
-        let (s, frac, inside) = coverages[idx[k]].support(ta, tb);
-        if frac < MIN_SIDE_IN_FRAME || inside < MIN_SIDE_SAMPLES || s < MIN_SIDE_SUPPORT {
-            return None;
-        }
+        let (s, frac, len) =
+            side_support(&l[k], &coverages[idx[k]], &corners[k], &corners[(k + 1) % 4])?;
         support[k] = s;
         inside_total += frac * len;
         all_total += len;
@@ -224,63 +274,72 @@ fn candidate(
     })
 }
 
-/// Contrast across the sides: the mean colour just inside and just outside each side.
+/// Contrast across the sides, from colours sampled just inside and just outside each side.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Contrast {
     /// Per side, mean inside − mean outside (grey levels per channel; unused channels 0).
     pub difference: [[f32; 3]; 4],
-    /// The smallest, over the sides, component of the difference along the sides' mean
-    /// difference (grey levels): large when every side separates the same two colours, negative
-    /// when a side has the opposite polarity.
-    pub consistent: f64,
+    /// The smallest, over the sides and over the quarters of each side, of the mean distance
+    /// between the colours just inside and just outside (Euclidean over the channels, grey
+    /// levels). A page with a coloured band or a printed border keeps its contrast wherever it
+    /// differs from the desk; an outline that runs partly along a desk's texture loses it there.
+    pub weakest: f64,
 }
 
-/// Samples per side for the contrast, and their distance from the side (working pixels).
+/// Samples per side for the contrast (in [`CONTRAST_PARTS`] parts), and their distance from the
+/// side (working pixels).
 const CONTRAST_SAMPLES: usize = 16;
+const CONTRAST_PARTS: usize = 4;
 const CONTRAST_OFFSET: f64 = 3.0;
 
-/// The contrast of a candidate's sides on the (unblurred) working planes.
+/// The contrast of a candidate's sides on the (unblurred) working planes. A side without a
+/// sample pair inside the frame has contrast 0.
 pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut difference = [[0f32; 3]; 4];
+    let mut weakest = f64::INFINITY;
     for (k, diff) in difference.iter_mut().enumerate() {
         let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
         let mut normal = c.lines[k].n;
         if normal.dot(&(centroid - a)) < 0.0 {
             normal = -normal;
         }
-        let (mut sum_in, mut sum_out, mut count) = ([0f32; 3], [0f32; 3], 0u32);
+        let (mut sum, mut count) = ([0f32; 3], 0u32);
+        let (mut part_distance, mut part_count) = ([0f32; CONTRAST_PARTS], [0u32; CONTRAST_PARTS]);
         for j in 0..CONTRAST_SAMPLES {
             let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
             let p = a + (b - a) * t;
             let (pi, po) = (p + normal * CONTRAST_OFFSET, p - normal * CONTRAST_OFFSET);
             if let (Some(vi), Some(vo)) = (bilinear(planes, pi), bilinear(planes, po)) {
+                let mut d2 = 0f32;
                 for ch in 0..3 {
-                    sum_in[ch] += vi[ch];
-                    sum_out[ch] += vo[ch];
+                    let d = vi[ch] - vo[ch];
+                    sum[ch] += d;
+                    d2 += d * d;
                 }
+                let part = j * CONTRAST_PARTS / CONTRAST_SAMPLES;
+                part_distance[part] += d2.sqrt();
+                part_count[part] += 1;
                 count += 1;
             }
         }
         if count > 0 {
-            for (ch, dc) in diff.iter_mut().enumerate() {
-                *dc = (sum_in[ch] - sum_out[ch]) / count as f32;
+            for (dc, s) in diff.iter_mut().zip(sum) {
+                *dc = s / count as f32;
             }
         }
-    }
-    let mean: [f32; 3] = [0, 1, 2].map(|ch| difference.iter().map(|d| d[ch]).sum::<f32>() / 4.0);
-    let norm = mean.iter().map(|v| v * v).sum::<f32>().sqrt();
-    let consistent = if norm > 0.0 {
-        difference
+        // Parts entirely outside the frame do not count; a side with none in it has contrast 0.
+        let side = part_distance
             .iter()
-            .map(|d| d.iter().zip(&mean).map(|(a, b)| a * b).sum::<f32>() / norm)
-            .fold(f32::INFINITY, f32::min)
-    } else {
-        0.0
-    };
+            .zip(&part_count)
+            .filter(|(_, n)| **n > 0)
+            .map(|(d, n)| f64::from(d / *n as f32))
+            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))));
+        weakest = weakest.min(side.unwrap_or(0.0));
+    }
     Contrast {
         difference,
-        consistent: f64::from(consistent),
+        weakest,
     }
 }
 
@@ -290,8 +349,8 @@ fn bilinear(planes: &Planes, p: Vector2<f64>) -> Option<[f32; 3]> {
     if !(p.x >= 0.0 && p.y >= 0.0 && p.x <= (w - 1) as f64 && p.y <= (h - 1) as f64) {
         return None;
     }
-    let x0 = (p.x.floor() as usize).min(w.saturating_sub(2));
-    let y0 = (p.y.floor() as usize).min(h.saturating_sub(2));
+    let x0 = (p.x as usize).min(w.saturating_sub(2));
+    let y0 = (p.y as usize).min(h.saturating_sub(2));
     let (fx, fy) = ((p.x - x0 as f64) as f32, (p.y - y0 as f64) as f32);
     let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
     let mut out = [0f32; 3];

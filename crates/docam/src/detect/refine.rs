@@ -1,6 +1,8 @@
 //! Corner refinement at full resolution: for each side, edge positions to a fraction of a pixel
 //! along normals across the side, a robust straight-line fit, and the corners where neighbouring
-//! sides' lines meet.
+//! sides' lines meet. The edge strength along a normal is the length of the colour vector's
+//! derivative (Di Zenzo's gradient along a fixed direction), so a side that borders the desk
+//! with several colours (a coloured band, a printed frame) is found along all of them.
 
 use nalgebra::Vector2;
 
@@ -12,7 +14,9 @@ use super::kernels::View;
 const FINE_BAND: usize = 4;
 /// Profiles are averaged over this many pixels either side along the edge.
 const ALONG: i32 = 2;
-/// Samples per side at most, and their spacing at least (pixels).
+/// Samples per side at most in the first (wide) and the second (narrow) pass, and their
+/// spacing at least (pixels).
+const MAX_COARSE_SAMPLES: usize = 64;
 const MAX_SAMPLES: usize = 256;
 const MIN_SPACING: f64 = 2.0;
 /// The ends of each side left out: this fraction of its length plus the band.
@@ -22,16 +26,31 @@ const MIN_POINTS: usize = 8;
 /// A point counts as an inlier of the fitted line within this distance (pixels).
 const INLIER_DISTANCE: f64 = 1.0;
 /// Peaks weaker than this fraction of the side's median peak are dropped.
-const WEAK_PEAK: f32 = 0.25;
+const WEAK_PEAK: f32 = 0.05;
 
-/// How the colour channels are combined into the one value whose step marks a side.
+/// The sRGB decoding (IEC 61966-2-1) of each 8-bit value, scaled to 0–255: linear light.
+fn srgb_to_linear_table() -> [f32; 256] {
+    let mut t = [0f32; 256];
+    for (i, v) in t.iter_mut().enumerate() {
+        let c = i as f64 / 255.0;
+        let lin = if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+        *v = (255.0 * lin) as f32;
+    }
+    t
+}
+
+/// The identity table: values as stored.
+fn identity_table() -> [f32; 256] {
+    std::array::from_fn(|i| i as f32)
+}
+
+/// Which way the colour changes across a side, from outside to inside.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Projection {
-    /// Weights of the (up to three) channels.
-    pub weights: [f32; 3],
-    /// Whether the value rises from outside to inside (the weights are signed so); when false
-    /// the polarity is unknown and the derivative's magnitude is used.
-    pub signed: bool,
+pub(crate) struct Polarity {
+    /// Unit colour direction (channels; unused ones 0) of inside − outside.
+    pub direction: [f32; 3],
+    /// When false the direction is unknown and changes either way count.
+    pub known: bool,
 }
 
 /// The refined quadrilateral (full-resolution pixels, the input's corner order) and, per side,
@@ -44,13 +63,18 @@ pub(crate) struct Refined {
 }
 
 /// Refine a clockwise quadrilateral (full-resolution pixels) found at `factor` times smaller
-/// scale. Side k runs from corner k to corner k + 1.
+/// scale. Side k runs from corner k to corner k + 1. With `srgb`, the pixel values are decoded
+/// to linear light first: a lens blurs light, so the steepest point of a blurred step is at the
+/// edge in linear light, while in the sRGB-encoded values it lies towards the darker side (by
+/// a few tenths of the blur's width).
 pub(crate) fn refine(
     view: &View<'_>,
     corners: &[Vector2<f64>; 4],
-    projections: &[Projection; 4],
+    polarities: &[Polarity; 4],
     factor: usize,
+    srgb: bool,
 ) -> Refined {
+    let table = if srgb { srgb_to_linear_table() } else { identity_table() };
     let coarse_band = (1.5 * factor as f64 + 3.0).ceil() as usize;
     let mut lines: [Option<Line>; 4] = [None; 4];
     for k in 0..4 {
@@ -58,11 +82,11 @@ pub(crate) fn refine(
     }
     let mut current = *corners;
     let mut inliers = [0.0; 4];
-    for band in [coarse_band, FINE_BAND] {
+    for (band, max_samples) in [(coarse_band, MAX_COARSE_SAMPLES), (FINE_BAND, MAX_SAMPLES)] {
         let mut next = lines;
         for k in 0..4 {
             let (a, b) = (current[k], current[(k + 1) % 4]);
-            if let Some((line, frac)) = fit_side(view, &a, &b, &projections[k], band) {
+            if let Some((line, frac)) = fit_side(view, &table, &a, &b, &polarities[k], band, max_samples) {
                 next[k] = Some(line);
                 inliers[k] = frac;
             } else {
@@ -91,14 +115,16 @@ pub(crate) fn refine(
     }
 }
 
-/// The line of one side from edge points in a band of half-width `band` about a→b, and the
-/// inlier fraction; `None` when too few edge points are found.
+/// The line of one side from edge points (at most `max_samples`) in a band of half-width `band`
+/// about a→b, and the inlier fraction; `None` when too few edge points are found.
 fn fit_side(
     view: &View<'_>,
+    table: &[f32; 256],
     a: &Vector2<f64>,
     b: &Vector2<f64>,
-    projection: &Projection,
+    polarity: &Polarity,
     band: usize,
+    max_samples: usize,
 ) -> Option<(Line, f64)> {
     let len = (b - a).norm();
     if len.is_nan() || len <= 0.0 {
@@ -112,9 +138,10 @@ fn fit_side(
     if usable <= 0.0 {
         return None;
     }
-    let count = ((usable / MIN_SPACING).floor() as usize + 1).clamp(2, MAX_SAMPLES);
+    let count = ((usable / MIN_SPACING).floor() as usize + 1).clamp(2, max_samples);
     let r = band as i32;
-    let mut profile = vec![0f32; 2 * band + 1];
+    let mut profile = vec![[0f32; 3]; 2 * band + 1];
+    let mut strength = vec![0f32; 2 * band + 1];
     let mut points: Vec<Vector2<f64>> = Vec::with_capacity(count);
     let mut strengths: Vec<f32> = Vec::with_capacity(count);
     let mut positions_inside = 0usize;
@@ -124,11 +151,15 @@ fn fit_side(
         let mut complete = true;
         for (s, value) in (-r..=r).zip(profile.iter_mut()) {
             let q = p + inward * f64::from(s);
-            let mut sum = 0f32;
+            let mut sum = [0f32; 3];
             for u in -ALONG..=ALONG {
                 let e = q + along * f64::from(u);
-                match sample(view, &projection.weights, e.x, e.y) {
-                    Some(v) => sum += v,
+                match sample(view, table, e.x, e.y) {
+                    Some(v) => {
+                        for (a, b) in sum.iter_mut().zip(v) {
+                            *a += b;
+                        }
+                    }
                     None => complete = false,
                 }
             }
@@ -138,26 +169,30 @@ fn fit_side(
             continue;
         }
         positions_inside += 1;
-        // Central differences; the strongest rise (or change) of the value inward.
-        let mut best: Option<(usize, f32)> = None;
+        // Central differences of the colour; the strongest change (of the side's polarity).
+        strength[0] = 0.0;
+        strength[2 * band] = 0.0;
         for i in 1..2 * band {
-            let mut d = profile[i + 1] - profile[i - 1];
-            if !projection.signed {
-                d = d.abs();
-            }
-            if best.is_none_or(|(_, m)| d > m) {
-                best = Some((i, d));
+            let (hi, lo) = (&profile[i + 1], &profile[i - 1]);
+            let d = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]];
+            let along_polarity: f32 = d.iter().zip(&polarity.direction).map(|(a, b)| a * b).sum();
+            strength[i] = if polarity.known && along_polarity <= 0.0 {
+                0.0
+            } else {
+                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt()
+            };
+        }
+        let mut i = 1;
+        for k in 2..2 * band {
+            if strength[k] > strength[i] {
+                i = k;
             }
         }
-        let Some((i, peak)) = best else { continue };
+        let peak = strength[i];
         if peak.is_nan() || peak <= 0.0 || i < 2 || i > 2 * band - 2 {
             continue;
         }
-        let deriv = |k: usize| {
-            let d = profile[k + 1] - profile[k - 1];
-            if projection.signed { d } else { d.abs() }
-        };
-        let (dm, d0, dp) = (deriv(i - 1), peak, deriv(i + 1));
+        let (dm, d0, dp) = (strength[i - 1], peak, strength[i + 1]);
         // Vertex of the parabola through the logarithms (exact for a Gaussian peak), or
         // through the values when a neighbour is not positive.
         let offset = if dm > 0.0 && dp > 0.0 {
@@ -219,32 +254,39 @@ fn robust_fit(points: &[Vector2<f64>], weights: &mut [f64]) -> Option<Line> {
     Some(line)
 }
 
-/// The projection of the channels at (x, y) by bilinear interpolation; `None` outside
-/// [0, w − 1] × [0, h − 1].
+/// The channels at (x, y), each byte mapped through `table`, by bilinear interpolation (grey in
+/// the first, the others 0); `None` outside [0, w − 1] × [0, h − 1].
 #[inline]
-fn sample(view: &View<'_>, weights: &[f32; 3], x: f64, y: f64) -> Option<f32> {
+fn sample(view: &View<'_>, table: &[f32; 256], x: f64, y: f64) -> Option<[f32; 3]> {
     let (w, h) = (view.width, view.height);
     if !(x >= 0.0 && y >= 0.0 && x <= (w - 1) as f64 && y <= (h - 1) as f64) {
         return None;
     }
-    let x0 = (x.floor() as usize).min(w.saturating_sub(2));
-    let y0 = (y.floor() as usize).min(h.saturating_sub(2));
+    // Non-negative, so truncation is the floor.
+    let x0 = (x as usize).min(w.saturating_sub(2));
+    let y0 = (y as usize).min(h.saturating_sub(2));
     let (fx, fy) = ((x - x0 as f64) as f32, (y - y0 as f64) as f32);
     let c = view.channels;
     let x1 = (x0 + 1).min(w - 1);
     let y1 = (y0 + 1).min(h - 1);
-    let value = |xx: usize, yy: usize| -> f32 {
+    let value = |xx: usize, yy: usize| -> [f32; 3] {
         let i = yy * view.stride + xx * c;
         if c >= 3 {
-            weights[0] * f32::from(view.data[i])
-                + weights[1] * f32::from(view.data[i + 1])
-                + weights[2] * f32::from(view.data[i + 2])
+            [
+                table[usize::from(view.data[i])],
+                table[usize::from(view.data[i + 1])],
+                table[usize::from(view.data[i + 2])],
+            ]
         } else {
-            weights[0] * f32::from(view.data[i])
+            [table[usize::from(view.data[i])], 0.0, 0.0]
         }
     };
     let (v00, v01, v10, v11) = (value(x0, y0), value(x1, y0), value(x0, y1), value(x1, y1));
-    let top = v00 + (v01 - v00) * fx;
-    let bottom = v10 + (v11 - v10) * fx;
-    Some(top + (bottom - top) * fy)
+    let mut out = [0f32; 3];
+    for k in 0..3 {
+        let top = v00[k] + (v01[k] - v00[k]) * fx;
+        let bottom = v10[k] + (v11[k] - v10[k]) * fx;
+        out[k] = top + (bottom - top) * fy;
+    }
+    Some(out)
 }
