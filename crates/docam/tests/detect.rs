@@ -538,3 +538,79 @@ fn an_image_too_small_to_hold_a_page_is_an_error() {
         Err(DetectError::ImageTooSmall { width: 640, height: 20 })
     );
 }
+
+/// Detection on scenes of the project's generator (`docam-scenes`): per scene the Jaccard index
+/// in the image and in the page's frame (both quadrilaterals mapped back by the true
+/// homography, as in ICDAR 2015 SmartDoc), and the largest corner error; a failed detection
+/// counts as JI 0.
+fn scene_figures(category: docam_scenes::Category, seeds: std::ops::Range<u64>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    use docam_scenes::{GenerateOptions, SceneSpec};
+    let options = GenerateOptions {
+        size: Some((1024, 768)),
+        ..GenerateOptions::default()
+    };
+    let (mut image_ji, mut page_ji, mut errors) = (Vec::new(), Vec::new(), Vec::new());
+    for seed in seeds {
+        let spec = SceneSpec::generate(category, seed, &options).expect("scene");
+        let truth = spec.ground_truth().expect("truth");
+        let want = truth.corners.map(|[x, y]| V2::new(x, y));
+        let g = docam_scenes::matrix_from_rows(&truth.homography);
+        let ginv = g.try_inverse().expect("G is invertible");
+        let to_page = |q: &[V2; 4]| q.map(|p| project(&ginv, p));
+        match detect_page(&spec.render().expect("render"), &DetectOptions::default()) {
+            Ok(found) => {
+                image_ji.push(convex_iou(&found.corners, &want));
+                page_ji.push(convex_iou(&to_page(&found.corners), &to_page(&want)));
+                // Corners are matched to the nearest true corner: the truth is in the page's
+                // printed order, the detection in the photo's.
+                let worst = found
+                    .corners
+                    .iter()
+                    .map(|c| want.iter().map(|w| (c - w).norm()).fold(f64::INFINITY, f64::min))
+                    .fold(0.0, f64::max);
+                errors.push(worst);
+            }
+            Err(e) => {
+                println!("{} seed {seed}: {e}", category.name());
+                image_ji.push(0.0);
+                page_ji.push(0.0);
+            }
+        }
+    }
+    (image_ji, page_ji, errors)
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn clean_generated_scenes_have_a_mean_jaccard_index_of_at_least_0_98() {
+    let (image_ji, page_ji, errors) = scene_figures(docam_scenes::Category::Clean, 0..20);
+    let min = image_ji.iter().copied().fold(1.0, f64::min);
+    let max_error = errors.iter().copied().fold(0.0, f64::max);
+    println!(
+        "20 clean scenes (1024 × 768): mean JI {:.5} (min {min:.5}), SmartDoc JI in the page frame {:.5}; \
+         largest corner error per scene: mean {:.3} px, max {max_error:.3} px",
+        mean(&image_ji),
+        mean(&page_ji),
+        mean(&errors)
+    );
+    assert!(mean(&image_ji) >= 0.98, "mean JI {}", mean(&image_ji));
+    assert!(mean(&page_ji) >= 0.98, "mean page-frame JI {}", mean(&page_ji));
+}
+
+#[test]
+fn generated_receipts_and_cards_are_found() {
+    for category in [docam_scenes::Category::Receipt, docam_scenes::Category::Card] {
+        let (image_ji, page_ji, errors) = scene_figures(category, 100..106);
+        println!(
+            "6 {} scenes: mean JI {:.5}, page-frame JI {:.5}, max corner error {:.3} px",
+            category.name(),
+            mean(&image_ji),
+            mean(&page_ji),
+            errors.iter().copied().fold(0.0, f64::max)
+        );
+        assert!(mean(&image_ji) >= 0.98, "{}: mean JI {}", category.name(), mean(&image_ji));
+    }
+}

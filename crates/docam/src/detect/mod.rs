@@ -82,10 +82,14 @@ const SUPPORT_COS: f32 = 0.939_692_6;
 const TOP_CANDIDATES: usize = 64;
 /// Contrast of [`Evidence::contrast`] from which an outline counts as fully contrasted
 /// (grey levels).
-const CONTRAST_FULL: f64 = 30.0;
+const CONTRAST_FULL: f64 = 60.0;
+/// The contrast at which the ranking's contrast factor is ½ (grey levels).
+const RANK_CONTRAST_HALF: f64 = 20.0;
+/// Candidates whose corners are all this close to a better one's are dropped (working pixels).
+const SAME_OUTLINE_PX: f64 = 2.0;
 /// At most this many plausible candidates, those scoring at least [`VERIFY_RATIO`] times the
 /// best, are refined at full resolution before the choice.
-const VERIFIED: usize = 3;
+const VERIFIED: usize = 4;
 const VERIFY_RATIO: f64 = 0.5;
 /// A side's colour difference below this (grey levels) leaves its polarity unknown.
 const MIN_POLARITY_CONTRAST: f32 = 2.0;
@@ -274,8 +278,13 @@ pub fn detect_page(image: &Image, options: &DetectOptions) -> Result<PageDetecti
 struct Scored {
     candidate: Candidate,
     contrast: quad::Contrast,
-    /// edge · contrast · in_frame.
+    /// edge · contrast · in_frame: the confidence before plausibility and refinement.
     partial: f64,
+    /// edge · c / (c + 20) · in_frame · (area fraction)^¼: the order in which candidates are
+    /// considered for refinement. Its contrast factor keeps growing where the confidence's has
+    /// saturated, so an outline along the page's edge comes before one that follows a desk's
+    /// texture along part of a side.
+    rank: f64,
 }
 
 /// A candidate after refinement.
@@ -340,26 +349,35 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             best_confidence: None,
         });
     }
+    // The best by edge support alone, without near-duplicates (from near-duplicate lines).
     let cheap = |c: &Candidate| edge_term(&c.support) * c.in_frame * area_weight(c.area_fraction);
-    if cands.len() > TOP_CANDIDATES {
-        cands.select_nth_unstable_by(TOP_CANDIDATES - 1, |a, b| cheap(b).total_cmp(&cheap(a)));
-        cands.truncate(TOP_CANDIDATES);
+    cands.sort_by(|a, b| cheap(b).total_cmp(&cheap(a)));
+    let mut kept: Vec<Candidate> = Vec::with_capacity(TOP_CANDIDATES);
+    for c in cands {
+        if kept.len() == TOP_CANDIDATES {
+            break;
+        }
+        if !kept.iter().any(|k| same_outline(&k.corners, &c.corners)) {
+            kept.push(c);
+        }
     }
-    let mut scored: Vec<Scored> = cands
+    let mut scored: Vec<Scored> = kept
         .into_iter()
         .map(|candidate| {
             let contrast = contrast(&candidate, &planes);
-            let partial = edge_term(&candidate.support)
-                * contrast_term(contrast.weakest)
-                * candidate.in_frame;
+            let support = edge_term(&candidate.support) * candidate.in_frame;
             Scored {
+                partial: support * contrast_term(contrast.weakest),
+                rank: support
+                    * rank_contrast(contrast.weakest)
+                    * area_weight(candidate.area_fraction),
                 candidate,
                 contrast,
-                partial,
             }
         })
         .collect();
-    let bound = |s: &Scored| s.partial * area_weight(s.candidate.area_fraction);
+    // Plausibility ≤ 1, so `rank` bounds a candidate's ranking score rank · plausibility.
+    let bound = |s: &Scored| s.rank;
     scored.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
 
     // Plausibility ≤ 1, so candidates are visited by their bound and the search stops once the
@@ -404,7 +422,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         let refined_term = inliers.iter().product::<f64>().powf(0.25);
         let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
         let score = confidence * area_weight(chosen.candidate.area_fraction);
-            if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
+                if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
             best = Some(Verified {
                 index,
                 plausibility: plaus,
@@ -481,6 +499,18 @@ fn edge_term(support: &[f64; 4]) -> f64 {
 /// min(1, c / 30) for c > 0, else 0.
 fn contrast_term(c: f64) -> f64 {
     (c / CONTRAST_FULL).clamp(0.0, 1.0)
+}
+
+/// c / (c + 20) for c > 0, else 0: the contrast factor of [`Scored::rank`].
+fn rank_contrast(c: f64) -> f64 {
+    if c > 0.0 { c / (c + RANK_CONTRAST_HALF) } else { 0.0 }
+}
+
+/// Whether two outlines (working pixels) have every corner within [`SAME_OUTLINE_PX`] of one of
+/// the other's.
+fn same_outline(a: &[Vector2<f64>; 4], b: &[Vector2<f64>; 4]) -> bool {
+    a.iter()
+        .all(|p| b.iter().any(|q| (p - q).norm_squared() <= SAME_OUTLINE_PX * SAME_OUTLINE_PX))
 }
 
 /// The ranking's preference for larger outlines: (area fraction)^¼.
