@@ -614,3 +614,40 @@ fn generated_receipts_and_cards_are_found() {
         assert!(mean(&image_ji) >= 0.98, "{}: mean JI {}", category.name(), mean(&image_ji));
     }
 }
+
+#[test]
+fn edges_are_located_in_linear_light_so_a_blurred_page_keeps_its_size() {
+    let g = camera_page(800, 600, 900.0, (0.3, 0.4, 0.2), (0.0, 0.0, 3.0));
+    let scene = Scene {
+        page: [240.0, 240.0, 235.0],
+        desk: [40.0, 45.0, 50.0],
+        texture: 0.1,
+        text: false,
+        blur: 2.5,
+        seed: 21,
+        ..base_scene(g)
+    };
+    assert_in_view(&scene);
+    let want = scene.expected();
+    let area = |q: &[V2; 4]| (0..4).map(|k| q[k].perp(&q[(k + 1) % 4])).sum::<f64>() / 2.0;
+    let photo = render(&scene);
+    let linear = detect_page(&photo, &DetectOptions::default()).expect("page");
+    let encoded = detect_page(
+        &photo,
+        &DetectOptions {
+            srgb: false,
+            ..DetectOptions::default()
+        },
+    )
+    .expect("page");
+    let growth = |q: &[V2; 4]| area(q) / area(&want) - 1.0;
+    println!(
+        "area growth with sRGB decoding {:+.5}, without {:+.5}",
+        growth(&linear.corners),
+        growth(&encoded.corners)
+    );
+    assert!(corner_errors(&linear, &want).iter().all(|&e| e < 0.2));
+    assert!(growth(&linear.corners).abs() < 5e-4);
+    // In the encoded values the steepest point of a bright-on-dark edge lies outside the page.
+    assert!(growth(&encoded.corners) > 2e-3);
+}

@@ -3,44 +3,54 @@
 //!
 //! The method ([`detect_page`]):
 //! 1. **Working copy.** An area-average downscale by the smallest integer factor k that brings
-//!    the long side to at most [`DetectOptions::working_size`] pixels. RGB becomes luma and two
-//!    chroma planes (BT.601 Y, Cb, Cr), each blurred by a separable Gaussian of
-//!    [`DetectOptions::blur_sigma`].
+//!    the long side to at most [`DetectOptions::working_size`] pixels (k = 7 for 4000 × 3000).
+//!    RGB becomes luma and two chroma planes (BT.601 Y, Cb, Cr), each blurred by a separable
+//!    Gaussian of [`DetectOptions::blur_sigma`].
 //! 2. **Edges.** The Scharr gradient of the three planes combined by Di Zenzo's structure tensor
 //!    (so an edge between colours of equal luma still counts), non-maximum suppression across
 //!    the edge and hysteresis between [`DetectOptions::low_threshold`] and
 //!    [`DetectOptions::high_threshold`] (Canny).
-//! 3. **Lines.** A Hough transform in which every edge point votes only near its own normal
-//!    direction, its peaks refitted by total least squares to the edge points along them:
-//!    up to [`DetectOptions::max_lines`] lines.
-//! 4. **Quadrilaterals.** Every four of the lines, in each of their three cyclic orders, whose
-//!    consecutive intersections form a convex quadrilateral with corner angles above 17°,
-//!    corners at most 10% of the frame outside it (a corner slightly out of view is still found:
-//!    corners are line intersections) and an area between [`DetectOptions::min_area_fraction`]
-//!    and [`DetectOptions::max_area_fraction`] of the frame. Each is scored by its
-//!    [`Evidence`]: edge support along its sides, the part of its outline inside the frame, the
-//!    contrast across its sides, and whether it can be the image of a rectangle (asked of
-//!    [`crate::rectify`], see [`Evidence::plausibility`]). The best is the one of highest
-//!    confidence × (area fraction)^¼ — between equally convincing outlines, the page is the
-//!    larger one (a table or a text block on a page also has four straight sides).
-//! 5. **Refinement** at full resolution: along normals across each side, the strongest change
-//!    of colour (the length of the colour derivative, of the side's polarity), located to a
-//!    fraction of a pixel in a band about the side; a robust (Tukey) total-least-squares line through those
-//!    points, twice with a narrowing band; the corners where neighbouring lines meet.
+//! 3. **Lines.** A Hough transform in which every edge point votes, weighted by its gradient
+//!    magnitude, only within ±4° of its own normal direction; the peaks refitted by total least
+//!    squares to the aligned edge points within 1.5 px: up to [`DetectOptions::max_lines`]
+//!    distinct lines, strongest first.
+//! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
+//!    (an angle above 17°, at most 10% of the frame outside it — a corner slightly out of view is
+//!    still found, corners being line intersections), the corners form a convex quadrilateral
+//!    of [`DetectOptions::min_area_fraction`] to [`DetectOptions::max_area_fraction`] of the
+//!    frame, and every side has edge support (the cycles of the graph of lines that meet at a
+//!    corner are walked, and a path is dropped at its first unsupported side). Each candidate's
+//!    [`Evidence`] is measured: edge support along its sides, the part of its outline inside the
+//!    frame, the contrast across its sides, and whether it can be the image of a rectangle seen
+//!    by a pinhole camera (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
+//! 5. **Choice.** Candidates are ranked by edge support × c / (c + 20) × in-frame part ×
+//!    (area fraction)^¼ × plausibility (c the contrast; near-duplicates dropped), and the best
+//!    four (those within half of the first's rank) are refined at full resolution. The
+//!    answer is the refined candidate of highest confidence × (area fraction)^¼: between equally
+//!    convincing outlines the page is the larger one (a table, a text block or a coloured band
+//!    on a page also has four straight sides), while an outline that follows a desk's texture
+//!    along part of a side loses contrast and refinement inliers there.
+//! 6. **Refinement** at full resolution: along normals across each side, the strongest change
+//!    of colour (the length of the colour derivative, of the side's polarity, in linear light
+//!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
+//!    logarithms of three samples, in a band about the side; a robust (Tukey) total-least-squares
+//!    line through those points, twice with a narrowing band; the corners where neighbouring
+//!    lines meet.
 //!
 //! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
 //! (0, 0) the centre of the top-left pixel), ordered TL, TR, BR, BL as the page appears: the
-//! side nearest the top of the photo is the top side, and the corners run clockwise on the
-//! screen. When nothing is convincing the result is [`DetectError::NoPageFound`] — never the
-//! whole frame.
+//! side nearest the top of the photo (its midpoint highest) is the top side, and the corners run
+//! clockwise on the screen. When nothing is convincing the result is
+//! [`DetectError::NoPageFound`] — never the whole frame.
 //!
 //! The confidence is the product of factors in [0, 1], each nondecreasing in its evidence (see
 //! [`Evidence`] for the definitions):
 //! `edge · contrast · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
-//! `contrast = min(1, c / 30)` for the contrast c of the outline's weakest part in grey levels,
+//! `contrast = min(1, c / 60)` for the contrast c of the outline's weakest part in grey levels,
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
-//! refinement).
+//! refinement). A clean page on a contrasting desk scores above 0.95; below
+//! [`DetectOptions::min_confidence`] nothing is returned.
 
 mod edges;
 mod error;
@@ -110,7 +120,7 @@ pub struct DetectOptions {
     /// See [`DetectOptions::low_threshold`].
     pub high_threshold: f32,
     /// The number of strongest lines from which quadrilaterals are formed (default 30, 4 to
-    /// 60; the work grows as its fourth power).
+    /// 60; the work grows with the number of 4-cycles among them).
     pub max_lines: usize,
     /// The smallest and largest page area as a fraction of the frame (defaults 0.15 and 0.95;
     /// 0 ≤ min < max ≤ 1).
@@ -410,6 +420,11 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     let mut best: Option<Verified> = None;
     for &(index, _, plaus) in plausible.iter().filter(|e| e.1 >= VERIFY_RATIO * top_score) {
         let chosen = &scored[index];
+        // Refinement can only lower the confidence: skip what cannot beat the best.
+        let ceiling = chosen.partial * plaus * area_weight(chosen.candidate.area_fraction);
+        if best.as_ref().is_some_and(|b| b.score >= ceiling) {
+            continue;
+        }
         let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
         let (corners, inliers) = if o.refine {
             let polarities = [0, 1, 2, 3]

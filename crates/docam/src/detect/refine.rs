@@ -12,7 +12,9 @@ use super::kernels::View;
 /// Band half-widths (full-resolution pixels): the first pass searches ±(1.5 · factor + 3)
 /// about the coarse side, the second ±[`FINE_BAND`] about the first pass's line.
 const FINE_BAND: usize = 4;
-/// Profiles are averaged over this many pixels either side along the edge.
+/// Profiles are averaged over this many pixels either side along the edge, in the first
+/// (wide) and the second (narrow) pass.
+const COARSE_ALONG: i32 = 1;
 const ALONG: i32 = 2;
 /// Samples per side at most in the first (wide) and the second (narrow) pass, and their
 /// spacing at least (pixels).
@@ -82,11 +84,15 @@ pub(crate) fn refine(
     }
     let mut current = *corners;
     let mut inliers = [0.0; 4];
-    for (band, max_samples) in [(coarse_band, MAX_COARSE_SAMPLES), (FINE_BAND, MAX_SAMPLES)] {
+    let passes = [
+        (coarse_band, MAX_COARSE_SAMPLES, COARSE_ALONG),
+        (FINE_BAND, MAX_SAMPLES, ALONG),
+    ];
+    for (band, max_samples, along) in passes {
         let mut next = lines;
         for k in 0..4 {
             let (a, b) = (current[k], current[(k + 1) % 4]);
-            if let Some((line, frac)) = fit_side(view, &table, &a, &b, &polarities[k], band, max_samples) {
+            if let Some((line, frac)) = fit_side(view, &table, &a, &b, &polarities[k], band, max_samples, along) {
                 next[k] = Some(line);
                 inliers[k] = frac;
             } else {
@@ -115,8 +121,9 @@ pub(crate) fn refine(
     }
 }
 
-/// The line of one side from edge points (at most `max_samples`) in a band of half-width `band`
-/// about a→b, and the inlier fraction; `None` when too few edge points are found.
+/// The line of one side from edge points (at most `max_samples`, each from profiles averaged
+/// over ±`spread` pixels along the side) in a band of half-width `band` about a→b, and the
+/// inlier fraction; `None` when too few edge points are found.
 fn fit_side(
     view: &View<'_>,
     table: &[f32; 256],
@@ -125,6 +132,7 @@ fn fit_side(
     polarity: &Polarity,
     band: usize,
     max_samples: usize,
+    spread: i32,
 ) -> Option<(Line, f64)> {
     let len = (b - a).norm();
     if len.is_nan() || len <= 0.0 {
@@ -152,7 +160,7 @@ fn fit_side(
         for (s, value) in (-r..=r).zip(profile.iter_mut()) {
             let q = p + inward * f64::from(s);
             let mut sum = [0f32; 3];
-            for u in -ALONG..=ALONG {
+            for u in -spread..=spread {
                 let e = q + along * f64::from(u);
                 match sample(view, table, e.x, e.y) {
                     Some(v) => {
