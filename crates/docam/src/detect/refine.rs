@@ -85,14 +85,22 @@ pub(crate) fn refine(
     let mut current = *corners;
     let mut inliers = [0.0; 4];
     let passes = [
-        (coarse_band, MAX_COARSE_SAMPLES, COARSE_ALONG),
-        (FINE_BAND, MAX_SAMPLES, ALONG),
+        Pass {
+            band: coarse_band,
+            max_samples: MAX_COARSE_SAMPLES,
+            spread: COARSE_ALONG,
+        },
+        Pass {
+            band: FINE_BAND,
+            max_samples: MAX_SAMPLES,
+            spread: ALONG,
+        },
     ];
-    for (band, max_samples, along) in passes {
+    for pass in &passes {
         let mut next = lines;
         for k in 0..4 {
             let (a, b) = (current[k], current[(k + 1) % 4]);
-            if let Some((line, frac)) = fit_side(view, &table, &a, &b, &polarities[k], band, max_samples, along) {
+            if let Some((line, frac)) = fit_side(view, &table, &a, &b, &polarities[k], pass) {
                 next[k] = Some(line);
                 inliers[k] = frac;
             } else {
@@ -121,19 +129,31 @@ pub(crate) fn refine(
     }
 }
 
-/// The line of one side from edge points (at most `max_samples`, each from profiles averaged
-/// over ±`spread` pixels along the side) in a band of half-width `band` about a→b, and the
-/// inlier fraction; `None` when too few edge points are found.
+/// One pass of the refinement over a side.
+#[derive(Debug, Clone, Copy)]
+struct Pass {
+    /// Half-width of the band searched about the side (pixels).
+    band: usize,
+    /// Sample positions along the side, at most.
+    max_samples: usize,
+    /// Profiles are averaged over ±`spread` pixels along the side.
+    spread: i32,
+}
+
+/// The line of one side from edge points found by `pass` about a→b, and the inlier fraction; `None` when too few edge points are found.
 fn fit_side(
     view: &View<'_>,
     table: &[f32; 256],
     a: &Vector2<f64>,
     b: &Vector2<f64>,
     polarity: &Polarity,
-    band: usize,
-    max_samples: usize,
-    spread: i32,
+    pass: &Pass,
 ) -> Option<(Line, f64)> {
+    let Pass {
+        band,
+        max_samples,
+        spread,
+    } = *pass;
     let len = (b - a).norm();
     if len.is_nan() || len <= 0.0 {
         return None;
