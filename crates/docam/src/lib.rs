@@ -8,5 +8,6 @@
 pub mod camera;
 pub mod estimate;
 pub mod image;
+pub mod io;
 pub mod paper;
 pub mod warp;

@@ -1,0 +1,195 @@
+//! Image and document files: JPEG and PNG in, PNG, JPEG and PDF out.
+//!
+//! # Reading
+//! [`read_image`] (a file) and [`decode_image`] (bytes) tell the format from the signature, never
+//! from the file name ([`detect_format`]), check the pixel size declared in the header against
+//! [`ReadOptions::max_pixels`] **before** the image is allocated, decode into an
+//! [`Image`](crate::image::Image) (8-bit gray, RGB or RGBA; see below), read the EXIF block and
+//! apply its orientation ([`Orientation`]), so that every coordinate docam takes and gives is in
+//! the **displayed** image. The EXIF focal length is turned into pixels by the rule documented
+//! in [`exif`](ExifInfo) — FocalLengthIn35mmFilm by the diagonal, else FocalLength with the focal
+//! plane resolution — and returned in [`ExifInfo`].
+//!
+//! Layouts: JPEG gray and YCbCr/RGB (baseline and progressive) decode to gray and RGB; CMYK,
+//! arithmetic-coded, 12-bit and hierarchical JPEG are refused as unsupported. PNG gray, RGB and
+//! RGBA at any bit depth decode to gray, RGB and RGBA with 16-bit samples rounded to the nearest
+//! 8-bit value; palette images expand to RGB (RGBA with transparency), gray + alpha to RGBA.
+//!
+//! # Writing
+//! [`write_png`], [`write_jpeg`], [`PdfDocument::write`] and [`write_atomic`] never leave a partial
+//! file: they write a temporary file in the destination directory and rename it over the
+//! destination, so a failure leaves an existing output as it was.
+//!
+//! Crates: `jpeg-decoder` (decoding), `jpeg-encoder` (encoding, AVX2 at run time), `png`,
+//! `kamadak-exif` (the TIFF structure of EXIF), `pdf-writer`.
+
+mod atomic;
+mod error;
+mod exif;
+mod format;
+mod jpeg;
+mod orientation;
+mod pdf;
+mod png;
+
+use std::path::Path;
+
+pub use self::atomic::{write_atomic, write_atomic_with};
+pub use self::error::IoError;
+pub use self::exif::{ExifInfo, FULL_FRAME_DIAGONAL_MM, FocalSource};
+pub use self::format::{ImageFormat, detect_format};
+pub use self::jpeg::JpegOptions;
+pub use self::orientation::Orientation;
+pub use self::pdf::{MM_PER_INCH, PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
+pub use self::png::{PngCompression, PngOptions};
+
+use crate::image::Image;
+
+/// The default [`ReadOptions::max_pixels`]: 100 megapixels.
+pub const DEFAULT_MAX_PIXELS: u64 = 100_000_000;
+
+/// How [`read_image`] and [`decode_image`] read.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ReadOptions {
+    /// The largest width × height (pixels) accepted, checked from the header before the pixels
+    /// are allocated. Default [`DEFAULT_MAX_PIXELS`].
+    pub max_pixels: u64,
+    /// Whether to turn the pixels by the EXIF orientation (default `true`). With `false` the
+    /// stored pixels are returned and [`ExifInfo::orientation`] still says how to display them.
+    pub apply_orientation: bool,
+}
+
+impl Default for ReadOptions {
+    fn default() -> Self {
+        Self {
+            max_pixels: DEFAULT_MAX_PIXELS,
+            apply_orientation: true,
+        }
+    }
+}
+
+/// A decoded image with what its file says about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decoded {
+    /// The pixels: the displayed image, unless [`ReadOptions::apply_orientation`] was off.
+    pub image: Image,
+    /// The EXIF facts (orientation, focal length); the defaults when the file has no EXIF.
+    pub exif: ExifInfo,
+    /// The file's format.
+    pub format: ImageFormat,
+}
+
+/// Refuses a size above the pixel limit.
+pub(crate) fn check_pixel_limit(width: u32, height: u32, max_pixels: u64) -> Result<(), IoError> {
+    if u64::from(width) * u64::from(height) > max_pixels {
+        return Err(IoError::TooLarge {
+            width,
+            height,
+            max_pixels,
+        });
+    }
+    Ok(())
+}
+
+/// Decodes a JPEG or PNG file held in memory (see the module documentation).
+///
+/// ```
+/// use docam::image::{Image, PixelFormat};
+/// use docam::io::{decode_image, encode_png, ImageFormat, PngOptions, ReadOptions};
+/// let img = Image::from_fn(3, 2, PixelFormat::Rgb, |x, y, p| p[0] = (x + 3 * y) as u8)?;
+/// let png = encode_png(&img, &PngOptions::default())?;
+/// let decoded = decode_image(&png, &ReadOptions::default())?;
+/// assert_eq!(decoded.image, img);
+/// assert_eq!(decoded.format, ImageFormat::Png);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`IoError::NotAnImage`] and [`IoError::UnsupportedFormat`] from [`detect_format`];
+/// [`IoError::TooLarge`] above the pixel limit; [`IoError::Truncated`], [`IoError::Corrupt`]
+/// and [`IoError::UnsupportedFeature`] from the decoder.
+pub fn decode_image(bytes: &[u8], options: &ReadOptions) -> Result<Decoded, IoError> {
+    let format = detect_format(bytes)?;
+    let (stored, exif_block) = match format {
+        ImageFormat::Jpeg => jpeg::decode(bytes, options.max_pixels)?,
+        ImageFormat::Png => png::decode(bytes, options.max_pixels)?,
+    };
+    let exif = exif_block
+        .map(|tiff| ExifInfo::from_tiff(&tiff, stored.width(), stored.height()))
+        .unwrap_or_default();
+    let image = if options.apply_orientation {
+        exif.orientation.apply(stored)?
+    } else {
+        stored
+    };
+    Ok(Decoded {
+        image,
+        exif,
+        format,
+    })
+}
+
+/// Reads and decodes the JPEG or PNG file at `path` (see [`decode_image`]).
+///
+/// # Errors
+/// [`IoError::Read`] when the file cannot be read, else as [`decode_image`].
+pub fn read_image(path: impl AsRef<Path>, options: &ReadOptions) -> Result<Decoded, IoError> {
+    let path = path.as_ref();
+    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    decode_image(&bytes, options)
+}
+
+/// The PNG file of `image` (8 bits per sample, gray, RGB or RGBA as the image).
+///
+/// # Errors
+/// [`IoError::InvalidPageSize`] for a resolution that is not positive; [`IoError::Encode`] if
+/// the encoder fails.
+pub fn encode_png(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoError> {
+    png::encode(image, options)
+}
+
+/// The JPEG file of `image` at [`JpegOptions::quality`]. RGBA is written as RGB (JPEG has no
+/// alpha channel; the alpha is dropped).
+///
+/// ```
+/// use docam::image::{Image, PixelFormat};
+/// use docam::io::{decode_image, encode_jpeg, JpegOptions, ReadOptions};
+/// let gray = Image::filled(16, 16, PixelFormat::Gray, &[128])?;
+/// let jpeg = encode_jpeg(&gray, &JpegOptions { quality: 75, ..JpegOptions::default() })?;
+/// let back = decode_image(&jpeg, &ReadOptions::default())?.image;
+/// assert!(back.data().iter().all(|&v| v.abs_diff(128) <= 1));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`IoError::InvalidQuality`] outside 1–100; [`IoError::TooLargeForFormat`] for a side above
+/// 65 535 pixels; [`IoError::InvalidPageSize`] for a resolution outside 1–65 535 dpi;
+/// [`IoError::Encode`] for an EXIF block too large for one APP1 segment.
+pub fn encode_jpeg(image: &Image, options: &JpegOptions) -> Result<Vec<u8>, IoError> {
+    jpeg::encode(image, options)
+}
+
+/// Writes `image` as a PNG file at `path`, atomically.
+///
+/// # Errors
+/// As [`encode_png`] (nothing is written then), and [`IoError::Write`].
+pub fn write_png(path: impl AsRef<Path>, image: &Image, options: &PngOptions) -> Result<(), IoError> {
+    let bytes = encode_png(image, options)?;
+    write_atomic(path, &bytes)
+}
+
+/// Writes `image` as a JPEG file at `path`, atomically.
+///
+/// # Errors
+/// As [`encode_jpeg`] (nothing is written then), and [`IoError::Write`].
+pub fn write_jpeg(
+    path: impl AsRef<Path>,
+    image: &Image,
+    options: &JpegOptions,
+) -> Result<(), IoError> {
+    let bytes = encode_jpeg(image, options)?;
+    write_atomic(path, &bytes)
+}
