@@ -77,7 +77,9 @@ pub enum IoError {
         max_pixels: u64,
     },
     /// An image too large for the output format (a JPEG side is at most 65 535 pixels).
-    #[error("a {width}×{height} image cannot be written as {format}: at most {max_side} pixels a side")]
+    #[error(
+        "a {width}×{height} image cannot be written as {format}: at most {max_side} pixels a side"
+    )]
     TooLargeForFormat {
         /// The image width (pixels).
         width: u32,

@@ -176,7 +176,11 @@ pub fn encode_jpeg(image: &Image, options: &JpegOptions) -> Result<Vec<u8>, IoEr
 ///
 /// # Errors
 /// As [`encode_png`] (nothing is written then), and [`IoError::Write`].
-pub fn write_png(path: impl AsRef<Path>, image: &Image, options: &PngOptions) -> Result<(), IoError> {
+pub fn write_png(
+    path: impl AsRef<Path>,
+    image: &Image,
+    options: &PngOptions,
+) -> Result<(), IoError> {
     let bytes = encode_png(image, options)?;
     write_atomic(path, &bytes)
 }

@@ -293,8 +293,8 @@ mod tests {
 
     #[test]
     fn inverse_undoes_apply_and_the_point_maps_are_inverse() {
-        let img = Image::from_fn(4, 7, PixelFormat::Gray, |x, y, p| p[0] = (x * 10 + y) as u8)
-            .unwrap();
+        let img =
+            Image::from_fn(4, 7, PixelFormat::Gray, |x, y, p| p[0] = (x * 10 + y) as u8).unwrap();
         for o in ALL {
             let shown = o.apply(img.clone()).unwrap();
             assert_eq!(o.inverse().apply(shown).unwrap(), img, "{o:?}");

@@ -68,7 +68,9 @@ pub(crate) fn decode(bytes: &[u8], max_pixels: u64) -> Result<(Image, Option<Vec
     if decoded_len != samples * if sixteen { 2 } else { 1 } {
         return Err(IoError::UnsupportedFeature {
             format: PNG,
-            feature: format!("an expanded layout of {decoded_len} bytes for {width}×{height} pixels"),
+            feature: format!(
+                "an expanded layout of {decoded_len} bytes for {width}×{height} pixels"
+            ),
         });
     }
     let final_len = pixels * format.channels();
@@ -169,7 +171,10 @@ pub(crate) fn encode(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoE
 /// PDF FlateDecode filter with `/Predictor 15` (PNG prediction, ISO 32000-1 §7.4.4.4) decodes
 /// to the samples. It is the concatenated IDAT data of the PNG encoding, so the PNG encoder's
 /// adaptive filtering compresses the PDF image too.
-pub(crate) fn predicted_zlib(image: &Image, compression: PngCompression) -> Result<Vec<u8>, IoError> {
+pub(crate) fn predicted_zlib(
+    image: &Image,
+    compression: PngCompression,
+) -> Result<Vec<u8>, IoError> {
     let png = encode(
         image,
         &PngOptions {
