@@ -210,36 +210,109 @@ impl Orientation {
     /// Only [`ImageError`] from building the output, which has the input's byte count and so
     /// cannot fail for a valid input.
     pub fn apply(self, image: Image) -> Result<Image, ImageError> {
-        if self == Orientation::Normal {
-            return Ok(image);
+        match self {
+            Orientation::Normal => return Ok(image),
+            Orientation::FlipHorizontal | Orientation::Rotate180 | Orientation::FlipVertical => {
+                return Ok(self.flip_in_place(image));
+            }
+            _ => {}
         }
         let (w, h) = (image.width() as usize, image.height() as usize);
         let (dw, dh) = self.displayed_size(image.width(), image.height());
-        let c = image.channels();
         let m = self.map();
-        // Stored pixel index of displayed (x′, y′) = start + x′ · step_x + y′ · step_y, in pixels.
-        let idx = |x: usize, y: usize| y * w + x;
-        let start = idx(
-            if m.origin.0 { w - 1 } else { 0 },
-            if m.origin.1 { h - 1 } else { 0 },
-        ) as isize;
+        // Stored pixel index of displayed (x′, y′) = start + x′ · step_x + y′ · step_y.
+        let start = if m.origin.1 { (h - 1) * w } else { 0 } + if m.origin.0 { w - 1 } else { 0 };
         let w_i = w as isize;
-        let step_x = isize::from(m.along_x.0) + isize::from(m.along_x.1) * w_i;
-        let step_y = isize::from(m.along_y.0) + isize::from(m.along_y.1) * w_i;
+        let walk = Walk {
+            width: dw as usize,
+            height: dh as usize,
+            start: start as isize,
+            step_x: isize::from(m.along_x.0) + isize::from(m.along_x.1) * w_i,
+            step_y: isize::from(m.along_y.0) + isize::from(m.along_y.1) * w_i,
+        };
         let src = image.data();
         let mut out = vec![0u8; src.len()];
-        let dw_us = dw as usize;
-        for (yd, row) in out.chunks_exact_mut(dw_us * c).enumerate() {
-            let mut p = start + yd as isize * step_y;
-            for px in row.chunks_exact_mut(c) {
-                // p is a pixel of the stored image by construction of the map (0 ≤ p < w·h).
-                let s = p as usize * c;
-                px.copy_from_slice(&src[s..s + c]);
-                p += step_x;
+        match image.channels() {
+            1 => walk.copy::<1>(src, &mut out),
+            3 => walk.copy::<3>(src, &mut out),
+            _ => walk.copy::<4>(src, &mut out),
+        }
+        Image::from_vec(dw, dh, image.format(), out)
+    }
+}
+
+impl Orientation {
+    /// Orientations 2–4, which keep the size, done in place without a second buffer.
+    fn flip_in_place(self, mut image: Image) -> Image {
+        let c = image.channels();
+        let stride = image.stride();
+        let data = image.data_mut();
+        match self {
+            Orientation::FlipHorizontal => {
+                for row in data.chunks_exact_mut(stride) {
+                    reverse_pixels(row, c);
+                }
+            }
+            Orientation::Rotate180 => reverse_pixels(data, c),
+            _ => {
+                // FlipVertical: swap row y with row h − 1 − y.
+                let rows = data.len() / stride;
+                let (top, bottom) = data.split_at_mut(rows / 2 * stride);
+                let bottom_rows = bottom.len() / stride;
+                for (i, upper) in top.chunks_exact_mut(stride).enumerate() {
+                    let j = bottom_rows - 1 - i; // row rows − 1 − i, counted within `bottom`
+                    upper.swap_with_slice(&mut bottom[j * stride..(j + 1) * stride]);
+                }
             }
         }
-        debug_assert_eq!(dh as usize * dw_us * c, out.len());
-        Image::from_vec(dw, dh, image.format(), out)
+        image
+    }
+}
+
+/// Reverses the order of the `c`-byte pixels of `data`, keeping each pixel's bytes in order.
+fn reverse_pixels(data: &mut [u8], c: usize) {
+    match c {
+        1 => data.reverse(),
+        3 => data.as_chunks_mut::<3>().0.reverse(),
+        _ => data.as_chunks_mut::<4>().0.reverse(),
+    }
+}
+
+/// A walk over the displayed pixels in the stored image: displayed pixel (x′, y′) is stored
+/// pixel `start + x′ · step_x + y′ · step_y` (indices in pixels, row-major).
+struct Walk {
+    /// Displayed width (pixels).
+    width: usize,
+    /// Displayed height (pixels).
+    height: usize,
+    start: isize,
+    step_x: isize,
+    step_y: isize,
+}
+
+/// The side of the square tiles the copy goes through, so that a turn (which reads the stored
+/// image by columns) touches a cache-sized block at a time.
+const TILE: usize = 32;
+
+impl Walk {
+    /// Copies every displayed pixel of `C` bytes from `src` (stored) into `out` (displayed).
+    fn copy<const C: usize>(&self, src: &[u8], out: &mut [u8]) {
+        let (src, _) = src.as_chunks::<C>();
+        let (out, _) = out.as_chunks_mut::<C>();
+        for ty in (0..self.height).step_by(TILE) {
+            for tx in (0..self.width).step_by(TILE) {
+                let x_end = (tx + TILE).min(self.width);
+                for y in ty..(ty + TILE).min(self.height) {
+                    let row = y * self.width;
+                    let mut p = self.start + y as isize * self.step_y + tx as isize * self.step_x;
+                    for px in &mut out[row + tx..row + x_end] {
+                        // 0 ≤ p < w · h by construction of the map: a stored pixel.
+                        *px = src[p as usize];
+                        p += self.step_x;
+                    }
+                }
+            }
+        }
     }
 }
 
@@ -270,22 +343,33 @@ mod tests {
 
     #[test]
     fn applying_moves_each_pixel_to_its_displayed_position() {
-        let (w, h) = (5u32, 3u32);
-        let stored = Image::from_fn(w, h, PixelFormat::Rgb, |x, y, p| {
-            p.copy_from_slice(&[x as u8, y as u8, 7]);
-        })
-        .unwrap();
-        for o in ALL {
-            let shown = o.apply(stored.clone()).unwrap();
-            assert_eq!((shown.width(), shown.height()), o.displayed_size(w, h));
-            for y in 0..h {
-                for x in 0..w {
-                    let (xd, yd) = o.stored_to_displayed(f64::from(x), f64::from(y), w, h);
-                    assert_eq!(
-                        shown.pixel(xd as u32, yd as u32),
-                        Some(&[x as u8, y as u8, 7][..]),
-                        "{o:?} at stored ({x}, {y})"
-                    );
+        // Sizes below and across the copy's tile size; gray, RGB and RGBA.
+        for (w, h, format) in [
+            (5u32, 3u32, PixelFormat::Rgb),
+            (150, 70, PixelFormat::Rgba),
+            (129, 200, PixelFormat::Gray),
+        ] {
+            // Distinct-looking bytes per pixel (a multiplicative hash of x and y).
+            let value = |x: u32, y: u32| {
+                (x.wrapping_mul(2_654_435_761) ^ y.wrapping_mul(40_503)).to_le_bytes()
+            };
+            let c = format.channels();
+            let stored = Image::from_fn(w, h, format, |x, y, p| {
+                p.copy_from_slice(&value(x, y)[..c]);
+            })
+            .unwrap();
+            for o in ALL {
+                let shown = o.apply(stored.clone()).unwrap();
+                assert_eq!((shown.width(), shown.height()), o.displayed_size(w, h));
+                for y in 0..h {
+                    for x in 0..w {
+                        let (xd, yd) = o.stored_to_displayed(f64::from(x), f64::from(y), w, h);
+                        assert_eq!(
+                            shown.pixel(xd as u32, yd as u32),
+                            Some(&value(x, y)[..c]),
+                            "{o:?} {w}×{h} {format:?} at stored ({x}, {y})"
+                        );
+                    }
                 }
             }
         }
