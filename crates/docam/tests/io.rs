@@ -10,9 +10,9 @@ use std::path::PathBuf;
 
 use docam::image::{Image, PixelFormat};
 use docam::io::{
-    Decoded, FULL_FRAME_DIAGONAL_MM, FocalSource, ImageFormat, IoError, JpegOptions, Orientation,
-    PageSize, PdfDocument, PngOptions, ReadOptions, decode_image, encode_jpeg, encode_png,
-    read_image, write_jpeg, write_png,
+    ChromaSubsampling, Decoded, FULL_FRAME_DIAGONAL_MM, FocalSource, ImageFormat, IoError,
+    JpegOptions, Orientation, PageSize, PdfDocument, PngOptions, ReadOptions, decode_image,
+    encode_jpeg, encode_png, read_image, write_jpeg, write_png,
 };
 
 // ------------------------------------------------------------------------------------------
@@ -1028,6 +1028,55 @@ fn jpeg_of_gray_stays_gray_and_rgba_drops_its_alpha() {
         .flat_map(|p| [p[0], p[1], p[2]])
         .collect();
     assert!(psnr(&rgb, d.image.data()) > 38.0);
+}
+
+/// The (H, V) sampling factors of each component in the JPEG's frame header (SOF0).
+fn sampling_factors(jpeg: &[u8]) -> Vec<(u8, u8)> {
+    let sof = find(jpeg, &[0xFF, 0xC0]).expect("a baseline frame header");
+    let n = jpeg[sof + 9] as usize;
+    (0..n)
+        .map(|i| {
+            let hv = jpeg[sof + 10 + 3 * i + 1];
+            (hv >> 4, hv & 0x0F)
+        })
+        .collect()
+}
+
+#[test]
+fn chroma_is_halved_by_default_and_kept_whole_on_request() {
+    // Fine coloured detail: a red/blue checkerboard of 1-pixel squares on equal luminance is
+    // lost at half chroma resolution and kept at full.
+    let img = Image::from_fn(64, 64, PixelFormat::Rgb, |x, y, p| {
+        p.copy_from_slice(if (x + y) % 2 == 0 {
+            &[200, 40, 40]
+        } else {
+            &[40, 40, 255]
+        });
+    })
+    .unwrap();
+    let half = encode_jpeg(&img, &JpegOptions::default()).unwrap();
+    let full = encode_jpeg(
+        &img,
+        &JpegOptions {
+            chroma: ChromaSubsampling::Full,
+            ..JpegOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(sampling_factors(&half), [(2, 2), (1, 1), (1, 1)]);
+    assert_eq!(sampling_factors(&full), [(1, 1), (1, 1), (1, 1)]);
+    let p_half = psnr(img.data(), decode(&half).unwrap().image.data());
+    let p_full = psnr(img.data(), decode(&full).unwrap().image.data());
+    assert!(
+        p_full > p_half + 6.0,
+        "full {p_full:.1} dB, half {p_half:.1} dB"
+    );
+    // A gray image has one component whatever the option.
+    let gray = smooth(16, 16, PixelFormat::Gray);
+    assert_eq!(
+        sampling_factors(&encode_jpeg(&gray, &JpegOptions::default()).unwrap()),
+        [(1, 1)]
+    );
 }
 
 #[test]

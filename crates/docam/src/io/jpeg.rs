@@ -108,13 +108,25 @@ pub(crate) fn decode(bytes: &[u8], max_pixels: u64) -> Result<(Image, Option<Vec
     Ok((Image::from_vec(width, height, format, pixels)?, exif))
 }
 
+/// The resolution of the colour (chroma) channels of a colour JPEG.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ChromaSubsampling {
+    /// 4:2:0: one chroma sample per 2 × 2 pixels, box-averaged (libjpeg's and OpenCV's default;
+    /// the usual choice for photographs and scans, about 1.5× faster to encode than `Full`).
+    #[default]
+    Half,
+    /// 4:4:4: chroma at full resolution, for sharp coloured detail (coloured text, thin lines).
+    Full,
+}
+
 /// How [`super::encode_jpeg`] writes a JPEG.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JpegOptions {
-    /// The quality 1–100 (the IJG scale of libjpeg). Below 90 the chroma is subsampled 2 × 2
-    /// (4:2:0); from 90 on it is kept at full resolution (4:4:4), which keeps coloured text
-    /// sharp. Default 90.
+    /// The quality 1–100 (the IJG scale of libjpeg). Default 90.
     pub quality: u8,
+    /// The chroma resolution of colour images (default [`ChromaSubsampling::Half`]); gray images
+    /// have none.
+    pub chroma: ChromaSubsampling,
     /// The resolution written in the JFIF header (dots per inch, rounded to an integer,
     /// 1–65 535), so that viewers and printers know the physical size; `None` writes no unit.
     pub dpi: Option<f64>,
@@ -127,6 +139,7 @@ impl Default for JpegOptions {
     fn default() -> Self {
         Self {
             quality: 90,
+            chroma: ChromaSubsampling::Half,
             dpi: None,
             exif: None,
         }
@@ -167,6 +180,11 @@ pub(crate) fn encode(image: &Image, options: &JpegOptions) -> Result<Vec<u8>, Io
     };
     let mut out = Vec::with_capacity(image.data().len() / 8);
     let mut encoder = jpeg_encoder::Encoder::new(&mut out, options.quality);
+    encoder.set_sampling_factor(match options.chroma {
+        ChromaSubsampling::Half => jpeg_encoder::SamplingFactor::F_2_2,
+        ChromaSubsampling::Full => jpeg_encoder::SamplingFactor::F_1_1,
+    });
+    encoder.set_chroma_subsampling_method(jpeg_encoder::ChromaSubsamplingMethod::Average);
     if let Some(dpi) = options.dpi {
         encoder.set_density(density(dpi)?);
     }

@@ -38,7 +38,7 @@ pub use self::atomic::{write_atomic, write_atomic_with};
 pub use self::error::IoError;
 pub use self::exif::{ExifInfo, FULL_FRAME_DIAGONAL_MM, FocalSource};
 pub use self::format::{ImageFormat, detect_format};
-pub use self::jpeg::JpegOptions;
+pub use self::jpeg::{ChromaSubsampling, JpegOptions};
 pub use self::orientation::Orientation;
 pub use self::pdf::{MM_PER_INCH, PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
 pub use self::png::{PngCompression, PngOptions};
