@@ -1,43 +1,17 @@
 //! What docam reads from EXIF: the orientation and the focal length in pixels.
-//!
-//! # The focal length rule
-//! The pinhole camera of Sec. 5 needs the focal length in **pixels** of the image at hand (the f
-//! of K, Eq. 78 with the usual pixel scaling). EXIF gives it in millimetres, in two ways; docam
-//! takes the first that is present and valid:
-//!
-//! 1. **FocalLengthIn35mmFilm** (tag 0xA405, f₃₅ in mm, 0 = unknown). Exif 2.32 defines it as the
-//!    focal length of a 35 mm film camera with the same angle of view. The angle of view that
-//!    cameras match when they compute it is the **diagonal** one (the "crop factor" is the ratio
-//!    of diagonals; CIPA DC-008 and ISO 12232's equivalent-focal convention), and the 36 × 24 mm
-//!    frame's diagonal is √(36² + 24²) = 43.27 mm. So
-//!    `f_px = f₃₅ · √(w² + h²) / 43.27 mm`, with w × h the image in pixels. This rule is exact for
-//!    any aspect ratio and for both orientations (the diagonal does not turn). The other rule one
-//!    meets, `f₃₅ / 36 mm · long side`, matches widths instead and agrees only for 3:2 images: it
-//!    is 4 % lower for a 4:3 phone photo and 7 % lower for 16:9, so it is not used.
-//!    If the image was cropped after capture the field no longer describes it (nothing in the
-//!    file tells); resizing is harmless because the rule scales with the pixel diagonal.
-//! 2. **FocalLength** (0x920A, mm) with the sensor's pixel pitch from **FocalPlaneXResolution**
-//!    (0xA20E, pixels per unit) and **FocalPlaneResolutionUnit** (0xA210: 2 = inch, 3 = cm, as
-//!    Exif defines, and the TIFF/EP extensions 4 = mm, 5 = µm; absent means inch, the Exif
-//!    default): `f_px = f_mm · FocalPlaneXResolution / unit_mm`. That resolution counts pixels
-//!    of the image as the camera recorded it, PixelXDimension (0xA002) wide; when that tag is
-//!    present and differs from the stored width, the pitch is scaled by stored width /
-//!    PixelXDimension (the file was resized, the tags not updated). Square pixels are assumed.
-//! 3. Otherwise no focal length ([`FocalSource::None`]); the scanner then falls back to other
-//!    sources (the page's vanishing points, a prior).
 
 use super::Orientation;
 
 /// The diagonal of the 36 × 24 mm full frame, √(36² + 24²) mm, that
-/// FocalLengthIn35mmFilm refers to (see the module documentation).
+/// FocalLengthIn35mmFilm refers to (see [`ExifInfo`]).
 pub const FULL_FRAME_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
 
 /// Which EXIF fields gave [`ExifInfo::focal_px`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum FocalSource {
-    /// FocalLengthIn35mmFilm, by the diagonal rule (rule 1 of the module documentation).
+    /// FocalLengthIn35mmFilm, by the diagonal rule (rule 1 of [`ExifInfo`]).
     Equivalent35mm,
-    /// FocalLength with FocalPlaneXResolution and its unit (rule 2).
+    /// FocalLength with FocalPlaneXResolution and its unit (rule 2 of [`ExifInfo`]).
     FocalPlaneResolution,
     /// No usable focal length in the file.
     #[default]
@@ -45,12 +19,37 @@ pub enum FocalSource {
 }
 
 /// The EXIF facts docam uses, with the focal length turned into pixels.
+///
+/// # The focal length rule
+/// The pinhole camera of Sec. 5 needs the focal length in **pixels** of the image at hand (the f
+/// of K, Eq. 78 with the usual pixel scaling). EXIF gives it in millimetres, in two ways; docam
+/// takes the first that is present and valid:
+///
+/// 1. **FocalLengthIn35mmFilm** (tag 0xA405, f₃₅ in mm, 0 = unknown): Exif defines it as the
+///    focal length of a 35 mm film camera with the same angle of view. The angle matched is the
+///    **diagonal** one (the crop factor of a sensor is the ratio of the diagonals), and the
+///    36 × 24 mm frame's diagonal is √(36² + 24²) = 43.27 mm. So
+///    `f_px = f₃₅ · √(w² + h²) / 43.27 mm`, with w × h the image in pixels. The rule holds for
+///    any aspect ratio and both orientations (the diagonal does not turn). The other rule one
+///    meets, `f₃₅ / 36 mm · long side`, matches widths instead and agrees only for 3:2 images:
+///    it gives 3.8 % less for a 4:3 photo and 4.8 % more for 16:9, so it is not used.
+///    If the image was cropped after capture the field no longer describes it (nothing in the
+///    file tells); resizing is harmless because the rule scales with the pixel diagonal.
+/// 2. **FocalLength** (0x920A, mm) with the sensor's pixel pitch from **FocalPlaneXResolution**
+///    (0xA20E, pixels per unit) and **FocalPlaneResolutionUnit** (0xA210: 2 = inch, 3 = cm, as
+///    Exif defines, and the TIFF/EP extensions 4 = mm, 5 = µm; absent means inch, the Exif
+///    default): `f_px = f_mm · FocalPlaneXResolution / unit_mm`. That resolution counts pixels
+///    of the image as the camera recorded it, PixelXDimension (0xA002) wide; when that tag is
+///    present and differs from the stored width, the pitch is scaled by stored width /
+///    PixelXDimension (the file was resized, the tags not updated). Square pixels are assumed.
+/// 3. Otherwise no focal length ([`FocalSource::None`]); the scanner then falls back to other
+///    sources (the page's vanishing points, a prior).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ExifInfo {
     /// The Orientation tag; [`Orientation::Normal`] when absent or out of range.
     pub orientation: Orientation,
     /// The focal length in pixels of the image (the same for the stored and the displayed
-    /// image: square pixels), by the rule of the module documentation; `None` without one.
+    /// image: square pixels), by the rule above; `None` without one.
     pub focal_px: Option<f64>,
     /// Which fields gave `focal_px`.
     pub focal_source: FocalSource,
@@ -171,7 +170,7 @@ impl ExifInfo {
 }
 
 /// Pixels of the stored image per millimetre of the focal plane, from FocalPlaneXResolution,
-/// its unit and PixelXDimension (rule 2 of the module documentation).
+/// its unit and PixelXDimension (rule 2 of [`ExifInfo`]).
 fn focal_plane_px_per_mm(exif: &exif::Exif, width: u32) -> Option<f64> {
     let resolution = positive(exif, exif::Tag::FocalPlaneXResolution)?;
     let unit = uint(exif, exif::Tag::FocalPlaneResolutionUnit).unwrap_or(2);

@@ -4,10 +4,10 @@
 //! [`read_image`] (a file) and [`decode_image`] (bytes) tell the format from the signature, never
 //! from the file name ([`detect_format`]), check the pixel size declared in the header against
 //! [`ReadOptions::max_pixels`] **before** the image is allocated, decode into an
-//! [`Image`](crate::image::Image) (8-bit gray, RGB or RGBA; see below), read the EXIF block and
+//! [`Image`] (8-bit gray, RGB or RGBA; see below), read the EXIF block and
 //! apply its orientation ([`Orientation`]), so that every coordinate docam takes and gives is in
 //! the **displayed** image. The EXIF focal length is turned into pixels by the rule documented
-//! in [`exif`](ExifInfo) — FocalLengthIn35mmFilm by the diagonal, else FocalLength with the focal
+//! in [`ExifInfo`] — FocalLengthIn35mmFilm by the diagonal, else FocalLength with the focal
 //! plane resolution — and returned in [`ExifInfo`].
 //!
 //! Layouts: JPEG gray and YCbCr/RGB (baseline and progressive) decode to gray and RGB; CMYK,

@@ -1,19 +1,18 @@
 //! The EXIF orientation (tag 0x0112): how the stored pixel rows relate to the displayed image.
-//!
-//! A camera held upright or sideways stores its sensor rows as they are and records in the
-//! Orientation tag how to turn them for display. docam works in the **displayed** image
-//! throughout: [`super::read_image`] turns the pixels with [`Orientation::apply`], so corners,
-//! reports and outputs are in the pixels a person sees. The maps here are in the pixel
-//! convention of DESIGN.md (x right, y down, (0, 0) at the centre of the top-left pixel), so a
-//! flip of a w-pixel-wide image is x ↦ w − 1 − x.
 
 use crate::image::{Image, ImageError};
 
-/// The eight values of the EXIF/TIFF Orientation tag (TIFF 6.0, Exif 2.32 / CIPA DC-008 §4.6.4).
+/// The eight values of the EXIF/TIFF Orientation tag 0x0112 (TIFF 6.0; Exif): how the stored
+/// pixel rows relate to the displayed image.
 ///
-/// The TIFF definition names, for each value, where the stored 0th row and 0th column appear in
-/// the displayed image; the variant documents give that and the transform that turns the stored
-/// pixels into the displayed ones.
+/// A camera held upright or sideways stores its sensor rows as they are and records in this tag
+/// how to turn them for display. docam works in the **displayed** image throughout:
+/// [`super::read_image`] turns the pixels with [`Orientation::apply`], so corners, reports and
+/// outputs are in the pixels a person sees. The TIFF definition names, for each value, where the
+/// stored 0th row and 0th column appear in the displayed image; the variant documents give that
+/// and the transform that turns the stored pixels into the displayed ones. The point maps are in
+/// the pixel convention of DESIGN.md (x right, y down, (0, 0) at the centre of the top-left
+/// pixel), so a flip of a w-pixel-wide image is x ↦ w − 1 − x.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Orientation {
     /// 1: row 0 at the top, column 0 at the left: stored as displayed.

@@ -1,10 +1,4 @@
 //! PDF documents of scanned pages (pdf-writer): one image per page, filling the page.
-//!
-//! A page's size is its physical size when known ([`PageSize::Millimetres`], converted at
-//! 72 pt per inch = 25.4 mm), else the image's pixel size at a resolution ([`PageSize::Dpi`]).
-//! JPEG data is embedded as it is, with the DCTDecode filter: the encoded bytes are the image
-//! stream, not re-encoded. Other images are embedded losslessly with FlateDecode and PNG
-//! prediction; an alpha channel becomes a soft mask (/SMask).
 
 use std::path::Path;
 
@@ -117,6 +111,14 @@ struct Page {
 }
 
 /// A multi-page PDF document, built page by page in order and written at once.
+///
+/// Each page shows one image filling the page. A page's size is its physical size when known
+/// ([`PageSize::Millimetres`], converted at 72 pt per inch = 25.4 mm), else the image's pixel
+/// size at a resolution ([`PageSize::Dpi`]). JPEG data is embedded as it is, with the DCTDecode
+/// filter: the encoded bytes are the image stream, not re-encoded ([`PdfDocument::add_jpeg`]).
+/// Other images are embedded losslessly with FlateDecode and PNG prediction; an alpha channel
+/// becomes a soft mask (/SMask) ([`PdfDocument::add_image`]). The document is held in memory
+/// until written: the pages' encoded data plus, while writing, the file.
 ///
 /// ```
 /// use docam::image::{Image, PixelFormat};
