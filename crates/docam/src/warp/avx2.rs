@@ -1,12 +1,13 @@
 //! The bilinear row kernel in AVX2 + FMA, eight output pixels per step (x86-64, chosen at run
 //! time).
 //!
-//! Per block of eight columns starting at column i: the homogeneous source point (x, y, w) of
-//! column i is stepped in f64 (one increment of eight columns per block); the block's anchor
+//! Per pair of blocks (16 columns) starting at column i: the homogeneous source point (x, y, w) of
+//! column i is stepped in f64 (one increment of 16 columns per pair); the pair's anchor
 //! x₀ = x/w, y₀ = y/w is split into an integer part and a fraction, and lane j of the block is
 //! placed relative to it in f32 by the exact identity
 //!   x(i + j) − x₀ = j (h₁₁ − h₃₁ x₀) / w / (1 + j h₃₁ / w),
-//! so the f32 arithmetic only ever handles offsets of a few pixels (error ~1e-6 px). Each lane
+//! for j = 0 … 15, so the f32 arithmetic only ever handles offsets of a few pixels (error ~1e-6 px).
+//! The source lines that the rows below will need are prefetched once per pair. Each lane
 //! then gets the per-pixel inside test, the tap indices clamped to [0, width − 2] × [0, height − 2]
 //! (which keeps every load inside the image whatever the coordinates, and gives clamp-to-edge in
 //! the outer half-pixel border), four gathers of the 2 × 2 neighbours, and bilinear interpolation
@@ -61,14 +62,15 @@ fn blend(p00: __m256, p01: __m256, p10: __m256, p11: __m256, fx: __m256, fy: __m
 }
 
 /// Columns [start, end) of one output row, bilinear, for `C` = 1, 3 or 4 channels; `out` holds
-/// exactly those columns. Same results as the scalar kernel up to rounding (both within one grey
+/// exactly those columns. `ahead` is the source displacement (pixels) of a point a few output
+/// rows further down: the lines there are prefetched, one pair per block. Same results as the scalar kernel up to rounding (both within one grey
 /// level of exact).
 ///
 /// # Safety
 /// The CPU must have AVX2 and FMA ([`available`]), [`supports`] must hold for `src`, `C` must be
 /// the number of channels of `src` (1, 3 or 4), `src.data.len() == src.stride · src.height`, and
-/// the denominator `row.w` must be positive at `start` and at every eighth column after it below
-/// `end` (as [`super::geometry::span`] guarantees).
+/// the denominator `row.w` must be positive at `start` and at every 16th column after it below
+/// `end` (as [`super::geometry::span`] guarantees for all its columns).
 #[target_feature(enable = "avx2,fma")]
 pub(crate) unsafe fn bilinear_row<const C: usize>(
     src: &Source,
@@ -76,9 +78,11 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
     bounds: &Bounds,
     start: usize,
     fill: &[u8; 4],
+    ahead: (f64, f64),
     out: &mut [u8],
 ) {
     debug_assert!(C == 1 || C == 3 || C == 4);
+    let (pf_xmax, pf_ymax) = ((src.width - 1) as f64, (src.height - 2) as f64);
     debug_assert!(supports(src) && src.data.len() == src.stride * src.height);
     let n = out.len() / C;
     let base = src.data.as_ptr();
@@ -105,44 +109,56 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
 
     let s = start as f64;
     let (mut xn, mut yn, mut wn) = (row.x.at(s), row.y.at(s), row.w.at(s));
-    let (step_x, step_y, step_w) = (row.x.slope * 8.0, row.y.slope * 8.0, row.w.slope * 8.0);
+    let (step_x, step_y, step_w) = (row.x.slope * 16.0, row.y.slope * 16.0, row.w.slope * 16.0);
+    let lanes_hi = _mm256_add_ps(lanes, _mm256_set1_ps(8.0));
+    // The anchor of the current pair of blocks (16 columns), as broadcast vectors: the
+    // denominator ratio r = h31/w, the slopes ax, ay, the fractions of (x0, y0), their integer
+    // parts, and the inside bounds relative to those.
+    let mut anchor = [zero; 9];
+    let (mut ix0i, mut iy0i) = (zero_i, zero_i);
     let mut done = 0;
+    let mut block = 0usize;
     while done < n {
-        // The block's anchor, in f64.
-        let inv = 1.0 / wn;
-        let (x0, y0) = (xn * inv, yn * inv);
-        let r = row.w.slope * inv;
-        let ax = (row.x.slope - row.w.slope * x0) * inv;
-        let ay = (row.y.slope - row.w.slope * y0) * inv;
-        // Clamped so that the integer parts fit i32 whatever the anchor (they only steer the
-        // relative coordinates; loads are kept in the image by the clamps below).
-        let ix0 = x0.floor().clamp(-1e9, 1e9);
-        let iy0 = y0.floor().clamp(-1e9, 1e9);
-        let (ix0i, iy0i) = (_mm256_set1_epi32(ix0 as i32), _mm256_set1_epi32(iy0 as i32));
+        if block % 2 == 0 {
+            // The anchor, in f64.
+            let inv = 1.0 / wn;
+            let (x0, y0) = (xn * inv, yn * inv);
+            let r = row.w.slope * inv;
+            let ax = (row.x.slope - row.w.slope * x0) * inv;
+            let ay = (row.y.slope - row.w.slope * y0) * inv;
+            // Clamped so that the integer parts fit i32 whatever the anchor (they only steer the
+            // relative coordinates; loads are kept in the image by the clamps below).
+            let ix0 = x0.floor().clamp(-1e9, 1e9);
+            let iy0 = y0.floor().clamp(-1e9, 1e9);
+            ix0i = _mm256_set1_epi32(ix0 as i32);
+            iy0i = _mm256_set1_epi32(iy0 as i32);
+            anchor = [r, ax, ay, x0 - ix0, y0 - iy0, bounds.x_lo - ix0, bounds.x_hi - ix0, bounds.y_lo - iy0, bounds.y_hi - iy0]
+                .map(|v| _mm256_set1_ps(v as f32));
+            // Prefetch the two source lines the rows below will read here. The indices are
+            // clamped into the image, so the address (and the one a row below) is inside data.
+            let px = (x0 + ahead.0).clamp(0.0, pf_xmax) as usize;
+            let py = (y0 + ahead.1).clamp(0.0, pf_ymax) as usize;
+            let p = base.wrapping_add(py * src.stride + px * C) as *const i8;
+            _mm_prefetch::<_MM_HINT_T0>(p);
+            _mm_prefetch::<_MM_HINT_T0>(p.wrapping_add(src.stride));
+            xn += step_x;
+            yn += step_y;
+            wn += step_w;
+        }
+        let [r, ax, ay, fx0, fy0, x_lo, x_hi, y_lo, y_hi] = anchor;
+        let j = if block % 2 == 0 { lanes } else { lanes_hi };
+        block += 1;
         // Lanes relative to (ix0, iy0).
-        let den = _mm256_fmadd_ps(lanes, _mm256_set1_ps(r as f32), one);
+        let den = _mm256_fmadd_ps(j, r, one);
         let q = _mm256_div_ps(one, den);
-        let xr = _mm256_fmadd_ps(
-            _mm256_mul_ps(lanes, _mm256_set1_ps(ax as f32)),
-            q,
-            _mm256_set1_ps((x0 - ix0) as f32),
-        );
-        let yr = _mm256_fmadd_ps(
-            _mm256_mul_ps(lanes, _mm256_set1_ps(ay as f32)),
-            q,
-            _mm256_set1_ps((y0 - iy0) as f32),
-        );
+        let xr = _mm256_fmadd_ps(_mm256_mul_ps(j, ax), q, fx0);
+        let yr = _mm256_fmadd_ps(_mm256_mul_ps(j, ay), q, fy0);
         // The inside test, in the same relative frame.
-        let inside = |v: __m256, lo: f64, hi: f64| {
-            let ge = _mm256_cmp_ps::<_CMP_GE_OQ>(v, _mm256_set1_ps(lo as f32));
-            let le = _mm256_cmp_ps::<_CMP_LE_OQ>(v, _mm256_set1_ps(hi as f32));
-            _mm256_and_ps(ge, le)
+        let inside = |v: __m256, lo: __m256, hi: __m256| {
+            _mm256_and_ps(_mm256_cmp_ps::<_CMP_GE_OQ>(v, lo), _mm256_cmp_ps::<_CMP_LE_OQ>(v, hi))
         };
         let valid = _mm256_and_ps(
-            _mm256_and_ps(
-                inside(xr, bounds.x_lo - ix0, bounds.x_hi - ix0),
-                inside(yr, bounds.y_lo - iy0, bounds.y_hi - iy0),
-            ),
+            _mm256_and_ps(inside(xr, x_lo, x_hi), inside(yr, y_lo, y_hi)),
             _mm256_cmp_ps::<_CMP_GT_OQ>(den, zero),
         );
         // Tap indices, clamped; fractions measured from the clamped taps, clamped to [0, 1].
@@ -275,8 +291,5 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
             out[dst_at..dst_at + take * C].copy_from_slice(&packed[..take * C]);
         }
         done += take;
-        xn += step_x;
-        yn += step_y;
-        wn += step_w;
     }
 }

@@ -80,6 +80,14 @@ impl Map {
         }
     }
 
+    /// The source point P_H[(u, v)] (source pixels), or `None` on or beyond the vanishing line.
+    pub(crate) fn point(&self, u: f64, v: f64) -> Option<(f64, f64)> {
+        let m = &self.m;
+        let eval = |r: usize| m[r][0] * u + m[r][1] * v + m[r][2];
+        let w = eval(2);
+        clears_vanishing_line(w).then(|| (eval(0) / w, eval(1) / w))
+    }
+
     /// The source-pixel steps of one output column and one output row at output pixel (u, v):
     /// (‖∂(x, y)/∂u‖, ‖∂(x, y)/∂v‖), in source pixels per output pixel. `None` where the
     /// denominator is not positive (on or beyond the vanishing line).

@@ -81,6 +81,16 @@ pub const BAND_ROWS: usize = 16;
 /// Width of an antialiasing tile (output pixels): the local scale is judged per tile.
 pub const TILE: usize = 64;
 
+/// The most output columns a band renders row after row before moving right: a band is worked
+/// through in blocks of [`BAND_ROWS`] × `RUN` pixels, whose source footprint stays in cache.
+const RUN: usize = 256;
+
+/// How many output rows ahead the AVX2 kernel prefetches the source: each block of eight pixels
+/// asks for the source lines its first pixel will need this many rows further down, found from the
+/// row's step in the source (the map's derivative along v), so that the lines a slanted row walks
+/// into arrive before they are needed.
+const PREFETCH_ROWS: f64 = 3.0;
+
 /// The local scale (source pixels per output pixel, on either axis) above which a tile is
 /// supersampled when [`WarpOptions::antialias`] is on.
 pub const ANTIALIAS_THRESHOLD: f64 = 1.5;
@@ -283,9 +293,9 @@ impl Job<'_> {
         let rows = chunk.len() / stride;
         let segments = self.segments(v0, rows);
         let mut scratch = Scratch::default();
-        for (dv, row_out) in chunk.chunks_exact_mut(stride).enumerate() {
-            let v = (v0 + dv) as f64;
-            for seg in &segments {
+        for seg in &segments {
+            for (dv, row_out) in chunk.chunks_exact_mut(stride).enumerate() {
+                let v = (v0 + dv) as f64;
                 let out = &mut row_out[seg.u0 * C..seg.u1 * C];
                 if seg.ku == 1 && seg.kv == 1 {
                     self.render_row::<C>(&self.map, v, seg.u0 as f64, out);
@@ -307,7 +317,7 @@ impl Job<'_> {
                 (1, 1)
             };
             match segments.last_mut() {
-                Some(last) if last.ku == ku && last.kv == kv => last.u1 = u1,
+                Some(last) if last.ku == ku && last.kv == kv && u1 - last.u0 <= RUN => last.u1 = u1,
                 _ => segments.push(Segment { u0, u1, ku, kv }),
             }
         }
@@ -357,8 +367,13 @@ impl Job<'_> {
                     // SAFETY: `simd` is set only when the CPU has AVX2 and FMA and the source
                     // passes `avx2::supports`; C is the source's channel count (1, 3 or 4);
                     // `inside` is the span of `span`, whose columns all have w > 0.
+                    let s = u0 + start as f64;
+                    let ahead = match (map.point(s, v), map.point(s, v + PREFETCH_ROWS)) {
+                        (Some(a), Some(b)) => (b.0 - a.0, b.1 - a.1),
+                        _ => (0.0, 0.0),
+                    };
                     unsafe {
-                        avx2::bilinear_row::<C>(src, &row, &self.bounds, start, fill, inside);
+                        avx2::bilinear_row::<C>(src, &row, &self.bounds, start, fill, ahead, inside);
                     }
                     return;
                 }
