@@ -15,7 +15,10 @@ use nalgebra::Matrix3;
 
 /// Command line of `docam-bench-warp`.
 #[derive(Parser)]
-#[command(version, about = "docam's half of the warp benchmark (driven by bench/run warp)")]
+#[command(
+    version,
+    about = "docam's half of the warp benchmark (driven by bench/run warp)"
+)]
 struct Cli {
     /// The source: width · height · channels bytes, rows top to bottom, channels interleaved.
     #[arg(long)]

@@ -54,7 +54,11 @@ fn keys(s: f64) -> f64 {
 fn reference(src: &Image, h: &Matrix3<f64>, width: u32, height: u32, o: &WarpOptions) -> Image {
     let (sw, sh) = (f64::from(src.width()), f64::from(src.height()));
     let c = src.channels();
-    let centre = h * Vector3::new((f64::from(width) - 1.0) / 2.0, (f64::from(height) - 1.0) / 2.0, 1.0);
+    let centre = h * Vector3::new(
+        (f64::from(width) - 1.0) / 2.0,
+        (f64::from(height) - 1.0) / 2.0,
+        1.0,
+    );
     let sign = if centre.z < 0.0 { -1.0 } else { 1.0 };
     let at = |x: i64, y: i64, ch: usize| -> f64 {
         let x = x.clamp(0, i64::from(src.width()) - 1) as u32;
@@ -97,8 +101,16 @@ fn reference(src: &Image, h: &Matrix3<f64>, width: u32, height: u32, o: &WarpOpt
 }
 
 fn max_abs_diff(a: &Image, b: &Image) -> u8 {
-    assert_eq!((a.width(), a.height(), a.format()), (b.width(), b.height(), b.format()));
-    a.data().iter().zip(b.data()).map(|(&x, &y)| x.abs_diff(y)).max().unwrap_or(0)
+    assert_eq!(
+        (a.width(), a.height(), a.format()),
+        (b.width(), b.height(), b.format())
+    );
+    a.data()
+        .iter()
+        .zip(b.data())
+        .map(|(&x, &y)| x.abs_diff(y))
+        .max()
+        .unwrap_or(0)
 }
 
 // ------------------------------------------------------------------------------------------
@@ -178,7 +190,10 @@ fn a_half_pixel_shift_gives_the_mean_of_neighbouring_pixel_centres() {
 
 #[test]
 fn samples_in_the_outer_half_pixel_border_clamp_to_the_edge_and_beyond_it_get_the_fill() {
-    let src = Image::from_fn(4, 3, PixelFormat::Gray, |x, y, p| p[0] = (50 + 10 * x + y) as u8).unwrap();
+    let src = Image::from_fn(4, 3, PixelFormat::Gray, |x, y, p| {
+        p[0] = (50 + 10 * x + y) as u8
+    })
+    .unwrap();
     for interpolation in INTERPOLATIONS {
         for simd in [true, false] {
             let o = WarpOptions {
@@ -191,9 +206,15 @@ fn samples_in_the_outer_half_pixel_border_clamp_to_the_edge_and_beyond_it_get_th
             let border = |out: &Image, u: u32, v: u32, x: u32, y: u32, t: &Matrix3<f64>| {
                 let expected = match interpolation {
                     Interpolation::Bilinear => src.pixel(x, y).unwrap().to_vec(),
-                    Interpolation::Bicubic => reference(&src, t, 5, 3, &o).pixel(u, v).unwrap().to_vec(),
+                    Interpolation::Bicubic => {
+                        reference(&src, t, 5, 3, &o).pixel(u, v).unwrap().to_vec()
+                    }
                 };
-                assert_eq!(out.pixel(u, v).unwrap(), &expected[..], "{interpolation:?} simd={simd} ({u},{v})");
+                assert_eq!(
+                    out.pixel(u, v).unwrap(),
+                    &expected[..],
+                    "{interpolation:?} simd={simd} ({u},{v})"
+                );
             };
             // x = u − 0.4: u = 0 → −0.4 (border), u = 4 → 3.6 (past 3.5: fill).
             let t = translation(-0.4, 0.0);
@@ -265,11 +286,23 @@ fn bad_homographies_sizes_and_formats_are_refused() {
     let o = WarpOptions::default();
     let mut nan = Matrix3::identity();
     nan[(0, 1)] = f64::NAN;
-    assert!(matches!(warp(&src, &nan, 4, 4, &o), Err(WarpError::NonFiniteHomography)));
-    assert!(matches!(warp_forward(&src, &nan, 4, 4, &o), Err(WarpError::NonFiniteHomography)));
+    assert!(matches!(
+        warp(&src, &nan, 4, 4, &o),
+        Err(WarpError::NonFiniteHomography)
+    ));
+    assert!(matches!(
+        warp_forward(&src, &nan, 4, 4, &o),
+        Err(WarpError::NonFiniteHomography)
+    ));
     let rank_two = Matrix3::new(1.0, 2.0, 3.0, 2.0, 4.0, 6.0, 0.0, 0.0, 1.0);
-    assert!(matches!(warp(&src, &rank_two, 4, 4, &o), Err(WarpError::SingularHomography)));
-    assert!(matches!(warp_forward(&src, &rank_two, 4, 4, &o), Err(WarpError::SingularHomography)));
+    assert!(matches!(
+        warp(&src, &rank_two, 4, 4, &o),
+        Err(WarpError::SingularHomography)
+    ));
+    assert!(matches!(
+        warp_forward(&src, &rank_two, 4, 4, &o),
+        Err(WarpError::SingularHomography)
+    ));
     assert!(matches!(
         warp(&src, &Matrix3::identity(), 0, 4, &o),
         Err(WarpError::OutputSize(_))
@@ -308,8 +341,14 @@ fn one_pixel_wide_or_high_sources_are_warped_with_edge_clamping() {
 /// 4:3 photo of `sw × sh` and an A4-shaped output of `ow × oh`, with the page tilted in depth.
 fn page_homography(sw: f64, sh: f64, ow: f64, oh: f64) -> Matrix3<f64> {
     // Corners TL, TR, BR, BL of the page in the photo.
-    let photo = [(0.255, 0.087), (0.738, 0.14), (0.795, 0.927), (0.19, 0.9)].map(|(x, y)| (x * sw, y * sh));
-    let page = [(0.0, 0.0), (ow - 1.0, 0.0), (ow - 1.0, oh - 1.0), (0.0, oh - 1.0)];
+    let photo =
+        [(0.255, 0.087), (0.738, 0.14), (0.795, 0.927), (0.19, 0.9)].map(|(x, y)| (x * sw, y * sh));
+    let page = [
+        (0.0, 0.0),
+        (ow - 1.0, 0.0),
+        (ow - 1.0, oh - 1.0),
+        (0.0, oh - 1.0),
+    ];
     homography_from_corners(&page, &photo)
 }
 
@@ -319,8 +358,10 @@ fn homography_from_corners(from: &[(f64, f64); 4], to: &[(f64, f64); 4]) -> Matr
     let mut b = nalgebra::SVector::<f64, 8>::zeros();
     for (k, (&(x, y), &(u, v))) in from.iter().zip(to).enumerate() {
         let r = 2 * k;
-        a.row_mut(r).copy_from_slice(&[x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y]);
-        a.row_mut(r + 1).copy_from_slice(&[0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y]);
+        a.row_mut(r)
+            .copy_from_slice(&[x, y, 1.0, 0.0, 0.0, 0.0, -u * x, -u * y]);
+        a.row_mut(r + 1)
+            .copy_from_slice(&[0.0, 0.0, 0.0, x, y, 1.0, -v * x, -v * y]);
         b[r] = u;
         b[r + 1] = v;
     }
@@ -496,7 +537,10 @@ fn a_round_trip_of_a_synthetic_page_stays_sharp() {
     let inner = |x: u32, y: u32| (8..312).contains(&x) && (8..392).contains(&y);
     let blurred = psnr(&page, &box_blur(&page), inner);
     let mut results = Vec::new();
-    for (interpolation, floor) in [(Interpolation::Bilinear, 24.5), (Interpolation::Bicubic, 32.0)] {
+    for (interpolation, floor) in [
+        (Interpolation::Bilinear, 24.5),
+        (Interpolation::Bicubic, 32.0),
+    ] {
         let o = opts(interpolation);
         // warp's map is output → source: for the photo, photo → page.
         let shot = warp(&page, &photo_to_page, 450, 580, &o).unwrap();
@@ -504,7 +548,10 @@ fn a_round_trip_of_a_synthetic_page_stays_sharp() {
         let p = psnr(&page, &back, inner);
         results.push(p);
         assert!(p >= floor, "{interpolation:?}: PSNR {p:.2} dB < {floor} dB");
-        assert!(p > blurred + 5.0, "{interpolation:?}: PSNR {p:.2} dB, 3 × 3 blur {blurred:.2} dB");
+        assert!(
+            p > blurred + 5.0,
+            "{interpolation:?}: PSNR {p:.2} dB, 3 × 3 blur {blurred:.2} dB"
+        );
     }
     // Bicubic keeps edges sharper than bilinear.
     assert!(results[1] > results[0] + 5.0, "{results:?}");
@@ -513,7 +560,12 @@ fn a_round_trip_of_a_synthetic_page_stays_sharp() {
 fn mean_and_std(img: &Image) -> (f64, f64) {
     let n = img.data().len() as f64;
     let mean = img.data().iter().map(|&v| f64::from(v)).sum::<f64>() / n;
-    let var = img.data().iter().map(|&v| (f64::from(v) - mean).powi(2)).sum::<f64>() / n;
+    let var = img
+        .data()
+        .iter()
+        .map(|&v| (f64::from(v) - mean).powi(2))
+        .sum::<f64>()
+        / n;
     (mean, var.sqrt())
 }
 
@@ -521,21 +573,29 @@ fn mean_and_std(img: &Image) -> (f64, f64) {
 fn antialiasing_turns_a_shrunk_fine_checkerboard_grey() {
     // A 1 px checkerboard (0/255) shrunk by 2.5× and 4.5×, turned by 0.1 and 0.3 rad so that no
     // sample grid lines up with it; the map stays inside the source. Its area average is 127.5.
-    let src = Image::from_fn(500, 500, PixelFormat::Gray, |x, y, p| p[0] = if (x + y) % 2 == 0 { 255 } else { 0 })
-        .unwrap();
+    let src = Image::from_fn(500, 500, PixelFormat::Gray, |x, y, p| {
+        p[0] = if (x + y) % 2 == 0 { 255 } else { 0 }
+    })
+    .unwrap();
     for angle in [0.1f64, 0.3] {
         for scale in [2.5f64, 4.5] {
             let (c, s) = (angle.cos() * scale, angle.sin() * scale);
             let h = Matrix3::new(c, -s, 120.0, s, c, 5.0, 0.0, 0.0, 1.0);
             let on = warp(&src, &h, 60, 60, &WarpOptions::default()).unwrap();
-            let plain = WarpOptions { antialias: false, ..WarpOptions::default() };
+            let plain = WarpOptions {
+                antialias: false,
+                ..WarpOptions::default()
+            };
             let off = warp(&src, &h, 60, 60, &plain).unwrap();
             let (mean_on, std_on) = mean_and_std(&on);
             let (_, std_off) = mean_and_std(&off);
             let case = format!("angle {angle} scale {scale}");
             assert!((mean_on - 127.5).abs() < 2.0, "{case}: mean {mean_on}");
             assert!(std_on < 5.0, "{case}: antialiased std {std_on}");
-            assert!(std_off > 40.0, "{case}: plain std {std_off}, expected aliasing");
+            assert!(
+                std_off > 40.0,
+                "{case}: plain std {std_off}, expected aliasing"
+            );
         }
     }
 }
@@ -547,10 +607,22 @@ fn antialiasing_keeps_a_constant_image_constant_and_smooth_content_unchanged() {
     let out = warp(&flat, &shrink, 60, 45, &WarpOptions::default()).unwrap();
     assert!(out.data().chunks_exact(3).all(|p| p == [10, 128, 250]));
     // On a smooth ramp, the box prefilter of a linear function is the function at the centre.
-    let ramp = Image::from_fn(300, 300, PixelFormat::Gray, |x, y, p| p[0] = ((x + y) / 3) as u8).unwrap();
+    let ramp = Image::from_fn(300, 300, PixelFormat::Gray, |x, y, p| {
+        p[0] = ((x + y) / 3) as u8
+    })
+    .unwrap();
     let uniform = Matrix3::new(3.0, 0.0, 1.0, 0.0, 3.0, 1.0, 0.0, 0.0, 1.0);
     let aa = warp(&ramp, &uniform, 90, 90, &WarpOptions::default()).unwrap();
-    let plain = warp(&ramp, &uniform, 90, 90, &WarpOptions { antialias: false, ..WarpOptions::default() }).unwrap();
+    let plain = warp(
+        &ramp,
+        &uniform,
+        90,
+        90,
+        &WarpOptions {
+            antialias: false,
+            ..WarpOptions::default()
+        },
+    )
+    .unwrap();
     assert!(max_abs_diff(&aa, &plain) <= 1);
 }
-

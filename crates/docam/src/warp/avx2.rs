@@ -40,8 +40,8 @@ fn byte_mask(k: i8) -> __m256i {
     let [c0, c1, c2, c3] = l(2);
     let [d0, d1, d2, d3] = l(3);
     _mm256_setr_epi8(
-        a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3, a0, a1, a2, a3, b0, b1,
-        b2, b3, c0, c1, c2, c3, d0, d1, d2, d3,
+        a0, a1, a2, a3, b0, b1, b2, b3, c0, c1, c2, c3, d0, d1, d2, d3, a0, a1, a2, a3, b0, b1, b2,
+        b3, c0, c1, c2, c3, d0, d1, d2, d3,
     )
 }
 
@@ -117,9 +117,10 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
     let mut anchor = [zero; 9];
     let (mut ix0i, mut iy0i) = (zero_i, zero_i);
     let mut done = 0;
-    let mut block = 0usize;
+    // Whether the current block is the second of its pair (lanes 8 … 15 of the anchor).
+    let mut second = false;
     while done < n {
-        if block % 2 == 0 {
+        if !second {
             // The anchor, in f64.
             let inv = 1.0 / wn;
             let (x0, y0) = (xn * inv, yn * inv);
@@ -132,8 +133,18 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
             let iy0 = y0.floor().clamp(-1e9, 1e9);
             ix0i = _mm256_set1_epi32(ix0 as i32);
             iy0i = _mm256_set1_epi32(iy0 as i32);
-            anchor = [r, ax, ay, x0 - ix0, y0 - iy0, bounds.x_lo - ix0, bounds.x_hi - ix0, bounds.y_lo - iy0, bounds.y_hi - iy0]
-                .map(|v| _mm256_set1_ps(v as f32));
+            anchor = [
+                r,
+                ax,
+                ay,
+                x0 - ix0,
+                y0 - iy0,
+                bounds.x_lo - ix0,
+                bounds.x_hi - ix0,
+                bounds.y_lo - iy0,
+                bounds.y_hi - iy0,
+            ]
+            .map(|v| _mm256_set1_ps(v as f32));
             // Prefetch the two source lines the rows below will read here. The indices are
             // clamped into the image, so the address (and the one a row below) is inside data.
             let px = (x0 + ahead.0).clamp(0.0, pf_xmax) as usize;
@@ -146,8 +157,8 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
             wn += step_w;
         }
         let [r, ax, ay, fx0, fy0, x_lo, x_hi, y_lo, y_hi] = anchor;
-        let j = if block % 2 == 0 { lanes } else { lanes_hi };
-        block += 1;
+        let j = if second { lanes_hi } else { lanes };
+        second = !second;
         // Lanes relative to (ix0, iy0).
         let den = _mm256_fmadd_ps(j, r, one);
         let q = _mm256_div_ps(one, den);
@@ -155,7 +166,10 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
         let yr = _mm256_fmadd_ps(_mm256_mul_ps(j, ay), q, fy0);
         // The inside test, in the same relative frame.
         let inside = |v: __m256, lo: __m256, hi: __m256| {
-            _mm256_and_ps(_mm256_cmp_ps::<_CMP_GE_OQ>(v, lo), _mm256_cmp_ps::<_CMP_LE_OQ>(v, hi))
+            _mm256_and_ps(
+                _mm256_cmp_ps::<_CMP_GE_OQ>(v, lo),
+                _mm256_cmp_ps::<_CMP_LE_OQ>(v, hi),
+            )
         };
         let valid = _mm256_and_ps(
             _mm256_and_ps(inside(xr, x_lo, x_hi), inside(yr, y_lo, y_hi)),
@@ -207,16 +221,23 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
                     );
                     let v = _mm256_cvtps_epi32(_mm256_blendv_ps(fills[0], v, valid));
                     let v = _mm256_shuffle_epi8(v, pack1);
-                    let v = _mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(0, 4, 1, 1, 1, 1, 1, 1));
+                    let v =
+                        _mm256_permutevar8x32_epi32(v, _mm256_setr_epi32(0, 4, 1, 1, 1, 1, 1, 1));
                     if take == 8 {
-                        _mm_storel_epi64(out.as_mut_ptr().add(dst_at) as *mut __m128i, _mm256_castsi256_si128(v));
+                        _mm_storel_epi64(
+                            out.as_mut_ptr().add(dst_at) as *mut __m128i,
+                            _mm256_castsi256_si128(v),
+                        );
                     } else {
                         _mm256_storeu_si256(packed.as_mut_ptr() as *mut __m256i, v);
                     }
                 }
                 3 => {
                     let g = |off: __m256i, add: i32| {
-                        _mm256_i32gather_epi32::<1>(base as *const i32, _mm256_add_epi32(off, _mm256_set1_epi32(add)))
+                        _mm256_i32gather_epi32::<1>(
+                            base as *const i32,
+                            _mm256_add_epi32(off, _mm256_set1_epi32(add)),
+                        )
                     };
                     // t0 = [r0 g0 b0 r1], t1 = [b0 r1 g1 b1], likewise for the lower row.
                     let (t0, t1, b0, b1) = (g(off0, 0), g(off0, 2), g(off1, 0), g(off1, 2));
@@ -253,7 +274,10 @@ pub(crate) unsafe fn bilinear_row<const C: usize>(
                 }
                 _ => {
                     let g = |off: __m256i, add: i32| {
-                        _mm256_i32gather_epi32::<1>(base as *const i32, _mm256_add_epi32(off, _mm256_set1_epi32(add)))
+                        _mm256_i32gather_epi32::<1>(
+                            base as *const i32,
+                            _mm256_add_epi32(off, _mm256_set1_epi32(add)),
+                        )
                     };
                     let (t0, t1, b0, b1) = (g(off0, 0), g(off0, 4), g(off1, 0), g(off1, 4));
                     let mut acc = zero_i;

@@ -14,7 +14,9 @@ pub enum WarpError {
     #[error("the homography is singular")]
     SingularHomography,
     /// The output image of [`super::warp_into`] has another pixel format than the source.
-    #[error("the output is {output:?} but the source is {source_format:?}: a warp keeps the format")]
+    #[error(
+        "the output is {output:?} but the source is {source_format:?}: a warp keeps the format"
+    )]
     FormatMismatch {
         /// The source's format.
         source_format: PixelFormat,

@@ -41,7 +41,11 @@ impl Map {
         let cu = (f64::from(width) - 1.0) / 2.0;
         let cv = (f64::from(height) - 1.0) / 2.0;
         let den = h[(2, 0)] * cu + h[(2, 1)] * cv + h[(2, 2)];
-        let scale = if den != 0.0 { 1.0 / den } else { 1.0 / h.norm() };
+        let scale = if den != 0.0 {
+            1.0 / den
+        } else {
+            1.0 / h.norm()
+        };
         let mut m = [[0.0; 3]; 3];
         for (r, row) in m.iter_mut().enumerate() {
             for (c, e) in row.iter_mut().enumerate() {

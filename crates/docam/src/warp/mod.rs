@@ -197,7 +197,9 @@ pub fn warp_forward(
     if !src_to_out.iter().all(|v| v.is_finite()) {
         return Err(WarpError::NonFiniteHomography);
     }
-    let inverse = src_to_out.try_inverse().ok_or(WarpError::SingularHomography)?;
+    let inverse = src_to_out
+        .try_inverse()
+        .ok_or(WarpError::SingularHomography)?;
     warp(src, &inverse, width, height, options)
 }
 
@@ -373,7 +375,15 @@ impl Job<'_> {
                         _ => (0.0, 0.0),
                     };
                     unsafe {
-                        avx2::bilinear_row::<C>(src, &row, &self.bounds, start, fill, ahead, inside);
+                        avx2::bilinear_row::<C>(
+                            src,
+                            &row,
+                            &self.bounds,
+                            start,
+                            fill,
+                            ahead,
+                            inside,
+                        );
                     }
                     return;
                 }

@@ -96,7 +96,8 @@ pub(crate) fn bilinear_row<const C: usize>(
             let top = p(r0, c0) * (one - wx) + p(r0, c1) * wx;
             let bottom = p(r1, c0) * (one - wx) + p(r1, c1) * wx;
             // ≤ 255 · 2^22 < 2^32.
-            let v = (top * (one - wy) + bottom * wy + (1 << (2 * FRAC_BITS - 1))) >> (2 * FRAC_BITS);
+            let v =
+                (top * (one - wy) + bottom * wy + (1 << (2 * FRAC_BITS - 1))) >> (2 * FRAC_BITS);
             *o = v as u8;
         }
     });
@@ -133,7 +134,8 @@ pub(crate) fn bicubic_row<const C: usize>(
         let (fx, fy) = (x.floor(), y.floor());
         let wx = keys_weights((x - fx) as f32);
         let wy = keys_weights((y - fy) as f32);
-        let cols: [usize; 4] = core::array::from_fn(|k| clamp_index(fx + k as f64 - 1.0, src.width) * C);
+        let cols: [usize; 4] =
+            core::array::from_fn(|k| clamp_index(fx + k as f64 - 1.0, src.width) * C);
         let rows: [usize; 4] =
             core::array::from_fn(|k| clamp_index(fy + k as f64 - 1.0, src.height) * src.stride);
         let mut acc = [0.0f32; C];
