@@ -59,12 +59,19 @@ fn for_each_pixel<const C: usize>(
     }
 }
 
+/// floor(p) for the source coordinates of inside points (p ≥ −1), without a libm call (the
+/// portable x86-64 baseline has no rounding instruction). Truncation of p + 2 > 0 is its floor;
+/// anything below −2 (never an inside point) saturates and is clamped by the callers.
+#[inline(always)]
+fn floor_index(p: f64) -> isize {
+    (p + 2.0) as isize - 2
+}
+
 /// The integer tap index floor(p) clamped to [0, n − 1] and the weight of the next tap, in [0, 1].
 #[inline(always)]
 fn tap(p: f64, n: usize) -> (usize, f64) {
-    let max = (n - 1) as f64;
-    let i = p.floor().clamp(0.0, max);
-    (i as usize, (p - i).clamp(0.0, 1.0))
+    let i = floor_index(p).clamp(0, n as isize - 1) as usize;
+    (i, (p - i as f64).clamp(0.0, 1.0))
 }
 
 /// Bilinear interpolation, 11-bit fixed-point weights. Out-of-range taps clamp to the edge pixel,
@@ -84,8 +91,9 @@ pub(crate) fn bilinear_row<const C: usize>(
         let (iy, fy) = tap(y, src.height);
         let ix1 = (ix + 1).min(src.width - 1);
         let iy1 = (iy + 1).min(src.height - 1);
-        let wx = (fx * FRAC_ONE).round() as u32;
-        let wy = (fy * FRAC_ONE).round() as u32;
+        // Rounded to nearest: fx, fy ≥ 0.
+        let wx = (fx * FRAC_ONE + 0.5) as u32;
+        let wy = (fy * FRAC_ONE + 0.5) as u32;
         let one = 1u32 << FRAC_BITS;
         let (r0, r1) = (iy * src.stride, iy1 * src.stride);
         let (c0, c1) = (ix * C, ix1 * C);
@@ -129,32 +137,47 @@ pub(crate) fn bicubic_row<const C: usize>(
 ) {
     let data = src.data;
     debug_assert_eq!(data.len(), src.stride * src.height);
-    let clamp_index = |i: f64, n: usize| i.clamp(0.0, (n - 1) as f64) as usize;
+    let (w, h) = (src.width as isize, src.height as isize);
     for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| {
-        let (fx, fy) = (x.floor(), y.floor());
-        let wx = keys_weights((x - fx) as f32);
-        let wy = keys_weights((y - fy) as f32);
-        let cols: [usize; 4] =
-            core::array::from_fn(|k| clamp_index(fx + k as f64 - 1.0, src.width) * C);
-        let rows: [usize; 4] =
-            core::array::from_fn(|k| clamp_index(fy + k as f64 - 1.0, src.height) * src.stride);
+        let (ix, iy) = (floor_index(x), floor_index(y));
+        let wx = keys_weights((x - ix as f64) as f32);
+        let wy = keys_weights((y - iy as f64) as f32);
+        // Byte offsets of the four tap columns and rows: consecutive inside the image, clamped
+        // to the edge pixel near the border.
+        let (cols, rows): ([usize; 4], [usize; 4]) =
+            if ix >= 1 && ix + 2 < w && iy >= 1 && iy + 2 < h {
+                let (c, r) = ((ix - 1) as usize * C, (iy - 1) as usize * src.stride);
+                (
+                    [c, c + C, c + 2 * C, c + 3 * C],
+                    [r, r + src.stride, r + 2 * src.stride, r + 3 * src.stride],
+                )
+            } else {
+                (
+                    core::array::from_fn(|k| (ix + k as isize - 1).clamp(0, w - 1) as usize * C),
+                    core::array::from_fn(|k| {
+                        (iy + k as isize - 1).clamp(0, h - 1) as usize * src.stride
+                    }),
+                )
+            };
         let mut acc = [0.0f32; C];
         for (r, wr) in rows.iter().zip(wy) {
-            let mut h = [0.0f32; C];
+            let mut hsum = [0.0f32; C];
             for (c, wc) in cols.iter().zip(wx) {
-                for (ch, hv) in h.iter_mut().enumerate() {
-                    // SAFETY: every column index < width and row index < height (clamped above),
-                    // ch < C, so the index is below height · stride = data.len().
+                for (ch, hv) in hsum.iter_mut().enumerate() {
+                    // SAFETY: every tap column is < width and every tap row < height (by the
+                    // interior test or the clamps above) and ch < C, so the index is below
+                    // height · stride = data.len().
                     let p = unsafe { *data.get_unchecked(r + c + ch) };
                     *hv += wc * f32::from(p);
                 }
             }
-            for (a, hv) in acc.iter_mut().zip(h) {
+            for (a, hv) in acc.iter_mut().zip(hsum) {
                 *a += wr * hv;
             }
         }
         for (o, a) in px.iter_mut().zip(acc) {
-            *o = a.round().clamp(0.0, 255.0) as u8;
+            // Round half up and saturate: `as u8` maps below 0 to 0 and above 255 to 255.
+            *o = (a + 0.5) as u8;
         }
     });
 }
