@@ -432,10 +432,12 @@ proptest! {
         seed in any::<u64>(),
     ) {
         let src = noise(sw, sh, format, seed);
-        let o = WarpOptions { antialias: false, threads: 1, ..opts(Interpolation::Bicubic) };
-        let out = warp(&src, &h, ow, oh, &o).unwrap();
-        let d = max_abs_diff(&out, &reference(&src, &h, ow, oh, &o));
-        prop_assert!(d <= 1, "max difference {}", d);
+        for simd in [true, false] {
+            let o = WarpOptions { simd, antialias: false, threads: 1, ..opts(Interpolation::Bicubic) };
+            let out = warp(&src, &h, ow, oh, &o).unwrap();
+            let d = max_abs_diff(&out, &reference(&src, &h, ow, oh, &o));
+            prop_assert!(d <= 1, "simd={} max difference {}", simd, d);
+        }
     }
 }
 

@@ -21,8 +21,9 @@
 //!   [`WarpOptions::fill`] (per channel).
 //! * [`Interpolation::Bilinear`] (default): the four neighbours, positions rounded to 1/2048 px
 //!   (fixed point) or kept in f32 (AVX2 path); within one grey level of the exact value.
-//!   [`Interpolation::Bicubic`]: Keys' cubic convolution with a = −½ on 4 × 4 neighbours, rounded
-//!   and saturated to 0…255.
+//!   [`Interpolation::Bicubic`]: Keys' cubic convolution with a = −½ on 4 × 4 neighbours, in f32,
+//!   rounded and saturated to 0…255.
+//! * Channels are interpolated independently; RGBA is taken as straight (not premultiplied) alpha.
 //! * A source point at integer coordinates is read exactly, so a warp by an integer translation
 //!   (or any map taking pixel centres to pixel centres: flips, 90° turns) is lossless.
 //!
@@ -43,9 +44,10 @@
 //! Per output row, the columns that can land inside the source are found by solving the row's
 //! five linear inequalities (w > 0 and the inside test multiplied by w), and the columns outside
 //! are filled at once. Inside that span, the homogeneous point is stepped by the column increment
-//! (no matrix product per pixel), and the bilinear kernel runs eight pixels at a time in AVX2
-//! (when the CPU has it; [`WarpOptions::simd`]) or in 11-bit fixed point, with tap indices
-//! clamped into the image instead of bounds-checked. Bands of [`BAND_ROWS`] rows run in parallel
+//! (no matrix product per pixel), and the kernels run eight pixels at a time in AVX2 + FMA
+//! (when the CPU has it; [`WarpOptions::simd`]) or, portably, one pixel at a time (bilinear in
+//! 11-bit fixed point, bicubic in f32), with tap indices clamped into the image instead of
+//! bounds-checked. Bands of [`BAND_ROWS`] rows run in parallel
 //! on [`WarpOptions::threads`] threads (rayon).
 //!
 //! ```
@@ -123,7 +125,7 @@ pub struct WarpOptions {
     /// rayon), n = a pool of n threads made for this call. Default: 0.
     pub threads: usize,
     /// Use the CPU's vector instructions when it has them (AVX2 + FMA on x86-64, detected at run
-    /// time). Off forces the portable fixed-point kernel. Default: on.
+    /// time). Off forces the portable kernels. Default: on.
     pub simd: bool,
 }
 
@@ -203,7 +205,23 @@ pub fn warp_forward(
     warp(src, &inverse, width, height, options)
 }
 
-/// As [`warp`], writing into `dst` (its size is the output size) instead of a new image.
+/// As [`warp`], writing into `dst` (its size is the output size) instead of a new image, so that
+/// a caller warping many pages of one size can reuse the buffer.
+///
+/// ```
+/// use docam::image::{Image, PixelFormat};
+/// use docam::warp::{WarpOptions, warp_into};
+/// use nalgebra::Matrix3;
+/// let src = Image::filled(10, 10, PixelFormat::Rgb, &[200, 100, 50])?;
+/// let mut dst = Image::new(4, 4, PixelFormat::Rgb)?;
+/// // Output (u, v) reads source (u + 8, v): columns 2 and 3 land past the source's edge.
+/// let h = Matrix3::new(1.0, 0.0, 8.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0);
+/// let options = WarpOptions { fill: [1, 2, 3, 0], ..WarpOptions::default() };
+/// warp_into(&src, &h, &mut dst, &options)?;
+/// assert_eq!(dst.pixel(1, 0), Some(&[200u8, 100, 50][..]));
+/// assert_eq!(dst.pixel(2, 0), Some(&[1u8, 2, 3][..]));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 ///
 /// # Errors
 /// [`WarpError::FormatMismatch`] when `dst` has another pixel format than `src`; otherwise as
@@ -359,35 +377,35 @@ impl Job<'_> {
             return;
         }
         let src = &self.source;
-        match self.options.interpolation {
-            Interpolation::Bicubic => {
-                scalar::bicubic_row::<C>(src, &row, &self.bounds, start, fill, inside);
-            }
-            Interpolation::Bilinear => {
-                #[cfg(target_arch = "x86_64")]
-                if self.simd {
-                    // SAFETY: `simd` is set only when the CPU has AVX2 and FMA and the source
-                    // passes `avx2::supports`; C is the source's channel count (1, 3 or 4);
-                    // `inside` is the span of `span`, whose columns all have w > 0.
-                    let s = u0 + start as f64;
-                    let ahead = match (map.point(s, v), map.point(s, v + PREFETCH_ROWS)) {
-                        (Some(a), Some(b)) => (b.0 - a.0, b.1 - a.1),
-                        _ => (0.0, 0.0),
-                    };
-                    unsafe {
-                        avx2::bilinear_row::<C>(
-                            src,
-                            &row,
-                            &self.bounds,
-                            start,
-                            fill,
-                            ahead,
-                            inside,
-                        );
+        let bounds = &self.bounds;
+        #[cfg(target_arch = "x86_64")]
+        if self.simd {
+            let s = u0 + start as f64;
+            let ahead = match (map.point(s, v), map.point(s, v + PREFETCH_ROWS)) {
+                (Some(a), Some(b)) => (b.0 - a.0, b.1 - a.1),
+                _ => (0.0, 0.0),
+            };
+            // SAFETY: `simd` is set only when the CPU has AVX2 and FMA and the source passes
+            // `avx2::supports`; C is the source's channel count (1, 3 or 4); `inside` is the
+            // span of `span`, whose columns all have w > 0.
+            unsafe {
+                match self.options.interpolation {
+                    Interpolation::Bilinear => {
+                        avx2::bilinear_row::<C>(src, &row, bounds, start, fill, ahead, inside);
                     }
-                    return;
+                    Interpolation::Bicubic => {
+                        avx2::bicubic_row::<C>(src, &row, bounds, start, fill, ahead, inside);
+                    }
                 }
-                scalar::bilinear_row::<C>(src, &row, &self.bounds, start, fill, inside);
+            }
+            return;
+        }
+        match self.options.interpolation {
+            Interpolation::Bilinear => {
+                scalar::bilinear_row::<C>(src, &row, bounds, start, fill, inside);
+            }
+            Interpolation::Bicubic => {
+                scalar::bicubic_row::<C>(src, &row, bounds, start, fill, inside);
             }
         }
     }
