@@ -11,8 +11,9 @@ One run does everything:
    count, timed in Rust) and then times `cv2.warpPerspective(src, H, (2480, 3508), dst=out,
    flags=INTER_LINEAR | WARP_INVERSE_MAP)` on the same array, once per thread count
    (`cv2.setNumThreads`); both write into a preallocated output;
-3. prints a table (median of the rounds, Mpix/s of output, docam / OpenCV speed ratio) and the
-   pixel difference between the two outputs, also written to `bench/out/warp.md`.
+3. does the same for bicubic (`INTER_CUBIC`), and prints a table (median of the rounds, Mpix/s
+   of output, docam / OpenCV speed ratio) and the pixel difference between the two tools'
+   outputs, also written to `bench/out/warp.md`.
 
 Usually started through `bench/run warp`, which makes the venv and builds the binary.
 """
@@ -92,7 +93,12 @@ def synthetic_photo(rng: np.random.Generator, h: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(np.clip(photo, 0, 255).astype(np.uint8))
 
 
-def run_docam(binary: Path, src_path: Path, h: np.ndarray, threads: list[int], out_path: Path) -> dict[int, float]:
+INTERPOLATIONS = {"bilinear": cv2.INTER_LINEAR, "bicubic": cv2.INTER_CUBIC}
+
+
+def run_docam(
+    binary: Path, src_path: Path, h: np.ndarray, interp: str, threads: list[int], out_path: Path
+) -> dict[int, float]:
     cmd = [
         str(binary),
         "--source", str(src_path),
@@ -105,6 +111,7 @@ def run_docam(binary: Path, src_path: Path, h: np.ndarray, threads: list[int], o
         "--warmup", "1",
         "--repeats", "1",
         "--output", str(out_path),
+        "--interpolation", interp,
     ]
     for t in threads:
         cmd += ["--threads", str(t)]
@@ -112,10 +119,11 @@ def run_docam(binary: Path, src_path: Path, h: np.ndarray, threads: list[int], o
     return {run["threads"]: run["times_s"][0] for run in result["runs"]}
 
 
-def time_opencv(src: np.ndarray, h: np.ndarray, threads: int, out: np.ndarray) -> float:
+def time_opencv(src: np.ndarray, h: np.ndarray, interp: str, threads: int, out: np.ndarray) -> float:
     cv2.setNumThreads(threads)
+    flags = INTERPOLATIONS[interp] | cv2.WARP_INVERSE_MAP
     start = time.perf_counter()
-    cv2.warpPerspective(src, h, (OUT_W, OUT_H), dst=out, flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP)
+    cv2.warpPerspective(src, h, (OUT_W, OUT_H), dst=out, flags=flags)
     return time.perf_counter() - start
 
 
@@ -131,49 +139,66 @@ def main() -> int:
     src = synthetic_photo(rng, h)
     src_path = WORK_DIR / "photo-4000x3000.rgb"
     src.tofile(src_path)
-    docam_out_path = WORK_DIR / "docam-2480x3508.rgb"
 
     cores = os.cpu_count() or 1
     # (label, docam threads option, OpenCV thread count)
     settings = [("1 thread", 1, 1), (f"all threads ({cores})", 0, cores)]
-    cv_out = np.empty((OUT_H, OUT_W, 3), np.uint8)
-    for _, _, t in settings:  # warm-up, untimed
-        time_opencv(src, h, t, cv_out)
-    docam_times: dict[str, list[float]] = {label: [] for label, _, _ in settings}
-    cv_times: dict[str, list[float]] = {label: [] for label, _, _ in settings}
+    docam_out_path = {i: WORK_DIR / f"docam-{i}-2480x3508.rgb" for i in INTERPOLATIONS}
+    cv_out = {i: np.empty((OUT_H, OUT_W, 3), np.uint8) for i in INTERPOLATIONS}
+    for interp in INTERPOLATIONS:  # warm-up, untimed
+        for _, _, t in settings:
+            time_opencv(src, h, interp, t, cv_out[interp])
+    docam_times = {(i, label): [] for i in INTERPOLATIONS for label, _, _ in settings}
+    cv_times = {(i, label): [] for i in INTERPOLATIONS for label, _, _ in settings}
     for _ in range(args.rounds):
-        d = run_docam(args.docam_bench_warp, src_path, h, [t for _, t, _ in settings], docam_out_path)
-        for label, dt, ct in settings:
-            docam_times[label].append(d[dt])
-            cv_times[label].append(time_opencv(src, h, ct, cv_out))
-
-    docam_out = np.fromfile(docam_out_path, np.uint8).reshape(OUT_H, OUT_W, 3)
-    diff = np.abs(docam_out.astype(np.int16) - cv_out.astype(np.int16))
+        for interp in INTERPOLATIONS:
+            threads = [t for _, t, _ in settings]
+            d = run_docam(args.docam_bench_warp, src_path, h, interp, threads, docam_out_path[interp])
+            for label, dt, ct in settings:
+                docam_times[interp, label].append(d[dt])
+                cv_times[interp, label].append(time_opencv(src, h, interp, ct, cv_out[interp]))
 
     mpix = OUT_W * OUT_H / 1e6
     lines = [
-        f"# warp: {SRC_W}x{SRC_H} RGB -> {OUT_W}x{OUT_H} bilinear, page homography",
+        f"# warp: {SRC_W}x{SRC_H} RGB -> {OUT_W}x{OUT_H}, page homography",
         "",
-        "| threads | docam ms | docam Mpix/s | OpenCV ms | OpenCV Mpix/s | docam / OpenCV speed |",
-        "|---|---:|---:|---:|---:|---:|",
+        "| interpolation | threads | docam ms | docam Mpix/s | OpenCV ms | OpenCV Mpix/s | docam / OpenCV speed |",
+        "|---|---|---:|---:|---:|---:|---:|",
     ]
-    for label, _, _ in settings:
-        dm, cm = float(np.median(docam_times[label])), float(np.median(cv_times[label]))
-        lines.append(
-            f"| {label} | {dm * 1e3:.1f} | {mpix / dm:.0f} | {cm * 1e3:.1f} | {mpix / cm:.0f} | {cm / dm:.2f}x |"
-        )
+    for interp in INTERPOLATIONS:
+        for label, _, _ in settings:
+            dm = float(np.median(docam_times[interp, label]))
+            cm = float(np.median(cv_times[interp, label]))
+            lines.append(
+                f"| {interp} | {label} | {dm * 1e3:.1f} | {mpix / dm:.0f} | {cm * 1e3:.1f} | "
+                f"{mpix / cm:.0f} | {cm / dm:.2f}x |"
+            )
     lines += [
         "",
         f"Median of {args.rounds} interleaved rounds; Mpix/s of output ({mpix:.2f} Mpix). docam: "
-        "`warp_into` with default options (bilinear, antialias on, which does not trigger here: the "
-        f"largest local scale is {max_local_scale(h):.2f} source px per output px, below 1.5), timed in "
-        "Rust; OpenCV "
-        f"{cv2.__version__}: `cv2.warpPerspective(..., dst=out, flags=INTER_LINEAR | WARP_INVERSE_MAP)`, "
-        "timed in Python around the call. Both write into a preallocated output.",
+        "`warp_into` with default options but the interpolation (antialias on, which does not "
+        f"trigger here: the largest local scale is {max_local_scale(h):.2f} source px per output px, "
+        "below 1.5), timed in Rust; OpenCV "
+        f"{cv2.__version__}: `cv2.warpPerspective(..., dst=out, flags=INTER_LINEAR | WARP_INVERSE_MAP)` "
+        "(INTER_CUBIC for bicubic), timed in Python around the call. Both write into a preallocated "
+        "output.",
         "",
-        f"Pixel difference docam vs OpenCV (all {diff.size} channel values): mean abs "
-        f"{diff.mean():.4f}, max {int(diff.max())}, share that differ: {np.mean(diff > 0) * 100:.3f} %, "
-        f"share that differ by more than 1: {np.mean(diff > 1) * 100:.4f} %.",
+        "Pixel difference docam vs OpenCV, over all "
+        f"{OUT_W * OUT_H * 3} channel values of the output:",
+        "",
+    ]
+    for interp in INTERPOLATIONS:
+        docam_out = np.fromfile(docam_out_path[interp], np.uint8).reshape(OUT_H, OUT_W, 3)
+        diff = np.abs(docam_out.astype(np.int16) - cv_out[interp].astype(np.int16))
+        lines.append(
+            f"- {interp}: mean abs {diff.mean():.4f}, max {int(diff.max())}, share that differ "
+            f"{np.mean(diff > 0) * 100:.3f} %, share that differ by more than 1 "
+            f"{np.mean(diff > 1) * 100:.4f} %"
+        )
+    lines += [
+        "",
+        "(OpenCV's bicubic uses a = -0.75, docam's Keys' a = -0.5, so their bicubic outputs differ "
+        "by design.)",
         "",
         f"Python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, "
         f"{cores} logical CPUs.",
