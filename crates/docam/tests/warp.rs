@@ -548,6 +548,7 @@ fn a_round_trip_of_a_synthetic_page_stays_sharp() {
         let shot = warp(&page, &photo_to_page, 450, 580, &o).unwrap();
         let back = warp(&shot, &page_to_photo, 320, 400, &o).unwrap();
         let p = psnr(&page, &back, inner);
+        eprintln!("{interpolation:?}: round trip PSNR {p:.2} dB (3 × 3 blur: {blurred:.2} dB)");
         results.push(p);
         assert!(p >= floor, "{interpolation:?}: PSNR {p:.2} dB < {floor} dB");
         assert!(
@@ -604,10 +605,25 @@ fn antialiasing_turns_a_shrunk_fine_checkerboard_grey() {
 
 #[test]
 fn antialiasing_keeps_a_constant_image_constant_and_smooth_content_unchanged() {
-    let flat = Image::filled(200, 150, PixelFormat::Rgb, &[10, 128, 250]).unwrap();
+    let value = [10, 128, 250, 77];
     let shrink = Matrix3::new(2.5, 0.3, 5.0, 0.2, 3.1, 5.0, 0.0005, 0.0003, 1.0);
-    let out = warp(&flat, &shrink, 60, 45, &WarpOptions::default()).unwrap();
-    assert!(out.data().chunks_exact(3).all(|p| p == [10, 128, 250]));
+    for format in FORMATS {
+        let c = format.channels();
+        let flat = Image::filled(200, 150, format, &value[..c]).unwrap();
+        for interpolation in INTERPOLATIONS {
+            for simd in [true, false] {
+                let o = WarpOptions {
+                    simd,
+                    ..opts(interpolation)
+                };
+                let out = warp(&flat, &shrink, 60, 45, &o).unwrap();
+                assert!(
+                    out.data().chunks_exact(c).all(|p| p == &value[..c]),
+                    "{format:?} {interpolation:?} simd={simd}"
+                );
+            }
+        }
+    }
     // On a smooth ramp, the box prefilter of a linear function is the function at the centre.
     let ramp = Image::from_fn(300, 300, PixelFormat::Gray, |x, y, p| {
         p[0] = ((x + y) / 3) as u8
@@ -627,4 +643,52 @@ fn antialiasing_keeps_a_constant_image_constant_and_smooth_content_unchanged() {
     )
     .unwrap();
     assert!(max_abs_diff(&aa, &plain) <= 1);
+}
+
+#[test]
+fn an_antialiased_pixel_is_the_mean_of_a_regular_grid_of_samples_inside_it() {
+    // A uniform shrink by 2.8 × 2.2 (plus a shift): every tile gets k_u × k_v = 3 × 3 samples per
+    // output pixel, at u + (i + ½)/3 − ½, v + (j + ½)/3 − ½. The same samples, taken by a plain
+    // warp onto a 3× finer grid and box-averaged here, give the same output (to rounding).
+    let src = noise(200, 160, PixelFormat::Rgb, 8);
+    let h = Matrix3::new(2.8, 0.0, 3.0, 0.0, 2.2, 2.0, 0.0, 0.0, 1.0);
+    let (w, hh) = (60u32, 60u32);
+    let aa = warp(&src, &h, w, hh, &WarpOptions::default()).unwrap();
+    let third = 1.0 / 3.0;
+    let fine_to_out = Matrix3::new(
+        third,
+        0.0,
+        third / 2.0 - 0.5,
+        0.0,
+        third,
+        third / 2.0 - 0.5,
+        0.0,
+        0.0,
+        1.0,
+    );
+    let plain = WarpOptions {
+        antialias: false,
+        ..WarpOptions::default()
+    };
+    let fine = warp(&src, &(h * fine_to_out), 3 * w, 3 * hh, &plain).unwrap();
+    for v in 0..hh {
+        for u in 0..w {
+            for c in 0..3 {
+                let mut sum = 0u32;
+                for j in 0..3 {
+                    for i in 0..3 {
+                        sum += u32::from(fine.pixel(3 * u + i, 3 * v + j).unwrap()[c]);
+                    }
+                }
+                let mean = (sum + 4) / 9;
+                let got = u32::from(aa.pixel(u, v).unwrap()[c]);
+                assert!(
+                    got.abs_diff(mean) <= 1,
+                    "({u},{v}) channel {c}: {got} vs {mean}"
+                );
+            }
+        }
+    }
+    // And the antialiased output is not the plain one.
+    assert!(max_abs_diff(&aa, &warp(&src, &h, w, hh, &plain).unwrap()) > 20);
 }
