@@ -87,10 +87,11 @@ pub const TILE: usize = 64;
 /// through in blocks of [`BAND_ROWS`] × `RUN` pixels, whose source footprint stays in cache.
 const RUN: usize = 256;
 
-/// How many output rows ahead the AVX2 kernel prefetches the source: each block of eight pixels
+/// How many output rows ahead the AVX2 kernels prefetch the source: each block of eight pixels
 /// asks for the source lines its first pixel will need this many rows further down, found from the
 /// row's step in the source (the map's derivative along v), so that the lines a slanted row walks
 /// into arrive before they are needed.
+#[cfg(target_arch = "x86_64")]
 const PREFETCH_ROWS: f64 = 3.0;
 
 /// The local scale (source pixels per output pixel, on either axis) above which a tile is
@@ -276,6 +277,8 @@ struct Job<'a> {
     map: Map,
     bounds: Bounds,
     options: WarpOptions,
+    /// Whether the AVX2 kernels serve this call (only read on x86-64).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     simd: bool,
     /// Output width (pixels).
     width: usize,
