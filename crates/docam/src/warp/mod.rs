@@ -87,7 +87,7 @@ pub const TILE: usize = 64;
 /// through in blocks of [`BAND_ROWS`] × `RUN` pixels, whose source footprint stays in cache.
 const RUN: usize = 256;
 
-/// How many output rows ahead the AVX2 kernels prefetch the source: each block of eight pixels
+/// How many output rows ahead the AVX2 kernels prefetch the source: each run of 16 pixels
 /// asks for the source lines its first pixel will need this many rows further down, found from the
 /// row's step in the source (the map's derivative along v), so that the lines a slanted row walks
 /// into arrive before they are needed.
