@@ -50,6 +50,9 @@ struct Cli {
     /// Turn the antialiasing prefilter off.
     #[arg(long)]
     no_antialias: bool,
+    /// Use the portable kernels instead of AVX2 (`WarpOptions::simd = false`).
+    #[arg(long)]
+    no_simd: bool,
     /// Untimed warps per thread count before timing.
     #[arg(long, default_value_t = 1)]
     warmup: usize,
@@ -95,6 +98,7 @@ fn run(cli: &Cli) -> Result<String, Box<dyn std::error::Error>> {
             Interp::Bicubic => Interpolation::Bicubic,
         },
         antialias: !cli.no_antialias,
+        simd: !cli.no_simd,
         threads,
         ..WarpOptions::default()
     };
