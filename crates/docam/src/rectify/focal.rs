@@ -1,6 +1,8 @@
 //! The focal length when K is unknown: from the page itself (the two vanishing directions of a
 //! rectangle are perpendicular), for one page or jointly for many pages from one camera.
 
+use std::cmp::Ordering;
+
 use nalgebra::{Vector2, Vector3};
 
 use crate::camera::NormalizedFrame;
@@ -260,6 +262,11 @@ pub fn focal_constraint(
     })
 }
 
+/// x ≤ limit, false when either is NaN.
+fn at_most(x: f64, limit: f64) -> bool {
+    matches!(x.partial_cmp(&limit), Some(Ordering::Less | Ordering::Equal))
+}
+
 /// The plausible range of f for an image whose long side is `long_side` pixels.
 fn range(options: &FocalOptions, long_side: f64) -> (f64, f64) {
     (options.min_factor * long_side, options.max_factor * long_side)
@@ -305,7 +312,7 @@ pub fn focal_from_page(
         });
     }
     let relative_sigma = constraint.relative_sigma();
-    if !(relative_sigma <= options.max_relative_sigma) {
+    if !at_most(relative_sigma, options.max_relative_sigma) {
         return Err(FocalRejection::Unobservable {
             relative_sigma,
             limit: options.max_relative_sigma,
@@ -457,11 +464,11 @@ pub fn focal_from_pages(
         .filter(|(_, inlier)| **inlier)
         .map(|(p, _)| 1.0 / (p.f_squared_sigma * p.f_squared_sigma))
         .sum();
-    if !(u > 0.0) {
+    if u.is_nan() || u <= 0.0 {
         return Err(FocalRejection::NotPositive { f_squared: u });
     }
     let relative_sigma = 1.0 / (information.sqrt() * 2.0 * u);
-    if !(relative_sigma <= options.limits.max_relative_sigma) {
+    if !at_most(relative_sigma, options.limits.max_relative_sigma) {
         return Err(FocalRejection::Unobservable {
             relative_sigma,
             limit: options.limits.max_relative_sigma,
@@ -499,4 +506,58 @@ pub const FULL_FRAME_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
 #[must_use]
 pub fn focal_prior(width: u32, height: u32) -> f64 {
     PRIOR_FOCAL_35MM / FULL_FRAME_DIAGONAL_MM * f64::from(width).hypot(f64::from(height))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tukey_loss_is_flat_beyond_the_cutoff_and_its_weight_vanishes_there() {
+        let c = 4.685;
+        assert_eq!(tukey_loss(0.0, c), 0.0);
+        assert_eq!(tukey_loss(c, c), c * c / 6.0);
+        assert_eq!(tukey_loss(-10.0 * c, c), c * c / 6.0);
+        assert_eq!(tukey_weight(0.0, c), 1.0);
+        assert_eq!(tukey_weight(c, c), 0.0);
+        // ρ'(r) = r w(r)
+        let (r, h) = (1.3, 1e-6);
+        let derivative = (tukey_loss(r + h, c) - tukey_loss(r - h, c)) / (2.0 * h);
+        assert!((derivative - r * tukey_weight(r, c)).abs() < 1e-8);
+    }
+
+    #[test]
+    fn a_nan_limit_accepts_nothing() {
+        assert!(!at_most(0.01, f64::NAN));
+        assert!(!at_most(f64::NAN, 0.1));
+        assert!(at_most(0.1, 0.1));
+    }
+
+    #[test]
+    fn the_gradient_of_f_squared_matches_finite_differences() {
+        // A generic quadrilateral with finite vanishing points, in the conditioned frame.
+        let mu = [(0.1, 0.2), (-0.2, 0.25), (-0.25, -0.15), (0.15, -0.2)];
+        let h = mu.map(|(x, y)| Vector3::new(x, y, 1.0));
+        let u = |h: &[Vector3<f64>; 4]| {
+            let [va, _, vb, _] = vanishing_points(h, &[Vector3::zeros(); 4]);
+            -(va.x * vb.x + va.y * vb.y) / (va.z * vb.z)
+        };
+        for corner in 0..4 {
+            for axis in 0..2 {
+                let mut dh = [Vector3::zeros(); 4];
+                dh[corner][axis] = 1.0;
+                let [va, dva, vb, dvb] = vanishing_points(&h, &dh);
+                let (n, d) = (va.x * vb.x + va.y * vb.y, va.z * vb.z);
+                let dn = dva.x * vb.x + va.x * dvb.x + dva.y * vb.y + va.y * dvb.y;
+                let dd = dva.z * vb.z + va.z * dvb.z;
+                let analytic = -(dn * d - n * dd) / (d * d);
+                let e = 1e-6;
+                let (mut hp, mut hm) = (h, h);
+                hp[corner][axis] += e;
+                hm[corner][axis] -= e;
+                let numeric = (u(&hp) - u(&hm)) / (2.0 * e);
+                assert!((analytic - numeric).abs() < 1e-6 * analytic.abs().max(1.0), "{analytic} vs {numeric}");
+            }
+        }
+    }
 }

@@ -1,5 +1,6 @@
 //! Snapping a measured aspect ratio to a standard paper size.
 
+use std::cmp::Ordering;
 use std::fmt;
 use std::str::FromStr;
 
@@ -65,6 +66,21 @@ impl Paper {
         Paper::Receipt58,
     ];
 
+    /// The short side (mm) and, for a fixed size, the long side (mm).
+    fn sides_mm(self) -> (f64, Option<f64>) {
+        match self {
+            Paper::A4 => (210.0, Some(297.0)),
+            Paper::A5 => (148.0, Some(210.0)),
+            Paper::Letter => (215.9, Some(279.4)),
+            Paper::Legal => (215.9, Some(355.6)),
+            Paper::Tabloid => (279.4, Some(431.8)),
+            Paper::IdCard => (53.98, Some(85.6)),
+            Paper::BusinessCard => (50.8, Some(88.9)),
+            Paper::Receipt => (80.0, None),
+            Paper::Receipt58 => (58.0, None),
+        }
+    }
+
     /// The (short, long) sides in millimetres of a fixed size; `None` for a receipt.
     ///
     /// ```
@@ -74,27 +90,20 @@ impl Paper {
     /// ```
     #[must_use]
     pub fn size_mm(self) -> Option<(f64, f64)> {
-        match self {
-            Paper::A4 => Some((210.0, 297.0)),
-            Paper::A5 => Some((148.0, 210.0)),
-            Paper::Letter => Some((215.9, 279.4)),
-            Paper::Legal => Some((215.9, 355.6)),
-            Paper::Tabloid => Some((279.4, 431.8)),
-            Paper::IdCard => Some((53.98, 85.6)),
-            Paper::BusinessCard => Some((50.8, 88.9)),
-            Paper::Receipt | Paper::Receipt58 => None,
-        }
+        let (short, long) = self.sides_mm();
+        long.map(|long| (short, long))
     }
 
     /// The short side in millimetres: the width of a fixed size held upright, or of a
     /// receipt's roll.
+    ///
+    /// ```
+    /// use docam::rectify::Paper;
+    /// assert_eq!((Paper::Letter.short_side_mm(), Paper::Receipt58.short_side_mm()), (215.9, 58.0));
+    /// ```
     #[must_use]
     pub fn short_side_mm(self) -> f64 {
-        match self {
-            Paper::Receipt => 80.0,
-            Paper::Receipt58 => 58.0,
-            fixed => fixed.size_mm().map_or(f64::NAN, |(short, _)| short),
-        }
+        self.sides_mm().0
     }
 
     /// long / short of a fixed size (≥ 1); `None` for a receipt.
@@ -142,17 +151,15 @@ impl Paper {
         }
         let portrait = aspect >= 1.0;
         let ratio = if portrait { aspect } else { 1.0 / aspect };
-        let (short, long) = match self.size_mm() {
-            Some((short, long)) => {
-                if !((ratio * short / long - 1.0).abs() <= tolerance) {
+        let (short, long) = match self.sides_mm() {
+            (short, Some(long)) => {
+                let miss = (ratio * short / long - 1.0).abs();
+                if !matches!(miss.partial_cmp(&tolerance), Some(Ordering::Less | Ordering::Equal)) {
                     return None;
                 }
                 (short, long)
             }
-            None => {
-                let short = self.short_side_mm();
-                (short, short * ratio)
-            }
+            (short, None) => (short, short * ratio),
         };
         let (width_mm, height_mm) = if portrait {
             (short, long)
@@ -244,4 +251,34 @@ pub fn snap(aspect: f64, tolerance: f64) -> Option<PaperFit> {
             .then(|| Paper::Receipt.fit(aspect, tolerance))
             .flatten()
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_nan_or_negative_tolerance_fits_no_fixed_size() {
+        assert_eq!(Paper::A4.fit(2f64.sqrt(), f64::NAN), None);
+        assert_eq!(Paper::A4.fit(2f64.sqrt(), -0.01), None);
+        assert_eq!(snap(2f64.sqrt(), f64::NAN), None);
+        assert!(Paper::A4.fit(297.0 / 210.0, 0.0).is_some());
+    }
+
+    #[test]
+    fn the_tolerance_is_relative_to_the_papers_long_over_short() {
+        let letter = 279.4 / 215.9;
+        assert!(Paper::Letter.fit(letter * 1.0199, 0.02).is_some());
+        assert!(Paper::Letter.fit(letter * 1.0201, 0.02).is_none());
+        assert!(Paper::Letter.fit(1.0 / (letter * 0.9801), 0.02).is_some());
+    }
+
+    #[test]
+    fn every_fixed_size_is_given_short_side_first() {
+        for paper in Paper::ALL {
+            if let Some((short, long)) = paper.size_mm() {
+                assert!(short < long && paper.aspect() == Some(long / short));
+            }
+        }
+    }
 }

@@ -163,3 +163,38 @@ pub(crate) fn wrap_angle(angle: f64) -> f64 {
     let a = angle.rem_euclid(2.0 * PI);
     if a > PI { a - 2.0 * PI } else { a }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_maps_into_the_half_open_interval() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-15);
+        assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+        assert!((wrap_angle(-0.25) + 0.25).abs() < 1e-15);
+        assert!((wrap_angle(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn side_aspect_of_a_parallelogram_is_its_side_ratio() {
+        let v = Vector2::new;
+        // sides along x of length 2, slanted sides of length √(0.5² + 3²)
+        let rho = [v(1.25, 1.5), v(-0.75, 1.5), v(-1.25, -1.5), v(0.75, -1.5)];
+        assert!((side_aspect(&rho) - 0.5f64.hypot(3.0) / 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rectangles_are_on_the_unit_circle_in_both_numberings() {
+        for mirrored in [false, true] {
+            let r = rectangle(1.5, mirrored);
+            assert!(r.iter().all(|p| (p.norm() - 1.0).abs() < 1e-15));
+            assert!((r[0].y / r[0].x.abs() - 1.5).abs() < 1e-15);
+            // ρ_2 = T ρ_1 and ρ_4 = T ρ_3 (Eq. 91)
+            assert_eq!((r[1].x, r[1].y), (-r[0].x, r[0].y));
+            assert_eq!((r[3].x, r[3].y), (-r[2].x, r[2].y));
+            assert_eq!(r[0].x < 0.0, mirrored);
+        }
+    }
+}

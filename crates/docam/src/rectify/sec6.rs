@@ -179,7 +179,7 @@ pub fn estimate_pose(corners: &PageCorners, k: &Matrix3<f64>) -> Result<Sec6Pose
         .chain(std::iter::once(&r0))
         .map(|ray| q3.dot(ray) / ray.norm())
         .fold(f64::INFINITY, f64::min);
-    if !(elevation > EDGE_ON_TOLERANCE) {
+    if elevation.is_nan() || elevation <= EDGE_ON_TOLERANCE {
         return Err(RectifyError::EdgeOn { elevation });
     }
 
@@ -232,11 +232,12 @@ pub fn estimate_pose(corners: &PageCorners, k: &Matrix3<f64>) -> Result<Sec6Pose
     let rotation = angles.rotation();
     let pose = PagePose::assemble(&camera, corners, rotation, s, angles, q3, None)?;
 
-    let direction = |v: &Vector3<f64>| k_n.try_inverse().map(|ki| ki * v);
-    let orthogonality = match (direction(&va), direction(&vb)) {
-        (Some(a), Some(b)) => (a.dot(&b) / (a.norm() * b.norm())).abs(),
-        _ => return Err(RectifyError::Degenerate("K is not invertible")),
-    };
+    // K'^-1 μ_a and K'^-1 μ_b: the directions of the page's axes (Eq. 96).
+    let k_n_inv = k_n
+        .try_inverse()
+        .ok_or(RectifyError::Degenerate("K is not invertible"))?;
+    let (dir_a, dir_b) = (k_n_inv * va, k_n_inv * vb);
+    let orthogonality = (dir_a.dot(&dir_b) / (dir_a.norm() * dir_b.norm())).abs();
     let to_image = |v: &Vector3<f64>| {
         let w = n_inv * v;
         w / w.norm()
