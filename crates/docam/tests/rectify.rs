@@ -1088,3 +1088,45 @@ fn a_measured_a4_page_snaps_to_a4() {
         assert!((fit.aspect - 297.0 / 210.0).abs() < 1e-12);
     }
 }
+
+#[test]
+fn a_k_of_negative_scale_is_the_same_camera() {
+    let mut rng = rng(9);
+    let k = camera(3000.0);
+    let truth = scene(&mut rng, &k, ASPECTS[2], 0.6, 0.7);
+    let corners = PageCorners::new(truth.mu).unwrap();
+    let found = estimate_pose(&corners, &(-2.0 * k.matrix())).unwrap().pose;
+    assert!(found.translation.z > 0.0);
+    assert!((found.translation - truth.translation).norm() < 1e-9);
+    assert!(relative_error(found.aspect, ASPECTS[2]) < 1e-9);
+    let refined = refine_pose(&corners, &(-k.matrix()), &found, &RefineOptions::default()).unwrap();
+    assert!((refined.pose.translation - truth.translation).norm() < 1e-9);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+    #[test]
+    fn any_corners_and_any_k_give_a_result_or_an_error_never_a_panic(
+        xs in proptest::array::uniform8(-1e4..1e4f64),
+        scale in prop_oneof![Just(1e-6), Just(1.0), Just(1e6), Just(1e150)],
+        fx in prop_oneof![Just(0.0), Just(-500.0), 1e-3..1e5f64],
+        fy in 1e-3..1e5f64,
+        skew in -100.0..100.0f64,
+        cx in -1e4..1e4f64,
+        cy in -1e4..1e4f64,
+    ) {
+        let mu = [0, 1, 2, 3].map(|i| Vector2::new(xs[2 * i], xs[2 * i + 1]) * scale);
+        let k = Matrix3::new(fx, skew, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
+        if let Ok(corners) = PageCorners::new(mu) {
+            if let Ok(found) = estimate_pose(&corners, &k) {
+                prop_assert!(found.pose.aspect.is_finite() && found.pose.aspect > 0.0);
+                prop_assert!(found.pose.normal.iter().all(|v| v.is_finite()));
+                if let Ok(refined) = refine_pose(&corners, &k, &found.pose, &RefineOptions::default()) {
+                    prop_assert!(refined.pose.aspect.is_finite() && refined.pose.aspect > 0.0);
+                    prop_assert!(refined.pose.rectangle_rms <= found.pose.rectangle_rms * (1.0 + 1e-9));
+                }
+            }
+            let _ = focal_from_page(&corners, WIDTH, HEIGHT, &FocalOptions::default());
+        }
+    }
+}

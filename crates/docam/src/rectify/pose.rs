@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 
-use crate::camera::{Camera, EulerZyz, PlaneHomography};
+use crate::camera::{Camera, EulerZyz, Extrinsics, PlaneHomography};
 
 use super::{PageCorners, RectifyError};
 
@@ -83,8 +83,9 @@ impl PagePose {
         [r3, r4, r1, r2]
     }
 
-    /// Assembles the pose from Q and s (and the aspect, or the extent of the back-projected
-    /// corners when `aspect` is `None`): Π (Eq. 84), G = K Π (Eq. 86), ρ_k (Eq. 89).
+    /// Assembles the pose from Q and s: Π (Eq. 84), G = K Π (Eq. 86), ρ_k (Eq. 89). `fitted`
+    /// gives the aspect and numbering of a fitted rectangle; when `None` they are read from the
+    /// back-projected corners.
     pub(crate) fn assemble(
         camera: &Camera,
         corners: &PageCorners,
@@ -92,7 +93,7 @@ impl PagePose {
         translation: Vector3<f64>,
         angles: EulerZyz,
         normal: Vector3<f64>,
-        aspect: Option<f64>,
+        fitted: Option<Fitted>,
     ) -> Result<Self, RectifyError> {
         let plane = hom::reference_plane(&rotation, &translation);
         let homography = camera.plane_homography(&rotation, &translation)?;
@@ -104,11 +105,11 @@ impl PagePose {
                 .ok_or(RectifyError::Degenerate("a corner maps to infinity on the page"))?;
         }
         let [r1, r2, r3, r4] = page_corners;
-        // ρ_1 lies on the +x side of ρ_2 in the module's numbering, on the −x side when mirrored.
-        let mirrored_numbering = (r1.x + r4.x) < (r2.x + r3.x);
-        let aspect = match aspect {
-            Some(a) => a,
-            None => side_aspect(&page_corners),
+        let (aspect, mirrored_numbering) = match fitted {
+            Some(f) => (f.aspect, f.mirrored_numbering),
+            // ρ_1 lies on the +x side of ρ_2 in the module's numbering, on the −x side when
+            // mirrored.
+            None => (side_aspect(&page_corners), (r1.x + r4.x) < (r2.x + r3.x)),
         };
         if !(aspect.is_finite() && aspect > 0.0) {
             return Err(RectifyError::Degenerate("the aspect ratio is not finite and positive"));
@@ -134,6 +135,21 @@ impl PagePose {
             mirrored_numbering,
         })
     }
+}
+
+/// The aspect ratio and corner numbering of a fitted rectangle.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fitted {
+    pub aspect: f64,
+    pub mirrored_numbering: bool,
+}
+
+/// The centred camera (R = I, t = 0) of Sec. 6 with intrinsic matrix `k`, taken with k_33 > 0: −K
+/// is the same camera (Eq. 16), but only with k_33 > 0 do the rays K^-1 H\[μ\] (Eq. 96) point
+/// forward, so that s_z > 0.
+pub(crate) fn centred_camera(k: &Matrix3<f64>) -> Result<Camera, RectifyError> {
+    let k = if k[(2, 2)] < 0.0 { -k } else { *k };
+    Ok(Camera::from_matrix(&k, Extrinsics::identity())?)
 }
 
 /// The signs (σ_x, σ_y) of ρ_k = (σ_x a, σ_y b) in the module's numbering, or mirrored.

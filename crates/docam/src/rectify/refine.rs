@@ -5,9 +5,9 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector2, Vector3};
 
-use crate::camera::{Camera, EulerZyz, Extrinsics, Intrinsics, rotation_from_rodrigues};
+use crate::camera::{EulerZyz, Intrinsics, rotation_from_rodrigues};
 
-use super::pose::{PagePose, corner_signs};
+use super::pose::{Fitted, PagePose, centred_camera, corner_signs};
 use super::{PageCorners, RectifyError};
 
 /// Options of [`refine_pose`].
@@ -141,7 +141,7 @@ pub fn refine_pose(
     initial: &PagePose,
     options: &RefineOptions,
 ) -> Result<RefinedPose, RectifyError> {
-    let camera = Camera::from_matrix(k, Extrinsics::identity())?;
+    let camera = centred_camera(k)?;
     let k_px = Intrinsics::from_matrix(k)?.matrix();
     let mu = corners.sec6();
     let signs = corner_signs(initial.mirrored_numbering);
@@ -221,7 +221,10 @@ pub fn refine_pose(
         x.translation,
         angles,
         normal,
-        Some(x.alpha.tan()),
+        Some(Fitted {
+            aspect: x.alpha.tan(),
+            mirrored_numbering: initial.mirrored_numbering,
+        }),
     )?;
     Ok(RefinedPose {
         pose,

@@ -4,11 +4,9 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix2, Matrix3, Matrix4x2, SVD, Vector2, Vector3};
 
-use crate::camera::{
-    Camera, EulerZyz, Extrinsics, GIMBAL_TOLERANCE, qz_bar_transpose, rotation_y, rotation_z,
-};
+use crate::camera::{EulerZyz, GIMBAL_TOLERANCE, qz_bar_transpose, rotation_y, rotation_z};
 
-use super::pose::{PagePose, wrap_angle};
+use super::pose::{PagePose, centred_camera, wrap_angle};
 use super::{PageCorners, RectifyError};
 
 /// The page counts as seen edge-on when, for some corner μ_k (or the centre μ_0), the sine of the
@@ -69,7 +67,9 @@ fn b_matrix(d: &Vector2<f64>) -> Matrix2<f64> {
 ///
 /// `k` is upper triangular of any nonzero scale: the pixel K (Eq. 146, e.g.
 /// [`crate::camera::Intrinsics::matrix`]) or the paper's K (Eq. 78), in the units of the
-/// corners. The steps:
+/// corners; a K with k_33 < 0 is used as −K, the same camera. G has the scale of the K used. The
+/// statements about mirroring assume det K > 0 (f_x, f_y > 0, as for every real camera). The
+/// steps:
 ///
 /// 1. the lines m_1 … m_6 through the corners (Eq. 94): the diagonals m_1 = μ_3 × μ_1,
 ///    m_2 = μ_2 × μ_4 and the sides m_3 = μ_3 × μ_4, m_4 = μ_1 × μ_2, m_5 = μ_4 × μ_1,
@@ -131,7 +131,7 @@ fn b_matrix(d: &Vector2<f64>) -> Matrix2<f64> {
 /// # Ok::<(), docam::rectify::RectifyError>(())
 /// ```
 pub fn estimate_pose(corners: &PageCorners, k: &Matrix3<f64>) -> Result<Sec6Pose, RectifyError> {
-    let camera = Camera::from_matrix(k, Extrinsics::identity())?;
+    let camera = centred_camera(k)?;
     let mu = corners.sec6();
     // Conditioning: μ' = P_N[μ], K' = N K; the rays K'^-1 H[μ'] equal K^-1 H[μ].
     let n = corners.conditioning();
