@@ -1130,3 +1130,21 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn refinement_converges_in_a_few_iterations() {
+    let mut rng = rng(10);
+    let k = camera(3000.0);
+    let mut iterations = Vec::new();
+    for _ in 0..500 {
+        let tilt = rng.random_range(0.0..60f64.to_radians());
+        let truth = scene(&mut rng, &k, ASPECTS[0], tilt, 0.8);
+        let corners = PageCorners::new(gaussian_noise(&mut rng, &truth.mu, 0.5)).unwrap();
+        let seed = estimate_pose(&corners, &k.matrix()).unwrap();
+        let refined = refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
+        assert!(refined.converged);
+        iterations.push(refined.iterations as f64);
+    }
+    println!("iterations median {} p99 {}", percentile(&iterations, 0.5), percentile(&iterations, 0.99));
+    assert!(percentile(&iterations, 0.5) <= 8.0 && percentile(&iterations, 0.99) <= 20.0);
+}

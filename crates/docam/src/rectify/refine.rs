@@ -10,13 +10,18 @@ use crate::camera::{EulerZyz, Intrinsics, rotation_from_rodrigues};
 use super::pose::{Fitted, PagePose, centred_camera, corner_signs};
 use super::{PageCorners, RectifyError};
 
+/// The iteration stops when a step changes no parameter by more than this (radians for the
+/// rotation and α, relative for s).
+const STEP_TOLERANCE: f64 = 1e-13;
+
 /// Options of [`refine_pose`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RefineOptions {
     /// The most Levenberg–Marquardt iterations (accepted or rejected steps). Default 100.
     pub max_iterations: usize,
     /// Convergence: the iteration stops when a step lowers the sum of squared residuals by less
-    /// than this fraction of it (dimensionless). Default 1e-14.
+    /// than this fraction of it (dimensionless; default 1e-14), or when the step is below
+    /// rounding level (1e-13 in every parameter).
     pub tolerance: f64,
 }
 
@@ -169,8 +174,21 @@ pub fn refine_pose(
         for i in 0..7 {
             damped[(i, i)] += lambda * jtj[(i, i)].max(floor);
         }
-        let trial = damped.cholesky().and_then(|c| {
-            let step = c.solve(&(-gradient));
+        let step = damped.cholesky().map(|c| c.solve(&(-gradient)));
+        // A step below rounding level in every parameter (ω in radians, s relative to ‖s‖, α in
+        // radians): nothing is left to gain.
+        if let Some(step) = &step {
+            let size = step
+                .fixed_rows::<3>(0)
+                .amax()
+                .max(step.fixed_rows::<3>(3).amax() / x.translation.norm())
+                .max(step[6].abs());
+            if size <= STEP_TOLERANCE {
+                converged = true;
+                break;
+            }
+        }
+        let trial = step.and_then(|step| {
             let candidate = State {
                 rotation: x.rotation * rotation_from_rodrigues(&step.fixed_rows::<3>(0).into()),
                 translation: x.translation + step.fixed_rows::<3>(3),
