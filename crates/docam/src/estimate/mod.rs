@@ -1,4 +1,4 @@
-//! Homography estimation (App. A, Sec. 5.3): find G with μ ≈ P_G[ρ] (Eq. 85) from point
+//! Homography estimation (App. A, Sec. 5.3): find G with μ ≈ P_G\[ρ] (Eq. 85) from point
 //! correspondences (ρ_k, μ_k).
 //!
 //! Conventions: `src` holds the points ρ of the reference plane, `dst` the points μ of the image;
@@ -33,8 +33,8 @@ use normalize::Similarity;
 
 pub use dlt::{dlt, dlt_normalized};
 pub use error::{EstimateError, PointSet};
-pub use refine::{refine, Cost, RefineOptions, Refinement};
-pub use robust::{lmeds, ransac, RobustFit, RobustOptions};
+pub use refine::{Cost, RefineOptions, Refinement, refine};
+pub use robust::{RobustFit, RobustOptions, lmeds, ransac};
 pub use validate::DEGENERACY_TOLERANCE;
 
 /// The estimator used by [`find_homography`].
@@ -67,19 +67,21 @@ pub struct HomographyOptions {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Homography {
     /// G, with `dst ≈ P_G[src]` (Eq. 85), scaled to unit Frobenius norm, its sign chosen so that
-    /// the inliers have positive scale λ = S[G H[ρ]] (Eq. 88: they are in front of the camera).
+    /// the inliers have positive scale λ = S\[G H\[ρ]] (Eq. 88: they are in front of the camera).
     pub matrix: Matrix3<f64>,
     /// Which correspondences the estimate was computed from: all `true` unless the method is
     /// robust.
     pub inliers: Vec<bool>,
-    /// The one-sided reprojection RMS, √(mean ‖P_G[ρ_k] − μ_k‖²) over the inliers, in `dst`
+    /// The one-sided reprojection RMS, √(mean ‖P_G\[ρ_k] − μ_k‖²) over the inliers, in `dst`
     /// units (see [`reprojection_rms`]).
     pub rms: f64,
     /// The estimate is unreliable. Set when (a) G is nearly singular as seen in the
     /// Hartley-normalized coordinates of the inliers (so that units and offsets do not count):
-    /// σ_min(Ĝ) / σ_max(Ĝ) < [`NEAR_SINGULAR_G`] with Ĝ = T_dst G T_src⁻¹ (the pinhole is nearly on
-    /// the reference plane, Sec. 5.3, or the points are nearly collinear in one set), or (b) the inliers nearly fail to determine G: with σ_1 ≥ … ≥ σ_9 the singular
-    /// values of the Hartley-normalized DLT matrix 𝔸 (Eq. 126) of the inliers,
+    /// σ_min(Ĝ) / σ_max(Ĝ) < [`NEAR_SINGULAR_G`] with Ĝ = T_dst G T_src⁻¹ (the pinhole is nearly
+    /// on the reference plane, Sec. 5.3, or the points of one set are nearly collinear — with
+    /// four points, the DLT system stays well conditioned and only this test sees it), or (b) the
+    /// inliers nearly fail to determine G: with σ_1 ≥ … ≥ σ_9 the singular values of the
+    /// Hartley-normalized DLT matrix 𝔸 (Eq. 126) of the inliers,
     /// σ_8 < [`NEAR_SINGULAR_DLT`] · σ_1 (a nearly degenerate configuration) or
     /// σ_9 ≥ [`NEAR_SINGULAR_GAP`] · σ_8 (the two smallest are nearly equal: the solution is not
     /// separated from the next candidate).
@@ -138,12 +140,22 @@ pub fn find_homography(
     };
     let (inlier_src, inlier_dst) = select(src, dst, &inliers);
     if let Some(cost) = opts.refine {
-        let refined = refine(&matrix, &inlier_src, &inlier_dst, &RefineOptions { cost, ..RefineOptions::default() })?;
+        let refined = refine(
+            &matrix,
+            &inlier_src,
+            &inlier_dst,
+            &RefineOptions {
+                cost,
+                ..RefineOptions::default()
+            },
+        )?;
         matrix = refined.matrix;
     }
     let matrix = dlt::orient(&matrix, &inlier_src);
     if singular_values.is_none() {
-        singular_values = dlt::solve_normalized(&inlier_src, &inlier_dst).ok().map(|s| s.singular_values);
+        singular_values = dlt::solve_normalized(&inlier_src, &inlier_dst)
+            .ok()
+            .map(|s| s.singular_values);
     }
     let g_near_singular = match (Similarity::of(&inlier_src), Similarity::of(&inlier_dst)) {
         (Some(t_src), Some(t_dst)) => {
@@ -153,8 +165,9 @@ pub fn find_homography(
         }
         _ => true,
     };
-    let dlt_near_singular =
-        singular_values.is_none_or(|sv| !(sv[7] >= NEAR_SINGULAR_DLT * sv[0] && sv[8] < NEAR_SINGULAR_GAP * sv[7]));
+    let dlt_near_singular = singular_values.is_none_or(|sv| {
+        !(sv[7] >= NEAR_SINGULAR_DLT * sv[0] && sv[8] < NEAR_SINGULAR_GAP * sv[7])
+    });
     Ok(Homography {
         rms: reprojection_rms(&matrix, src, dst, Some(&inliers)),
         matrix,
@@ -164,11 +177,20 @@ pub fn find_homography(
 }
 
 /// The correspondences selected by `mask`.
-fn select(src: &[Vector2<f64>], dst: &[Vector2<f64>], mask: &[bool]) -> (Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
-    src.iter().zip(dst).zip(mask).filter(|(_, keep)| **keep).map(|((s, d), _)| (*s, *d)).unzip()
+fn select(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    mask: &[bool],
+) -> (Vec<Vector2<f64>>, Vec<Vector2<f64>>) {
+    src.iter()
+        .zip(dst)
+        .zip(mask)
+        .filter(|(_, keep)| **keep)
+        .map(|((s, d), _)| (*s, *d))
+        .unzip()
 }
 
-/// The one-sided reprojection RMS √(mean_k ‖P_G[ρ_k] − μ_k‖²) of G (Eq. 85) in `dst` units, over
+/// The one-sided reprojection RMS √(mean_k ‖P_G\[ρ_k] − μ_k‖²) of G (Eq. 85) in `dst` units, over
 /// the pairs (`src[k]`, `dst[k]`) with `mask[k]` true (all pairs when `mask` is `None`; a mask
 /// shorter than the points leaves the rest out). Pairs beyond the shorter of `src` and `dst`
 /// are ignored. +∞ if G sends a selected point of `src` to infinity; NaN if no pair is selected.
@@ -201,5 +223,9 @@ pub fn reprojection_rms(
         }
         count += 1;
     }
-    if count == 0 { f64::NAN } else { (sum / count as f64).sqrt() }
+    if count == 0 {
+        f64::NAN
+    } else {
+        (sum / count as f64).sqrt()
+    }
 }

@@ -36,13 +36,13 @@ impl Similarity {
         points.iter().map(|p| self.apply(p)).collect()
     }
 
-    /// The 3×3 matrix of T acting on H[p].
+    /// The 3×3 matrix of T acting on H\[p].
     pub fn matrix(&self) -> Matrix3<f64> {
         let (s, c) = (self.scale, self.centroid);
         Matrix3::new(s, 0.0, -s * c.x, 0.0, s, -s * c.y, 0.0, 0.0, 1.0)
     }
 
-    /// The 3×3 matrix of T⁻¹ acting on H[p].
+    /// The 3×3 matrix of T⁻¹ acting on H\[p].
     pub fn inverse_matrix(&self) -> Matrix3<f64> {
         let (r, c) = (1.0 / self.scale, self.centroid);
         Matrix3::new(r, 0.0, c.x, 0.0, r, c.y, 0.0, 0.0, 1.0)
@@ -55,7 +55,11 @@ mod tests {
 
     #[test]
     fn normalized_points_have_zero_centroid_and_mean_distance_root_two() {
-        let pts = [Vector2::new(100.0, 20.0), Vector2::new(640.0, 0.0), Vector2::new(300.0, 480.0)];
+        let pts = [
+            Vector2::new(100.0, 20.0),
+            Vector2::new(640.0, 0.0),
+            Vector2::new(300.0, 480.0),
+        ];
         let t = Similarity::of(&pts).expect("distinct points");
         let q = t.apply_all(&pts);
         let centroid = q.iter().sum::<Vector2<f64>>() / 3.0;

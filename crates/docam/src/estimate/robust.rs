@@ -11,14 +11,14 @@ use nalgebra::{Matrix3, Vector2};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::dlt::{four_point, orient, solve_normalized};
-use super::validate::{extent, general_position4, validate_robust, MIN_POINTS};
 use super::EstimateError;
+use super::dlt::{four_point, orient, solve_normalized};
+use super::validate::{MIN_POINTS, extent, general_position4, validate_robust};
 
 /// Options of [`ransac`] and [`lmeds`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RobustOptions {
-    /// RANSAC's inlier threshold on the one-sided reprojection error ‖P_G[ρ] − μ‖, in `dst` units
+    /// RANSAC's inlier threshold on the one-sided reprojection error ‖P_G\[ρ] − μ‖, in `dst` units
     /// (pixels for image points); default 3. Ignored by [`lmeds`], which needs no threshold.
     pub threshold: f64,
     /// The probability, in (0, 1], that at least one drawn sample is outlier-free; sets the
@@ -32,19 +32,26 @@ pub struct RobustOptions {
 
 impl Default for RobustOptions {
     fn default() -> Self {
-        RobustOptions { threshold: 3.0, confidence: 0.995, max_iterations: 2000, seed: 0 }
+        RobustOptions {
+            threshold: 3.0,
+            confidence: 0.995,
+            max_iterations: 2000,
+            seed: 0,
+        }
     }
 }
 
 /// The result of [`ransac`] and [`lmeds`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobustFit {
-    /// G, with `dst ≈ P_G[src]` on the inliers (Eq. 85): the normalized DLT of the inliers, unit
-    /// Frobenius norm, the sign that gives the inliers positive scale (as [`dlt`](super::dlt)).
+    /// G, with `dst ≈ P_G[src]` on the inliers (Eq. 85): the normalized DLT of the inliers of the
+    /// best sample's model, re-fitted on the inliers of each re-fit while they change and the
+    /// method's criterion does not get worse (at most 10 times; usually this ends at a fit of its
+    /// own inliers). Unit Frobenius norm, the sign that gives the inliers positive scale (as
+    /// [`dlt`](super::dlt)).
     pub matrix: Matrix3<f64>,
-    /// The correspondences `matrix` was fitted on: the inliers of the best sample's model, grown
-    /// by re-fitting while that gains inliers (so a point whose residual under the final matrix
-    /// is just across the inlier rule may remain on either side).
+    /// The inliers of `matrix` by the method's rule: for [`ransac`] the correspondences with
+    /// ‖P_G\[ρ_k] − μ_k‖ ≤ threshold, for [`lmeds`] those within 2.5 σ.
     pub inliers: Vec<bool>,
     /// The number of samples drawn (degenerate ones included).
     pub iterations: usize,
@@ -54,7 +61,7 @@ pub struct RobustFit {
 const MAX_REFITS: usize = 10;
 
 /// RANSAC: draws minimal samples, keeps the model with the most correspondences whose
-/// reprojection error ‖P_G[ρ_k] − μ_k‖ is at most `opts.threshold` (ties: the smaller sum of
+/// reprojection error ‖P_G\[ρ_k] − μ_k‖ is at most `opts.threshold` (ties: the smaller sum of
 /// their squared errors), and re-fits it on those inliers with the normalized DLT.
 ///
 /// The number of samples adapts to the best inlier ratio w found so far:
@@ -84,11 +91,18 @@ const MAX_REFITS: usize = 10;
 /// assert!(!fit.inliers[3] && !fit.inliers[30]);
 /// # Ok::<(), docam::estimate::EstimateError>(())
 /// ```
-pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -> Result<RobustFit, EstimateError> {
+pub fn ransac(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    opts: &RobustOptions,
+) -> Result<RobustFit, EstimateError> {
     validate_robust(src, dst)?;
     check_confidence(opts.confidence)?;
     if !(opts.threshold > 0.0 && opts.threshold.is_finite()) {
-        return Err(EstimateError::InvalidOption { name: "threshold", value: opts.threshold });
+        return Err(EstimateError::InvalidOption {
+            name: "threshold",
+            value: opts.threshold,
+        });
     }
     let threshold2 = opts.threshold * opts.threshold;
     let n = src.len();
@@ -103,22 +117,32 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
             .iter()
             .filter(|&&r| r <= threshold2)
             .fold((0, 0.0), |(c, s), r| (c + 1, s + r));
-        let better = best.as_ref().is_none_or(|&(bc, bs, _)| count > bc || (count == bc && sse < bs));
+        let better = best
+            .as_ref()
+            .is_none_or(|&(bc, bs, _)| count > bc || (count == bc && sse < bs));
         if better {
             best = Some((count, sse, g));
-            needed = adaptive_samples(opts.confidence, count as f64 / n as f64, opts.max_iterations);
+            needed = adaptive_samples(
+                opts.confidence,
+                count as f64 / n as f64,
+                opts.max_iterations,
+            );
         }
     }
     let (_, _, g) = best.ok_or(EstimateError::NoConsensus)?;
-    let classify = |g: &Matrix3<f64>, r2: &mut [f64]| -> Vec<bool> {
+    // RANSAC's own criterion: more inliers, then a smaller sum of their squared errors
+    let evaluate = |g: &Matrix3<f64>, r2: &mut [f64]| -> (Vec<bool>, Score) {
         squared_residuals(g, src, dst, r2);
-        r2.iter().map(|&r| r <= threshold2).collect()
+        let mask: Vec<bool> = r2.iter().map(|&r| r <= threshold2).collect();
+        let count = mask.iter().filter(|&&i| i).count();
+        let sse = r2.iter().filter(|&&r| r <= threshold2).sum();
+        (mask, (-(count as f64), sse))
     };
-    Ok(refit(src, dst, &g, classify, &mut r2, sampler.drawn))
+    Ok(refit(src, dst, &g, evaluate, &mut r2, sampler.drawn))
 }
 
 /// Least median of squares: draws minimal samples and keeps the model with the smallest median
-/// of the squared reprojection errors r_k² = ‖P_G[ρ_k] − μ_k‖² (the lower median, the
+/// of the squared reprojection errors r_k² = ‖P_G\[ρ_k] − μ_k‖² (the lower median, the
 /// ⌈n/2⌉-th smallest). Its inliers are the r_k ≤ 2.5 σ with Rousseeuw's robust scale
 /// σ = 1.4826 (1 + 5 / (n − 4)) √median (floored at 10⁻⁹ × the size of `dst`, the rounding of an
 /// exact fit); the model is re-fitted on them with the normalized DLT. `opts.threshold` is not
@@ -148,7 +172,11 @@ pub fn ransac(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) 
 /// assert!(!fit.inliers[11] && !fit.inliers[17]);
 /// # Ok::<(), docam::estimate::EstimateError>(())
 /// ```
-pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -> Result<RobustFit, EstimateError> {
+pub fn lmeds(
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    opts: &RobustOptions,
+) -> Result<RobustFit, EstimateError> {
     validate_robust(src, dst)?;
     check_confidence(opts.confidence)?;
     let n = src.len();
@@ -157,7 +185,12 @@ pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -
     let mut r2 = vec![0.0; n];
     let mut scratch = vec![0.0; n];
     let mut best: Option<(f64, Matrix3<f64>)> = None;
-    let needed = adaptive_samples(opts.confidence, LMEDS_INLIER_RATIO, opts.max_iterations);
+    // with four points every sample is the same set: one draw decides
+    let needed = if n == MIN_POINTS {
+        opts.max_iterations.min(1)
+    } else {
+        adaptive_samples(opts.confidence, LMEDS_INLIER_RATIO, opts.max_iterations)
+    };
     while sampler.drawn < needed {
         let Some(g) = sampler.draw() else { continue };
         squared_residuals(&g, src, dst, &mut r2);
@@ -167,12 +200,13 @@ pub fn lmeds(src: &[Vector2<f64>], dst: &[Vector2<f64>], opts: &RobustOptions) -
         }
     }
     let (_, g) = best.ok_or(EstimateError::NoConsensus)?;
-    let classify = |g: &Matrix3<f64>, r2: &mut [f64]| -> Vec<bool> {
+    // LMedS's own criterion: a smaller median
+    let evaluate = |g: &Matrix3<f64>, r2: &mut [f64]| -> (Vec<bool>, Score) {
         squared_residuals(g, src, dst, r2);
         let median = lower_median(r2, &mut scratch);
-        lmeds_inliers(r2, median, floor)
+        (lmeds_inliers(r2, median, floor), (median, 0.0))
     };
-    Ok(refit(src, dst, &g, classify, &mut r2, sampler.drawn))
+    Ok(refit(src, dst, &g, evaluate, &mut r2, sampler.drawn))
 }
 
 /// The smallest inlier ratio LMedS is built for (its breakdown point).
@@ -205,7 +239,10 @@ fn check_confidence(confidence: f64) -> Result<(), EstimateError> {
     if confidence > 0.0 && confidence <= 1.0 {
         Ok(())
     } else {
-        Err(EstimateError::InvalidOption { name: "confidence", value: confidence })
+        Err(EstimateError::InvalidOption {
+            name: "confidence",
+            value: confidence,
+        })
     }
 }
 
@@ -217,50 +254,84 @@ fn adaptive_samples(confidence: f64, w: f64, max: usize) -> usize {
         return max.min(1);
     }
     let n = (1.0 - confidence).ln() / (-good).ln_1p();
-    if n.is_finite() && n >= 0.0 { (n.ceil() as usize).min(max) } else { max }
+    if n.is_finite() && n >= 0.0 {
+        (n.ceil() as usize).min(max)
+    } else {
+        max
+    }
 }
 
-/// r_k² = ‖P_G[ρ_k] − μ_k‖² into `out`; +∞ for a point sent to infinity.
-fn squared_residuals(g: &Matrix3<f64>, src: &[Vector2<f64>], dst: &[Vector2<f64>], out: &mut [f64]) {
+/// r_k² = ‖P_G\[ρ_k] − μ_k‖² into `out`; +∞ for a point sent to infinity.
+fn squared_residuals(
+    g: &Matrix3<f64>,
+    src: &[Vector2<f64>],
+    dst: &[Vector2<f64>],
+    out: &mut [f64],
+) {
     for ((rho, mu), r) in src.iter().zip(dst).zip(out.iter_mut()) {
         *r = hom::project(g, rho).map_or(f64::INFINITY, |p| (p - mu).norm_squared());
     }
 }
 
-/// Re-fits `g` on its inliers by the normalized DLT, and again on the re-fit's inliers while
-/// that gains inliers (at most [`MAX_REFITS`] times). If a re-fit fails, the last model stands.
+/// How well a model fits by the robust method's own criterion, compared lexicographically,
+/// smaller is better.
+type Score = (f64, f64);
+
+/// Re-fits the best sample's model `g` on its inliers by the normalized DLT (always), then again
+/// on the re-fit's inliers while they change and the method's score does not get worse (at most
+/// [`MAX_REFITS`] times). `evaluate` gives a model's inliers and score. Returns the last accepted
+/// re-fit (or `g` itself if the first re-fit fails) with its own inliers.
 fn refit(
     src: &[Vector2<f64>],
     dst: &[Vector2<f64>],
     g: &Matrix3<f64>,
-    mut classify: impl FnMut(&Matrix3<f64>, &mut [f64]) -> Vec<bool>,
+    mut evaluate: impl FnMut(&Matrix3<f64>, &mut [f64]) -> (Vec<bool>, Score),
     r2: &mut [f64],
     iterations: usize,
 ) -> RobustFit {
-    let count = |mask: &[bool]| mask.iter().filter(|&&i| i).count();
-    let mut mask = classify(g, r2);
-    let mut matrix = fit_subset(src, dst, &mask).unwrap_or(*g);
+    let (mut fitted_on, _) = evaluate(g, r2);
+    let mut matrix = fit_subset(src, dst, &fitted_on).unwrap_or(*g);
+    let (mut inliers, mut score) = evaluate(&matrix, r2);
     for _ in 0..MAX_REFITS {
-        let next = classify(&matrix, r2);
-        if next == mask || count(&next) < count(&mask) {
+        if inliers == fitted_on {
+            break; // a fixed point: the matrix is the fit of its own inliers
+        }
+        let Some(h) = fit_subset(src, dst, &inliers) else {
+            break;
+        };
+        let (h_inliers, h_score) = evaluate(&h, r2);
+        if h_score > score {
             break;
         }
-        let Some(h) = fit_subset(src, dst, &next) else { break };
-        matrix = h;
-        mask = next;
+        (matrix, fitted_on, inliers, score) = (h, inliers, h_inliers, h_score);
     }
-    let inlier_src = src.iter().zip(&mask).filter(|(_, i)| **i).map(|(p, _)| p);
-    RobustFit { matrix: orient(&matrix, inlier_src), inliers: mask, iterations }
+    let inlier_src = src
+        .iter()
+        .zip(&inliers)
+        .filter(|(_, i)| **i)
+        .map(|(p, _)| p);
+    RobustFit {
+        matrix: orient(&matrix, inlier_src),
+        inliers,
+        iterations,
+    }
 }
 
 /// The normalized DLT of the correspondences selected by `mask`.
 fn fit_subset(src: &[Vector2<f64>], dst: &[Vector2<f64>], mask: &[bool]) -> Option<Matrix3<f64>> {
-    let (s, d): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) =
-        src.iter().zip(dst).zip(mask).filter(|(_, i)| **i).map(|((s, d), _)| (*s, *d)).unzip();
+    let (s, d): (Vec<Vector2<f64>>, Vec<Vector2<f64>>) = src
+        .iter()
+        .zip(dst)
+        .zip(mask)
+        .filter(|(_, i)| **i)
+        .map(|((s, d), _)| (*s, *d))
+        .unzip();
     if s.len() < MIN_POINTS {
         return None;
     }
-    solve_normalized(&s, &d).ok().map(|solution| solution.matrix)
+    solve_normalized(&s, &d)
+        .ok()
+        .map(|solution| solution.matrix)
 }
 
 /// Draws minimal samples: four distinct indices by a partial Fisher–Yates shuffle of a
@@ -276,7 +347,13 @@ struct Sampler<'a> {
 
 impl<'a> Sampler<'a> {
     fn new(src: &'a [Vector2<f64>], dst: &'a [Vector2<f64>], seed: u64) -> Self {
-        Sampler { src, dst, rng: ChaCha8Rng::seed_from_u64(seed), order: (0..src.len()).collect(), drawn: 0 }
+        Sampler {
+            src,
+            dst,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            order: (0..src.len()).collect(),
+            drawn: 0,
+        }
     }
 
     /// The exact homography of the next sample, `None` if the sample is degenerate.
@@ -287,7 +364,9 @@ impl<'a> Sampler<'a> {
             let j = self.rng.random_range(k..n);
             self.order.swap(k, j);
         }
-        let pick = |points: &[Vector2<f64>]| -> [Vector2<f64>; 4] { std::array::from_fn(|k| points[self.order[k]]) };
+        let pick = |points: &[Vector2<f64>]| -> [Vector2<f64>; 4] {
+            std::array::from_fn(|k| points[self.order[k]])
+        };
         let (s, d) = (pick(self.src), pick(self.dst));
         if !(general_position4(&s) && general_position4(&d)) {
             return None;
@@ -324,14 +403,29 @@ mod tests {
         let median: f64 = 4.0;
         let sigma = 1.4826 * 2.0 * median.sqrt();
         let edge = 2.5 * sigma;
-        let r2 = [0.0, 1.0, 4.0, 4.0, 4.0, 9.0, (edge * 0.999).powi(2), (edge * 1.001).powi(2), 1e6];
+        let r2 = [
+            0.0,
+            1.0,
+            4.0,
+            4.0,
+            4.0,
+            9.0,
+            (edge * 0.999).powi(2),
+            (edge * 1.001).powi(2),
+            1e6,
+        ];
         let mask = lmeds_inliers(&r2, median, 0.0);
-        assert_eq!(mask, [true, true, true, true, true, true, true, false, false]);
+        assert_eq!(
+            mask,
+            [true, true, true, true, true, true, true, false, false]
+        );
     }
 
     #[test]
     fn sampler_draws_four_distinct_indices() {
-        let pts: Vec<Vector2<f64>> = (0..6).map(|k| Vector2::new(k as f64, (k * k) as f64)).collect();
+        let pts: Vec<Vector2<f64>> = (0..6)
+            .map(|k| Vector2::new(k as f64, (k * k) as f64))
+            .collect();
         let mut s = Sampler::new(&pts, &pts, 7);
         for _ in 0..200 {
             let _ = s.draw();
