@@ -221,7 +221,7 @@ pub fn estimate_pose(corners: &PageCorners, k: &Matrix3<f64>) -> Result<Sec6Pose
     let symmetry_residual = svd.singular_values[1];
 
     // Eq. 116, then the choice between γ and γ + π (Eq. 109 for the test).
-    let mut gamma = gamma_vec[0].atan2(gamma_vec[1]);
+    let mut gamma = wrap_angle(gamma_vec[0].atan2(gamma_vec[1]));
     let rho = delta.map(|d| qz_bar_transpose(gamma) * d);
     if rho[0].y + rho[1].y < rho[2].y + rho[3].y {
         gamma = wrap_angle(gamma + PI);
