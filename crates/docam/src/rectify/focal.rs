@@ -118,9 +118,9 @@ pub struct FocalOptions {
 /// The limit is loose on purpose: the nearer a view is to frontal, the less f matters for the
 /// aspect ratio, so a weakly determined f from the page still gives a good aspect. On generated
 /// A4 pages (4000 × 3000, f = 3000 px, tilt uniform in 0–60°, σ = 0.5 px), with the rejected
-/// pages falling back to an f 15 % off, the aspect error p90 is 3.6 % with a limit of 0.01,
-/// 0.36 % with 0.05 and 0.30 % with 0.1 (test `focal_guard_limit_trades_rejections_for_aspect`
-/// in `tests/rectify.rs`).
+/// pages falling back to an f 15 % off, the aspect error p90 is 3.3 % with a limit of 0.01 and
+/// 0.32 % with 0.1 (test `focal_guard_limit_trades_rejections_for_aspect` in
+/// `tests/rectify.rs`).
 pub const DEFAULT_MAX_RELATIVE_SIGMA: f64 = 0.1;
 
 impl Default for FocalOptions {
