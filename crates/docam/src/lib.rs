@@ -9,4 +9,5 @@ pub mod camera;
 pub mod estimate;
 pub mod image;
 pub mod paper;
+pub mod rectify;
 pub mod warp;
