@@ -1127,6 +1127,27 @@ fn the_resolution_is_written_in_the_jfif_and_phys_headers() {
     assert_eq!(&png[phys + 4..phys + 8], &11_811u32.to_be_bytes());
     assert_eq!(&png[phys + 8..phys + 12], &11_811u32.to_be_bytes());
     assert_eq!(png[phys + 12], 1);
+
+    for dpi in [0.0, -1.0, f64::NAN, 70_000.0] {
+        let j = JpegOptions {
+            dpi: Some(dpi),
+            ..JpegOptions::default()
+        };
+        assert!(
+            matches!(encode_jpeg(&img, &j), Err(IoError::InvalidResolution(_))),
+            "{dpi}"
+        );
+    }
+    for dpi in [0.0, -1.0, f64::INFINITY] {
+        let p = PngOptions {
+            dpi: Some(dpi),
+            ..PngOptions::default()
+        };
+        assert!(
+            matches!(encode_png(&img, &p), Err(IoError::InvalidResolution(_))),
+            "{dpi}"
+        );
+    }
 }
 
 #[test]
@@ -1447,11 +1468,18 @@ fn a_jpeg_page_with_an_exif_orientation_is_placed_as_displayed() {
 fn page_sizes_must_be_finite_positive_and_within_pdf_limits() {
     let img = smooth(100, 100, PixelFormat::Gray);
     let mut pdf = PdfDocument::new();
+    for dpi in [0.0, f64::NAN, -300.0] {
+        assert!(
+            matches!(
+                pdf.add_image(&img, PageSize::Dpi(dpi)),
+                Err(IoError::InvalidResolution(_))
+            ),
+            "{dpi} dpi"
+        );
+    }
     for size in [
-        PageSize::Dpi(0.0),
-        PageSize::Dpi(f64::NAN),
-        PageSize::Dpi(-300.0),
-        PageSize::Dpi(0.4), // 100 px at 0.4 dpi = 250 in, beyond 200 in
+        PageSize::Dpi(0.4),    // 100 px at 0.4 dpi = 250 in, beyond 200 in
+        PageSize::Dpi(2500.0), // 100 px at 2500 dpi = 2.9 pt, below 3 pt
         PageSize::Millimetres {
             width: 0.0,
             height: 297.0,
@@ -1460,21 +1488,41 @@ fn page_sizes_must_be_finite_positive_and_within_pdf_limits() {
             width: 210.0,
             height: f64::INFINITY,
         },
+        PageSize::Millimetres {
+            width: -210.0,
+            height: 297.0,
+        },
     ] {
         assert!(
             matches!(pdf.add_image(&img, size), Err(IoError::InvalidPageSize(_))),
             "{size:?}"
         );
     }
-    assert_eq!(pdf.page_count(), 0);
-    assert!(matches!(pdf.to_bytes(), Err(IoError::EmptyDocument)));
+    // The limits themselves are allowed: 100 px at 0.5 dpi = 200 in = 14 400 pt.
+    assert!(pdf.add_image(&img, PageSize::Dpi(0.5)).is_ok());
+    assert_eq!(pdf.page_count(), 1);
+    assert!(matches!(
+        PdfDocument::new().to_bytes(),
+        Err(IoError::EmptyDocument)
+    ));
 }
 
 #[test]
 fn only_jpeg_bytes_are_accepted_as_a_jpeg_page() {
     let png = encode_png(&smooth(8, 8, PixelFormat::Rgb), &PngOptions::default()).unwrap();
     let mut pdf = PdfDocument::new();
-    assert!(pdf.add_jpeg(png, PageSize::Dpi(72.0)).is_err());
+    assert!(matches!(
+        pdf.add_jpeg(png, PageSize::Dpi(72.0)),
+        Err(IoError::NotJpeg { found: "PNG" })
+    ));
+    assert!(matches!(
+        pdf.add_jpeg(b"GIF89a\x01\x00".to_vec(), PageSize::Dpi(72.0)),
+        Err(IoError::NotJpeg { found: "GIF" })
+    ));
+    assert!(matches!(
+        pdf.add_jpeg(b"text".to_vec(), PageSize::Dpi(72.0)),
+        Err(IoError::NotJpeg { found: "no image" })
+    ));
     let jpeg = jpeg_file(&smooth(8, 8, PixelFormat::Rgb), 80);
     assert!(matches!(
         pdf.add_jpeg(jpeg[..6].to_vec(), PageSize::Dpi(72.0)),

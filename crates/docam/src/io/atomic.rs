@@ -54,7 +54,9 @@ fn create_temp(path: &Path) -> Result<(File, PathBuf), IoError> {
 ///
 /// The writer is buffered; `write`'s error (an encoder's, or an [`IoError::Write`] made from a
 /// failed write) is returned as it is, after the temporary file is removed. On success the file
-/// is synced to disk before the rename, so a crash leaves the old or the new file.
+/// is synced to disk before the rename, so a crash leaves the old or the new file. The new file
+/// has the default permissions of a new file; a symbolic link at `path` is replaced by the file,
+/// not followed.
 ///
 /// ```
 /// use std::io::Write;

@@ -93,9 +93,20 @@ pub enum IoError {
     /// A JPEG quality outside 1–100.
     #[error("JPEG quality must be 1 to 100, got {0}")]
     InvalidQuality(u8),
-    /// A physical page size or resolution that is not a finite positive number.
+    /// A resolution (dots per inch) that is not finite and positive, or outside what the file
+    /// format stores.
+    #[error("invalid resolution: {0}")]
+    InvalidResolution(String),
+    /// A physical page size that is not finite and positive, or a PDF page side outside the
+    /// 3–14 400 pt that viewers support.
     #[error("invalid page size: {0}")]
     InvalidPageSize(String),
+    /// Bytes given as a JPEG file that are not one.
+    #[error("JPEG data expected, got {found}")]
+    NotJpeg {
+        /// What the bytes are: a format name, or "no image".
+        found: &'static str,
+    },
     /// A PDF with no pages was to be written.
     #[error("a PDF document needs at least one page")]
     EmptyDocument,

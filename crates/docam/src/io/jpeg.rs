@@ -149,7 +149,7 @@ impl Default for JpegOptions {
 /// The JFIF density for a resolution in dots per inch.
 fn density(dpi: f64) -> Result<jpeg_encoder::PixelDensity, IoError> {
     if !(dpi.is_finite() && (0.5..65_535.5).contains(&dpi)) {
-        return Err(IoError::InvalidPageSize(format!(
+        return Err(IoError::InvalidResolution(format!(
             "a JPEG's resolution must be 1 to 65535 dpi, got {dpi}"
         )));
     }

@@ -145,7 +145,7 @@ pub fn read_image(path: impl AsRef<Path>, options: &ReadOptions) -> Result<Decod
 /// The PNG file of `image` (8 bits per sample, gray, RGB or RGBA as the image).
 ///
 /// # Errors
-/// [`IoError::InvalidPageSize`] for a resolution that is not positive; [`IoError::Encode`] if
+/// [`IoError::InvalidResolution`] for a resolution that is not positive; [`IoError::Encode`] if
 /// the encoder fails.
 pub fn encode_png(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoError> {
     png::encode(image, options)
@@ -166,7 +166,7 @@ pub fn encode_png(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoErro
 ///
 /// # Errors
 /// [`IoError::InvalidQuality`] outside 1–100; [`IoError::TooLargeForFormat`] for a side above
-/// 65 535 pixels; [`IoError::InvalidPageSize`] for a resolution outside 1–65 535 dpi;
+/// 65 535 pixels; [`IoError::InvalidResolution`] for a resolution outside 1–65 535 dpi;
 /// [`IoError::Encode`] for an EXIF block too large for one APP1 segment.
 pub fn encode_jpeg(image: &Image, options: &JpegOptions) -> Result<Vec<u8>, IoError> {
     jpeg::encode(image, options)

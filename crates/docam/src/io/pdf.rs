@@ -4,8 +4,8 @@ use std::path::Path;
 
 use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
 
-use super::png::{PngCompression, predicted_zlib};
-use super::{ExifInfo, IoError, Orientation, atomic, jpeg};
+use super::png::predicted_zlib;
+use super::{ExifInfo, ImageFormat, IoError, Orientation, atomic, jpeg};
 use crate::image::{Image, PixelFormat};
 
 /// PDF points per inch (ISO 32000-1 §8.3.2.3: the default user space unit is 1/72 inch).
@@ -47,8 +47,9 @@ impl PageSize {
     /// ```
     ///
     /// # Errors
-    /// [`IoError::InvalidPageSize`] for a size or resolution that is not finite and positive,
-    /// or a side outside [`PAGE_SIDE_RANGE_PT`].
+    /// [`IoError::InvalidResolution`] for a resolution that is not finite and positive,
+    /// [`IoError::InvalidPageSize`] for a size that is not, or a side outside
+    /// [`PAGE_SIDE_RANGE_PT`].
     pub fn points(self, width: u32, height: u32) -> Result<(f64, f64), IoError> {
         let (w, h) = match self {
             PageSize::Millimetres { width, height } => (
@@ -57,7 +58,7 @@ impl PageSize {
             ),
             PageSize::Dpi(dpi) => {
                 if !(dpi.is_finite() && dpi > 0.0) {
-                    return Err(IoError::InvalidPageSize(format!(
+                    return Err(IoError::InvalidResolution(format!(
                         "the resolution must be a positive number of dpi, got {dpi}"
                     )));
                 }
@@ -173,14 +174,13 @@ impl PdfDocument {
     /// soft mask of its alpha), sized by `size` for the image's pixel size.
     ///
     /// # Errors
-    /// [`IoError::InvalidPageSize`] from [`PageSize::points`]; [`IoError::Encode`] if the
-    /// compressor fails.
+    /// [`IoError::InvalidResolution`] and [`IoError::InvalidPageSize`] from [`PageSize::points`];
+    /// [`IoError::Encode`] if the compressor fails.
     pub fn add_image(&mut self, image: &Image, size: PageSize) -> Result<&mut Self, IoError> {
         let size_pt = size.points(image.width(), image.height())?;
-        let compression = PngCompression::Fast;
         let (data, gray, alpha) = match image.format() {
-            PixelFormat::Gray => (predicted_zlib(image, compression)?, true, None),
-            PixelFormat::Rgb => (predicted_zlib(image, compression)?, false, None),
+            PixelFormat::Gray => (predicted_zlib(image)?, true, None),
+            PixelFormat::Rgb => (predicted_zlib(image)?, false, None),
             PixelFormat::Rgba => {
                 let (w, h) = (image.width(), image.height());
                 let px = image.data().chunks_exact(4);
@@ -188,11 +188,7 @@ impl PdfDocument {
                 let a: Vec<u8> = px.map(|p| p[3]).collect();
                 let rgb = Image::from_vec(w, h, PixelFormat::Rgb, rgb)?;
                 let a = Image::from_vec(w, h, PixelFormat::Gray, a)?;
-                (
-                    predicted_zlib(&rgb, compression)?,
-                    false,
-                    Some(predicted_zlib(&a, compression)?),
-                )
+                (predicted_zlib(&rgb)?, false, Some(predicted_zlib(&a)?))
             }
         };
         self.pages.push(Page {
@@ -213,14 +209,21 @@ impl PdfDocument {
     /// `size` refers to the displayed image (width and height swapped for orientations 5–8).
     ///
     /// # Errors
-    /// The decoding errors of the JPEG headers (corrupt, truncated before the frame header),
-    /// [`IoError::UnsupportedFeature`] for CMYK or lossless JPEG (which PDF's DCTDecode does not
-    /// read), [`IoError::InvalidPageSize`] from [`PageSize::points`].
+    /// [`IoError::NotJpeg`] for other bytes; the decoding errors of the JPEG headers (corrupt,
+    /// truncated before the frame header); [`IoError::UnsupportedFeature`] for CMYK or lossless
+    /// JPEG (which PDF's DCTDecode does not read); the errors of [`PageSize::points`].
     pub fn add_jpeg(&mut self, jpeg: Vec<u8>, size: PageSize) -> Result<&mut Self, IoError> {
-        if !jpeg.starts_with(&[0xFF, 0xD8, 0xFF]) {
-            return Err(super::detect_format(&jpeg)
-                .err()
-                .unwrap_or(IoError::NotAnImage));
+        match super::detect_format(&jpeg) {
+            Ok(ImageFormat::Jpeg) => {}
+            Ok(other) => {
+                return Err(IoError::NotJpeg {
+                    found: other.name(),
+                });
+            }
+            Err(IoError::UnsupportedFormat { format }) => {
+                return Err(IoError::NotJpeg { found: format });
+            }
+            Err(_) => return Err(IoError::NotJpeg { found: "no image" }),
         }
         let (header, exif) = jpeg::header(&jpeg)?;
         if !header.dct {

@@ -148,7 +148,7 @@ pub(crate) fn encode(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoE
     if let Some(dpi) = options.dpi {
         let ppm = dpi / 0.0254;
         if !(ppm.is_finite() && ppm >= 0.5 && ppm < f64::from(u32::MAX)) {
-            return Err(IoError::InvalidPageSize(format!(
+            return Err(IoError::InvalidResolution(format!(
                 "a PNG's resolution must be a positive number of dpi, got {dpi}"
             )));
         }
@@ -170,18 +170,9 @@ pub(crate) fn encode(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoE
 /// The zlib stream of the rows of `image`, each row preceded by its PNG filter-type byte: what a
 /// PDF FlateDecode filter with `/Predictor 15` (PNG prediction, ISO 32000-1 §7.4.4.4) decodes
 /// to the samples. It is the concatenated IDAT data of the PNG encoding, so the PNG encoder's
-/// adaptive filtering compresses the PDF image too.
-pub(crate) fn predicted_zlib(
-    image: &Image,
-    compression: PngCompression,
-) -> Result<Vec<u8>, IoError> {
-    let png = encode(
-        image,
-        &PngOptions {
-            compression,
-            dpi: None,
-        },
-    )?;
+/// adaptive filtering and fast compressor ([`PngCompression::Fast`]) serve the PDF image too.
+pub(crate) fn predicted_zlib(image: &Image) -> Result<Vec<u8>, IoError> {
+    let png = encode(image, &PngOptions::default())?;
     let mut idat = Vec::with_capacity(png.len());
     let mut rest = png.get(PNG_SIGNATURE.len()..).unwrap_or_default();
     // Chunks: 4-byte big-endian length, 4-byte type, data, 4-byte CRC.
