@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 use docam::image::{Image, PixelFormat};
 use docam::io::{
-    ChromaSubsampling, Decoded, FULL_FRAME_DIAGONAL_MM, FocalSource, ImageFormat, IoError,
+    ChromaSubsampling, Decoded, FocalSource, ImageFormat, IoError,
     JpegOptions, Orientation, PageSize, PdfDocument, PngOptions, ReadOptions, decode_image,
     encode_jpeg, encode_png, read_image, write_jpeg, write_png,
 };
@@ -841,7 +841,7 @@ fn the_35mm_equivalent_focal_length_scales_with_the_image_diagonal() {
     assert_eq!(info.focal_length_mm, Some(4.25));
     let expected = 28.0 * 500.0 / (36.0f64.hypot(24.0));
     assert!((info.focal_px.unwrap() - expected).abs() < 1e-9 * expected);
-    assert!((FULL_FRAME_DIAGONAL_MM - 36.0f64.hypot(24.0)).abs() < 1e-12);
+    assert!((docam::camera::FULL_FRAME_DIAGONAL_MM - 36.0f64.hypot(24.0)).abs() < 1e-12);
 }
 
 #[test]

@@ -453,6 +453,24 @@ pub fn physical_from_k(
     PhysicalIntrinsics::new(Sampling::new(sx, sy, sigma, tau)?, f)
 }
 
+/// The diagonal of the 36 × 24 mm full frame, √(36² + 24²) ≈ 43.27 mm, that 35 mm-equivalent
+/// focal lengths (EXIF FocalLengthIn35mmFilm) refer to.
+pub const FULL_FRAME_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
+
+/// A 35 mm-equivalent focal length (mm) in pixels of a `width × height` image: the equivalent
+/// focal length gives the same angle of view along the diagonal as on the full frame, so
+/// f_px = f_35 · √(W² + H²) / 43.27 mm. The same in either orientation and for any aspect ratio
+/// (the rule "f_35 / 36 mm × long side" agrees only for 3:2 images).
+///
+/// ```
+/// let f = docam::camera::equivalent_focal_to_pixels(26.0, 4000, 3000);
+/// assert!((f - 26.0 * 5000.0 / 43.2666).abs() < 0.01);
+/// ```
+#[must_use]
+pub fn equivalent_focal_to_pixels(f35_mm: f64, width: u32, height: u32) -> f64 {
+    f35_mm * f64::from(width).hypot(f64::from(height)) / FULL_FRAME_DIAGONAL_MM
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

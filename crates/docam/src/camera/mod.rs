@@ -54,7 +54,10 @@ mod rotation;
 pub use error::CameraError;
 pub use extrinsics::Extrinsics;
 pub use homography::{PlaneHomography, SINGULARITY_TOLERANCE};
-pub use intrinsics::{Intrinsics, PhysicalIntrinsics, Sampling, focal_from_k, physical_from_k};
+pub use intrinsics::{
+    FULL_FRAME_DIAGONAL_MM, Intrinsics, PhysicalIntrinsics, Sampling, equivalent_focal_to_pixels, focal_from_k,
+    physical_from_k,
+};
 pub use normalized::NormalizedFrame;
 pub use pinhole::Camera;
 pub use rotation::{

@@ -1,10 +1,8 @@
 //! What docam reads from EXIF: the orientation and the focal length in pixels.
 
 use super::Orientation;
+use crate::camera::equivalent_focal_to_pixels;
 
-/// The diagonal of the 36 × 24 mm full frame, √(36² + 24²) mm, that
-/// FocalLengthIn35mmFilm refers to (see [`ExifInfo`]).
-pub const FULL_FRAME_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
 
 /// Which EXIF fields gave [`ExifInfo::focal_px`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -140,9 +138,8 @@ impl ExifInfo {
         let focal_length_mm = positive(&exif, exif::Tag::FocalLength);
         let focal_length_35mm = positive(&exif, exif::Tag::FocalLengthIn35mmFilm);
         let (focal_px, focal_source) = if let Some(f35) = focal_length_35mm {
-            let diagonal_px = f64::from(width).hypot(f64::from(height));
             (
-                Some(f35 * diagonal_px / FULL_FRAME_DIAGONAL_MM),
+                Some(equivalent_focal_to_pixels(f35, width, height)),
                 FocalSource::Equivalent35mm,
             )
         } else if let Some(px_per_mm) = focal_plane_px_per_mm(&exif, width) {

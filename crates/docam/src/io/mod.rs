@@ -36,7 +36,7 @@ use std::path::Path;
 
 pub use self::atomic::{write_atomic, write_atomic_with};
 pub use self::error::IoError;
-pub use self::exif::{ExifInfo, FULL_FRAME_DIAGONAL_MM, FocalSource};
+pub use self::exif::{ExifInfo, FocalSource};
 pub use self::format::{ImageFormat, detect_format};
 pub use self::jpeg::{ChromaSubsampling, JpegOptions};
 pub use self::orientation::Orientation;

@@ -5,7 +5,7 @@ use std::cmp::Ordering;
 
 use nalgebra::{Vector2, Vector3};
 
-use crate::camera::NormalizedFrame;
+use crate::camera::{NormalizedFrame, equivalent_focal_to_pixels};
 
 use super::PageCorners;
 
@@ -491,9 +491,6 @@ pub fn focal_from_pages(
 /// phones (23–28 mm).
 pub const PRIOR_FOCAL_35MM: f64 = 26.0;
 
-/// The diagonal of the 35 mm frame, 36 × 24 mm: √(36² + 24²) ≈ 43.27 mm.
-pub const FULL_FRAME_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
-
 /// The prior focal length (pixels) for an image of `width` × `height` pixels, when neither a
 /// camera file, EXIF nor the page gives one: [`PRIOR_FOCAL_35MM`] converted by the diagonal
 /// rule of 35 mm-equivalent focal lengths, f_px = f_35 / 43.27 mm × √(W² + H²). For a
@@ -505,7 +502,7 @@ pub const FULL_FRAME_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
 /// ```
 #[must_use]
 pub fn focal_prior(width: u32, height: u32) -> f64 {
-    PRIOR_FOCAL_35MM / FULL_FRAME_DIAGONAL_MM * f64::from(width).hypot(f64::from(height))
+    equivalent_focal_to_pixels(PRIOR_FOCAL_35MM, width, height)
 }
 
 #[cfg(test)]
