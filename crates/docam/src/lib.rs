@@ -9,6 +9,7 @@ pub mod camera;
 pub mod detect;
 pub mod estimate;
 pub mod image;
+pub mod io;
 pub mod paper;
 pub mod rectify;
 pub mod warp;

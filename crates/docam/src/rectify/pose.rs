@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 
-use crate::camera::{Camera, EulerZyz, PlaneHomography};
+use crate::camera::{Camera, EulerZyz, Extrinsics, PlaneHomography};
 
 use super::{PageCorners, RectifyError};
 
@@ -83,8 +83,9 @@ impl PagePose {
         [r3, r4, r1, r2]
     }
 
-    /// Assembles the pose from Q and s (and the aspect, or the extent of the back-projected
-    /// corners when `aspect` is `None`): Π (Eq. 84), G = K Π (Eq. 86), ρ_k (Eq. 89).
+    /// Assembles the pose from Q and s: Π (Eq. 84), G = K Π (Eq. 86), ρ_k (Eq. 89). `fitted`
+    /// gives the aspect and numbering of a fitted rectangle; when `None` they are read from the
+    /// back-projected corners.
     pub(crate) fn assemble(
         camera: &Camera,
         corners: &PageCorners,
@@ -92,7 +93,7 @@ impl PagePose {
         translation: Vector3<f64>,
         angles: EulerZyz,
         normal: Vector3<f64>,
-        aspect: Option<f64>,
+        fitted: Option<Fitted>,
     ) -> Result<Self, RectifyError> {
         let plane = hom::reference_plane(&rotation, &translation);
         let homography = camera.plane_homography(&rotation, &translation)?;
@@ -104,11 +105,11 @@ impl PagePose {
                 .ok_or(RectifyError::Degenerate("a corner maps to infinity on the page"))?;
         }
         let [r1, r2, r3, r4] = page_corners;
-        // ρ_1 lies on the +x side of ρ_2 in the module's numbering, on the −x side when mirrored.
-        let mirrored_numbering = (r1.x + r4.x) < (r2.x + r3.x);
-        let aspect = match aspect {
-            Some(a) => a,
-            None => side_aspect(&page_corners),
+        let (aspect, mirrored_numbering) = match fitted {
+            Some(f) => (f.aspect, f.mirrored_numbering),
+            // ρ_1 lies on the +x side of ρ_2 in the module's numbering, on the −x side when
+            // mirrored.
+            None => (side_aspect(&page_corners), (r1.x + r4.x) < (r2.x + r3.x)),
         };
         if !(aspect.is_finite() && aspect > 0.0) {
             return Err(RectifyError::Degenerate("the aspect ratio is not finite and positive"));
@@ -134,6 +135,21 @@ impl PagePose {
             mirrored_numbering,
         })
     }
+}
+
+/// The aspect ratio and corner numbering of a fitted rectangle.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Fitted {
+    pub aspect: f64,
+    pub mirrored_numbering: bool,
+}
+
+/// The centred camera (R = I, t = 0) of Sec. 6 with intrinsic matrix `k`, taken with k_33 > 0: −K
+/// is the same camera (Eq. 16), but only with k_33 > 0 do the rays K^-1 H\[μ\] (Eq. 96) point
+/// forward, so that s_z > 0.
+pub(crate) fn centred_camera(k: &Matrix3<f64>) -> Result<Camera, RectifyError> {
+    let k = if k[(2, 2)] < 0.0 { -k } else { *k };
+    Ok(Camera::from_matrix(&k, Extrinsics::identity())?)
 }
 
 /// The signs (σ_x, σ_y) of ρ_k = (σ_x a, σ_y b) in the module's numbering, or mirrored.
@@ -162,4 +178,39 @@ pub(crate) fn side_aspect(rho: &[Vector2<f64>; 4]) -> f64 {
 pub(crate) fn wrap_angle(angle: f64) -> f64 {
     let a = angle.rem_euclid(2.0 * PI);
     if a > PI { a - 2.0 * PI } else { a }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_angle_maps_into_the_half_open_interval() {
+        assert_eq!(wrap_angle(PI), PI);
+        assert!((wrap_angle(-PI) - PI).abs() < 1e-15);
+        assert!((wrap_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-15);
+        assert!((wrap_angle(-0.25) + 0.25).abs() < 1e-15);
+        assert!((wrap_angle(7.0) - (7.0 - 2.0 * PI)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn side_aspect_of_a_parallelogram_is_its_side_ratio() {
+        let v = Vector2::new;
+        // sides along x of length 2, slanted sides of length √(0.5² + 3²)
+        let rho = [v(1.25, 1.5), v(-0.75, 1.5), v(-1.25, -1.5), v(0.75, -1.5)];
+        assert!((side_aspect(&rho) - 0.5f64.hypot(3.0) / 2.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rectangles_are_on_the_unit_circle_in_both_numberings() {
+        for mirrored in [false, true] {
+            let r = rectangle(1.5, mirrored);
+            assert!(r.iter().all(|p| (p.norm() - 1.0).abs() < 1e-15));
+            assert!((r[0].y / r[0].x.abs() - 1.5).abs() < 1e-15);
+            // ρ_2 = T ρ_1 and ρ_4 = T ρ_3 (Eq. 91)
+            assert_eq!((r[1].x, r[1].y), (-r[0].x, r[0].y));
+            assert_eq!((r[3].x, r[3].y), (-r[2].x, r[2].y));
+            assert_eq!(r[0].x < 0.0, mirrored);
+        }
+    }
 }

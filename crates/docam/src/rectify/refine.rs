@@ -5,10 +5,14 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector2, Vector3};
 
-use crate::camera::{Camera, EulerZyz, Extrinsics, Intrinsics, rotation_from_rodrigues};
+use crate::camera::{EulerZyz, Intrinsics, rotation_from_rodrigues};
 
-use super::pose::{PagePose, corner_signs};
+use super::pose::{Fitted, PagePose, centred_camera, corner_signs};
 use super::{PageCorners, RectifyError};
+
+/// The iteration stops when a step changes no parameter by more than this (radians for the
+/// rotation and α, relative for s).
+const STEP_TOLERANCE: f64 = 1e-13;
 
 /// Options of [`refine_pose`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,7 +20,8 @@ pub struct RefineOptions {
     /// The most Levenberg–Marquardt iterations (accepted or rejected steps). Default 100.
     pub max_iterations: usize,
     /// Convergence: the iteration stops when a step lowers the sum of squared residuals by less
-    /// than this fraction of it (dimensionless). Default 1e-14.
+    /// than this fraction of it (dimensionless; default 1e-14), or when the step is below
+    /// rounding level (1e-13 in every parameter).
     pub tolerance: f64,
 }
 
@@ -141,7 +146,7 @@ pub fn refine_pose(
     initial: &PagePose,
     options: &RefineOptions,
 ) -> Result<RefinedPose, RectifyError> {
-    let camera = Camera::from_matrix(k, Extrinsics::identity())?;
+    let camera = centred_camera(k)?;
     let k_px = Intrinsics::from_matrix(k)?.matrix();
     let mu = corners.sec6();
     let signs = corner_signs(initial.mirrored_numbering);
@@ -169,8 +174,21 @@ pub fn refine_pose(
         for i in 0..7 {
             damped[(i, i)] += lambda * jtj[(i, i)].max(floor);
         }
-        let trial = damped.cholesky().and_then(|c| {
-            let step = c.solve(&(-gradient));
+        let step = damped.cholesky().map(|c| c.solve(&(-gradient)));
+        // A step below rounding level in every parameter (ω in radians, s relative to ‖s‖, α in
+        // radians): nothing is left to gain.
+        if let Some(step) = &step {
+            let size = step
+                .fixed_rows::<3>(0)
+                .amax()
+                .max(step.fixed_rows::<3>(3).amax() / x.translation.norm())
+                .max(step[6].abs());
+            if size <= STEP_TOLERANCE {
+                converged = true;
+                break;
+            }
+        }
+        let trial = step.and_then(|step| {
             let candidate = State {
                 rotation: x.rotation * rotation_from_rodrigues(&step.fixed_rows::<3>(0).into()),
                 translation: x.translation + step.fixed_rows::<3>(3),
@@ -221,7 +239,10 @@ pub fn refine_pose(
         x.translation,
         angles,
         normal,
-        Some(x.alpha.tan()),
+        Some(Fitted {
+            aspect: x.alpha.tan(),
+            mirrored_numbering: initial.mirrored_numbering,
+        }),
     )?;
     Ok(RefinedPose {
         pose,
