@@ -127,7 +127,7 @@ impl BackgroundRaster {
                 let along = x * dir.0 + y * dir.1;
                 let across = -x * dir.1 + y * dir.0;
                 let ring_detail = detail(ring_mm, footprint_mm);
-                let wander = warp * fbm(along / 90.0, across / 30.0, seed, 3);
+                let wander = warp * fbm(along / 90.0, across / 30.0, seed, 2);
                 let phase = across * inv_ring + wander;
                 let ring = 0.5 + 0.5 * (std::f64::consts::TAU * phase).sin();
                 // Sharpen the rings (squaring: mean 3/8 over a period), then fade to that mean.
@@ -148,7 +148,7 @@ impl BackgroundRaster {
             } => {
                 let a = (x * dir.0 + y * dir.1) / thread_mm;
                 let b = (-x * dir.1 + y * dir.0) / thread_mm;
-                let (ia, ib) = (a.floor(), b.floor());
+                let (ia, ib) = (floor(a), floor(b));
                 let (fa, fb) = (a - ia, b - ib);
                 let k = detail(thread_mm, footprint_mm);
                 let warp_on_top = (ia as i64 + ib as i64).rem_euclid(2) == 0;
@@ -187,6 +187,14 @@ fn detail(feature_mm: f64, footprint_mm: f64) -> f64 {
     }
 }
 
+/// ⌊x⌋ for |x| < 2⁶³, without a library call (the baseline x86-64 target has no rounding
+/// instruction).
+#[inline]
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
+}
+
 /// A hash of the lattice point (i, j) and `seed` to [0, 1).
 #[inline]
 fn hash(i: i64, j: i64, seed: u64) -> f64 {
@@ -204,7 +212,7 @@ fn hash(i: i64, j: i64, seed: u64) -> f64 {
 /// Value noise in [0, 1]: lattice hashes blended with a smoothstep.
 #[inline]
 fn value_noise(x: f64, y: f64, seed: u64) -> f64 {
-    let (xf, yf) = (x.floor(), y.floor());
+    let (xf, yf) = (floor(x), floor(y));
     let (i, j) = (xf as i64, yf as i64);
     let (tx, ty) = (x - xf, y - yf);
     let (sx, sy) = (tx * tx * (3.0 - 2.0 * tx), ty * ty * (3.0 - 2.0 * ty));
@@ -232,6 +240,13 @@ fn fbm(x: f64, y: f64, seed: u64, octaves: u32) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn floor_agrees_with_the_standard_floor() {
+        for x in [-2.5, -2.0, -1e-12, 0.0, 1e-12, 0.999_999, 1.0, 7.25, -7.25, 1e15 + 0.5] {
+            assert_eq!(floor(x), x.floor(), "{x}");
+        }
+    }
 
     #[test]
     fn value_noise_is_continuous_across_lattice_lines() {

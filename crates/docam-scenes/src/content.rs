@@ -111,17 +111,16 @@ fn paragraph(draw: &mut Draw, max_chars: usize, n_lines: usize) -> Vec<String> {
         };
         let mut line = String::new();
         loop {
+            let base = word(draw);
             let mut w = if sentence_start {
-                capitalize(word(draw))
+                capitalize(base)
             } else {
-                word(draw).to_string()
+                base.to_string()
             };
-            sentence_start = false;
             if draw.chance(0.04) {
                 w = format!("{}", draw.int(2, 9999));
             }
             let end = if draw.chance(0.1) {
-                sentence_start = true;
                 "."
             } else if draw.chance(0.06) {
                 ","
@@ -137,6 +136,7 @@ fn paragraph(draw: &mut Draw, max_chars: usize, n_lines: usize) -> Vec<String> {
             }
             line.push_str(&w);
             line.push_str(end);
+            sentence_start = end == ".";
         }
         if last && !line.ends_with('.') {
             line.push('.');
@@ -196,16 +196,24 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     let mut marks = Vec::new();
     let mut y = margin;
 
+    // The logo block sits in the top-right corner; the heading keeps clear of it and the body
+    // starts below it.
+    let mut logo_bottom = y;
+    let mut head_room = text_w;
     if draw.chance(0.5) {
         let side = draw.uniform(12.0, 22.0);
         let color = pick(draw, BRANDS, Rgb8([0, 0, 0]));
         marks.push(block(w - margin - side, y, side, side, color, BlockRole::Logo));
+        logo_bottom = y + side;
+        head_room = text_w - side - 4.0;
     }
-    let head_cell = cell * draw.uniform(1.8, 2.6);
+    let mut head_cell = cell * draw.uniform(1.8, 2.6);
     let mut heading = pick(draw, HEADINGS, "Report").to_string();
     if draw.chance(0.5) {
         heading = heading.to_uppercase();
     }
+    let head_len = heading.len();
+    head_cell = head_cell.min(head_room / (head_len * ADVANCE) as f64);
     let head_color = if draw.chance(0.3) {
         Rgb8([25, 45, 110])
     } else {
@@ -222,6 +230,7 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     );
     marks.push(text(date, margin, y, cell, ink, TextRole::Body));
     y += pitch;
+    y = y.max(logo_bottom + cell);
     if draw.chance(0.6) {
         let thick = draw.uniform(0.3, 0.7);
         marks.push(block(margin, y, text_w, thick, ink, BlockRole::Rule));
@@ -429,6 +438,49 @@ mod tests {
                     assert!(line.x_mm >= 0.0 && line.y_mm >= 0.0, "{line:?}");
                     assert!(line.x_mm + line.width_mm() <= w + 1e-9, "{kind:?} {line:?}");
                     assert!(line.y_mm + line.height_mm() <= h + 1e-9, "{kind:?} {line:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn no_two_marks_overlap_on_a_document() {
+        for seed in 0..40 {
+            for kind in [PageKind::A4, PageKind::A5, PageKind::Legal] {
+                let p = page(kind, &mut Draw::new(seed));
+                let boxes: Vec<_> = p
+                    .marks
+                    .iter()
+                    .map(|m| match m {
+                        Mark::Text(t) => (t.x_mm, t.y_mm, t.x_mm + t.width_mm(), t.y_mm + t.height_mm()),
+                        Mark::Block(b) => (b.x_mm, b.y_mm, b.x_mm + b.width_mm, b.y_mm + b.height_mm),
+                    })
+                    .collect();
+                for (i, a) in boxes.iter().enumerate() {
+                    for b in &boxes[i + 1..] {
+                        let overlap = a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+                        assert!(!overlap, "{kind:?} seed {seed}: {a:?} {b:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn sentences_start_with_a_capital() {
+        for seed in 0..20 {
+            let p = page(PageKind::A4, &mut Draw::new(seed));
+            let body: Vec<&str> = p
+                .text_lines()
+                .filter(|l| l.role == TextRole::Body)
+                .skip(1) // the date line
+                .map(|l| l.text.as_str())
+                .collect();
+            let words: Vec<&str> = body.iter().flat_map(|l| l.split(' ')).collect();
+            for pair in words.windows(2) {
+                if pair[0].ends_with('.') {
+                    let first = pair[1].chars().next().unwrap_or('A');
+                    assert!(!first.is_ascii_lowercase(), "{pair:?}");
                 }
             }
         }

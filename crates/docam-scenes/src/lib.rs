@@ -37,7 +37,7 @@ mod truth;
 pub use background::Background;
 pub use color::Rgb8;
 pub use exif::{Exif, Orientation};
-pub use output::{WriteError, encode_png, truth_json, write_scene};
+pub use output::{PngCompression, WriteError, encode_png, truth_json, write_scene};
 pub use page::{Block, BlockRole, Mark, Page, PageKind, TextLine, TextRole};
 pub use render::MAX_SAMPLES;
 pub use scene::{

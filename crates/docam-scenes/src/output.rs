@@ -31,19 +31,29 @@ pub enum WriteError {
     Json(#[from] serde_json::Error),
 }
 
-/// The image as a PNG file's bytes (8-bit gray, RGB or RGBA; best compression with adaptive
-/// filtering, so equal images give equal bytes).
+/// How hard the PNG encoder works: either way the pixels are the same and equal images give
+/// equal bytes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PngCompression {
+    /// Quick to write (batches of large scenes).
+    Fast,
+    /// Small files (committed samples).
+    Small,
+}
+
+/// The image as a PNG file's bytes (8-bit gray, RGB or RGBA).
 ///
 /// ```
 /// use docam::image::{Image, PixelFormat};
+/// use docam_scenes::{PngCompression, encode_png};
 /// let img = Image::filled(4, 3, PixelFormat::Rgb, &[10, 20, 30])?;
-/// let png = docam_scenes::encode_png(&img)?;
+/// let png = encode_png(&img, PngCompression::Fast)?;
 /// assert_eq!(&png[1..4], b"PNG");
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
 /// Errors: [`WriteError::Png`] from the encoder.
-pub fn encode_png(image: &Image) -> Result<Vec<u8>, WriteError> {
+pub fn encode_png(image: &Image, compression: PngCompression) -> Result<Vec<u8>, WriteError> {
     let mut bytes = Vec::new();
     {
         let mut enc = png::Encoder::new(&mut bytes, image.width(), image.height());
@@ -53,7 +63,10 @@ pub fn encode_png(image: &Image) -> Result<Vec<u8>, WriteError> {
             PixelFormat::Rgba => png::ColorType::Rgba,
         });
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::High);
+        enc.set_compression(match compression {
+            PngCompression::Fast => png::Compression::Fast,
+            PngCompression::Small => png::Compression::High,
+        });
         let mut writer = enc.write_header()?;
         writer.write_image_data(image.data())?;
         writer.finish()?;
@@ -80,18 +93,20 @@ pub fn truth_json(truth: &GroundTruth) -> Result<String, WriteError> {
     Ok(s)
 }
 
-/// Renders `spec` and writes `DIR/STEM.png` and `DIR/STEM.json` (the ground truth, with its
-/// `file` filled in). Returns the ground truth and the PNG's size in bytes.
+/// Writes `image`, the rendering of `spec` ([`SceneSpec::render`]), as `DIR/STEM.png` and the
+/// ground truth as `DIR/STEM.json` (with its `file` filled in). Returns the ground truth and the
+/// PNG's size in bytes.
 ///
-/// Errors: [`WriteError::Scene`] when the spec does not render, [`WriteError::Io`] when a file
+/// Errors: [`WriteError::Scene`] when the spec has no ground truth, [`WriteError::Io`] when a file
 /// cannot be written, and the encoders' errors.
 pub fn write_scene(
     spec: &SceneSpec,
+    image: &Image,
     dir: &Path,
     stem: &str,
+    compression: PngCompression,
 ) -> Result<(GroundTruth, usize), WriteError> {
-    let image = spec.render()?;
-    let png = encode_png(&image)?;
+    let png = encode_png(image, compression)?;
     let mut truth = spec.ground_truth()?;
     let name = format!("{stem}.png");
     truth.file = Some(FileTruth {

@@ -3,10 +3,11 @@
 //! colour there when ρ is on the page, else the desk's; both are lit by the light on the desk.
 //! Samples are mixed in linear light, then blurred, encoded to sRGB and given sensor noise.
 //!
-//! Sampling is adaptive but exact where it matters: pixels that meet the page's edge or any
-//! printed mark's bounding box get n × n samples (`RenderOptions::supersampling`), pixels that see
-//! only the desk get `background_samples`², and pixels that see only bare paper one (bare paper
-//! under a linear light has no detail to lose).
+//! Sampling is adaptive but fine where it matters: pixels that the page's edge crosses get
+//! `RenderOptions::edge_samples`² samples, pixels inside the page that meet a printed mark's
+//! bounding box `supersampling`², pixels that see only the desk `background_samples`², and pixels
+//! that see only bare paper one (bare paper under a linear light has no detail to lose). Samples
+//! form an n-rooks pattern, so edges at every angle are resolved.
 
 use nalgebra::{Matrix3, Vector2};
 use rand::{Rng, SeedableRng};
@@ -48,8 +49,9 @@ struct Ctx<'a> {
     principal: (f64, f64),
     inv_r2max: f64,
     n: u32,
+    ne: u32,
     nb: u32,
-    uniform: bool,
+    exhaustive: bool,
 }
 
 impl Ctx<'_> {
@@ -146,15 +148,20 @@ impl Ctx<'_> {
         self.page.may_ink(b.0, b.2, b.1, b.3)
     }
 
-    /// The mean of `n` × `n` samples of `f` spread evenly over the pixel at (u, v).
+    /// The mean of `n` × `n` samples of `f` over the pixel at (u, v), one per cell of an n × n
+    /// grid, offset within its cell so that the n² samples have n² distinct x and n² distinct y
+    /// positions (an n-rooks pattern): an edge at any angle, axis-aligned ones included, is
+    /// resolved to about 1/n² of the pixel's area.
     #[inline]
     fn supersample(&self, u: f64, v: f64, n: u32, f: impl Fn(f64, f64) -> Linear) -> Linear {
         let mut acc = [0.0f32; 3];
-        let step = 1.0 / f64::from(n);
+        let nf = f64::from(n);
         for j in 0..n {
-            let sv = v - 0.5 + (f64::from(j) + 0.5) * step;
+            let jf = f64::from(j);
             for i in 0..n {
-                let su = u - 0.5 + (f64::from(i) + 0.5) * step;
+                let i_f = f64::from(i);
+                let su = u - 0.5 + (i_f + (jf + 0.5) / nf) / nf;
+                let sv = v - 0.5 + (jf + (i_f + 0.5) / nf) / nf;
                 let c = f(su, sv);
                 for (a, c) in acc.iter_mut().zip(c) {
                     *a += c;
@@ -168,27 +175,24 @@ impl Ctx<'_> {
     /// The colour of pixel (u, v) in linear light, vignetting included.
     fn pixel(&self, u: f64, v: f64) -> Linear {
         let fp = self.footprint(u, v);
-        let c = if self.uniform {
-            self.supersample(u, v, self.n, |su, sv| self.sample_any(su, sv, fp))
-        } else {
-            let d = self.edge_distance(u, v);
-            if d > HALF_DIAGONAL {
-                self.supersample(u, v, self.nb, |su, sv| self.sample_desk(su, sv, fp))
-            } else if d < -HALF_DIAGONAL {
-                if self.pixel_may_ink(u, v) {
-                    self.supersample(u, v, self.n, |su, sv| self.sample_page(su, sv))
-                } else {
-                    match self.map(u, v) {
-                        Some((x, y, _)) => {
-                            let l = self.light(x, y);
-                            self.page.paper().map(|c| c * l)
-                        }
-                        None => self.horizon,
-                    }
-                }
+        let d = self.edge_distance(u, v);
+        let c = if d > HALF_DIAGONAL {
+            let n = if self.exhaustive { self.n } else { self.nb };
+            self.supersample(u, v, n, |su, sv| self.sample_desk(su, sv, fp))
+        } else if d < -HALF_DIAGONAL {
+            if self.exhaustive || self.pixel_may_ink(u, v) {
+                self.supersample(u, v, self.n, |su, sv| self.sample_page(su, sv))
             } else {
-                self.supersample(u, v, self.n, |su, sv| self.sample_any(su, sv, fp))
+                match self.map(u, v) {
+                    Some((x, y, _)) => {
+                        let l = self.light(x, y);
+                        self.page.paper().map(|c| c * l)
+                    }
+                    None => self.horizon,
+                }
             }
+        } else {
+            self.supersample(u, v, self.ne, |su, sv| self.sample_any(su, sv, fp))
         };
         let (du, dv) = (u - self.principal.0, v - self.principal.1);
         let vig = (1.0 - self.vignette * (du * du + dv * dv) * self.inv_r2max) as f32;
@@ -199,8 +203,9 @@ impl Ctx<'_> {
 /// Renders `spec` (see the module docs).
 pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
     let ro = spec.render;
-    if !(1..=MAX_SAMPLES).contains(&ro.supersampling)
-        || !(1..=MAX_SAMPLES).contains(&ro.background_samples)
+    if ![ro.supersampling, ro.edge_samples, ro.background_samples]
+        .iter()
+        .all(|n| (1..=MAX_SAMPLES).contains(n))
     {
         return Err(SceneError::InvalidOptions(
             "samples per pixel side must be in 1..=16",
@@ -253,8 +258,9 @@ pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
         principal,
         inv_r2max: 1.0 / r2max,
         n: ro.supersampling,
+        ne: ro.edge_samples,
         nb: ro.background_samples,
-        uniform: ro.uniform,
+        exhaustive: ro.exhaustive,
     };
 
     let stride = w * 3;
@@ -360,7 +366,8 @@ fn encode(linear: &[f32], stride: usize, sigma: f64, seed: u64) -> Vec<u8> {
                     };
                     code += sigma * n;
                 }
-                *d = code.round().clamp(0.0, 255.0) as u8;
+                // Rounds half up; `as` saturates below 0 and above 255.
+                *d = (code + 0.5) as u8;
             }
         });
     out

@@ -155,23 +155,27 @@ pub struct Photometric {
     pub jpeg_quality: Option<u8>,
 }
 
-/// How finely the renderer samples each pixel.
+/// How finely the renderer samples each pixel (n for n × n samples).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct RenderOptions {
-    /// n for the n × n samples of pixels that see the page's edge or printed ink.
+    /// n for pixels that may show printed ink.
     pub supersampling: u32,
-    /// n for the n × n samples of pixels that see only the desk.
+    /// n for pixels that the page's edge crosses.
+    pub edge_samples: u32,
+    /// n for pixels that see only the desk.
     pub background_samples: u32,
-    /// Supersample every pixel (slow; for checking the adaptive sampling).
-    pub uniform: bool,
+    /// Skip the shortcuts: pixels that see only the desk or only bare paper get `supersampling`
+    /// too (slow; for checking the shortcuts).
+    pub exhaustive: bool,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
         Self {
             supersampling: 4,
+            edge_samples: 8,
             background_samples: 2,
-            uniform: false,
+            exhaustive: false,
         }
     }
 }
