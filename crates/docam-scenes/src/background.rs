@@ -243,7 +243,18 @@ mod tests {
 
     #[test]
     fn floor_agrees_with_the_standard_floor() {
-        for x in [-2.5, -2.0, -1e-12, 0.0, 1e-12, 0.999_999, 1.0, 7.25, -7.25, 1e15 + 0.5] {
+        for x in [
+            -2.5,
+            -2.0,
+            -1e-12,
+            0.0,
+            1e-12,
+            0.999_999,
+            1.0,
+            7.25,
+            -7.25,
+            1e15 + 0.5,
+        ] {
             assert_eq!(floor(x), x.floor(), "{x}");
         }
     }
@@ -269,9 +280,13 @@ mod tests {
             warp: 0.0,
             seed: 3,
         });
-        let far: Vec<_> = (0..20).map(|i| wood.sample(f64::from(i) * 1.3, 5.0, 10.0)).collect();
+        let far: Vec<_> = (0..20)
+            .map(|i| wood.sample(f64::from(i) * 1.3, 5.0, 10.0))
+            .collect();
         assert!(far.windows(2).all(|w| w[0] == w[1]));
-        let near: Vec<_> = (0..20).map(|i| wood.sample(f64::from(i) * 1.3, 5.0, 0.1)).collect();
+        let near: Vec<_> = (0..20)
+            .map(|i| wood.sample(f64::from(i) * 1.3, 5.0, 0.1))
+            .collect();
         assert!(near.windows(2).any(|w| w[0] != w[1]));
     }
 }

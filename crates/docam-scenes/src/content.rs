@@ -26,24 +26,62 @@ const WORDS: &[&str] = &[
 ];
 
 const HEADINGS: &[&str] = &[
-    "Annual Report", "Invoice", "Meeting Notes", "Project Plan", "Service Agreement",
-    "Delivery Note", "Quarterly Review", "Notice of Change", "Field Survey", "Lab Record",
-    "Purchase Order", "Statement", "Minutes", "Travel Expenses", "Course Outline",
+    "Annual Report",
+    "Invoice",
+    "Meeting Notes",
+    "Project Plan",
+    "Service Agreement",
+    "Delivery Note",
+    "Quarterly Review",
+    "Notice of Change",
+    "Field Survey",
+    "Lab Record",
+    "Purchase Order",
+    "Statement",
+    "Minutes",
+    "Travel Expenses",
+    "Course Outline",
 ];
 
 const SHOPS: &[&str] = &[
-    "CORNER MARKET", "RIVER CAFE", "NORTH BAKERY", "GARDEN SUPPLY", "STATION KIOSK",
-    "HARBOUR FISH", "VALLEY BOOKS", "MUSEUM SHOP",
+    "CORNER MARKET",
+    "RIVER CAFE",
+    "NORTH BAKERY",
+    "GARDEN SUPPLY",
+    "STATION KIOSK",
+    "HARBOUR FISH",
+    "VALLEY BOOKS",
+    "MUSEUM SHOP",
 ];
 
 const ITEMS: &[&str] = &[
-    "COFFEE", "BREAD", "MILK 1L", "APPLES", "TEA BOX", "NOTEBOOK", "PEN SET", "BATTERY",
-    "SOAP", "RICE 2KG", "OLIVE OIL", "CHEESE", "TOMATOES", "ENVELOPES", "STAMPS", "WATER",
+    "COFFEE",
+    "BREAD",
+    "MILK 1L",
+    "APPLES",
+    "TEA BOX",
+    "NOTEBOOK",
+    "PEN SET",
+    "BATTERY",
+    "SOAP",
+    "RICE 2KG",
+    "OLIVE OIL",
+    "CHEESE",
+    "TOMATOES",
+    "ENVELOPES",
+    "STAMPS",
+    "WATER",
 ];
 
 const NAMES: &[&str] = &[
-    "ANA MORENO", "LUIS ORTEGA", "MEI TANAKA", "OMAR HADDAD", "EVA NOVAK", "RAVI MEHTA",
-    "SARA LINDQVIST", "JONAS WEBER",
+    "ANA MORENO",
+    "LUIS ORTEGA",
+    "MEI TANAKA",
+    "OMAR HADDAD",
+    "EVA NOVAK",
+    "RAVI MEHTA",
+    "SARA LINDQVIST",
+    "JONAS WEBER",
 ];
 
 /// Inks: near-black, dark grey, dark blue (sRGB).
@@ -82,7 +120,9 @@ fn word(draw: &mut Draw) -> &'static str {
 
 /// The number of characters that fit in `width_mm` with cells of `cell_mm`.
 fn chars_in(width_mm: f64, cell_mm: f64) -> usize {
-    (((width_mm / cell_mm) + 1.0) / ADVANCE as f64).floor().max(0.0) as usize
+    (((width_mm / cell_mm) + 1.0) / ADVANCE as f64)
+        .floor()
+        .max(0.0) as usize
 }
 
 /// Width of `n` characters (mm).
@@ -138,8 +178,13 @@ fn paragraph(draw: &mut Draw, max_chars: usize, n_lines: usize) -> Vec<String> {
             line.push_str(end);
             sentence_start = end == ".";
         }
-        if last && !line.ends_with('.') {
-            line.push('.');
+        if last {
+            if line.ends_with(',') {
+                line.pop();
+            }
+            if !line.ends_with('.') {
+                line.push('.');
+            }
             sentence_start = true;
         }
         lines.push(line);
@@ -158,7 +203,14 @@ fn text(text: String, x_mm: f64, y_mm: f64, cell_mm: f64, color: Rgb8, role: Tex
     })
 }
 
-fn block(x_mm: f64, y_mm: f64, width_mm: f64, height_mm: f64, color: Rgb8, role: BlockRole) -> Mark {
+fn block(
+    x_mm: f64,
+    y_mm: f64,
+    width_mm: f64,
+    height_mm: f64,
+    color: Rgb8,
+    role: BlockRole,
+) -> Mark {
     Mark::Block(Block {
         x_mm,
         y_mm,
@@ -203,7 +255,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     if draw.chance(0.5) {
         let side = draw.uniform(12.0, 22.0);
         let color = pick(draw, BRANDS, Rgb8([0, 0, 0]));
-        marks.push(block(w - margin - side, y, side, side, color, BlockRole::Logo));
+        marks.push(block(
+            w - margin - side,
+            y,
+            side,
+            side,
+            color,
+            BlockRole::Logo,
+        ));
         logo_bottom = y + side;
         head_room = text_w - side - 4.0;
     }
@@ -219,7 +278,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     } else {
         ink
     };
-    marks.push(text(heading, margin, y, head_cell, head_color, TextRole::Heading));
+    marks.push(text(
+        heading,
+        margin,
+        y,
+        head_cell,
+        head_color,
+        TextRole::Heading,
+    ));
     y += GLYPH_ROWS as f64 * head_cell + 2.0 * cell;
     let date = format!(
         "{:04}-{:02}-{:02}  Ref. {}",
@@ -230,7 +296,7 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     );
     marks.push(text(date, margin, y, cell, ink, TextRole::Body));
     y += pitch;
-    y = y.max(logo_bottom + cell);
+    y = y.max(logo_bottom + pitch);
     if draw.chance(0.6) {
         let thick = draw.uniform(0.3, 0.7);
         marks.push(block(margin, y, text_w, thick, ink, BlockRole::Rule));
@@ -266,7 +332,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
         marks.push(rule(y));
         y += 0.3 * row_h;
         for (i, c) in cols.iter().enumerate() {
-            marks.push(text(c.to_string(), margin + i as f64 * col_w, y, cell, ink, TextRole::Table));
+            marks.push(text(
+                c.to_string(),
+                margin + i as f64 * col_w,
+                y,
+                cell,
+                ink,
+                TextRole::Table,
+            ));
         }
         y += 0.7 * row_h;
         marks.push(rule(y));
@@ -283,7 +356,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
             for (i, c) in cells.into_iter().enumerate() {
                 let limit = chars_in(col_w - cell, cell);
                 let c: String = c.chars().take(limit).collect();
-                marks.push(text(c, margin + i as f64 * col_w, y, cell, ink, TextRole::Table));
+                marks.push(text(
+                    c,
+                    margin + i as f64 * col_w,
+                    y,
+                    cell,
+                    ink,
+                    TextRole::Table,
+                ));
             }
             y += row_h;
         }
@@ -292,7 +372,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     if footer {
         let f = format!("Page {} of {}", draw.int(1, 3), draw.int(3, 9));
         let fx = (w - width_of(f.len(), cell)) / 2.0;
-        marks.push(text(f, fx, bottom - GLYPH_ROWS as f64 * cell, cell, ink, TextRole::Footer));
+        marks.push(text(
+            f,
+            fx,
+            bottom - GLYPH_ROWS as f64 * cell,
+            cell,
+            ink,
+            TextRole::Footer,
+        ));
     }
     Page {
         kind,
@@ -315,10 +402,24 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
 
     let head_cell = cell * 2.0;
     let shop = pick(draw, SHOPS, "SHOP").to_string();
-    let shop: String = shop.chars().take(chars_in(w - 2.0 * margin, head_cell)).collect();
-    marks.push(text(shop.clone(), centred(&shop, head_cell), y, head_cell, ink, TextRole::Heading));
+    let shop: String = shop
+        .chars()
+        .take(chars_in(w - 2.0 * margin, head_cell))
+        .collect();
+    marks.push(text(
+        shop.clone(),
+        centred(&shop, head_cell),
+        y,
+        head_cell,
+        ink,
+        TextRole::Heading,
+    ));
     y += GLYPH_ROWS as f64 * head_cell + pitch * 0.5;
-    let street = format!("{} {} STREET", draw.int(1, 240), capitalize(word(draw)).to_uppercase());
+    let street = format!(
+        "{} {} STREET",
+        draw.int(1, 240),
+        capitalize(word(draw)).to_uppercase()
+    );
     let date = format!(
         "{:02}/{:02}/{:04} {:02}:{:02}",
         draw.int(1, 28),
@@ -329,7 +430,14 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
     );
     for line in [street, date] {
         let line: String = line.chars().take(n).collect();
-        marks.push(text(line.clone(), centred(&line, cell), y, cell, ink, TextRole::Body));
+        marks.push(text(
+            line.clone(),
+            centred(&line, cell),
+            y,
+            cell,
+            ink,
+            TextRole::Body,
+        ));
         y += pitch;
     }
     let dashes = "-".repeat(n);
@@ -345,7 +453,10 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
         let name = pick(draw, ITEMS, "ITEM");
         let p = format!("{price:.2}");
         let gap = n.saturating_sub(name.len() + p.len()).max(1);
-        let line: String = format!("{name}{}{p}", " ".repeat(gap)).chars().take(n).collect();
+        let line: String = format!("{name}{}{p}", " ".repeat(gap))
+            .chars()
+            .take(n)
+            .collect();
         marks.push(text(line, margin, y, cell, ink, TextRole::Table));
         y += pitch;
     }
@@ -353,11 +464,21 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
     y += pitch;
     let t = format!("{total:.2}");
     let gap = n.saturating_sub(5 + t.len()).max(1);
-    let line: String = format!("TOTAL{}{t}", " ".repeat(gap)).chars().take(n).collect();
+    let line: String = format!("TOTAL{}{t}", " ".repeat(gap))
+        .chars()
+        .take(n)
+        .collect();
     marks.push(text(line, margin, y, cell, ink, TextRole::Table));
     y += 2.0 * pitch;
     let thanks = "THANK YOU!";
-    marks.push(text(thanks.into(), centred(thanks, cell), y, cell, ink, TextRole::Footer));
+    marks.push(text(
+        thanks.into(),
+        centred(thanks, cell),
+        y,
+        cell,
+        ink,
+        TextRole::Footer,
+    ));
 
     let shade = draw.uniform(232.0, 246.0);
     Page {
@@ -375,11 +496,29 @@ fn card(draw: &mut Draw) -> Page {
     let band_h = draw.uniform(11.0, 16.0);
     let margin = 5.0;
     let mut marks = vec![block(0.0, 0.0, w, band_h, brand, BlockRole::Band)];
-    let title = pick(draw, &["MEMBER CARD", "LIBRARY", "STAFF ID", "TRANSIT PASS"], "CARD");
+    let title = pick(
+        draw,
+        &["MEMBER CARD", "LIBRARY", "STAFF ID", "TRANSIT PASS"],
+        "CARD",
+    );
     let head_cell = draw.uniform(0.55, 0.75);
     let ty = (band_h - GLYPH_ROWS as f64 * head_cell) / 2.0;
-    marks.push(text(title.into(), margin, ty, head_cell, Rgb8([250, 250, 250]), TextRole::Heading));
-    marks.push(block(margin + 2.0, band_h + 5.0, 11.0, 8.5, Rgb8([200, 170, 80]), BlockRole::Chip));
+    marks.push(text(
+        title.into(),
+        margin,
+        ty,
+        head_cell,
+        Rgb8([250, 250, 250]),
+        TextRole::Heading,
+    ));
+    marks.push(block(
+        margin + 2.0,
+        band_h + 5.0,
+        11.0,
+        8.5,
+        Rgb8([200, 170, 80]),
+        BlockRole::Chip,
+    ));
     let cell = draw.uniform(0.38, 0.48);
     let ink = Rgb8([30, 30, 34]);
     let number = format!(
@@ -395,7 +534,10 @@ fn card(draw: &mut Draw) -> Page {
     let pitch = cell * 11.0;
     let mut y = h - margin - lines.len() as f64 * pitch;
     for line in lines {
-        let line: String = line.chars().take(chars_in(w - 2.0 * margin, cell)).collect();
+        let line: String = line
+            .chars()
+            .take(chars_in(w - 2.0 * margin, cell))
+            .collect();
         marks.push(text(line, margin, y, cell, ink, TextRole::Body));
         y += pitch;
     }
@@ -437,7 +579,10 @@ mod tests {
                     assert_eq!(unsupported_char(&line.text), None, "{:?}", line.text);
                     assert!(line.x_mm >= 0.0 && line.y_mm >= 0.0, "{line:?}");
                     assert!(line.x_mm + line.width_mm() <= w + 1e-9, "{kind:?} {line:?}");
-                    assert!(line.y_mm + line.height_mm() <= h + 1e-9, "{kind:?} {line:?}");
+                    assert!(
+                        line.y_mm + line.height_mm() <= h + 1e-9,
+                        "{kind:?} {line:?}"
+                    );
                 }
             }
         }
@@ -452,8 +597,15 @@ mod tests {
                     .marks
                     .iter()
                     .map(|m| match m {
-                        Mark::Text(t) => (t.x_mm, t.y_mm, t.x_mm + t.width_mm(), t.y_mm + t.height_mm()),
-                        Mark::Block(b) => (b.x_mm, b.y_mm, b.x_mm + b.width_mm, b.y_mm + b.height_mm),
+                        Mark::Text(t) => (
+                            t.x_mm,
+                            t.y_mm,
+                            t.x_mm + t.width_mm(),
+                            t.y_mm + t.height_mm(),
+                        ),
+                        Mark::Block(b) => {
+                            (b.x_mm, b.y_mm, b.x_mm + b.width_mm, b.y_mm + b.height_mm)
+                        }
                     })
                     .collect();
                 for (i, a) in boxes.iter().enumerate() {
@@ -462,6 +614,20 @@ mod tests {
                         assert!(!overlap, "{kind:?} seed {seed}: {a:?} {b:?}");
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn paragraphs_end_with_one_full_stop() {
+        for seed in 0..30 {
+            let p = page(PageKind::A4, &mut Draw::new(seed));
+            for l in p.text_lines() {
+                assert!(
+                    !l.text.ends_with(",.") && !l.text.ends_with(".."),
+                    "{:?}",
+                    l.text
+                );
             }
         }
     }
@@ -490,10 +656,16 @@ mod tests {
     fn body_text_lines_do_not_overlap() {
         for seed in 0..20 {
             let p = page(PageKind::A4, &mut Draw::new(seed));
-            let mut body: Vec<_> = p.text_lines().filter(|l| l.role == TextRole::Body).collect();
+            let mut body: Vec<_> = p
+                .text_lines()
+                .filter(|l| l.role == TextRole::Body)
+                .collect();
             body.sort_by(|a, b| a.y_mm.total_cmp(&b.y_mm));
             for pair in body.windows(2) {
-                assert!(pair[1].y_mm >= pair[0].y_mm + pair[0].height_mm(), "{pair:?}");
+                assert!(
+                    pair[1].y_mm >= pair[0].y_mm + pair[0].height_mm(),
+                    "{pair:?}"
+                );
             }
         }
     }

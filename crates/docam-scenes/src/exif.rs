@@ -163,9 +163,10 @@ mod tests {
 
     #[test]
     fn every_displayed_pixel_lands_where_stored_point_says() {
-        let shown =
-            Image::from_fn(5, 3, PixelFormat::Rgb, |x, y, p| p.copy_from_slice(&[x as u8, y as u8, 7]))
-                .unwrap();
+        let shown = Image::from_fn(5, 3, PixelFormat::Rgb, |x, y, p| {
+            p.copy_from_slice(&[x as u8, y as u8, 7])
+        })
+        .unwrap();
         for o in [
             Orientation::Normal,
             Orientation::Rotate180,
@@ -176,7 +177,11 @@ mod tests {
             for y in 0..3 {
                 for x in 0..5 {
                     let s = o.stored_point(&Vector2::new(f64::from(x), f64::from(y)), 5, 3);
-                    assert_eq!(stored.pixel(s.x as u32, s.y as u32), shown.pixel(x, y), "{o:?}");
+                    assert_eq!(
+                        stored.pixel(s.x as u32, s.y as u32),
+                        shown.pixel(x, y),
+                        "{o:?}"
+                    );
                 }
             }
         }
@@ -187,6 +192,9 @@ mod tests {
         for v in [1u16, 3, 6, 8] {
             assert_eq!(u16::from(Orientation::try_from(v).unwrap()), v);
         }
-        assert_eq!(Orientation::try_from(2), Err(SceneError::UnsupportedOrientation(2)));
+        assert_eq!(
+            Orientation::try_from(2),
+            Err(SceneError::UnsupportedOrientation(2))
+        );
     }
 }

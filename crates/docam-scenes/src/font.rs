@@ -23,6 +23,7 @@ pub const GLYPH_ROWS: usize = 8;
 pub const ADVANCE: usize = GLYPH_WIDTH + 1;
 
 /// The glyphs, each as 8 rows of 5 cells, `#` ink and `.` paper.
+#[rustfmt::skip]
 const GLYPHS: [(char, [&str; GLYPH_ROWS]); 88] = [
     (' ', [".....", ".....", ".....", ".....", ".....", ".....", ".....", "....."]),
     ('A', [".###.", "#...#", "#...#", "#####", "#...#", "#...#", "#...#", "....."]),

@@ -40,9 +40,7 @@ pub use exif::{Exif, Orientation};
 pub use output::{PngCompression, WriteError, encode_png, truth_json, write_scene};
 pub use page::{Block, BlockRole, Mark, Page, PageKind, TextLine, TextRole};
 pub use render::MAX_SAMPLES;
-pub use scene::{
-    Category, GenerateOptions, Photometric, Pinhole, Pose, RenderOptions, SceneSpec,
-};
+pub use scene::{Category, GenerateOptions, Photometric, Pinhole, Pose, RenderOptions, SceneSpec};
 pub use truth::{
     CameraTruth, ExifTruth, FORMAT, FileTruth, GroundTruth, ImageTruth, PageTruth, PoseTruth,
     matrix_from_rows,

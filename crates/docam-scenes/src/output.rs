@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use docam::image::{Image, PixelFormat};
 
-use crate::{GroundTruth, SceneError, SceneSpec};
 use crate::truth::FileTruth;
+use crate::{GroundTruth, SceneError, SceneSpec};
 
 /// What can go wrong when writing a scene.
 #[derive(Debug, thiserror::Error)]
@@ -115,6 +115,9 @@ pub fn write_scene(
         displayed_pixels: true,
     });
     write_file(&dir.join(&name), &png)?;
-    write_file(&dir.join(format!("{stem}.json")), truth_json(&truth)?.as_bytes())?;
+    write_file(
+        &dir.join(format!("{stem}.json")),
+        truth_json(&truth)?.as_bytes(),
+    )?;
     Ok((truth, png.len()))
 }

@@ -262,9 +262,10 @@ impl PageRaster {
     /// [`SceneError::InvalidPage`] for a non-positive or non-finite size, cell or block.
     pub(crate) fn new(page: &Page) -> Result<Self, SceneError> {
         let (width_mm, height_mm) = page.kind.size_mm();
-        if !(width_mm.is_finite() && height_mm.is_finite() && width_mm > 0.0 && height_mm > 0.0)
-        {
-            return Err(SceneError::InvalidPage("page size must be positive and finite"));
+        if !(width_mm.is_finite() && height_mm.is_finite() && width_mm > 0.0 && height_mm > 0.0) {
+            return Err(SceneError::InvalidPage(
+                "page size must be positive and finite",
+            ));
         }
         let mut marks = Vec::with_capacity(page.marks.len());
         for mark in &page.marks {
@@ -430,7 +431,10 @@ mod tests {
         assert_eq!(raster.sample(10.0 + 5.5 * 0.5, 20.25), raster.paper());
         assert_eq!(raster.sample(10.0 + 6.5 * 0.5, 20.25), ink);
         // 'T' row 3 is ..#..
-        assert_eq!(raster.sample(10.0 + 6.5 * 0.5, 20.0 + 3.5 * 0.5), raster.paper());
+        assert_eq!(
+            raster.sample(10.0 + 6.5 * 0.5, 20.0 + 3.5 * 0.5),
+            raster.paper()
+        );
         assert_eq!(raster.sample(10.0 + 8.5 * 0.5, 20.0 + 3.5 * 0.5), ink);
     }
 

@@ -138,7 +138,12 @@ impl Ctx<'_> {
 
     /// Whether the pixel at (u, v), known to be inside the page, may show ink.
     fn pixel_may_ink(&self, u: f64, v: f64) -> bool {
-        let mut b = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+        let mut b = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        );
         for (du, dv) in [(-0.5, -0.5), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
             let Some((x, y, _)) = self.map(u + du, v + dv) else {
                 return true;
@@ -238,10 +243,15 @@ pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
     let (wmm, hmm) = page.size_mm();
     let (w, h) = (spec.width as usize, spec.height as usize);
     let principal = (spec.camera.cx, spec.camera.cy);
-    let r2max = [(0.0, 0.0), (w as f64 - 1.0, 0.0), (0.0, h as f64 - 1.0), (w as f64 - 1.0, h as f64 - 1.0)]
-        .iter()
-        .map(|&(x, y)| (x - principal.0).powi(2) + (y - principal.1).powi(2))
-        .fold(1.0, f64::max);
+    let r2max = [
+        (0.0, 0.0),
+        (w as f64 - 1.0, 0.0),
+        (0.0, h as f64 - 1.0),
+        (w as f64 - 1.0, h as f64 - 1.0),
+    ]
+    .iter()
+    .map(|&(x, y)| (x - principal.0).powi(2) + (y - principal.1).powi(2))
+    .fold(1.0, f64::max);
     let ctx = Ctx {
         hinv: [0, 1, 2, 3, 4, 5, 6, 7, 8].map(|i| hinv_m[(i / 3, i % 3)]),
         det: hinv_m.determinant().abs(),
@@ -277,7 +287,12 @@ pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
         linear = gaussian_blur(&linear, w, h, ph.blur_sigma_px);
     }
     let bytes = encode(&linear, stride, ph.noise_sigma, ph.noise_seed);
-    Ok(Image::from_vec(spec.width, spec.height, PixelFormat::Rgb, bytes)?)
+    Ok(Image::from_vec(
+        spec.width,
+        spec.height,
+        PixelFormat::Rgb,
+        bytes,
+    )?)
 }
 
 /// The lines of the quadrilateral's sides as (a, b, c), with a² + b² = 1 and the inside negative.
@@ -407,8 +422,16 @@ mod tests {
         let linear = vec![0.2f32; 3 * 20_000];
         let noisy = encode(&linear, 3 * 200, 2.0, 1);
         let m = noisy.iter().map(|&v| f64::from(v)).sum::<f64>() / noisy.len() as f64;
-        let var = noisy.iter().map(|&v| (f64::from(v) - m).powi(2)).sum::<f64>() / noisy.len() as f64;
+        let var = noisy
+            .iter()
+            .map(|&v| (f64::from(v) - m).powi(2))
+            .sum::<f64>()
+            / noisy.len() as f64;
         // Rounding adds 1/12 to the variance of 4.
-        assert!((var.sqrt() - (4.0f64 + 1.0 / 12.0).sqrt()).abs() < 0.1, "{}", var.sqrt());
+        assert!(
+            (var.sqrt() - (4.0f64 + 1.0 / 12.0).sqrt()).abs() < 0.1,
+            "{}",
+            var.sqrt()
+        );
     }
 }

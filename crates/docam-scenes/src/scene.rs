@@ -285,7 +285,9 @@ impl SceneSpec {
         check_options(options)?;
         let mut draw = Draw::new(seed);
 
-        let kind = options.page.unwrap_or_else(|| page_kind(category, &mut draw));
+        let kind = options
+            .page
+            .unwrap_or_else(|| page_kind(category, &mut draw));
         let page = content::page(kind, &mut draw);
         let background = contrasting_desk(&mut draw);
         let horizon = Rgb8([38, 40, 44]);
@@ -330,9 +332,11 @@ impl SceneSpec {
 
         let pose = place(&camera, width, height, kind, options, &mut draw)?;
 
+        // The light peaks at 1 + gradient on the page; exposure keeps that below clipping.
+        let gradient = draw.uniform(0.0, 0.25);
         let photometric = Photometric {
-            exposure: draw.uniform(0.85, 1.0),
-            gradient: draw.uniform(0.0, 0.25),
+            exposure: draw.uniform(0.82, 0.97) / (1.0 + gradient),
+            gradient,
             gradient_angle: draw.uniform(-PI, PI),
             vignette: draw.uniform(0.0, 0.15),
             blur_sigma_px: if options.blur {
@@ -438,7 +442,9 @@ fn check_options(o: &GenerateOptions) -> Result<(), SceneError> {
     if let Some(k) = o.page {
         let (w, h) = k.size_mm();
         if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
-            return Err(SceneError::InvalidPage("page size must be positive and finite"));
+            return Err(SceneError::InvalidPage(
+                "page size must be positive and finite",
+            ));
         }
     }
     Ok(())
@@ -471,7 +477,11 @@ fn page_kind(category: Category, draw: &mut Draw) -> PageKind {
 fn contrasting_desk(draw: &mut Draw) -> Background {
     let dark = |draw: &mut Draw, lo: f64, hi: f64| {
         let v = draw.uniform(lo, hi);
-        let tint = [draw.uniform(0.8, 1.2), draw.uniform(0.8, 1.2), draw.uniform(0.8, 1.2)];
+        let tint = [
+            draw.uniform(0.8, 1.2),
+            draw.uniform(0.8, 1.2),
+            draw.uniform(0.8, 1.2),
+        ];
         Rgb8(tint.map(|t| (v * t).clamp(0.0, 255.0) as u8))
     };
     match draw.int(0, 2) {
@@ -482,13 +492,17 @@ fn contrasting_desk(draw: &mut Draw) -> Background {
             let base = draw.uniform(70.0, 115.0);
             let light = Rgb8([base as u8, (base * 0.68) as u8, (base * 0.45) as u8]);
             let d = draw.uniform(0.45, 0.65);
-            let dark = Rgb8([(base * d) as u8, (base * 0.68 * d) as u8, (base * 0.45 * d) as u8]);
+            let dark = Rgb8([
+                (base * d) as u8,
+                (base * 0.68 * d) as u8,
+                (base * 0.45 * d) as u8,
+            ]);
             Background::Wood {
                 light,
                 dark,
                 angle: draw.uniform(-PI, PI),
-                ring_mm: draw.uniform(3.0, 9.0),
-                warp: draw.uniform(0.5, 3.0),
+                ring_mm: draw.uniform(5.0, 14.0),
+                warp: draw.uniform(1.0, 4.0),
                 seed: draw.seed(),
             }
         }
@@ -622,7 +636,12 @@ fn place(
 
 fn bounds(c: &[Vector2<f64>; 4]) -> (f64, f64, f64, f64) {
     c.iter().fold(
-        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
         |(a, b, e, g), p| (a.min(p.x), b.max(p.x), e.min(p.y), g.max(p.y)),
     )
 }

@@ -99,7 +99,11 @@ fn corners_are_in_view_within_the_margin_and_the_page_fills_15_to_95_percent() {
             assert!(x >= margin && x <= w - 1.0 - margin, "{x} in {w}");
             assert!(y >= margin && y <= h - 1.0 - margin, "{y} in {h}");
         }
-        assert!((0.15..=0.95).contains(&truth.page_fraction), "{}", truth.page_fraction);
+        assert!(
+            (0.15..=0.95).contains(&truth.page_fraction),
+            "{}",
+            truth.page_fraction
+        );
         assert!(truth.pose.tilt_deg <= 60.0);
     }
 }
@@ -124,8 +128,14 @@ fn page_size_and_aspect_are_those_of_the_page_kind() {
         page: Some(PageKind::Letter),
         ..small()
     };
-    let t = SceneSpec::generate(Category::Clean, 5, &letter).unwrap().ground_truth().unwrap();
-    assert_eq!((t.page.kind.as_str(), t.page.width_mm, t.page.height_mm), ("letter", 215.9, 279.4));
+    let t = SceneSpec::generate(Category::Clean, 5, &letter)
+        .unwrap()
+        .ground_truth()
+        .unwrap();
+    assert_eq!(
+        (t.page.kind.as_str(), t.page.width_mm, t.page.height_mm),
+        ("letter", 215.9, 279.4)
+    );
     assert!((t.page.aspect - 11.0 / 8.5).abs() < 1e-12);
     for truth in truths(&small(), 0..20) {
         assert!((truth.page.aspect - truth.page.height_mm / truth.page.width_mm).abs() < 1e-15);
@@ -135,7 +145,9 @@ fn page_size_and_aspect_are_those_of_the_page_kind() {
                 assert!((76.0..=80.0).contains(&truth.page.width_mm));
                 assert!((200.0..=320.0).contains(&truth.page.height_mm));
             }
-            Category::Card => assert_eq!((truth.page.width_mm, truth.page.height_mm), (85.6, 53.98)),
+            Category::Card => {
+                assert_eq!((truth.page.width_mm, truth.page.height_mm), (85.6, 53.98))
+            }
             _ => assert!(["a4", "letter", "legal", "a5"].contains(&truth.page.kind.as_str())),
         }
     }
@@ -158,7 +170,10 @@ fn intrinsics_have_square_pixels_a_centred_principal_point_and_focal_0_7_to_1_6_
 #[test]
 fn exif_focal_tag_is_the_rounded_35mm_equivalent_by_the_diagonal_rule() {
     let all = truths(&GenerateOptions::default(), 0..40);
-    let tagged: Vec<_> = all.iter().filter(|t| t.exif.tags.focal_length_35mm.is_some()).collect();
+    let tagged: Vec<_> = all
+        .iter()
+        .filter(|t| t.exif.tags.focal_length_35mm.is_some())
+        .collect();
     assert!(!tagged.is_empty() && tagged.len() < all.len());
     for t in tagged {
         let diag = f64::from(t.image.width).hypot(f64::from(t.image.height));

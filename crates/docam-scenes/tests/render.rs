@@ -51,7 +51,8 @@ fn the_page_is_brighter_than_the_desk_in_every_category() {
             let (mut page, mut desk) = ((0.0, 0usize), (0.0, 0usize));
             for y in 0..img.height() {
                 for x in 0..img.width() {
-                    let d = side_distances(&truth.corners, Vector2::new(f64::from(x), f64::from(y)));
+                    let d =
+                        side_distances(&truth.corners, Vector2::new(f64::from(x), f64::from(y)));
                     let outside = d.iter().copied().fold(f64::NEG_INFINITY, f64::max);
                     let v = luma(&img, x, y);
                     if outside < -3.0 {
@@ -62,7 +63,10 @@ fn the_page_is_brighter_than_the_desk_in_every_category() {
                 }
             }
             let (pm, dm) = (page.0 / page.1 as f64, desk.0 / desk.1 as f64);
-            assert!(pm > dm + 80.0, "{category:?} seed {seed}: page {pm:.0}, desk {dm:.0}");
+            assert!(
+                pm > dm + 80.0,
+                "{category:?} seed {seed}: page {pm:.0}, desk {dm:.0}"
+            );
         }
     }
 }
@@ -120,7 +124,13 @@ fn plain(category: Category, seed: u64, desk: Rgb8, size: (u32, u32)) -> SceneSp
     let mut spec = SceneSpec::generate(category, seed, &options(size.0, size.1)).unwrap();
     spec.background = Background::Solid { color: desk };
     let p = &mut spec.photometric;
-    (p.gradient, p.vignette, p.blur_sigma_px, p.noise_sigma, p.exposure) = (0.0, 0.0, 0.0, 0.0, 1.0);
+    (
+        p.gradient,
+        p.vignette,
+        p.blur_sigma_px,
+        p.noise_sigma,
+        p.exposure,
+    ) = (0.0, 0.0, 0.0, 0.0, 1.0);
     spec
 }
 
@@ -199,7 +209,12 @@ fn printed_marks_are_darker_than_bare_paper_where_the_ground_truth_puts_them() {
             .marks
             .iter()
             .map(|m| match m {
-                Mark::Text(t) => (t.x_mm, t.y_mm, t.x_mm + t.width_mm(), t.y_mm + 7.0 * t.cell_mm),
+                Mark::Text(t) => (
+                    t.x_mm,
+                    t.y_mm,
+                    t.x_mm + t.width_mm(),
+                    t.y_mm + 7.0 * t.cell_mm,
+                ),
                 Mark::Block(b) => (b.x_mm, b.y_mm, b.x_mm + b.width_mm, b.y_mm + b.height_mm),
             })
             .collect();
@@ -225,7 +240,12 @@ fn printed_marks_are_darker_than_bare_paper_where_the_ground_truth_puts_them() {
             }
         }
         let (im, bm) = (ink.0 / ink.1 as f64, bare.0 / bare.1 as f64);
-        assert!(ink.1 > 50 && bare.1 > 50, "{category:?}: {} / {}", ink.1, bare.1);
+        assert!(
+            ink.1 > 50 && bare.1 > 50,
+            "{category:?}: {} / {}",
+            ink.1,
+            bare.1
+        );
         assert!(im < bm - 10.0, "{category:?}: marks {im:.0}, paper {bm:.0}");
     }
 }

@@ -16,10 +16,13 @@ use docam_scenes::{
 };
 
 /// The seed of the sample photo that `docam scan` scans when given no input.
-const SAMPLE_SEED: u64 = 20_260_312;
+const SAMPLE_SEED: u64 = 20_260_321;
 
 #[derive(Parser)]
-#[command(name = "docam-scenes", about = "Write synthetic photos of pages with exact ground truth")]
+#[command(
+    name = "docam-scenes",
+    about = "Write synthetic photos of pages with exact ground truth"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -61,8 +64,14 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     let (w, h) = s
         .split_once(['x', 'X'])
         .ok_or_else(|| format!("size {s:?} is not WxH"))?;
-    let w = w.trim().parse().map_err(|_| format!("bad width in {s:?}"))?;
-    let h = h.trim().parse().map_err(|_| format!("bad height in {s:?}"))?;
+    let w = w
+        .trim()
+        .parse()
+        .map_err(|_| format!("bad width in {s:?}"))?;
+    let h = h
+        .trim()
+        .parse()
+        .map_err(|_| format!("bad height in {s:?}"))?;
     Ok((w, h))
 }
 
@@ -137,7 +146,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 .map_err(|e| e.to_string())?;
             let image = spec.render().map_err(|e| e.to_string())?;
             let (truth, bytes) =
-                write_scene(&spec, &image, &out, "sample-page", PngCompression::Small).map_err(err)?;
+                write_scene(&spec, &image, &out, "sample-page", PngCompression::Small)
+                    .map_err(err)?;
             println!(
                 "{}: {}x{} A4, tilt {:.1} deg, page {:.0}%, {} KB",
                 out.join("sample-page.png").display(),
