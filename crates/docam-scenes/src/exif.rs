@@ -2,8 +2,9 @@
 //! some scenes. Scenes are rendered in displayed pixels (what a viewer shows after applying the
 //! orientation); [`stored_image`] gives the pixel layout a camera would have written under the tag.
 //!
-//! Writing the tags into files is for `docam::io`: until its EXIF writer exists, the tags live in
-//! the ground truth only, and the files hold the displayed pixels without EXIF.
+//! [`tiff_block`] encodes the tags as the TIFF structure of an EXIF block (what a JPEG's APP1
+//! segment or a PNG's eXIf chunk holds). Until `docam::io` can write JPEG on main, scenes are
+//! written as PNG of the displayed pixels without EXIF, and the tags live in the ground truth.
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -102,6 +103,169 @@ pub struct Exif {
     /// FocalLengthIn35mmFilm (mm, whole), when the photo has it; from the true focal length by
     /// [`FOCAL_35MM_RULE`].
     pub focal_length_35mm: Option<u16>,
+    /// FocalLength and the sensor's FocalPlaneX/YResolution, when the photo has them.
+    pub sensor: Option<SensorFocal>,
+}
+
+/// FocalLength (0x920A) with FocalPlaneXResolution and FocalPlaneYResolution (0xA20E, 0xA20F) in
+/// pixels per centimetre (FocalPlaneResolutionUnit 0xA210 = 3): the focal length in pixels is
+/// `focal_length_mm · pixels_per_cm / 10`. Both values are exactly what the file's rationals hold
+/// (the focal length in millionths of a millimetre, the resolution in thousandths), so a reader
+/// recovers f in pixels to about 1e-6 relative.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SensorFocal {
+    /// The focal length (mm), a multiple of 1e-6.
+    pub focal_length_mm: f64,
+    /// Pixels per centimetre on the sensor (square pixels), a multiple of 0.001.
+    pub pixels_per_cm: f64,
+}
+
+impl SensorFocal {
+    /// The tags of a lens of `focal_px` pixels on a sensor of `pitch_um` micrometre pixels,
+    /// rounded to the rationals the file holds.
+    ///
+    /// ```
+    /// use docam_scenes::exif::SensorFocal;
+    /// let s = SensorFocal::from_pitch(3000.0, 1.4);
+    /// assert_eq!(s.focal_length_mm, 4.2);
+    /// assert!((s.focal_px() / 3000.0 - 1.0).abs() < 1e-6);
+    /// ```
+    #[must_use]
+    pub fn from_pitch(focal_px: f64, pitch_um: f64) -> Self {
+        Self {
+            focal_length_mm: (focal_px * pitch_um / 1000.0 * MICRO).round() / MICRO,
+            pixels_per_cm: (1e4 / pitch_um * MILLI).round() / MILLI,
+        }
+    }
+
+    /// The focal length in pixels the tags give: `focal_length_mm · pixels_per_cm / 10`.
+    #[must_use]
+    pub fn focal_px(&self) -> f64 {
+        self.focal_length_mm * self.pixels_per_cm / 10.0
+    }
+}
+
+/// TIFF field types used here.
+const SHORT: u16 = 3;
+const LONG: u16 = 4;
+const RATIONAL: u16 = 5;
+const UNDEFINED: u16 = 7;
+
+/// One IFD entry before layout: tag, type, count and the value bytes (big-endian).
+struct Entry {
+    tag: u16,
+    kind: u16,
+    count: u32,
+    value: Vec<u8>,
+}
+
+fn short(tag: u16, v: u16) -> Entry {
+    Entry {
+        tag,
+        kind: SHORT,
+        count: 1,
+        value: v.to_be_bytes().to_vec(),
+    }
+}
+
+/// The denominators of the focal length and of the resolution rationals.
+const MICRO: f64 = 1e6;
+const MILLI: f64 = 1e3;
+
+/// The rational `round(v · den) / den`.
+fn rational(tag: u16, v: f64, den: f64) -> Entry {
+    let num = (v * den).round().clamp(0.0, f64::from(u32::MAX)) as u32;
+    let mut value = num.to_be_bytes().to_vec();
+    value.extend_from_slice(&(den as u32).to_be_bytes());
+    Entry {
+        tag,
+        kind: RATIONAL,
+        count: 1,
+        value,
+    }
+}
+
+/// Appends an IFD at the end of `out` (its offset is `out.len()`): the entries, a zero link to
+/// the next IFD, then the values longer than 4 bytes. `pointer`, if given, is the index of a LONG
+/// entry whose value is patched later with the offset of the following IFD.
+fn write_ifd(out: &mut Vec<u8>, entries: &[Entry]) {
+    let start = out.len();
+    let mut data_at = start + 2 + 12 * entries.len() + 4;
+    let mut data = Vec::new();
+    out.extend_from_slice(&(entries.len() as u16).to_be_bytes());
+    for e in entries {
+        out.extend_from_slice(&e.tag.to_be_bytes());
+        out.extend_from_slice(&e.kind.to_be_bytes());
+        out.extend_from_slice(&e.count.to_be_bytes());
+        if e.value.len() <= 4 {
+            let mut v = e.value.clone();
+            v.resize(4, 0);
+            out.extend_from_slice(&v);
+        } else {
+            out.extend_from_slice(&(data_at as u32).to_be_bytes());
+            data_at += e.value.len();
+            data.extend_from_slice(&e.value);
+        }
+    }
+    out.extend_from_slice(&0u32.to_be_bytes());
+    out.extend_from_slice(&data);
+}
+
+/// The TIFF structure of an EXIF block holding `exif` (big-endian; without the `Exif\0\0`
+/// prefix of a JPEG APP1 segment): IFD0 with Orientation (0x0112) and a pointer (0x8769) to an
+/// Exif IFD with ExifVersion 0232, FocalLength, FocalPlaneX/YResolution, FocalPlaneResolutionUnit
+/// and FocalLengthIn35mmFilm, each only when present. `None` when there is no tag to write.
+///
+/// ```
+/// use docam_scenes::{Exif, Orientation, exif::tiff_block};
+/// let exif = Exif { orientation: Some(Orientation::Rotate90Cw), ..Exif::default() };
+/// let tiff = tiff_block(&exif).unwrap();
+/// assert_eq!(&tiff[..8], b"MM\0\x2a\0\0\0\x08");
+/// assert!(tiff_block(&Exif::default()).is_none());
+/// ```
+#[must_use]
+pub fn tiff_block(exif: &Exif) -> Option<Vec<u8>> {
+    let mut sub = Vec::new();
+    if exif.sensor.is_some() || exif.focal_length_35mm.is_some() {
+        sub.push(Entry {
+            tag: 0x9000,
+            kind: UNDEFINED,
+            count: 4,
+            value: b"0232".to_vec(),
+        });
+    }
+    if let Some(s) = exif.sensor {
+        sub.push(rational(0x920A, s.focal_length_mm, MICRO));
+        sub.push(rational(0xA20E, s.pixels_per_cm, MILLI));
+        sub.push(rational(0xA20F, s.pixels_per_cm, MILLI));
+        sub.push(short(0xA210, 3));
+    }
+    if let Some(f) = exif.focal_length_35mm {
+        sub.push(short(0xA405, f));
+    }
+    let mut ifd0 = Vec::new();
+    if let Some(o) = exif.orientation {
+        ifd0.push(short(0x0112, o.into()));
+    }
+    if !sub.is_empty() {
+        // IFD0 starts at 8 and holds only inline values, so the Exif IFD follows it directly.
+        let exif_at = 8 + 2 + 12 * (ifd0.len() + 1) + 4;
+        ifd0.push(Entry {
+            tag: 0x8769,
+            kind: LONG,
+            count: 1,
+            value: (exif_at as u32).to_be_bytes().to_vec(),
+        });
+    }
+    if ifd0.is_empty() {
+        return None;
+    }
+    let mut out = b"MM\0\x2a\0\0\0\x08".to_vec();
+    write_ifd(&mut out, &ifd0);
+    if !sub.is_empty() {
+        write_ifd(&mut out, &sub);
+    }
+    Some(out)
 }
 
 /// The 35 mm-equivalent focal length (mm, unrounded) of a focal length of `focal_px` pixels in an
@@ -185,6 +349,54 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The entries of the IFD at `at`: (tag, type, count, value or offset).
+    fn read_ifd(t: &[u8], at: usize) -> Vec<(u16, u16, u32, u32)> {
+        let be16 = |i: usize| u16::from_be_bytes([t[i], t[i + 1]]);
+        let be32 = |i: usize| u32::from_be_bytes([t[i], t[i + 1], t[i + 2], t[i + 3]]);
+        let n = usize::from(be16(at));
+        let entries = (0..n)
+            .map(|k| {
+                let e = at + 2 + 12 * k;
+                (be16(e), be16(e + 2), be32(e + 4), be32(e + 8))
+            })
+            .collect();
+        assert_eq!(be32(at + 2 + 12 * n), 0, "a single IFD in each chain");
+        entries
+    }
+
+    #[test]
+    fn tiff_block_holds_every_tag_at_the_offsets_it_declares() {
+        let exif = Exif {
+            orientation: Some(Orientation::Rotate90Ccw),
+            focal_length_35mm: Some(26),
+            sensor: Some(SensorFocal::from_pitch(3100.0, 1.22)),
+        };
+        let t = tiff_block(&exif).unwrap();
+        assert_eq!(&t[..8], b"MM\0\x2a\0\0\0\x08");
+        let ifd0 = read_ifd(&t, 8);
+        assert_eq!(ifd0[0], (0x0112, SHORT, 1, 8 << 16));
+        let (tag, kind, count, exif_at) = ifd0[1];
+        assert_eq!((tag, kind, count), (0x8769, LONG, 1));
+        let sub = read_ifd(&t, exif_at as usize);
+        let tags: Vec<u16> = sub.iter().map(|e| e.0).collect();
+        assert_eq!(tags, [0x9000, 0x920A, 0xA20E, 0xA20F, 0xA210, 0xA405]);
+        assert_eq!(sub[0].3.to_be_bytes(), *b"0232");
+        assert_eq!(sub[4], (0xA210, SHORT, 1, 3 << 16));
+        assert_eq!(sub[5], (0xA405, SHORT, 1, 26 << 16));
+        let rational_at = |off: u32| {
+            let o = off as usize;
+            let num = u32::from_be_bytes([t[o], t[o + 1], t[o + 2], t[o + 3]]);
+            let den = u32::from_be_bytes([t[o + 4], t[o + 5], t[o + 6], t[o + 7]]);
+            f64::from(num) / f64::from(den)
+        };
+        let s = exif.sensor.unwrap();
+        assert_eq!(rational_at(sub[1].3), s.focal_length_mm);
+        assert_eq!(rational_at(sub[2].3), s.pixels_per_cm);
+        assert_eq!(rational_at(sub[3].3), s.pixels_per_cm);
+        // The last rational ends the block.
+        assert_eq!(sub[3].3 as usize + 8, t.len());
     }
 
     #[test]

@@ -36,7 +36,7 @@ mod truth;
 
 pub use background::Background;
 pub use color::Rgb8;
-pub use exif::{Exif, Orientation};
+pub use exif::{Exif, Orientation, SensorFocal};
 pub use output::{PngCompression, WriteError, encode_png, truth_json, write_scene};
 pub use page::{Block, BlockRole, Mark, Page, PageKind, TextLine, TextRole};
 pub use render::MAX_SAMPLES;

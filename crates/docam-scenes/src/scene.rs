@@ -20,7 +20,7 @@ use crate::SceneError;
 use crate::background::Background;
 use crate::color::Rgb8;
 use crate::content;
-use crate::exif::{Exif, Orientation, focal_35mm};
+use crate::exif::{Exif, Orientation, SensorFocal, focal_35mm};
 use crate::page::{Page, PageKind};
 use crate::random::Draw;
 
@@ -323,9 +323,16 @@ impl SceneSpec {
             cy: (f64::from(height) - 1.0) / 2.0 + draw.uniform(-0.015, 0.015) * f64::from(height),
             skew: 0.0,
         };
+        // Some photos carry the 35 mm-equivalent focal length, some the focal length with the
+        // sensor's resolution, some both, some neither.
         let focal_length_35mm = if options.exif && draw.chance(0.6) {
             let f35 = focal_35mm(f, width, height).round();
             (f35 >= 1.0 && f35 <= f64::from(u16::MAX)).then_some(f35 as u16)
+        } else {
+            None
+        };
+        let sensor = if options.exif && draw.chance(0.4) {
+            Some(SensorFocal::from_pitch(f, draw.uniform(0.8, 2.4)))
         } else {
             None
         };
@@ -370,6 +377,7 @@ impl SceneSpec {
             exif: Exif {
                 orientation,
                 focal_length_35mm,
+                sensor,
             },
             render: RenderOptions::default(),
         })

@@ -185,6 +185,23 @@ fn exif_focal_tag_is_the_rounded_35mm_equivalent_by_the_diagonal_rule() {
 }
 
 #[test]
+fn exif_sensor_tags_give_the_focal_length_in_pixels_to_1e_6() {
+    let all = truths(&GenerateOptions::default(), 0..40);
+    let tagged: Vec<_> = all
+        .iter()
+        .filter_map(|t| t.exif.tags.sensor.map(|s| (t, s)))
+        .collect();
+    assert!(!tagged.is_empty() && tagged.len() < all.len());
+    for (t, s) in tagged {
+        assert!(
+            (s.focal_px() / t.camera.fx - 1.0).abs() < 1e-6,
+            "{s:?} vs {}",
+            t.camera.fx
+        );
+    }
+}
+
+#[test]
 fn quarter_turn_orientations_give_portrait_displayed_images_and_all_tags_occur() {
     let all = truths(&GenerateOptions::default(), 0..60);
     let mut seen = std::collections::HashSet::new();
