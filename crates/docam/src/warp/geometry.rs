@@ -41,7 +41,11 @@ impl Map {
         let cu = (f64::from(width) - 1.0) / 2.0;
         let cv = (f64::from(height) - 1.0) / 2.0;
         let den = h[(2, 0)] * cu + h[(2, 1)] * cv + h[(2, 2)];
-        let scale = if den != 0.0 { 1.0 / den } else { 1.0 / h.norm() };
+        let scale = if den != 0.0 {
+            1.0 / den
+        } else {
+            1.0 / h.norm()
+        };
         let mut m = [[0.0; 3]; 3];
         for (r, row) in m.iter_mut().enumerate() {
             for (c, e) in row.iter_mut().enumerate() {
@@ -78,6 +82,15 @@ impl Map {
             y: line(self.m[1]),
             w: line(self.m[2]),
         }
+    }
+
+    /// The source point P_H[(u, v)] (source pixels), or `None` on or beyond the vanishing line.
+    #[cfg(target_arch = "x86_64")]
+    pub(crate) fn point(&self, u: f64, v: f64) -> Option<(f64, f64)> {
+        let m = &self.m;
+        let eval = |r: usize| m[r][0] * u + m[r][1] * v + m[r][2];
+        let w = eval(2);
+        clears_vanishing_line(w).then(|| (eval(0) / w, eval(1) / w))
     }
 
     /// The source-pixel steps of one output column and one output row at output pixel (u, v):
