@@ -70,6 +70,9 @@ pub(crate) enum BackgroundRaster {
     },
 }
 
+/// The mean over a period of the wood's squared ring profile: ∫₀¹ (3t² − 2t³)² dt = 13/35.
+const RING_MEAN: f64 = 13.0 / 35.0;
+
 /// The spacing of the wood's fibre streaks across the grain (mm).
 const FIBRE_MM: f64 = 0.7;
 
@@ -129,9 +132,11 @@ impl BackgroundRaster {
                 let ring_detail = detail(ring_mm, footprint_mm);
                 let wander = warp * fbm(along / 90.0, across / 30.0, seed, 2);
                 let phase = across * inv_ring + wander;
-                let ring = 0.5 + 0.5 * (std::f64::consts::TAU * phase).sin();
-                // Sharpen the rings (squaring: mean 3/8 over a period), then fade to that mean.
-                let ring = 0.375 + (ring * ring - 0.375) * ring_detail;
+                // A smooth periodic bump (the smoothstep of a triangle wave, cheaper than a sine),
+                // sharpened by squaring (mean 13/35 over a period), then faded to that mean.
+                let tri = 1.0 - (2.0 * (phase - floor(phase)) - 1.0).abs();
+                let bump = tri * tri * (3.0 - 2.0 * tri);
+                let ring = RING_MEAN + (bump * bump - RING_MEAN) * ring_detail;
                 let fibre_detail = detail(FIBRE_MM, footprint_mm);
                 let fibre = value_noise(along / 25.0, across / FIBRE_MM, seed ^ 0x9e37) - 0.5;
                 let shade = 1.0 + 0.25 * fibre * fibre_detail;
@@ -195,17 +200,16 @@ fn floor(x: f64) -> f64 {
     if t > x { t - 1.0 } else { t }
 }
 
-/// A hash of the lattice point (i, j) and `seed` to [0, 1).
+/// A hash of the lattice point (i, j) and `seed` to [0, 1): the coordinates mixed by odd
+/// multipliers, then one multiply–xorshift round (enough to hide the lattice in a texture).
 #[inline]
 fn hash(i: i64, j: i64, seed: u64) -> f64 {
     let mut h = seed
         ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
         ^ (j as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f);
-    h ^= h >> 33;
-    h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
-    h ^= h >> 33;
-    h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
-    h ^= h >> 33;
+    h ^= h >> 32;
+    h = h.wrapping_mul(0xd6e8_feb8_6659_fd93);
+    h ^= h >> 32;
     (h >> 11) as f64 / (1u64 << 53) as f64
 }
 
@@ -257,6 +261,21 @@ mod tests {
         ] {
             assert_eq!(floor(x), x.floor(), "{x}");
         }
+    }
+
+    #[test]
+    fn ring_mean_is_the_mean_of_the_squared_profile() {
+        let n = 100_000;
+        let mean = (0..n)
+            .map(|i| {
+                let t = (f64::from(i) + 0.5) / f64::from(n);
+                let tri = 1.0 - (2.0 * t - 1.0).abs();
+                let bump = tri * tri * (3.0 - 2.0 * tri);
+                bump * bump
+            })
+            .sum::<f64>()
+            / f64::from(n);
+        assert!((mean - RING_MEAN).abs() < 1e-9);
     }
 
     #[test]
