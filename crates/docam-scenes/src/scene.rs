@@ -261,6 +261,9 @@ const SIZES: [(u32, u32); 5] = [
 /// Pose draws before giving up on placing the page.
 const PLACEMENT_ATTEMPTS: usize = 400;
 
+/// Failed pose draws after which the target share of the image is lowered by 10%.
+const RETARGET_EVERY: usize = 10;
+
 impl SceneSpec {
     /// The scene of `category` drawn from `seed` within `options`.
     ///
@@ -557,10 +560,11 @@ pub(crate) fn polygon_area(p: &[Vector2<f64>]) -> f64 {
 
 /// Draws a pose that shows the whole page within the margins at a drawn share of the image.
 ///
-/// The tilt, azimuth and in-plane rotation are drawn, then a target share of the image; the camera
-/// is moved along its optical axis until the page's image has that area and across it until the
-/// image is where a drawn offset puts it within the free room. When the page does not fit, the
-/// target shrinks; when it falls below the least share, a new rotation is drawn.
+/// The tilt and a target share of the image are drawn, then for each try the azimuth and in-plane
+/// rotation (half the time with the page nearly square to the frame): the camera is moved along its optical
+/// axis until the page's image has the target area and across it until the image is where a drawn
+/// offset puts it within the free room. When the page does not fit, a new rotation is drawn, and
+/// every [`RETARGET_EVERY`] tries the target is lowered (not below the least share).
 fn place(
     pinhole: &Pinhole,
     width: u32,
@@ -579,67 +583,82 @@ fn place(
     let (lo, hi) = options.fill;
     let f = pinhole.fx;
 
-    for _ in 0..PLACEMENT_ATTEMPTS {
-        let max_tilt = options.max_tilt_deg.to_radians();
-        let theta = draw.uniform(0.0, max_tilt);
+    // The tilt is drawn once, so tilts are uniform whatever share they allow.
+    let theta = draw.uniform(0.0, options.max_tilt_deg.to_radians());
+    let mut target = draw.uniform(lo, hi);
+    for attempt in 0..PLACEMENT_ATTEMPTS {
+        // A share no rotation reaches is lowered slowly, so shares are drawn nearly uniformly
+        // over what the page kind and frame allow.
+        if attempt > 0 && attempt % RETARGET_EVERY == 0 {
+            target = (target * 0.9).max(lo);
+        }
         let phi = draw.uniform(-PI, PI);
-        let gamma = draw.uniform(-PI, PI);
+        // Half the photos hold the page roughly square to the frame (the page's image is turned
+        // by about −(φ + γ) for moderate tilts), which lets it fill most of the frame; the other
+        // half turn it any way.
+        let gamma = if draw.chance(0.5) {
+            let quarter = draw.int(0, 3) as f64 * PI / 2.0;
+            wrap_angle(-phi + quarter + draw.uniform(-0.17, 0.17))
+        } else {
+            draw.uniform(-PI, PI)
+        };
         let r = EulerZyz { phi, theta, gamma }.rotation();
         let axis = r * Vector3::z();
-        let mut target = draw.uniform(lo, hi);
         let offset = (draw.uniform(-1.0, 1.0), draw.uniform(-1.0, 1.0));
-        while target >= lo {
-            // Start frontal-like: the page's area A images to f² A / d².
-            let mut d = f * (wmm * hmm * 1e-6 / (target * image_area)).sqrt();
-            let mut aim = centre;
-            let mut fits = None;
-            for _ in 0..12 {
-                let t = aim - d * axis;
-                let Some(c) = image_corners(&k, &r, &t, &page) else {
-                    d *= 1.5;
-                    continue;
-                };
-                let area = polygon_area(&c);
-                let (min_x, max_x, min_y, max_y) = bounds(&c);
-                let inside = min_x >= margin
-                    && min_y >= margin
-                    && max_x <= wf - 1.0 - margin
-                    && max_y <= hf - 1.0 - margin;
-                let share = area / image_area;
-                if inside && (lo..=hi).contains(&share) && (share / target - 1.0).abs() < 0.02 {
-                    fits = Some(t);
-                    break;
-                }
-                // Recentre: a shift of the camera by δ along its x axis moves the image of a point
-                // at depth z by −f δ / z.
-                let room_x = ((wf - 1.0 - 2.0 * margin) - (max_x - min_x)).max(0.0) / 2.0;
-                let room_y = ((hf - 1.0 - 2.0 * margin) - (max_y - min_y)).max(0.0) / 2.0;
-                let want_x = (wf - 1.0) / 2.0 + offset.0 * room_x;
-                let want_y = (hf - 1.0) / 2.0 + offset.1 * room_y;
-                let du = want_x - (min_x + max_x) / 2.0;
-                let dv = want_y - (min_y + max_y) / 2.0;
-                let z = (r.inverse() * (centre - t)).z;
-                let shift = r * Vector3::new(-du * z / f, -dv * z / f, 0.0);
-                let t = t + shift;
-                // The new aim is where the optical axis meets the desk.
-                let along = -t.z / axis.z;
-                aim = t + along * axis;
-                d = along * (share / target).sqrt();
+        // Start frontal-like: the page's area A images to f² A / d².
+        let mut d = f * (wmm * hmm * 1e-6 / (target * image_area)).sqrt();
+        let mut aim = centre;
+        let mut fits = None;
+        for _ in 0..12 {
+            let t = aim - d * axis;
+            let Some(c) = image_corners(&k, &r, &t, &page) else {
+                d *= 1.5;
+                continue;
+            };
+            let area = polygon_area(&c);
+            let (min_x, max_x, min_y, max_y) = bounds(&c);
+            let inside = min_x >= margin
+                && min_y >= margin
+                && max_x <= wf - 1.0 - margin
+                && max_y <= hf - 1.0 - margin;
+            let share = area / image_area;
+            if inside && (lo..=hi).contains(&share) && (share / target - 1.0).abs() < 0.02 {
+                fits = Some(t);
+                break;
             }
-            if let Some(t) = fits {
-                return Ok(Pose {
-                    phi,
-                    theta,
-                    gamma,
-                    position_m: [t.x, t.y, t.z],
-                });
-            }
-            target *= 0.9;
+            // Recentre: a shift of the camera by δ along its x axis moves the image of a point
+            // at depth z by −f δ / z.
+            let room_x = ((wf - 1.0 - 2.0 * margin) - (max_x - min_x)).max(0.0) / 2.0;
+            let room_y = ((hf - 1.0 - 2.0 * margin) - (max_y - min_y)).max(0.0) / 2.0;
+            let want_x = (wf - 1.0) / 2.0 + offset.0 * room_x;
+            let want_y = (hf - 1.0) / 2.0 + offset.1 * room_y;
+            let du = want_x - (min_x + max_x) / 2.0;
+            let dv = want_y - (min_y + max_y) / 2.0;
+            let z = (r.inverse() * (centre - t)).z;
+            let shift = r * Vector3::new(-du * z / f, -dv * z / f, 0.0);
+            let t = t + shift;
+            // The new aim is where the optical axis meets the desk.
+            let along = -t.z / axis.z;
+            aim = t + along * axis;
+            d = along * (share / target).sqrt();
+        }
+        if let Some(t) = fits {
+            return Ok(Pose {
+                phi,
+                theta,
+                gamma,
+                position_m: [t.x, t.y, t.z],
+            });
         }
     }
     Err(SceneError::NoPlacement {
         attempts: PLACEMENT_ATTEMPTS,
     })
+}
+
+/// The angle in [−π, π) equal to `a` modulo 2π.
+fn wrap_angle(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
 fn bounds(c: &[Vector2<f64>; 4]) -> (f64, f64, f64, f64) {

@@ -16,7 +16,7 @@ use docam_scenes::{
 };
 
 /// The seed of the sample photo that `docam scan` scans when given no input.
-const SAMPLE_SEED: u64 = 20_260_321;
+const SAMPLE_SEED: u64 = 20_260_319;
 
 #[derive(Parser)]
 #[command(
