@@ -21,13 +21,6 @@ impl Rgb8 {
     pub fn to_linear(self) -> [f32; 3] {
         self.0.map(|c| srgb_to_linear(f64::from(c) / 255.0) as f32)
     }
-
-    /// The Rec. 709 luma of the colour's linear light, in [0, 1].
-    #[must_use]
-    pub fn luminance(self) -> f64 {
-        let [r, g, b] = self.to_linear();
-        0.2126 * f64::from(r) + 0.7152 * f64::from(g) + 0.0722 * f64::from(b)
-    }
 }
 
 /// The sRGB decoding of an encoded value in [0, 1] to linear light.

@@ -84,6 +84,19 @@ pub enum SceneError {
 impl SceneSpec {
     /// The displayed image of the scene, 8-bit RGB, the same bytes on every call.
     ///
+    /// ```
+    /// use docam_scenes::{Category, GenerateOptions, SceneSpec};
+    /// let options = GenerateOptions { size: Some((320, 240)), ..GenerateOptions::default() };
+    /// let spec = SceneSpec::generate(Category::Receipt, 4, &options)?;
+    /// let image = spec.render()?;
+    /// assert_eq!(image, spec.render()?);
+    /// // The page's centre is bright paper.
+    /// let c = spec.ground_truth()?.corners;
+    /// let (x, y) = ((c[0][0] + c[2][0]) / 2.0, (c[0][1] + c[2][1]) / 2.0);
+    /// assert!(image.pixel(x as u32, y as u32).unwrap()[1] > 120);
+    /// # Ok::<(), docam_scenes::SceneError>(())
+    /// ```
+    ///
     /// Errors: [`SceneError::InvalidOptions`] for sampling outside 1..=[`MAX_SAMPLES`] or
     /// non-finite or negative photometric parameters; the errors of [`SceneSpec::ground_truth`];
     /// [`SceneError::Image`] for an impossible size; [`SceneError::UnsupportedChar`] and

@@ -97,6 +97,19 @@ pub fn truth_json(truth: &GroundTruth) -> Result<String, WriteError> {
 /// ground truth as `DIR/STEM.json` (with its `file` filled in). Returns the ground truth and the
 /// PNG's size in bytes.
 ///
+/// ```
+/// use docam_scenes::{Category, GenerateOptions, PngCompression, SceneSpec, write_scene};
+/// let options = GenerateOptions { size: Some((160, 120)), ..GenerateOptions::default() };
+/// let spec = SceneSpec::generate(Category::Card, 2, &options)?;
+/// let dir = std::env::temp_dir();
+/// let (truth, bytes) = write_scene(&spec, &spec.render()?, &dir, "doc-card", PngCompression::Fast)?;
+/// assert!(dir.join("doc-card.json").exists() && bytes > 0);
+/// assert_eq!(truth.file.unwrap().name, "doc-card.png");
+/// # std::fs::remove_file(dir.join("doc-card.json"))?;
+/// # std::fs::remove_file(dir.join("doc-card.png"))?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
 /// Errors: [`WriteError::Scene`] when the spec has no ground truth, [`WriteError::Io`] when a file
 /// cannot be written, and the encoders' errors.
 pub fn write_scene(

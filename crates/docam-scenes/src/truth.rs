@@ -134,6 +134,20 @@ pub struct GroundTruth {
 impl SceneSpec {
     /// The exact ground truth of the scene.
     ///
+    /// ```
+    /// use docam_scenes::{Category, GenerateOptions, SceneSpec};
+    /// use nalgebra::{Vector2, Vector3};
+    /// let options = GenerateOptions { size: Some((640, 480)), ..GenerateOptions::default() };
+    /// let spec = SceneSpec::generate(Category::Clean, 1, &options)?;
+    /// let truth = spec.ground_truth()?;
+    /// // The bottom-right corner, projected by the camera, is the third saved corner.
+    /// let camera = spec.docam_camera()?;
+    /// let br = Vector3::new(truth.page.width_mm, truth.page.height_mm, 0.0) / 1000.0;
+    /// let mu = camera.project(&br).unwrap();
+    /// assert!((mu - Vector2::from(truth.corners[2])).norm() < 1e-9);
+    /// # Ok::<(), docam_scenes::SceneError>(())
+    /// ```
+    ///
     /// Errors: as [`SceneSpec::homography`]; [`SceneError::PageNotInView`] when a corner is not
     /// in front of the camera (a hand-edited spec).
     pub fn ground_truth(&self) -> Result<GroundTruth, SceneError> {
@@ -201,7 +215,12 @@ impl SceneSpec {
     }
 }
 
-/// A 3×3 matrix from rows.
+/// A 3×3 matrix from rows (as the ground truth stores K, R, Q and G).
+///
+/// ```
+/// let m = docam_scenes::matrix_from_rows(&[[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]]);
+/// assert_eq!(m[(0, 2)], 3.0);
+/// ```
 #[must_use]
 pub fn matrix_from_rows(m: &[[f64; 3]; 3]) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| m[i][j])
