@@ -39,7 +39,7 @@ pub use color::Rgb8;
 pub use exif::{Exif, Orientation, SensorFocal};
 pub use output::{PngCompression, WriteError, encode_png, truth_json, write_scene};
 pub use page::{Block, BlockRole, Mark, Page, PageKind, TextLine, TextRole};
-pub use render::MAX_SAMPLES;
+pub use render::{MAX_PIXELS, MAX_SAMPLES};
 pub use scene::{Category, GenerateOptions, Photometric, Pinhole, Pose, RenderOptions, SceneSpec};
 pub use truth::{
     CameraTruth, ExifTruth, FORMAT, FileTruth, GroundTruth, ImageTruth, PageTruth, PoseTruth,
@@ -97,8 +97,8 @@ impl SceneSpec {
     /// # Ok::<(), docam_scenes::SceneError>(())
     /// ```
     ///
-    /// Errors: [`SceneError::InvalidOptions`] for sampling outside 1..=[`MAX_SAMPLES`] or
-    /// non-finite or negative photometric parameters; the errors of [`SceneSpec::ground_truth`];
+    /// Errors: [`SceneError::InvalidOptions`] for sampling outside 1..=[`MAX_SAMPLES`], an image
+    /// over [`MAX_PIXELS`], or non-finite or negative photometric parameters; the errors of [`SceneSpec::ground_truth`];
     /// [`SceneError::Image`] for an impossible size; [`SceneError::UnsupportedChar`] and
     /// [`SceneError::InvalidPage`] for bad print.
     pub fn render(&self) -> Result<Image, SceneError> {

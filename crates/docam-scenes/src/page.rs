@@ -331,7 +331,10 @@ impl PageRaster {
     pub(crate) fn may_ink(&self, x0: f64, y0: f64, x1: f64, y1: f64) -> bool {
         let n = self.bins.len();
         let (first, last) = (bin_of(y0, n), bin_of(y1, n));
-        self.bins[first..=last].iter().any(|list| {
+        let Some(bins) = self.bins.get(first.min(last)..=first.max(last)) else {
+            return true;
+        };
+        bins.iter().any(|list| {
             list.iter().any(|&i| {
                 self.marks
                     .get(i as usize)

@@ -28,6 +28,10 @@ const HALF_DIAGONAL: f64 = std::f64::consts::FRAC_1_SQRT_2 + 1e-9;
 /// The largest number of samples per pixel side accepted.
 pub const MAX_SAMPLES: u32 = 16;
 
+/// The largest image rendered, width × height (pixels): 100 megapixels (the renderer holds two
+/// linear-light copies, 24 bytes a pixel).
+pub const MAX_PIXELS: u64 = 100_000_000;
+
 /// Everything a row of pixels needs.
 struct Ctx<'a> {
     /// G^-1 scaled to give ρ in mm: row-major.
@@ -230,8 +234,11 @@ pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
             "photometric parameters must be finite, blur and noise non-negative",
         ));
     }
-    // An image of this size must exist before anything large is allocated.
-    Image::new(spec.width, spec.height, PixelFormat::Rgb)?;
+    if u64::from(spec.width) * u64::from(spec.height) > MAX_PIXELS {
+        return Err(SceneError::InvalidOptions(
+            "the image may have at most MAX_PIXELS (100 megapixels)",
+        ));
+    }
     let page = PageRaster::new(&spec.page)?;
     let desk = BackgroundRaster::new(&spec.background);
     let g = spec.homography()?;

@@ -268,7 +268,8 @@ impl SceneSpec {
     /// The scene of `category` drawn from `seed` within `options`.
     ///
     /// Errors: [`SceneError::InvalidOptions`] for ranges that cannot be drawn from (a fill outside
-    /// (0, 1], a negative tilt, an image under 16 pixels a side); [`SceneError::NoPlacement`] when
+    /// (0, 1], a tilt outside [0°, 85°), an image under 16 pixels a side or over
+    /// [`crate::MAX_PIXELS`]); [`SceneError::NoPlacement`] when
     /// no pose within the options fits the page in the image.
     ///
     /// ```
@@ -444,10 +445,10 @@ fn check_options(o: &GenerateOptions) -> Result<(), SceneError> {
         ));
     }
     if let Some((w, h)) = o.size
-        && (w < 16 || h < 16)
+        && (w < 16 || h < 16 || u64::from(w) * u64::from(h) > crate::MAX_PIXELS)
     {
         return Err(SceneError::InvalidOptions(
-            "the image must be at least 16 pixels a side",
+            "the image must be at least 16 pixels a side and at most 100 megapixels",
         ));
     }
     if let Some(k) = o.page {

@@ -266,6 +266,14 @@ fn impossible_options_are_refused() {
         ..small()
     };
     assert!(SceneSpec::generate(Category::Clean, 1, &tiny).is_err());
+    let huge = GenerateOptions {
+        size: Some((20_000, 10_000)),
+        ..small()
+    };
+    assert!(matches!(
+        SceneSpec::generate(Category::Clean, 1, &huge),
+        Err(docam_scenes::SceneError::InvalidOptions(_))
+    ));
     // A receipt cannot fill 90% of a 4:3 frame: no pose fits.
     let full = GenerateOptions {
         fill: (0.9, 0.95),

@@ -276,6 +276,9 @@ fn bad_render_parameters_are_refused() {
     s.render.supersampling = 0;
     assert!(matches!(s.render(), Err(SceneError::InvalidOptions(_))));
     let mut s = spec.clone();
+    (s.width, s.height) = (20_000, 10_000); // 200 Mpx: refused before allocating
+    assert!(matches!(s.render(), Err(SceneError::InvalidOptions(_))));
+    let mut s = spec.clone();
     s.photometric.noise_sigma = -1.0;
     assert!(matches!(s.render(), Err(SceneError::InvalidOptions(_))));
     let mut s = spec.clone();
