@@ -3,8 +3,8 @@
 //! orientation); [`stored_image`] gives the pixel layout a camera would have written under the tag.
 //!
 //! [`tiff_block`] encodes the tags as the TIFF structure of an EXIF block (what a JPEG's APP1
-//! segment or a PNG's eXIf chunk holds). Until `docam::io` can write JPEG on main, scenes are
-//! written as PNG of the displayed pixels without EXIF, and the tags live in the ground truth.
+//! segment holds); scenes saved as JPEG carry it, with their pixels stored as [`stored_image`]
+//! gives them. Scenes saved as PNG carry no EXIF (and are drawn without tags).
 
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
@@ -51,6 +51,17 @@ impl TryFrom<u16> for Orientation {
             6 => Ok(Orientation::Rotate90Cw),
             8 => Ok(Orientation::Rotate90Ccw),
             _ => Err(SceneError::UnsupportedOrientation(v)),
+        }
+    }
+}
+
+impl From<Orientation> for docam::io::Orientation {
+    fn from(o: Orientation) -> Self {
+        match o {
+            Orientation::Normal => docam::io::Orientation::Normal,
+            Orientation::Rotate180 => docam::io::Orientation::Rotate180,
+            Orientation::Rotate90Cw => docam::io::Orientation::Rotate90,
+            Orientation::Rotate90Ccw => docam::io::Orientation::Rotate270,
         }
     }
 }

@@ -8,7 +8,9 @@
 //! antialiased; lit by a gradient, vignetted, blurred, with sensor noise); and
 //! [`SceneSpec::ground_truth`] gives the exact corners in displayed pixels, K, the page's aspect,
 //! the pose and the printed text. The geometry is `docam::camera`'s: G = K R^T Π̄ (Eq. 86–87) maps
-//! the page to the image, and the renderer samples through P_{G^-1} (Eq. 89).
+//! the page to the image, and the renderer samples through P_{G^-1} (Eq. 89). [`write_scene`]
+//! saves the photo through `docam::io` — as JPEG with the EXIF a phone writes (orientation, focal
+//! length; [`exif`]) for most scenes, else PNG — with the ground truth as JSON beside it.
 //!
 //! ```
 //! use docam_scenes::{Category, GenerateOptions, SceneSpec};
@@ -37,7 +39,7 @@ mod truth;
 pub use background::Background;
 pub use color::Rgb8;
 pub use exif::{Exif, Orientation, SensorFocal};
-pub use output::{PngCompression, WriteError, encode_png, truth_json, write_scene};
+pub use output::{EncodedScene, WriteError, encode_scene, truth_json, write_scene};
 pub use page::{Block, BlockRole, Mark, Page, PageKind, TextLine, TextRole};
 pub use render::{MAX_PIXELS, MAX_SAMPLES};
 pub use scene::{Category, GenerateOptions, Photometric, Pinhole, Pose, RenderOptions, SceneSpec};

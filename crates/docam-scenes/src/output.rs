@@ -1,87 +1,104 @@
-//! Writing scenes: the image as PNG and the ground truth as JSON beside it.
+//! Writing scenes through `docam::io`: the photo (JPEG with its EXIF block when the scene has a
+//! JPEG quality, else PNG) and the ground truth as JSON beside it.
+//!
+//! A JPEG holds what a camera would store: the pixels turned back by the scene's EXIF orientation
+//! ([`crate::exif::stored_image`]) and the tags of [`crate::exif::tiff_block`], so a reader that
+//! applies the orientation (as `docam::io::read_image` does) sees the displayed image the ground
+//! truth describes. A PNG holds the displayed pixels and no EXIF.
 
-use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use docam::image::{Image, PixelFormat};
+use docam::image::Image;
+use docam::io::{IoError, JpegOptions, PngCompression, PngOptions, encode_jpeg, encode_png};
 
+use crate::exif::{stored_image, tiff_block};
 use crate::truth::FileTruth;
-use crate::{GroundTruth, SceneError, SceneSpec};
+use crate::{GroundTruth, Orientation, SceneError, SceneSpec};
 
 /// What can go wrong when writing a scene.
 #[derive(Debug, thiserror::Error)]
 pub enum WriteError {
-    /// The scene could not be rendered.
+    /// The scene has no ground truth, or its pixels could not be turned for storage.
     #[error(transparent)]
     Scene(#[from] SceneError),
-    /// A file could not be written.
-    #[error("cannot write {path}: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
-    /// The PNG encoder failed.
-    #[error("PNG encoding failed: {0}")]
-    Png(#[from] png::EncodingError),
+    /// Encoding or writing a file failed.
+    #[error(transparent)]
+    Io(#[from] IoError),
     /// The ground truth could not be serialized.
     #[error("JSON encoding failed: {0}")]
     Json(#[from] serde_json::Error),
 }
 
-/// How hard the PNG encoder works: either way the pixels are the same and equal images give
-/// equal bytes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PngCompression {
-    /// Quick to write (batches of large scenes).
-    Fast,
-    /// Small files (committed samples).
-    Small,
+/// The photo file of a scene: its bytes and what they are.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EncodedScene {
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+    /// The file's description for the ground truth (its `name` is `STEM.png` or `STEM.jpg`).
+    pub file: FileTruth,
 }
 
-/// The image as a PNG file's bytes (8-bit gray, RGB or RGBA).
+/// Encodes `image`, the rendering of `spec` ([`SceneSpec::render`]), as the scene's photo file
+/// named `STEM.jpg` or `STEM.png` (see the module docs). `png` sets the PNG encoder's effort.
 ///
 /// ```
-/// use docam::image::{Image, PixelFormat};
-/// use docam_scenes::{PngCompression, encode_png};
-/// let img = Image::filled(4, 3, PixelFormat::Rgb, &[10, 20, 30])?;
-/// let png = encode_png(&img, PngCompression::Fast)?;
-/// assert_eq!(&png[1..4], b"PNG");
+/// use docam_scenes::{Category, GenerateOptions, SceneSpec, encode_scene};
+/// use docam::io::{PngCompression, ReadOptions, decode_image};
+/// let options = GenerateOptions { size: Some((160, 120)), jpeg: false, ..GenerateOptions::default() };
+/// let spec = SceneSpec::generate(Category::Card, 2, &options)?;
+/// let image = spec.render()?;
+/// let encoded = encode_scene(&spec, &image, "card", PngCompression::Fast)?;
+/// assert_eq!((encoded.file.name.as_str(), encoded.file.format.as_str()), ("card.png", "png"));
+/// assert_eq!(decode_image(&encoded.bytes, &ReadOptions::default())?.image, image);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
-/// Errors: [`WriteError::Png`] from the encoder.
-pub fn encode_png(image: &Image, compression: PngCompression) -> Result<Vec<u8>, WriteError> {
-    let mut bytes = Vec::new();
-    {
-        let mut enc = png::Encoder::new(&mut bytes, image.width(), image.height());
-        enc.set_color(match image.format() {
-            PixelFormat::Gray => png::ColorType::Grayscale,
-            PixelFormat::Rgb => png::ColorType::Rgb,
-            PixelFormat::Rgba => png::ColorType::Rgba,
-        });
-        enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(match compression {
-            PngCompression::Fast => png::Compression::Fast,
-            PngCompression::Small => png::Compression::High,
-        });
-        let mut writer = enc.write_header()?;
-        writer.write_image_data(image.data())?;
-        writer.finish()?;
+/// Errors: [`WriteError::Io`] from the encoders (e.g. an EXIF block too large, which these tags
+/// never make), [`WriteError::Scene`] when the pixels cannot be turned.
+pub fn encode_scene(
+    spec: &SceneSpec,
+    image: &Image,
+    stem: &str,
+    png: PngCompression,
+) -> Result<EncodedScene, WriteError> {
+    match spec.photometric.jpeg_quality {
+        Some(quality) => {
+            let orientation = spec.exif.orientation.unwrap_or(Orientation::Normal);
+            let stored = match orientation {
+                Orientation::Normal => None,
+                o => Some(stored_image(image, o)?),
+            };
+            let exif = tiff_block(&spec.exif);
+            let file = FileTruth {
+                name: format!("{stem}.jpg"),
+                format: "jpeg".to_string(),
+                exif: exif.is_some(),
+                displayed_pixels: stored.is_none(),
+            };
+            let options = JpegOptions {
+                quality,
+                exif,
+                ..JpegOptions::default()
+            };
+            let bytes = encode_jpeg(stored.as_ref().unwrap_or(image), &options)?;
+            Ok(EncodedScene { bytes, file })
+        }
+        None => {
+            let options = PngOptions {
+                compression: png,
+                dpi: None,
+            };
+            Ok(EncodedScene {
+                bytes: encode_png(image, &options)?,
+                file: FileTruth {
+                    name: format!("{stem}.png"),
+                    format: "png".to_string(),
+                    exif: false,
+                    displayed_pixels: true,
+                },
+            })
+        }
     }
-    Ok(bytes)
-}
-
-fn write_file(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
-    let io = |source| WriteError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut f = fs::File::create(path).map_err(io)?;
-    f.write_all(bytes).map_err(io)?;
-    f.sync_all().map_err(io)
 }
 
 /// The ground truth as pretty-printed JSON with a final newline.
@@ -93,44 +110,40 @@ pub fn truth_json(truth: &GroundTruth) -> Result<String, WriteError> {
     Ok(s)
 }
 
-/// Writes `image`, the rendering of `spec` ([`SceneSpec::render`]), as `DIR/STEM.png` and the
-/// ground truth as `DIR/STEM.json` (with its `file` filled in). Returns the ground truth and the
-/// PNG's size in bytes.
+/// Writes the photo of `image`, the rendering of `spec`, as `DIR/STEM.jpg` or `DIR/STEM.png`
+/// ([`encode_scene`]) and the ground truth as `DIR/STEM.json` (with its `file` filled in), each
+/// atomically (`docam::io::write_atomic`). Returns the ground truth and the photo's size in bytes.
 ///
 /// ```
-/// use docam_scenes::{Category, GenerateOptions, PngCompression, SceneSpec, write_scene};
+/// use docam_scenes::{Category, GenerateOptions, SceneSpec, write_scene};
+/// use docam::io::PngCompression;
 /// let options = GenerateOptions { size: Some((160, 120)), ..GenerateOptions::default() };
 /// let spec = SceneSpec::generate(Category::Card, 2, &options)?;
 /// let dir = std::env::temp_dir();
 /// let (truth, bytes) = write_scene(&spec, &spec.render()?, &dir, "doc-card", PngCompression::Fast)?;
-/// assert!(dir.join("doc-card.json").exists() && bytes > 0);
-/// assert_eq!(truth.file.unwrap().name, "doc-card.png");
+/// let file = truth.file.unwrap();
+/// assert!(dir.join(&file.name).exists() && dir.join("doc-card.json").exists() && bytes > 0);
 /// # std::fs::remove_file(dir.join("doc-card.json"))?;
-/// # std::fs::remove_file(dir.join("doc-card.png"))?;
+/// # std::fs::remove_file(dir.join(&file.name))?;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
 /// Errors: [`WriteError::Scene`] when the spec has no ground truth, [`WriteError::Io`] when a file
-/// cannot be written, and the encoders' errors.
+/// cannot be encoded or written, [`WriteError::Json`].
 pub fn write_scene(
     spec: &SceneSpec,
     image: &Image,
     dir: &Path,
     stem: &str,
-    compression: PngCompression,
+    png: PngCompression,
 ) -> Result<(GroundTruth, usize), WriteError> {
-    let png = encode_png(image, compression)?;
+    let encoded = encode_scene(spec, image, stem, png)?;
     let mut truth = spec.ground_truth()?;
-    let name = format!("{stem}.png");
-    truth.file = Some(FileTruth {
-        name: name.clone(),
-        format: "png".to_string(),
-        displayed_pixels: true,
-    });
-    write_file(&dir.join(&name), &png)?;
-    write_file(
-        &dir.join(format!("{stem}.json")),
+    docam::io::write_atomic(dir.join(&encoded.file.name), &encoded.bytes)?;
+    truth.file = Some(encoded.file);
+    docam::io::write_atomic(
+        dir.join(format!("{stem}.json")),
         truth_json(&truth)?.as_bytes(),
     )?;
-    Ok((truth, png.len()))
+    Ok((truth, encoded.bytes.len()))
 }

@@ -149,9 +149,9 @@ pub struct Photometric {
     pub noise_sigma: f64,
     /// The seed of the sensor noise.
     pub noise_seed: u64,
-    /// The JPEG quality the photo is meant to be saved at, for writers that can encode JPEG (the
-    /// hook for `docam::io`); `None` for a lossless photo. The ground truth's `file.format`
-    /// says what was written.
+    /// The JPEG quality (1–100) the photo is saved at; `None` saves it as PNG. The compression is
+    /// the last step of the photo, applied when the file is written ([`crate::encode_scene`]);
+    /// [`SceneSpec::render`] gives the pixels before it.
     pub jpeg_quality: Option<u8>,
 }
 
@@ -224,13 +224,15 @@ pub struct GenerateOptions {
     /// The least distance from a page corner to the image border, as a fraction of the image's
     /// short side.
     pub corner_margin: f64,
-    /// Whether scenes may carry EXIF tags (orientation, 35 mm focal length).
+    /// Whether scenes saved as JPEG may carry EXIF tags (orientation, focal length); PNG scenes
+    /// never do.
     pub exif: bool,
     /// Whether to add sensor noise.
     pub noise: bool,
     /// Whether to add lens blur.
     pub blur: bool,
-    /// Whether a JPEG quality is drawn (see [`Photometric::jpeg_quality`]).
+    /// Whether scenes may be saved as JPEG (70 % of them, quality 75–95; see
+    /// [`Photometric::jpeg_quality`]); otherwise all are PNG.
     pub jpeg: bool,
 }
 
@@ -296,7 +298,14 @@ impl SceneSpec {
         let background = contrasting_desk(&mut draw);
         let horizon = Rgb8([38, 40, 44]);
 
-        let orientation = if options.exif && draw.chance(0.5) {
+        // Photos saved as JPEG may carry EXIF; PNG files carry none.
+        let jpeg_quality = if options.jpeg && draw.chance(0.7) {
+            Some(draw.int(75, 95) as u8)
+        } else {
+            None
+        };
+        let exif = options.exif && jpeg_quality.is_some();
+        let orientation = if exif && draw.chance(0.5) {
             let o = [
                 Orientation::Normal,
                 Orientation::Normal,
@@ -329,13 +338,13 @@ impl SceneSpec {
         };
         // Some photos carry the 35 mm-equivalent focal length, some the focal length with the
         // sensor's resolution, some both, some neither.
-        let focal_length_35mm = if options.exif && draw.chance(0.6) {
+        let focal_length_35mm = if exif && draw.chance(0.6) {
             let f35 = focal_35mm(f, width, height).round();
             (f35 >= 1.0 && f35 <= f64::from(u16::MAX)).then_some(f35 as u16)
         } else {
             None
         };
-        let sensor = if options.exif && draw.chance(0.4) {
+        let sensor = if exif && draw.chance(0.4) {
             Some(SensorFocal::from_pitch(f, draw.uniform(0.8, 2.4)))
         } else {
             None
@@ -361,11 +370,7 @@ impl SceneSpec {
                 0.0
             },
             noise_seed: draw.seed(),
-            jpeg_quality: if options.jpeg && draw.chance(0.7) {
-                Some(draw.int(75, 95) as u8)
-            } else {
-                None
-            },
+            jpeg_quality,
         };
         Ok(SceneSpec {
             seed,

@@ -25,15 +25,17 @@ pub struct ImageTruth {
     pub height: u32,
 }
 
-/// The image file beside the ground truth.
+/// The photo file beside the ground truth.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FileTruth {
     /// The file name, relative to the ground truth's folder.
     pub name: String,
-    /// The encoding written: `png` (lossless).
+    /// The encoding: `jpeg` or `png`.
     pub format: String,
-    /// Whether the file's pixels are the displayed ones (true while EXIF is not written: the
-    /// orientation in `exif` is then what the photo would carry, not applied to the file).
+    /// Whether the file carries an EXIF block (the tags of `exif`).
+    pub exif: bool,
+    /// Whether the file's pixels are stored as displayed: false when the EXIF orientation turns
+    /// them for display (the corners and K are always in the displayed image).
     pub displayed_pixels: bool,
 }
 
@@ -105,7 +107,7 @@ pub struct ExifTruth {
 pub struct GroundTruth {
     /// [`FORMAT`].
     pub format: String,
-    /// The image file, once written ([`crate::write_scene`] fills it in).
+    /// The photo file, once written ([`crate::write_scene`] fills it in).
     pub file: Option<FileTruth>,
     /// The displayed image.
     pub image: ImageTruth,

@@ -1,5 +1,5 @@
 //! The `docam-scenes` binary: batches of scenes on disk, and the committed sample photo, which the
-//! `sample` command regenerates exactly.
+//! `sample` command regenerates byte for byte.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -16,25 +16,20 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// Width, height and RGB bytes of a PNG file.
-fn decode_png(path: &Path) -> (u32, u32, Vec<u8>) {
-    let file = std::io::BufReader::new(std::fs::File::open(path).unwrap());
-    let mut reader = png::Decoder::new(file).read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    assert_eq!(info.color_type, png::ColorType::Rgb);
-    buf.truncate(info.buffer_size());
-    (info.width, info.height, buf)
+/// The displayed image of a photo file, as the scanner reads it (EXIF orientation applied), and
+/// what its EXIF says.
+fn read(path: &Path) -> docam::io::Decoded {
+    docam::io::read_image(path, &docam::io::ReadOptions::default()).unwrap()
 }
 
 #[test]
-fn batch_writes_an_image_and_a_ground_truth_per_scene() {
+fn batch_writes_a_photo_and_a_ground_truth_per_scene() {
     let dir = scratch("batch");
     let out = bin()
         .args([
             "batch",
             "--count",
-            "3",
+            "6",
             "--seed",
             "40",
             "--category",
@@ -49,24 +44,32 @@ fn batch_writes_an_image_and_a_ground_truth_per_scene() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    for stem in ["clean-000040", "receipt-000041", "card-000042"] {
+    let mut formats = Vec::new();
+    for (i, category) in ["clean", "receipt", "card", "clean", "receipt", "card"]
+        .iter()
+        .enumerate()
+    {
+        let stem = format!("{category}-{:06}", 40 + i);
         let json = std::fs::read_to_string(dir.join(format!("{stem}.json"))).unwrap();
         let truth: GroundTruth = serde_json::from_str(&json).unwrap();
-        let file = truth.file.as_ref().unwrap();
+        let file = truth.file.clone().unwrap();
+        assert!(file.name.starts_with(&stem));
+        let photo = read(&dir.join(&file.name));
         assert_eq!(
-            (file.name.as_str(), file.format.as_str()),
-            (&*format!("{stem}.png"), "png")
+            (photo.image.width(), photo.image.height()),
+            (truth.image.width, truth.image.height)
         );
-        let (w, h, pixels) = decode_png(&dir.join(&file.name));
-        assert_eq!((w, h), (truth.image.width, truth.image.height));
-        // The saved spec renders the saved pixels.
-        assert_eq!(truth.scene.render().unwrap().data(), &pixels[..]);
-        assert_eq!(truth, {
-            let mut t = truth.scene.ground_truth().unwrap();
-            t.file = truth.file.clone();
-            t
-        });
+        // The saved spec renders the saved pixels (exactly for PNG).
+        let rendered = truth.scene.render().unwrap();
+        if file.format == "png" {
+            assert_eq!(photo.image, rendered);
+        }
+        let mut again = truth.scene.ground_truth().unwrap();
+        again.file = truth.file.clone();
+        assert_eq!(truth, again);
+        formats.push(file.format);
     }
+    assert!(formats.iter().any(|f| f == "jpeg") && formats.iter().any(|f| f == "png"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -93,15 +96,15 @@ fn the_committed_sample_is_what_the_sample_command_writes() {
         String::from_utf8_lossy(&out.stderr)
     );
     let json = |d: &Path| std::fs::read_to_string(d.join("sample-page.json")).unwrap();
-    assert_eq!(
-        json(&dir),
-        json(&committed),
-        "regenerate with: docam-scenes sample --out examples"
-    );
-    let png = |d: &Path| decode_png(&d.join("sample-page.png"));
+    // Not assert_eq: the files are long.
     assert!(
-        png(&dir) == png(&committed),
-        "regenerate with: docam-scenes sample --out examples"
+        json(&dir) == json(&committed),
+        "the ground truth differs; regenerate with: docam-scenes sample --out examples"
+    );
+    let jpeg = |d: &Path| std::fs::read(d.join("sample-page.jpg")).unwrap();
+    assert!(
+        jpeg(&dir) == jpeg(&committed),
+        "the photo differs; regenerate with: docam-scenes sample --out examples"
     );
     let truth: GroundTruth = serde_json::from_str(&json(&committed)).unwrap();
     assert_eq!(
@@ -112,11 +115,15 @@ fn the_committed_sample_is_what_the_sample_command_writes() {
         ),
         (1600, 1200, "a4")
     );
+    assert!(jpeg(&committed).len() < 400 * 1024);
+    // The photo is what the scanner will read: the displayed size and the EXIF focal length.
+    let photo = read(&committed.join("sample-page.jpg"));
+    assert_eq!((photo.image.width(), photo.image.height()), (1600, 1200));
+    let focal = photo.exif.focal_px.unwrap();
     assert!(
-        std::fs::metadata(committed.join("sample-page.png"))
-            .unwrap()
-            .len()
-            < 400 * 1024
+        (focal / truth.camera.fx - 1.0).abs() < 0.02,
+        "{focal} vs {}",
+        truth.camera.fx
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,9 +1,10 @@
 //! Rendered images show the page where the ground truth says, antialiased, and repeat exactly.
 
 use docam::image::Image;
+use docam::io::PngCompression;
 use docam_scenes::{
-    Background, Category, GenerateOptions, GroundTruth, Mark, PngCompression, Rgb8, SceneError,
-    SceneSpec, encode_png, matrix_from_rows,
+    Background, Category, GenerateOptions, GroundTruth, Mark, Rgb8, SceneError, SceneSpec,
+    encode_scene, matrix_from_rows,
 };
 use nalgebra::{Vector2, Vector3};
 
@@ -78,8 +79,8 @@ fn the_same_spec_renders_the_same_bytes_and_other_seeds_differ() {
     let (ia, ib) = (a.render().unwrap(), b.render().unwrap());
     assert_eq!(ia, ib);
     assert_eq!(
-        encode_png(&ia, PngCompression::Fast).unwrap(),
-        encode_png(&ib, PngCompression::Fast).unwrap()
+        encode_scene(&a, &ia, "a", PngCompression::Fast).unwrap(),
+        encode_scene(&b, &ib, "a", PngCompression::Fast).unwrap()
     );
     let c = SceneSpec::generate(Category::Clean, 22, &options(320, 240)).unwrap();
     assert_ne!(ia.data(), c.render().unwrap().data());

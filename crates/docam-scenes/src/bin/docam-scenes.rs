@@ -1,4 +1,5 @@
-//! `docam-scenes`: writes synthetic photos of pages (PNG) with their ground truth (JSON).
+//! `docam-scenes`: writes synthetic photos of pages (JPEG with EXIF, or PNG) with their ground
+//! truth (JSON).
 //!
 //! ```text
 //! docam-scenes batch --out DIR [--count N] [--seed S] [--category clean|receipt|card|mixed]
@@ -11,12 +12,12 @@ use std::process::ExitCode;
 use std::time::Instant;
 
 use clap::{Parser, Subcommand};
-use docam_scenes::{
-    Category, GenerateOptions, PageKind, PngCompression, SceneSpec, WriteError, write_scene,
-};
+use docam::io::PngCompression;
+use docam_scenes::exif::focal_35mm;
+use docam_scenes::{Category, Exif, GenerateOptions, PageKind, SceneSpec, WriteError, write_scene};
 
 /// The seed of the sample photo that `docam scan` scans when given no input.
-const SAMPLE_SEED: u64 = 20_260_319;
+const SAMPLE_SEED: u64 = 20_260_328;
 
 #[derive(Parser)]
 #[command(
@@ -30,7 +31,7 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Write COUNT scenes, seeds SEED, SEED+1, …, as DIR/CATEGORY-SEED.png and .json.
+    /// Write COUNT scenes, seeds SEED, SEED+1, …, as DIR/CATEGORY-SEED.jpg (or .png) and .json.
     Batch {
         /// The folder to write into (created if missing).
         #[arg(long)]
@@ -52,7 +53,8 @@ enum Command {
         max_tilt: f64,
     },
     /// Write the README's sample photo: a 1600x1200 clean scene of an A4 page,
-    /// OUT/sample-page.png and OUT/sample-page.json, the same bytes every time.
+    /// OUT/sample-page.jpg (with its 35 mm-equivalent focal length in EXIF) and
+    /// OUT/sample-page.json, the same bytes every time.
     Sample {
         /// The folder to write into.
         #[arg(long, default_value = "examples")]
@@ -75,8 +77,7 @@ fn parse_size(s: &str) -> Result<(u32, u32), String> {
     Ok((w, h))
 }
 
-/// The options of the sample photo: an A4 page, 1600x1200, a moderate view, no EXIF (PNG carries
-/// none), mild blur and noise kept off so the PNG stays small.
+/// The options of the sample photo: an A4 page, 1600x1200, a moderate view, mild blur and noise.
 fn sample_options() -> GenerateOptions {
     GenerateOptions {
         size: Some((1600, 1200)),
@@ -85,10 +86,25 @@ fn sample_options() -> GenerateOptions {
         fill: (0.35, 0.6),
         corner_margin: 0.05,
         exif: false,
-        noise: false,
+        noise: true,
         blur: true,
         jpeg: false,
     }
+}
+
+/// The sample scene: drawn with [`sample_options`], then saved as JPEG at quality 90 with the
+/// EXIF a phone writes (FocalLengthIn35mmFilm, no orientation turn).
+fn sample_spec() -> Result<SceneSpec, String> {
+    let mut spec = SceneSpec::generate(Category::Clean, SAMPLE_SEED, &sample_options())
+        .map_err(|e| e.to_string())?;
+    spec.photometric.jpeg_quality = Some(90);
+    let f35 = focal_35mm(spec.camera.fx, spec.width, spec.height).round();
+    spec.exif = Exif {
+        orientation: None,
+        focal_length_35mm: Some(f35 as u16),
+        sensor: None,
+    };
+    Ok(spec)
 }
 
 fn run(cli: Cli) -> Result<(), String> {
@@ -142,15 +158,15 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Command::Sample { out } => {
             std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {out:?}: {e}"))?;
-            let spec = SceneSpec::generate(Category::Clean, SAMPLE_SEED, &sample_options())
-                .map_err(|e| e.to_string())?;
+            let spec = sample_spec()?;
             let image = spec.render().map_err(|e| e.to_string())?;
             let (truth, bytes) =
-                write_scene(&spec, &image, &out, "sample-page", PngCompression::Small)
+                write_scene(&spec, &image, &out, "sample-page", PngCompression::High)
                     .map_err(err)?;
+            let name = truth.file.as_ref().map_or("", |f| f.name.as_str());
             println!(
                 "{}: {}x{} A4, tilt {:.1} deg, page {:.0}%, {} KB",
-                out.join("sample-page.png").display(),
+                out.join(name).display(),
                 truth.image.width,
                 truth.image.height,
                 truth.pose.tilt_deg,
