@@ -26,24 +26,62 @@ const WORDS: &[&str] = &[
 ];
 
 const HEADINGS: &[&str] = &[
-    "Annual Report", "Invoice", "Meeting Notes", "Project Plan", "Service Agreement",
-    "Delivery Note", "Quarterly Review", "Notice of Change", "Field Survey", "Lab Record",
-    "Purchase Order", "Statement", "Minutes", "Travel Expenses", "Course Outline",
+    "Annual Report",
+    "Invoice",
+    "Meeting Notes",
+    "Project Plan",
+    "Service Agreement",
+    "Delivery Note",
+    "Quarterly Review",
+    "Notice of Change",
+    "Field Survey",
+    "Lab Record",
+    "Purchase Order",
+    "Statement",
+    "Minutes",
+    "Travel Expenses",
+    "Course Outline",
 ];
 
 const SHOPS: &[&str] = &[
-    "CORNER MARKET", "RIVER CAFE", "NORTH BAKERY", "GARDEN SUPPLY", "STATION KIOSK",
-    "HARBOUR FISH", "VALLEY BOOKS", "MUSEUM SHOP",
+    "CORNER MARKET",
+    "RIVER CAFE",
+    "NORTH BAKERY",
+    "GARDEN SUPPLY",
+    "STATION KIOSK",
+    "HARBOUR FISH",
+    "VALLEY BOOKS",
+    "MUSEUM SHOP",
 ];
 
 const ITEMS: &[&str] = &[
-    "COFFEE", "BREAD", "MILK 1L", "APPLES", "TEA BOX", "NOTEBOOK", "PEN SET", "BATTERY",
-    "SOAP", "RICE 2KG", "OLIVE OIL", "CHEESE", "TOMATOES", "ENVELOPES", "STAMPS", "WATER",
+    "COFFEE",
+    "BREAD",
+    "MILK 1L",
+    "APPLES",
+    "TEA BOX",
+    "NOTEBOOK",
+    "PEN SET",
+    "BATTERY",
+    "SOAP",
+    "RICE 2KG",
+    "OLIVE OIL",
+    "CHEESE",
+    "TOMATOES",
+    "ENVELOPES",
+    "STAMPS",
+    "WATER",
 ];
 
 const NAMES: &[&str] = &[
-    "ANA MORENO", "LUIS ORTEGA", "MEI TANAKA", "OMAR HADDAD", "EVA NOVAK", "RAVI MEHTA",
-    "SARA LINDQVIST", "JONAS WEBER",
+    "ANA MORENO",
+    "LUIS ORTEGA",
+    "MEI TANAKA",
+    "OMAR HADDAD",
+    "EVA NOVAK",
+    "RAVI MEHTA",
+    "SARA LINDQVIST",
+    "JONAS WEBER",
 ];
 
 /// Inks: near-black, dark grey, dark blue (sRGB).
@@ -82,7 +120,9 @@ fn word(draw: &mut Draw) -> &'static str {
 
 /// The number of characters that fit in `width_mm` with cells of `cell_mm`.
 fn chars_in(width_mm: f64, cell_mm: f64) -> usize {
-    (((width_mm / cell_mm) + 1.0) / ADVANCE as f64).floor().max(0.0) as usize
+    (((width_mm / cell_mm) + 1.0) / ADVANCE as f64)
+        .floor()
+        .max(0.0) as usize
 }
 
 /// Width of `n` characters (mm).
@@ -111,17 +151,16 @@ fn paragraph(draw: &mut Draw, max_chars: usize, n_lines: usize) -> Vec<String> {
         };
         let mut line = String::new();
         loop {
+            let base = word(draw);
             let mut w = if sentence_start {
-                capitalize(word(draw))
+                capitalize(base)
             } else {
-                word(draw).to_string()
+                base.to_string()
             };
-            sentence_start = false;
             if draw.chance(0.04) {
                 w = format!("{}", draw.int(2, 9999));
             }
             let end = if draw.chance(0.1) {
-                sentence_start = true;
                 "."
             } else if draw.chance(0.06) {
                 ","
@@ -137,9 +176,15 @@ fn paragraph(draw: &mut Draw, max_chars: usize, n_lines: usize) -> Vec<String> {
             }
             line.push_str(&w);
             line.push_str(end);
+            sentence_start = end == ".";
         }
-        if last && !line.ends_with('.') {
-            line.push('.');
+        if last {
+            if line.ends_with(',') {
+                line.pop();
+            }
+            if !line.ends_with('.') {
+                line.push('.');
+            }
             sentence_start = true;
         }
         lines.push(line);
@@ -158,7 +203,14 @@ fn text(text: String, x_mm: f64, y_mm: f64, cell_mm: f64, color: Rgb8, role: Tex
     })
 }
 
-fn block(x_mm: f64, y_mm: f64, width_mm: f64, height_mm: f64, color: Rgb8, role: BlockRole) -> Mark {
+fn block(
+    x_mm: f64,
+    y_mm: f64,
+    width_mm: f64,
+    height_mm: f64,
+    color: Rgb8,
+    role: BlockRole,
+) -> Mark {
     Mark::Block(Block {
         x_mm,
         y_mm,
@@ -196,22 +248,44 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     let mut marks = Vec::new();
     let mut y = margin;
 
+    // The logo block sits in the top-right corner; the heading keeps clear of it and the body
+    // starts below it.
+    let mut logo_bottom = y;
+    let mut head_room = text_w;
     if draw.chance(0.5) {
         let side = draw.uniform(12.0, 22.0);
         let color = pick(draw, BRANDS, Rgb8([0, 0, 0]));
-        marks.push(block(w - margin - side, y, side, side, color, BlockRole::Logo));
+        marks.push(block(
+            w - margin - side,
+            y,
+            side,
+            side,
+            color,
+            BlockRole::Logo,
+        ));
+        logo_bottom = y + side;
+        head_room = text_w - side - 4.0;
     }
-    let head_cell = cell * draw.uniform(1.8, 2.6);
+    let mut head_cell = cell * draw.uniform(1.8, 2.6);
     let mut heading = pick(draw, HEADINGS, "Report").to_string();
     if draw.chance(0.5) {
         heading = heading.to_uppercase();
     }
+    let head_len = heading.len();
+    head_cell = head_cell.min(head_room / (head_len * ADVANCE) as f64);
     let head_color = if draw.chance(0.3) {
         Rgb8([25, 45, 110])
     } else {
         ink
     };
-    marks.push(text(heading, margin, y, head_cell, head_color, TextRole::Heading));
+    marks.push(text(
+        heading,
+        margin,
+        y,
+        head_cell,
+        head_color,
+        TextRole::Heading,
+    ));
     y += GLYPH_ROWS as f64 * head_cell + 2.0 * cell;
     let date = format!(
         "{:04}-{:02}-{:02}  Ref. {}",
@@ -222,6 +296,7 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     );
     marks.push(text(date, margin, y, cell, ink, TextRole::Body));
     y += pitch;
+    y = y.max(logo_bottom + pitch);
     if draw.chance(0.6) {
         let thick = draw.uniform(0.3, 0.7);
         marks.push(block(margin, y, text_w, thick, ink, BlockRole::Rule));
@@ -257,7 +332,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
         marks.push(rule(y));
         y += 0.3 * row_h;
         for (i, c) in cols.iter().enumerate() {
-            marks.push(text(c.to_string(), margin + i as f64 * col_w, y, cell, ink, TextRole::Table));
+            marks.push(text(
+                c.to_string(),
+                margin + i as f64 * col_w,
+                y,
+                cell,
+                ink,
+                TextRole::Table,
+            ));
         }
         y += 0.7 * row_h;
         marks.push(rule(y));
@@ -274,7 +356,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
             for (i, c) in cells.into_iter().enumerate() {
                 let limit = chars_in(col_w - cell, cell);
                 let c: String = c.chars().take(limit).collect();
-                marks.push(text(c, margin + i as f64 * col_w, y, cell, ink, TextRole::Table));
+                marks.push(text(
+                    c,
+                    margin + i as f64 * col_w,
+                    y,
+                    cell,
+                    ink,
+                    TextRole::Table,
+                ));
             }
             y += row_h;
         }
@@ -283,7 +372,14 @@ fn document(kind: PageKind, draw: &mut Draw) -> Page {
     if footer {
         let f = format!("Page {} of {}", draw.int(1, 3), draw.int(3, 9));
         let fx = (w - width_of(f.len(), cell)) / 2.0;
-        marks.push(text(f, fx, bottom - GLYPH_ROWS as f64 * cell, cell, ink, TextRole::Footer));
+        marks.push(text(
+            f,
+            fx,
+            bottom - GLYPH_ROWS as f64 * cell,
+            cell,
+            ink,
+            TextRole::Footer,
+        ));
     }
     Page {
         kind,
@@ -306,10 +402,24 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
 
     let head_cell = cell * 2.0;
     let shop = pick(draw, SHOPS, "SHOP").to_string();
-    let shop: String = shop.chars().take(chars_in(w - 2.0 * margin, head_cell)).collect();
-    marks.push(text(shop.clone(), centred(&shop, head_cell), y, head_cell, ink, TextRole::Heading));
+    let shop: String = shop
+        .chars()
+        .take(chars_in(w - 2.0 * margin, head_cell))
+        .collect();
+    marks.push(text(
+        shop.clone(),
+        centred(&shop, head_cell),
+        y,
+        head_cell,
+        ink,
+        TextRole::Heading,
+    ));
     y += GLYPH_ROWS as f64 * head_cell + pitch * 0.5;
-    let street = format!("{} {} STREET", draw.int(1, 240), capitalize(word(draw)).to_uppercase());
+    let street = format!(
+        "{} {} STREET",
+        draw.int(1, 240),
+        capitalize(word(draw)).to_uppercase()
+    );
     let date = format!(
         "{:02}/{:02}/{:04} {:02}:{:02}",
         draw.int(1, 28),
@@ -320,7 +430,14 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
     );
     for line in [street, date] {
         let line: String = line.chars().take(n).collect();
-        marks.push(text(line.clone(), centred(&line, cell), y, cell, ink, TextRole::Body));
+        marks.push(text(
+            line.clone(),
+            centred(&line, cell),
+            y,
+            cell,
+            ink,
+            TextRole::Body,
+        ));
         y += pitch;
     }
     let dashes = "-".repeat(n);
@@ -336,7 +453,10 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
         let name = pick(draw, ITEMS, "ITEM");
         let p = format!("{price:.2}");
         let gap = n.saturating_sub(name.len() + p.len()).max(1);
-        let line: String = format!("{name}{}{p}", " ".repeat(gap)).chars().take(n).collect();
+        let line: String = format!("{name}{}{p}", " ".repeat(gap))
+            .chars()
+            .take(n)
+            .collect();
         marks.push(text(line, margin, y, cell, ink, TextRole::Table));
         y += pitch;
     }
@@ -344,11 +464,21 @@ fn receipt(kind: PageKind, draw: &mut Draw) -> Page {
     y += pitch;
     let t = format!("{total:.2}");
     let gap = n.saturating_sub(5 + t.len()).max(1);
-    let line: String = format!("TOTAL{}{t}", " ".repeat(gap)).chars().take(n).collect();
+    let line: String = format!("TOTAL{}{t}", " ".repeat(gap))
+        .chars()
+        .take(n)
+        .collect();
     marks.push(text(line, margin, y, cell, ink, TextRole::Table));
     y += 2.0 * pitch;
     let thanks = "THANK YOU!";
-    marks.push(text(thanks.into(), centred(thanks, cell), y, cell, ink, TextRole::Footer));
+    marks.push(text(
+        thanks.into(),
+        centred(thanks, cell),
+        y,
+        cell,
+        ink,
+        TextRole::Footer,
+    ));
 
     let shade = draw.uniform(232.0, 246.0);
     Page {
@@ -366,11 +496,29 @@ fn card(draw: &mut Draw) -> Page {
     let band_h = draw.uniform(11.0, 16.0);
     let margin = 5.0;
     let mut marks = vec![block(0.0, 0.0, w, band_h, brand, BlockRole::Band)];
-    let title = pick(draw, &["MEMBER CARD", "LIBRARY", "STAFF ID", "TRANSIT PASS"], "CARD");
+    let title = pick(
+        draw,
+        &["MEMBER CARD", "LIBRARY", "STAFF ID", "TRANSIT PASS"],
+        "CARD",
+    );
     let head_cell = draw.uniform(0.55, 0.75);
     let ty = (band_h - GLYPH_ROWS as f64 * head_cell) / 2.0;
-    marks.push(text(title.into(), margin, ty, head_cell, Rgb8([250, 250, 250]), TextRole::Heading));
-    marks.push(block(margin + 2.0, band_h + 5.0, 11.0, 8.5, Rgb8([200, 170, 80]), BlockRole::Chip));
+    marks.push(text(
+        title.into(),
+        margin,
+        ty,
+        head_cell,
+        Rgb8([250, 250, 250]),
+        TextRole::Heading,
+    ));
+    marks.push(block(
+        margin + 2.0,
+        band_h + 5.0,
+        11.0,
+        8.5,
+        Rgb8([200, 170, 80]),
+        BlockRole::Chip,
+    ));
     let cell = draw.uniform(0.38, 0.48);
     let ink = Rgb8([30, 30, 34]);
     let number = format!(
@@ -386,7 +534,10 @@ fn card(draw: &mut Draw) -> Page {
     let pitch = cell * 11.0;
     let mut y = h - margin - lines.len() as f64 * pitch;
     for line in lines {
-        let line: String = line.chars().take(chars_in(w - 2.0 * margin, cell)).collect();
+        let line: String = line
+            .chars()
+            .take(chars_in(w - 2.0 * margin, cell))
+            .collect();
         marks.push(text(line, margin, y, cell, ink, TextRole::Body));
         y += pitch;
     }
@@ -428,7 +579,74 @@ mod tests {
                     assert_eq!(unsupported_char(&line.text), None, "{:?}", line.text);
                     assert!(line.x_mm >= 0.0 && line.y_mm >= 0.0, "{line:?}");
                     assert!(line.x_mm + line.width_mm() <= w + 1e-9, "{kind:?} {line:?}");
-                    assert!(line.y_mm + line.height_mm() <= h + 1e-9, "{kind:?} {line:?}");
+                    assert!(
+                        line.y_mm + line.height_mm() <= h + 1e-9,
+                        "{kind:?} {line:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn no_two_marks_overlap_on_a_document() {
+        for seed in 0..40 {
+            for kind in [PageKind::A4, PageKind::A5, PageKind::Legal] {
+                let p = page(kind, &mut Draw::new(seed));
+                let boxes: Vec<_> = p
+                    .marks
+                    .iter()
+                    .map(|m| match m {
+                        Mark::Text(t) => (
+                            t.x_mm,
+                            t.y_mm,
+                            t.x_mm + t.width_mm(),
+                            t.y_mm + t.height_mm(),
+                        ),
+                        Mark::Block(b) => {
+                            (b.x_mm, b.y_mm, b.x_mm + b.width_mm, b.y_mm + b.height_mm)
+                        }
+                    })
+                    .collect();
+                for (i, a) in boxes.iter().enumerate() {
+                    for b in &boxes[i + 1..] {
+                        let overlap = a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+                        assert!(!overlap, "{kind:?} seed {seed}: {a:?} {b:?}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn paragraphs_end_with_one_full_stop() {
+        for seed in 0..30 {
+            let p = page(PageKind::A4, &mut Draw::new(seed));
+            for l in p.text_lines() {
+                assert!(
+                    !l.text.ends_with(",.") && !l.text.ends_with(".."),
+                    "{:?}",
+                    l.text
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sentences_start_with_a_capital() {
+        for seed in 0..20 {
+            let p = page(PageKind::A4, &mut Draw::new(seed));
+            let body: Vec<&str> = p
+                .text_lines()
+                .filter(|l| l.role == TextRole::Body)
+                .skip(1) // the date line
+                .map(|l| l.text.as_str())
+                .collect();
+            let words: Vec<&str> = body.iter().flat_map(|l| l.split(' ')).collect();
+            for pair in words.windows(2) {
+                if pair[0].ends_with('.') {
+                    let first = pair[1].chars().next().unwrap_or('A');
+                    assert!(!first.is_ascii_lowercase(), "{pair:?}");
                 }
             }
         }
@@ -438,10 +656,16 @@ mod tests {
     fn body_text_lines_do_not_overlap() {
         for seed in 0..20 {
             let p = page(PageKind::A4, &mut Draw::new(seed));
-            let mut body: Vec<_> = p.text_lines().filter(|l| l.role == TextRole::Body).collect();
+            let mut body: Vec<_> = p
+                .text_lines()
+                .filter(|l| l.role == TextRole::Body)
+                .collect();
             body.sort_by(|a, b| a.y_mm.total_cmp(&b.y_mm));
             for pair in body.windows(2) {
-                assert!(pair[1].y_mm >= pair[0].y_mm + pair[0].height_mm(), "{pair:?}");
+                assert!(
+                    pair[1].y_mm >= pair[0].y_mm + pair[0].height_mm(),
+                    "{pair:?}"
+                );
             }
         }
     }

@@ -8,7 +8,9 @@
 //! antialiased; lit by a gradient, vignetted, blurred, with sensor noise); and
 //! [`SceneSpec::ground_truth`] gives the exact corners in displayed pixels, K, the page's aspect,
 //! the pose and the printed text. The geometry is `docam::camera`'s: G = K R^T Π̄ (Eq. 86–87) maps
-//! the page to the image, and the renderer samples through P_{G^-1} (Eq. 89).
+//! the page to the image, and the renderer samples through P_{G^-1} (Eq. 89). [`write_scene`]
+//! saves the photo through `docam::io` — as JPEG with the EXIF a phone writes (orientation, focal
+//! length; [`exif`]) for most scenes, else PNG — with the ground truth as JSON beside it.
 //!
 //! ```
 //! use docam_scenes::{Category, GenerateOptions, SceneSpec};
@@ -36,13 +38,11 @@ mod truth;
 
 pub use background::Background;
 pub use color::Rgb8;
-pub use exif::{Exif, Orientation};
-pub use output::{WriteError, encode_png, truth_json, write_scene};
+pub use exif::{Exif, Orientation, SensorFocal};
+pub use output::{EncodedScene, WriteError, encode_scene, truth_json, write_scene};
 pub use page::{Block, BlockRole, Mark, Page, PageKind, TextLine, TextRole};
-pub use render::MAX_SAMPLES;
-pub use scene::{
-    Category, GenerateOptions, Photometric, Pinhole, Pose, RenderOptions, SceneSpec,
-};
+pub use render::{MAX_PIXELS, MAX_SAMPLES};
+pub use scene::{Category, GenerateOptions, Photometric, Pinhole, Pose, RenderOptions, SceneSpec};
 pub use truth::{
     CameraTruth, ExifTruth, FORMAT, FileTruth, GroundTruth, ImageTruth, PageTruth, PoseTruth,
     matrix_from_rows,
@@ -86,8 +86,21 @@ pub enum SceneError {
 impl SceneSpec {
     /// The displayed image of the scene, 8-bit RGB, the same bytes on every call.
     ///
-    /// Errors: [`SceneError::InvalidOptions`] for sampling outside 1..=[`MAX_SAMPLES`] or
-    /// non-finite or negative photometric parameters; the errors of [`SceneSpec::ground_truth`];
+    /// ```
+    /// use docam_scenes::{Category, GenerateOptions, SceneSpec};
+    /// let options = GenerateOptions { size: Some((320, 240)), ..GenerateOptions::default() };
+    /// let spec = SceneSpec::generate(Category::Receipt, 4, &options)?;
+    /// let image = spec.render()?;
+    /// assert_eq!(image, spec.render()?);
+    /// // The page's centre is bright paper.
+    /// let c = spec.ground_truth()?.corners;
+    /// let (x, y) = ((c[0][0] + c[2][0]) / 2.0, (c[0][1] + c[2][1]) / 2.0);
+    /// assert!(image.pixel(x as u32, y as u32).unwrap()[1] > 120);
+    /// # Ok::<(), docam_scenes::SceneError>(())
+    /// ```
+    ///
+    /// Errors: [`SceneError::InvalidOptions`] for sampling outside 1..=[`MAX_SAMPLES`], an image
+    /// over [`MAX_PIXELS`], or non-finite or negative photometric parameters; the errors of [`SceneSpec::ground_truth`];
     /// [`SceneError::Image`] for an impossible size; [`SceneError::UnsupportedChar`] and
     /// [`SceneError::InvalidPage`] for bad print.
     pub fn render(&self) -> Result<Image, SceneError> {

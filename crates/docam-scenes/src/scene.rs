@@ -20,7 +20,7 @@ use crate::SceneError;
 use crate::background::Background;
 use crate::color::Rgb8;
 use crate::content;
-use crate::exif::{Exif, Orientation, focal_35mm};
+use crate::exif::{Exif, Orientation, SensorFocal, focal_35mm};
 use crate::page::{Page, PageKind};
 use crate::random::Draw;
 
@@ -149,29 +149,33 @@ pub struct Photometric {
     pub noise_sigma: f64,
     /// The seed of the sensor noise.
     pub noise_seed: u64,
-    /// The JPEG quality the photo is meant to be saved at, for writers that can encode JPEG (the
-    /// hook for `docam::io`); `None` for a lossless photo. The ground truth's `file.format`
-    /// says what was written.
+    /// The JPEG quality (1–100) the photo is saved at; `None` saves it as PNG. The compression is
+    /// the last step of the photo, applied when the file is written ([`crate::encode_scene`]);
+    /// [`SceneSpec::render`] gives the pixels before it.
     pub jpeg_quality: Option<u8>,
 }
 
-/// How finely the renderer samples each pixel.
+/// How finely the renderer samples each pixel (n for n × n samples).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct RenderOptions {
-    /// n for the n × n samples of pixels that see the page's edge or printed ink.
+    /// n for pixels that may show printed ink.
     pub supersampling: u32,
-    /// n for the n × n samples of pixels that see only the desk.
+    /// n for pixels that the page's edge crosses.
+    pub edge_samples: u32,
+    /// n for pixels that see only the desk.
     pub background_samples: u32,
-    /// Supersample every pixel (slow; for checking the adaptive sampling).
-    pub uniform: bool,
+    /// Skip the shortcuts: pixels that see only the desk or only bare paper get `supersampling`
+    /// too (slow; for checking the shortcuts).
+    pub exhaustive: bool,
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
         Self {
             supersampling: 4,
+            edge_samples: 8,
             background_samples: 2,
-            uniform: false,
+            exhaustive: false,
         }
     }
 }
@@ -220,13 +224,15 @@ pub struct GenerateOptions {
     /// The least distance from a page corner to the image border, as a fraction of the image's
     /// short side.
     pub corner_margin: f64,
-    /// Whether scenes may carry EXIF tags (orientation, 35 mm focal length).
+    /// Whether scenes saved as JPEG may carry EXIF tags (orientation, focal length); PNG scenes
+    /// never do.
     pub exif: bool,
     /// Whether to add sensor noise.
     pub noise: bool,
     /// Whether to add lens blur.
     pub blur: bool,
-    /// Whether a JPEG quality is drawn (see [`Photometric::jpeg_quality`]).
+    /// Whether scenes may be saved as JPEG (70 % of them, quality 75–95; see
+    /// [`Photometric::jpeg_quality`]); otherwise all are PNG.
     pub jpeg: bool,
 }
 
@@ -257,11 +263,15 @@ const SIZES: [(u32, u32); 5] = [
 /// Pose draws before giving up on placing the page.
 const PLACEMENT_ATTEMPTS: usize = 400;
 
+/// Failed pose draws after which the target share of the image is lowered by 10%.
+const RETARGET_EVERY: usize = 10;
+
 impl SceneSpec {
     /// The scene of `category` drawn from `seed` within `options`.
     ///
     /// Errors: [`SceneError::InvalidOptions`] for ranges that cannot be drawn from (a fill outside
-    /// (0, 1], a negative tilt, an image under 16 pixels a side); [`SceneError::NoPlacement`] when
+    /// (0, 1], a tilt outside [0°, 85°), an image under 16 pixels a side or over
+    /// [`crate::MAX_PIXELS`]); [`SceneError::NoPlacement`] when
     /// no pose within the options fits the page in the image.
     ///
     /// ```
@@ -281,12 +291,21 @@ impl SceneSpec {
         check_options(options)?;
         let mut draw = Draw::new(seed);
 
-        let kind = options.page.unwrap_or_else(|| page_kind(category, &mut draw));
+        let kind = options
+            .page
+            .unwrap_or_else(|| page_kind(category, &mut draw));
         let page = content::page(kind, &mut draw);
         let background = contrasting_desk(&mut draw);
         let horizon = Rgb8([38, 40, 44]);
 
-        let orientation = if options.exif && draw.chance(0.5) {
+        // Photos saved as JPEG may carry EXIF; PNG files carry none.
+        let jpeg_quality = if options.jpeg && draw.chance(0.7) {
+            Some(draw.int(75, 95) as u8)
+        } else {
+            None
+        };
+        let exif = options.exif && jpeg_quality.is_some();
+        let orientation = if exif && draw.chance(0.5) {
             let o = [
                 Orientation::Normal,
                 Orientation::Normal,
@@ -317,18 +336,27 @@ impl SceneSpec {
             cy: (f64::from(height) - 1.0) / 2.0 + draw.uniform(-0.015, 0.015) * f64::from(height),
             skew: 0.0,
         };
-        let focal_length_35mm = if options.exif && draw.chance(0.6) {
+        // Some photos carry the 35 mm-equivalent focal length, some the focal length with the
+        // sensor's resolution, some both, some neither.
+        let focal_length_35mm = if exif && draw.chance(0.6) {
             let f35 = focal_35mm(f, width, height).round();
             (f35 >= 1.0 && f35 <= f64::from(u16::MAX)).then_some(f35 as u16)
+        } else {
+            None
+        };
+        let sensor = if exif && draw.chance(0.4) {
+            Some(SensorFocal::from_pitch(f, draw.uniform(0.8, 2.4)))
         } else {
             None
         };
 
         let pose = place(&camera, width, height, kind, options, &mut draw)?;
 
+        // The light peaks at 1 + gradient on the page; exposure keeps that below clipping.
+        let gradient = draw.uniform(0.0, 0.25);
         let photometric = Photometric {
-            exposure: draw.uniform(0.85, 1.0),
-            gradient: draw.uniform(0.0, 0.25),
+            exposure: draw.uniform(0.82, 0.97) / (1.0 + gradient),
+            gradient,
             gradient_angle: draw.uniform(-PI, PI),
             vignette: draw.uniform(0.0, 0.15),
             blur_sigma_px: if options.blur {
@@ -342,11 +370,7 @@ impl SceneSpec {
                 0.0
             },
             noise_seed: draw.seed(),
-            jpeg_quality: if options.jpeg && draw.chance(0.7) {
-                Some(draw.int(75, 95) as u8)
-            } else {
-                None
-            },
+            jpeg_quality,
         };
         Ok(SceneSpec {
             seed,
@@ -362,6 +386,7 @@ impl SceneSpec {
             exif: Exif {
                 orientation,
                 focal_length_35mm,
+                sensor,
             },
             render: RenderOptions::default(),
         })
@@ -425,16 +450,18 @@ fn check_options(o: &GenerateOptions) -> Result<(), SceneError> {
         ));
     }
     if let Some((w, h)) = o.size
-        && (w < 16 || h < 16)
+        && (w < 16 || h < 16 || u64::from(w) * u64::from(h) > crate::MAX_PIXELS)
     {
         return Err(SceneError::InvalidOptions(
-            "the image must be at least 16 pixels a side",
+            "the image must be at least 16 pixels a side and at most 100 megapixels",
         ));
     }
     if let Some(k) = o.page {
         let (w, h) = k.size_mm();
         if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0) {
-            return Err(SceneError::InvalidPage("page size must be positive and finite"));
+            return Err(SceneError::InvalidPage(
+                "page size must be positive and finite",
+            ));
         }
     }
     Ok(())
@@ -467,7 +494,11 @@ fn page_kind(category: Category, draw: &mut Draw) -> PageKind {
 fn contrasting_desk(draw: &mut Draw) -> Background {
     let dark = |draw: &mut Draw, lo: f64, hi: f64| {
         let v = draw.uniform(lo, hi);
-        let tint = [draw.uniform(0.8, 1.2), draw.uniform(0.8, 1.2), draw.uniform(0.8, 1.2)];
+        let tint = [
+            draw.uniform(0.8, 1.2),
+            draw.uniform(0.8, 1.2),
+            draw.uniform(0.8, 1.2),
+        ];
         Rgb8(tint.map(|t| (v * t).clamp(0.0, 255.0) as u8))
     };
     match draw.int(0, 2) {
@@ -478,13 +509,17 @@ fn contrasting_desk(draw: &mut Draw) -> Background {
             let base = draw.uniform(70.0, 115.0);
             let light = Rgb8([base as u8, (base * 0.68) as u8, (base * 0.45) as u8]);
             let d = draw.uniform(0.45, 0.65);
-            let dark = Rgb8([(base * d) as u8, (base * 0.68 * d) as u8, (base * 0.45 * d) as u8]);
+            let dark = Rgb8([
+                (base * d) as u8,
+                (base * 0.68 * d) as u8,
+                (base * 0.45 * d) as u8,
+            ]);
             Background::Wood {
                 light,
                 dark,
                 angle: draw.uniform(-PI, PI),
-                ring_mm: draw.uniform(3.0, 9.0),
-                warp: draw.uniform(0.5, 3.0),
+                ring_mm: draw.uniform(5.0, 14.0),
+                warp: draw.uniform(1.0, 4.0),
                 seed: draw.seed(),
             }
         }
@@ -531,10 +566,11 @@ pub(crate) fn polygon_area(p: &[Vector2<f64>]) -> f64 {
 
 /// Draws a pose that shows the whole page within the margins at a drawn share of the image.
 ///
-/// The tilt, azimuth and in-plane rotation are drawn, then a target share of the image; the camera
-/// is moved along its optical axis until the page's image has that area and across it until the
-/// image is where a drawn offset puts it within the free room. When the page does not fit, the
-/// target shrinks; when it falls below the least share, a new rotation is drawn.
+/// The tilt and a target share of the image are drawn, then for each try the azimuth and in-plane
+/// rotation (half the time with the page nearly square to the frame): the camera is moved along its optical
+/// axis until the page's image has the target area and across it until the image is where a drawn
+/// offset puts it within the free room. When the page does not fit, a new rotation is drawn, and
+/// every [`RETARGET_EVERY`] tries the target is lowered (not below the least share).
 fn place(
     pinhole: &Pinhole,
     width: u32,
@@ -553,62 +589,72 @@ fn place(
     let (lo, hi) = options.fill;
     let f = pinhole.fx;
 
-    for _ in 0..PLACEMENT_ATTEMPTS {
-        let max_tilt = options.max_tilt_deg.to_radians();
-        let theta = draw.uniform(0.0, max_tilt);
+    // The tilt is drawn once, so tilts are uniform whatever share they allow.
+    let theta = draw.uniform(0.0, options.max_tilt_deg.to_radians());
+    let mut target = draw.uniform(lo, hi);
+    for attempt in 0..PLACEMENT_ATTEMPTS {
+        // A share no rotation reaches is lowered slowly, so shares are drawn nearly uniformly
+        // over what the page kind and frame allow.
+        if attempt > 0 && attempt % RETARGET_EVERY == 0 {
+            target = (target * 0.9).max(lo);
+        }
         let phi = draw.uniform(-PI, PI);
-        let gamma = draw.uniform(-PI, PI);
+        // Half the photos hold the page roughly square to the frame (the page's image is turned
+        // by about −(φ + γ) for moderate tilts), which lets it fill most of the frame; the other
+        // half turn it any way.
+        let gamma = if draw.chance(0.5) {
+            let quarter = draw.int(0, 3) as f64 * PI / 2.0;
+            wrap_angle(-phi + quarter + draw.uniform(-0.17, 0.17))
+        } else {
+            draw.uniform(-PI, PI)
+        };
         let r = EulerZyz { phi, theta, gamma }.rotation();
         let axis = r * Vector3::z();
-        let mut target = draw.uniform(lo, hi);
         let offset = (draw.uniform(-1.0, 1.0), draw.uniform(-1.0, 1.0));
-        while target >= lo {
-            // Start frontal-like: the page's area A images to f² A / d².
-            let mut d = f * (wmm * hmm * 1e-6 / (target * image_area)).sqrt();
-            let mut aim = centre;
-            let mut fits = None;
-            for _ in 0..12 {
-                let t = aim - d * axis;
-                let Some(c) = image_corners(&k, &r, &t, &page) else {
-                    d *= 1.5;
-                    continue;
-                };
-                let area = polygon_area(&c);
-                let (min_x, max_x, min_y, max_y) = bounds(&c);
-                let inside = min_x >= margin
-                    && min_y >= margin
-                    && max_x <= wf - 1.0 - margin
-                    && max_y <= hf - 1.0 - margin;
-                let share = area / image_area;
-                if inside && (lo..=hi).contains(&share) && (share / target - 1.0).abs() < 0.02 {
-                    fits = Some(t);
-                    break;
-                }
-                // Recentre: a shift of the camera by δ along its x axis moves the image of a point
-                // at depth z by −f δ / z.
-                let room_x = ((wf - 1.0 - 2.0 * margin) - (max_x - min_x)).max(0.0) / 2.0;
-                let room_y = ((hf - 1.0 - 2.0 * margin) - (max_y - min_y)).max(0.0) / 2.0;
-                let want_x = (wf - 1.0) / 2.0 + offset.0 * room_x;
-                let want_y = (hf - 1.0) / 2.0 + offset.1 * room_y;
-                let du = want_x - (min_x + max_x) / 2.0;
-                let dv = want_y - (min_y + max_y) / 2.0;
-                let z = (r.inverse() * (centre - t)).z;
-                let shift = r * Vector3::new(-du * z / f, -dv * z / f, 0.0);
-                let t = t + shift;
-                // The new aim is where the optical axis meets the desk.
-                let along = -t.z / axis.z;
-                aim = t + along * axis;
-                d = along * (share / target).sqrt();
+        // Start frontal-like: the page's area A images to f² A / d².
+        let mut d = f * (wmm * hmm * 1e-6 / (target * image_area)).sqrt();
+        let mut aim = centre;
+        let mut fits = None;
+        for _ in 0..12 {
+            let t = aim - d * axis;
+            let Some(c) = image_corners(&k, &r, &t, &page) else {
+                d *= 1.5;
+                continue;
+            };
+            let area = polygon_area(&c);
+            let (min_x, max_x, min_y, max_y) = bounds(&c);
+            let inside = min_x >= margin
+                && min_y >= margin
+                && max_x <= wf - 1.0 - margin
+                && max_y <= hf - 1.0 - margin;
+            let share = area / image_area;
+            if inside && (lo..=hi).contains(&share) && (share / target - 1.0).abs() < 0.02 {
+                fits = Some(t);
+                break;
             }
-            if let Some(t) = fits {
-                return Ok(Pose {
-                    phi,
-                    theta,
-                    gamma,
-                    position_m: [t.x, t.y, t.z],
-                });
-            }
-            target *= 0.9;
+            // Recentre: a shift of the camera by δ along its x axis moves the image of a point
+            // at depth z by −f δ / z.
+            let room_x = ((wf - 1.0 - 2.0 * margin) - (max_x - min_x)).max(0.0) / 2.0;
+            let room_y = ((hf - 1.0 - 2.0 * margin) - (max_y - min_y)).max(0.0) / 2.0;
+            let want_x = (wf - 1.0) / 2.0 + offset.0 * room_x;
+            let want_y = (hf - 1.0) / 2.0 + offset.1 * room_y;
+            let du = want_x - (min_x + max_x) / 2.0;
+            let dv = want_y - (min_y + max_y) / 2.0;
+            let z = (r.inverse() * (centre - t)).z;
+            let shift = r * Vector3::new(-du * z / f, -dv * z / f, 0.0);
+            let t = t + shift;
+            // The new aim is where the optical axis meets the desk.
+            let along = -t.z / axis.z;
+            aim = t + along * axis;
+            d = along * (share / target).sqrt();
+        }
+        if let Some(t) = fits {
+            return Ok(Pose {
+                phi,
+                theta,
+                gamma,
+                position_m: [t.x, t.y, t.z],
+            });
         }
     }
     Err(SceneError::NoPlacement {
@@ -616,9 +662,19 @@ fn place(
     })
 }
 
+/// The angle in [−π, π) equal to `a` modulo 2π.
+fn wrap_angle(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
 fn bounds(c: &[Vector2<f64>; 4]) -> (f64, f64, f64, f64) {
     c.iter().fold(
-        (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY),
+        (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ),
         |(a, b, e, g), p| (a.min(p.x), b.max(p.x), e.min(p.y), g.max(p.y)),
     )
 }

@@ -25,15 +25,17 @@ pub struct ImageTruth {
     pub height: u32,
 }
 
-/// The image file beside the ground truth.
+/// The photo file beside the ground truth.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FileTruth {
     /// The file name, relative to the ground truth's folder.
     pub name: String,
-    /// The encoding written: `png` (lossless).
+    /// The encoding: `jpeg` or `png`.
     pub format: String,
-    /// Whether the file's pixels are the displayed ones (true while EXIF is not written: the
-    /// orientation in `exif` is then what the photo would carry, not applied to the file).
+    /// Whether the file carries an EXIF block (the tags of `exif`).
+    pub exif: bool,
+    /// Whether the file's pixels are stored as displayed: false when the EXIF orientation turns
+    /// them for display (the corners and K are always in the displayed image).
     pub displayed_pixels: bool,
 }
 
@@ -105,7 +107,7 @@ pub struct ExifTruth {
 pub struct GroundTruth {
     /// [`FORMAT`].
     pub format: String,
-    /// The image file, once written ([`crate::write_scene`] fills it in).
+    /// The photo file, once written ([`crate::write_scene`] fills it in).
     pub file: Option<FileTruth>,
     /// The displayed image.
     pub image: ImageTruth,
@@ -133,6 +135,20 @@ pub struct GroundTruth {
 
 impl SceneSpec {
     /// The exact ground truth of the scene.
+    ///
+    /// ```
+    /// use docam_scenes::{Category, GenerateOptions, SceneSpec};
+    /// use nalgebra::{Vector2, Vector3};
+    /// let options = GenerateOptions { size: Some((640, 480)), ..GenerateOptions::default() };
+    /// let spec = SceneSpec::generate(Category::Clean, 1, &options)?;
+    /// let truth = spec.ground_truth()?;
+    /// // The bottom-right corner, projected by the camera, is the third saved corner.
+    /// let camera = spec.docam_camera()?;
+    /// let br = Vector3::new(truth.page.width_mm, truth.page.height_mm, 0.0) / 1000.0;
+    /// let mu = camera.project(&br).unwrap();
+    /// assert!((mu - Vector2::from(truth.corners[2])).norm() < 1e-9);
+    /// # Ok::<(), docam_scenes::SceneError>(())
+    /// ```
     ///
     /// Errors: as [`SceneSpec::homography`]; [`SceneError::PageNotInView`] when a corner is not
     /// in front of the camera (a hand-edited spec).
@@ -201,7 +217,12 @@ impl SceneSpec {
     }
 }
 
-/// A 3×3 matrix from rows.
+/// A 3×3 matrix from rows (as the ground truth stores K, R, Q and G).
+///
+/// ```
+/// let m = docam_scenes::matrix_from_rows(&[[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [7.0, 8.0, 9.0]]);
+/// assert_eq!(m[(0, 2)], 3.0);
+/// ```
 #[must_use]
 pub fn matrix_from_rows(m: &[[f64; 3]; 3]) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| m[i][j])
