@@ -5,6 +5,7 @@
 use docam::camera::EulerZyz;
 use docam::detect::{DetectError, DetectOptions, PageDetection, convex_iou, detect_page};
 use docam::image::{Image, PixelFormat};
+use docam::io::{PngCompression, ReadOptions, decode_image};
 use nalgebra::{Matrix3, Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -539,10 +540,11 @@ fn an_image_too_small_to_hold_a_page_is_an_error() {
     );
 }
 
-/// Detection on scenes of the project's generator (`docam-scenes`): per scene the Jaccard index
-/// in the image and in the page's frame (both quadrilaterals mapped back by the true
-/// homography, as in ICDAR 2015 SmartDoc), and the largest corner error; a failed detection
-/// counts as JI 0.
+/// Detection on scenes of the project's generator (`docam-scenes`), each photo written to its
+/// file format (JPEG for most, with EXIF orientation on some; else PNG) and read back by
+/// `docam::io` as the displayed image: per scene the Jaccard index in the image and in the
+/// page's frame (both quadrilaterals mapped back by the true homography, as in ICDAR 2015
+/// SmartDoc), and the largest corner error; a failed detection counts as JI 0.
 fn scene_figures(category: docam_scenes::Category, seeds: std::ops::Range<u64>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     use docam_scenes::{GenerateOptions, SceneSpec};
     let options = GenerateOptions {
@@ -557,7 +559,10 @@ fn scene_figures(category: docam_scenes::Category, seeds: std::ops::Range<u64>) 
         let g = docam_scenes::matrix_from_rows(&truth.homography);
         let ginv = g.try_inverse().expect("G is invertible");
         let to_page = |q: &[V2; 4]| q.map(|p| project(&ginv, p));
-        match detect_page(&spec.render().expect("render"), &DetectOptions::default()) {
+        let rendered = spec.render().expect("render");
+        let file = docam_scenes::encode_scene(&spec, &rendered, "scene", PngCompression::Fast).expect("encode");
+        let photo = decode_image(&file.bytes, &ReadOptions::default()).expect("decode").image;
+        match detect_page(&photo, &DetectOptions::default()) {
             Ok(found) => {
                 image_ji.push(convex_iou(&found.corners, &want));
                 page_ji.push(convex_iou(&to_page(&found.corners), &to_page(&want)));

@@ -24,12 +24,15 @@
 //!    frame, the contrast across its sides, and whether it can be the image of a rectangle seen
 //!    by a pinhole camera (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
 //! 5. **Choice.** Candidates are ranked by edge support × c / (c + 20) × in-frame part ×
-//!    (area fraction)^¼ × plausibility (c the contrast; near-duplicates dropped), and the best
-//!    four (those within half of the first's rank) are refined at full resolution. The
-//!    answer is the refined candidate of highest confidence × (area fraction)^¼: between equally
-//!    convincing outlines the page is the larger one (a table, a text block or a coloured band
-//!    on a page also has four straight sides), while an outline that follows a desk's texture
-//!    along part of a side loses contrast and refinement inliers there.
+//!    surround factor × (area fraction)^¼ × plausibility (c the contrast; near-duplicates
+//!    dropped), and the best four (those within half of the first's rank) are refined at full
+//!    resolution. The answer is the refined candidate of highest confidence × surround factor ×
+//!    (area fraction)^¼. Between equally convincing outlines the page is the larger one (a
+//!    table or a text block on a page also has four straight sides); an outline that follows a
+//!    desk's texture along part of a side loses contrast and refinement inliers there; and the
+//!    surround factor 1 / (1 + (u / 60)²), with u = [`Evidence::surround`], prefers outlines
+//!    that lie on one background all round — the part of a card beside its coloured band
+//!    borders the band on one side and the desk on the others.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
@@ -95,6 +98,8 @@ const TOP_CANDIDATES: usize = 64;
 const CONTRAST_FULL: f64 = 60.0;
 /// The contrast at which the ranking's contrast factor is ½ (grey levels).
 const RANK_CONTRAST_HALF: f64 = 20.0;
+/// The surround inconsistency (grey levels) at which the selection's factor for it is ½.
+const SURROUND_SCALE: f64 = 60.0;
 /// Candidates whose corners are all this close to a better one's are dropped (working pixels).
 const SAME_OUTLINE_PX: f64 = 2.0;
 /// At most this many plausible candidates, those scoring at least [`VERIFY_RATIO`] times the
@@ -215,6 +220,10 @@ pub struct Evidence {
     pub plausibility: f64,
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
+    /// How far the background differs round the outline (grey levels): the largest distance of
+    /// a side's mean colour 3 working pixels outside from the channel-wise median of the four
+    /// sides' (see the module documentation, step 5; not part of the confidence).
+    pub surround: f64,
     /// Per side, the fraction of the refinement's sample positions whose edge point lies within
     /// 1 pixel of the refined side (1 each without refinement).
     pub refined_inliers: [f64; 4],
@@ -290,10 +299,10 @@ struct Scored {
     contrast: quad::Contrast,
     /// edge · contrast · in_frame: the confidence before plausibility and refinement.
     partial: f64,
-    /// edge · c / (c + 20) · in_frame · (area fraction)^¼: the order in which candidates are
-    /// considered for refinement. Its contrast factor keeps growing where the confidence's has
-    /// saturated, so an outline along the page's edge comes before one that follows a desk's
-    /// texture along part of a side.
+    /// edge · c / (c + 20) · in_frame · surround factor · (area fraction)^¼: the order in which
+    /// candidates are considered for refinement. Its contrast factor keeps growing where the
+    /// confidence's has saturated, so an outline along the page's edge comes before one that
+    /// follows a desk's texture along part of a side.
     rank: f64,
 }
 
@@ -302,7 +311,7 @@ struct Verified {
     index: usize,
     plausibility: f64,
     confidence: f64,
-    /// confidence · (area fraction)^¼.
+    /// confidence · surround factor · (area fraction)^¼.
     score: f64,
     corners: [Vector2<f64>; 4],
     inliers: [f64; 4],
@@ -380,6 +389,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
                 partial: support * contrast_term(contrast.weakest),
                 rank: support
                     * rank_contrast(contrast.weakest)
+                    * surround_term(contrast.surround)
                     * area_weight(candidate.area_fraction),
                 candidate,
                 contrast,
@@ -390,8 +400,8 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     let bound = |s: &Scored| s.rank;
     scored.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
 
-    // Plausibility ≤ 1, so candidates are visited by their bound and the search stops once the
-    // best VERIFIED scores found are above every later bound.
+    // Candidates are visited by their bound and the search stops once the best VERIFIED
+    // ranking scores found are above every later bound.
     let to_full = |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
     let mut plausible: Vec<(usize, f64, f64)> = Vec::new(); // (index, score, plausibility)
     for (i, s) in scored.iter().enumerate() {
@@ -421,7 +431,10 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     for &(index, _, plaus) in plausible.iter().filter(|e| e.1 >= VERIFY_RATIO * top_score) {
         let chosen = &scored[index];
         // Refinement can only lower the confidence: skip what cannot beat the best.
-        let ceiling = chosen.partial * plaus * area_weight(chosen.candidate.area_fraction);
+        let ceiling = chosen.partial
+            * plaus
+            * surround_term(chosen.contrast.surround)
+            * area_weight(chosen.candidate.area_fraction);
         if best.as_ref().is_some_and(|b| b.score >= ceiling) {
             continue;
         }
@@ -436,8 +449,10 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         };
         let refined_term = inliers.iter().product::<f64>().powf(0.25);
         let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
-        let score = confidence * area_weight(chosen.candidate.area_fraction);
-                if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
+        let score = confidence
+            * surround_term(chosen.contrast.surround)
+            * area_weight(chosen.candidate.area_fraction);
+        if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
             best = Some(Verified {
                 index,
                 plausibility: plaus,
@@ -483,6 +498,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             contrast: chosen.contrast.weakest,
             plausibility: plaus,
             area_fraction: cand.area_fraction,
+            surround: chosen.contrast.surround,
             refined_inliers: side(inliers),
         },
     })
@@ -519,6 +535,13 @@ fn contrast_term(c: f64) -> f64 {
 /// c / (c + 20) for c > 0, else 0: the contrast factor of [`Scored::rank`].
 fn rank_contrast(c: f64) -> f64 {
     if c > 0.0 { c / (c + RANK_CONTRAST_HALF) } else { 0.0 }
+}
+
+/// 1 / (1 + (u / 60)²) for the surround inconsistency u (grey levels): the selection's
+/// preference for outlines that lie on one background all round.
+fn surround_term(u: f64) -> f64 {
+    let r = u.max(0.0) / SURROUND_SCALE;
+    1.0 / (1.0 + r * r)
 }
 
 /// Whether two outlines (working pixels) have every corner within [`SAME_OUTLINE_PX`] of one of

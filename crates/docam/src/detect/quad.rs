@@ -279,6 +279,10 @@ fn candidate(
 pub(crate) struct Contrast {
     /// Per side, mean inside − mean outside (grey levels per channel; unused channels 0).
     pub difference: [[f32; 3]; 4],
+    /// The largest distance of a side's mean outside colour from the channel-wise median of the
+    /// four (grey levels): small when the outline lies on one background all round, large when
+    /// one side borders something else (the rest of a page around a coloured band, say).
+    pub surround: f64,
     /// The smallest, over the sides and over the quarters of each side, of the mean distance
     /// between the colours just inside and just outside (Euclidean over the channels, grey
     /// levels). A page with a coloured band or a printed border keeps its contrast wherever it
@@ -297,6 +301,7 @@ const CONTRAST_OFFSET: f64 = 3.0;
 pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut difference = [[0f32; 3]; 4];
+    let mut outside: [Option<[f32; 3]>; 4] = [None; 4];
     let mut weakest = f64::INFINITY;
     for (k, diff) in difference.iter_mut().enumerate() {
         let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
@@ -304,7 +309,7 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
         if normal.dot(&(centroid - a)) < 0.0 {
             normal = -normal;
         }
-        let (mut sum, mut count) = ([0f32; 3], 0u32);
+        let (mut sum, mut sum_out, mut count) = ([0f32; 3], [0f32; 3], 0u32);
         let (mut part_distance, mut part_count) = ([0f32; CONTRAST_PARTS], [0u32; CONTRAST_PARTS]);
         for j in 0..CONTRAST_SAMPLES {
             let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
@@ -315,6 +320,7 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
                 for ch in 0..3 {
                     let d = vi[ch] - vo[ch];
                     sum[ch] += d;
+                    sum_out[ch] += vo[ch];
                     d2 += d * d;
                 }
                 let part = j * CONTRAST_PARTS / CONTRAST_SAMPLES;
@@ -327,6 +333,7 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
             for (dc, s) in diff.iter_mut().zip(sum) {
                 *dc = s / count as f32;
             }
+            outside[k] = Some(sum_out.map(|s| s / count as f32));
         }
         // Parts entirely outside the frame do not count; a side with none in it has contrast 0.
         let side = part_distance
@@ -340,7 +347,30 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     Contrast {
         difference,
         weakest,
+        surround: surround(&outside),
     }
+}
+
+/// The largest distance of a colour from the channel-wise median of the colours (the mean of
+/// the middle two of four); 0 for fewer than two colours.
+fn surround(colours: &[Option<[f32; 3]>; 4]) -> f64 {
+    let known: Vec<[f32; 3]> = colours.iter().flatten().copied().collect();
+    if known.len() < 2 {
+        return 0.0;
+    }
+    let median: [f32; 3] = std::array::from_fn(|ch| {
+        let mut v: Vec<f32> = known.iter().map(|c| c[ch]).collect();
+        v.sort_by(f32::total_cmp);
+        let n = v.len();
+        if n.is_multiple_of(2) { 0.5 * (v[n / 2 - 1] + v[n / 2]) } else { v[n / 2] }
+    });
+    known
+        .iter()
+        .map(|c| {
+            let d2: f32 = c.iter().zip(&median).map(|(a, b)| (a - b) * (a - b)).sum();
+            f64::from(d2.sqrt())
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Bilinear sample of every plane at p; `None` outside [0, w − 1] × [0, h − 1].
@@ -369,6 +399,16 @@ fn bilinear(planes: &Planes, p: Vector2<f64>) -> Option<[f32; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn surround_is_the_odd_side_out() {
+        let desk = Some([60.0, 50.0, 40.0]);
+        assert_eq!(surround(&[desk, desk, desk, desk]), 0.0);
+        // One side borders a band of another colour: the median stays the desk's.
+        let band = Some([60.0, 50.0 + 30.0, 40.0 + 40.0]);
+        assert!((surround(&[desk, band, desk, desk]) - 50.0).abs() < 1e-4);
+        assert_eq!(surround(&[desk, None, None, None]), 0.0);
+    }
 
     #[test]
     fn support_counts_only_samples_inside_the_frame() {
