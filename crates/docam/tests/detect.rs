@@ -37,7 +37,13 @@ struct Scene {
 
 /// The page's homography for a camera of focal `f` pixels at the image centre looking at a page
 /// with Euler angles (φ, θ, γ) at distance `z` (page units), shifted by (dx, dy).
-fn camera_page(width: u32, height: u32, f: f64, angles: (f64, f64, f64), shift: (f64, f64, f64)) -> Matrix3<f64> {
+fn camera_page(
+    width: u32,
+    height: u32,
+    f: f64,
+    angles: (f64, f64, f64),
+    shift: (f64, f64, f64),
+) -> Matrix3<f64> {
     let k = Matrix3::new(
         f,
         0.0,
@@ -120,7 +126,9 @@ impl ValueNoise {
     fn new(rng: &mut ChaCha8Rng, width: u32, height: u32, cell: f64) -> Self {
         let cols = (f64::from(width) / cell) as usize + 3;
         let rows = (f64::from(height) / cell) as usize + 3;
-        let values = (0..cols * rows).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let values = (0..cols * rows)
+            .map(|_| rng.random_range(-1.0..1.0))
+            .collect();
         Self { cell, cols, values }
     }
 
@@ -139,12 +147,22 @@ impl ValueNoise {
 /// sRGB decoding and encoding (IEC 61966-2-1), values 0–255.
 fn to_linear(v: f64) -> f64 {
     let c = v / 255.0;
-    255.0 * if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) }
+    255.0
+        * if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
 }
 
 fn to_srgb(v: f64) -> f64 {
     let c = (v / 255.0).clamp(0.0, 1.0);
-    255.0 * if c <= 0.003_130_8 { 12.92 * c } else { 1.055 * c.powf(1.0 / 2.4) - 0.055 }
+    255.0
+        * if c <= 0.003_130_8 {
+            12.92 * c
+        } else {
+            1.055 * c.powf(1.0 / 2.4) - 0.055
+        }
 }
 
 fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
@@ -159,7 +177,9 @@ fn blur(img: &mut [f64], width: usize, height: usize, channels: usize, sigma: f6
         return;
     }
     let r = (3.0 * sigma).ceil() as isize;
-    let k: Vec<f64> = (-r..=r).map(|i| (-0.5 * (i * i) as f64 / (sigma * sigma)).exp()).collect();
+    let k: Vec<f64> = (-r..=r)
+        .map(|i| (-0.5 * (i * i) as f64 / (sigma * sigma)).exp())
+        .collect();
     let sum: f64 = k.iter().sum();
     let k: Vec<f64> = k.iter().map(|v| v / sum).collect();
     let mut tmp = vec![0.0; img.len()];
@@ -261,21 +281,32 @@ fn render(s: &Scene) -> Image {
                 page = page.map(|c| c * shade * ink);
             }
             for c in 0..3 {
-                img[(y * w + x) * 3 + c] = cover * to_linear(page[c]) + (1.0 - cover) * to_linear(desk[c]);
+                img[(y * w + x) * 3 + c] =
+                    cover * to_linear(page[c]) + (1.0 - cover) * to_linear(desk[c]);
             }
         }
     }
     blur(&mut img, w, h, 3, s.blur);
     let rgb: Vec<u8> = img
         .iter()
-        .map(|&v| (to_srgb(v) + s.noise * gaussian(&mut rng)).round().clamp(0.0, 255.0) as u8)
+        .map(|&v| {
+            (to_srgb(v) + s.noise * gaussian(&mut rng))
+                .round()
+                .clamp(0.0, 255.0) as u8
+        })
         .collect();
     let data = match s.format {
         PixelFormat::Rgb => rgb,
-        PixelFormat::Rgba => rgb.chunks_exact(3).flat_map(|p| [p[0], p[1], p[2], 255]).collect(),
+        PixelFormat::Rgba => rgb
+            .chunks_exact(3)
+            .flat_map(|p| [p[0], p[1], p[2], 255])
+            .collect(),
         PixelFormat::Gray => rgb
             .chunks_exact(3)
-            .map(|p| (0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2])).round() as u8)
+            .map(|p| {
+                (0.299 * f64::from(p[0]) + 0.587 * f64::from(p[1]) + 0.114 * f64::from(p[2]))
+                    .round() as u8
+            })
             .collect(),
     };
     Image::from_vec(s.width, s.height, s.format, data).expect("consistent size")
@@ -293,19 +324,31 @@ fn random_scene(seed: u64, max_tilt: f64) -> Scene {
             rng.random_range(-3.2..3.2),
         );
         let z = rng.random_range(2.6..4.5) * f / 1000.0;
-        let shift = (rng.random_range(-0.15..0.15), rng.random_range(-0.1..0.1), z);
+        let shift = (
+            rng.random_range(-0.15..0.15),
+            rng.random_range(-0.1..0.1),
+            z,
+        );
         let g = camera_page(800, 600, f, angles, shift);
         let scene = Scene {
-            desk: [rng.random_range(60.0..120.0), rng.random_range(50.0..100.0), rng.random_range(40.0..90.0)],
+            desk: [
+                rng.random_range(60.0..120.0),
+                rng.random_range(50.0..100.0),
+                rng.random_range(40.0..90.0),
+            ],
             blur: rng.random_range(0.6..1.4),
             seed,
             ..base_scene(g)
         };
         let c = scene.page_corners();
-        let margin_ok = c.iter().all(|p| {
-            p.x > 10.0 && p.y > 10.0 && p.x < 789.0 && p.y < 589.0
-        });
-        let area = (0..4).map(|i| c[i].perp(&c[(i + 1) % 4])).sum::<f64>().abs() / 2.0;
+        let margin_ok = c
+            .iter()
+            .all(|p| p.x > 10.0 && p.y > 10.0 && p.x < 789.0 && p.y < 589.0);
+        let area = (0..4)
+            .map(|i| c[i].perp(&c[(i + 1) % 4]))
+            .sum::<f64>()
+            .abs()
+            / 2.0;
         let frac = area / 480_000.0;
         if margin_ok && (0.2..0.85).contains(&frac) {
             return scene;
@@ -317,7 +360,10 @@ fn random_scene(seed: u64, max_tilt: f64) -> Scene {
 fn assert_in_view(scene: &Scene) {
     let (w, h) = (f64::from(scene.width), f64::from(scene.height));
     for p in scene.page_corners() {
-        assert!(p.x > 10.0 && p.y > 10.0 && p.x < w - 11.0 && p.y < h - 11.0, "corner {p:?} not in view");
+        assert!(
+            p.x > 10.0 && p.y > 10.0 && p.x < w - 11.0 && p.y < h - 11.0,
+            "corner {p:?} not in view"
+        );
     }
 }
 
@@ -343,14 +389,21 @@ fn corners_of_tilted_pages_on_textured_desks_are_within_a_pixel() {
             "seed {seed}: corner errors {e:?} px, found {:?}, want {want:?}",
             found.corners
         );
-        assert!(found.confidence > 0.5, "seed {seed}: confidence {}", found.confidence);
+        assert!(
+            found.confidence > 0.5,
+            "seed {seed}: confidence {}",
+            found.confidence
+        );
         errors.extend(e);
         jaccard.push(convex_iou(&found.corners, &want));
     }
     let mean = errors.iter().sum::<f64>() / errors.len() as f64;
     let max = errors.iter().copied().fold(0.0, f64::max);
     let ji = jaccard.iter().sum::<f64>() / jaccard.len() as f64;
-    println!("corner error over {} corners: mean {mean:.3} px, max {max:.3} px; mean JI {ji:.5}", errors.len());
+    println!(
+        "corner error over {} corners: mean {mean:.3} px, max {max:.3} px; mean JI {ji:.5}",
+        errors.len()
+    );
     assert!(ji > 0.99);
 }
 
@@ -361,11 +414,19 @@ fn corner_order_is_tl_tr_br_bl_under_any_in_plane_rotation() {
     // 45° + k·90° (two sides equally near the top).
     let angles: Vec<f64> = (0..15)
         .map(|k| 10.0 + 25.0 * f64::from(k))
-        .filter(|a: &f64| ((a - 45.0).rem_euclid(90.0)).min(90.0 - (a - 45.0).rem_euclid(90.0)) > 5.0)
+        .filter(|a: &f64| {
+            ((a - 45.0).rem_euclid(90.0)).min(90.0 - (a - 45.0).rem_euclid(90.0)) > 5.0
+        })
         .collect();
     assert!(angles.len() >= 10);
     for (i, deg) in angles.iter().enumerate() {
-        let g = camera_page(width, height, 900.0, (0.0, 0.25, deg.to_radians()), (0.02, 0.0, 2.8));
+        let g = camera_page(
+            width,
+            height,
+            900.0,
+            (0.0, 0.25, deg.to_radians()),
+            (0.02, 0.0, 2.8),
+        );
         let scene = Scene {
             seed: 7 + i as u64,
             ..base_scene(g)
@@ -374,10 +435,19 @@ fn corner_order_is_tl_tr_br_bl_under_any_in_plane_rotation() {
         let want = scene.expected();
         let found = detect(&scene).unwrap_or_else(|e| panic!("{deg}°: {e}"));
         let e = corner_errors(&found, &want);
-        assert!(e.iter().all(|&e| e < 1.0), "{deg}°: errors {e:?}, found {:?}, want {want:?}", found.corners);
+        assert!(
+            e.iter().all(|&e| e < 1.0),
+            "{deg}°: errors {e:?}, found {:?}, want {want:?}",
+            found.corners
+        );
         // TL is the left end of the top side, and the order runs clockwise on the screen.
         let c = found.corners;
-        assert!(c[0].x < c[1].x, "{deg}°: TL {:?} right of TR {:?}", c[0], c[1]);
+        assert!(
+            c[0].x < c[1].x,
+            "{deg}°: TL {:?} right of TR {:?}",
+            c[0],
+            c[1]
+        );
         let area: f64 = (0..4).map(|k| c[k].perp(&c[(k + 1) % 4])).sum();
         assert!(area > 0.0);
     }
@@ -400,7 +470,9 @@ fn no_page_is_found_on_a_textured_desk_alone() {
     let flat = Image::filled(800, 600, PixelFormat::Rgb, &[128, 120, 110]).unwrap();
     assert_eq!(
         detect_page(&flat, &DetectOptions::default()),
-        Err(DetectError::NoPageFound { best_confidence: None })
+        Err(DetectError::NoPageFound {
+            best_confidence: None
+        })
     );
 }
 
@@ -414,16 +486,28 @@ fn a_page_below_the_minimum_area_is_not_reported() {
     };
     assert_in_view(&scene);
     let c = scene.page_corners();
-    let frac = (0..4).map(|i| c[i].perp(&c[(i + 1) % 4])).sum::<f64>().abs() / 2.0 / 480_000.0;
+    let frac = (0..4)
+        .map(|i| c[i].perp(&c[(i + 1) % 4]))
+        .sum::<f64>()
+        .abs()
+        / 2.0
+        / 480_000.0;
     assert!(frac < 0.1, "area fraction {frac}");
-    assert!(matches!(detect(&scene), Err(DetectError::NoPageFound { .. })));
+    assert!(matches!(
+        detect(&scene),
+        Err(DetectError::NoPageFound { .. })
+    ));
     // The same page is found when the limit allows it.
     let small = DetectOptions {
         min_area_fraction: 0.02,
         ..DetectOptions::default()
     };
     let found = detect_page(&render(&scene), &small).expect("found with a lower limit");
-    assert!(corner_errors(&found, &scene.expected()).iter().all(|&e| e < 1.0));
+    assert!(
+        corner_errors(&found, &scene.expected())
+            .iter()
+            .all(|&e| e < 1.0)
+    );
 }
 
 #[test]
@@ -454,7 +538,12 @@ fn grey_rgb_and_rgba_photos_give_the_same_corners() {
     for format in [PixelFormat::Rgb, PixelFormat::Rgba, PixelFormat::Gray] {
         scene.format = format;
         let found = detect(&scene).unwrap_or_else(|e| panic!("{format:?}: {e}"));
-        assert!(corner_errors(&found, &scene.expected()).iter().all(|&e| e < 1.0), "{format:?}");
+        assert!(
+            corner_errors(&found, &scene.expected())
+                .iter()
+                .all(|&e| e < 1.0),
+            "{format:?}"
+        );
         results.push(found.corners);
     }
     assert_eq!(results[0], results[1], "alpha must not change anything");
@@ -476,7 +565,11 @@ fn a_page_of_the_desks_luma_is_found_by_its_colour() {
     };
     assert_in_view(&scene);
     let found = detect(&scene).expect("page found by chroma");
-    assert!(corner_errors(&found, &scene.expected()).iter().all(|&e| e < 1.0));
+    assert!(
+        corner_errors(&found, &scene.expected())
+            .iter()
+            .all(|&e| e < 1.0)
+    );
     scene_gray_has_no_page(&scene);
 }
 
@@ -484,7 +577,10 @@ fn a_page_of_the_desks_luma_is_found_by_its_colour() {
 fn scene_gray_has_no_page(scene: &Scene) {
     let mut grey = scene.clone();
     grey.format = PixelFormat::Gray;
-    assert!(matches!(detect(&grey), Err(DetectError::NoPageFound { .. })));
+    assert!(matches!(
+        detect(&grey),
+        Err(DetectError::NoPageFound { .. })
+    ));
 }
 
 #[test]
@@ -507,7 +603,11 @@ fn confidence_grows_with_the_contrast_of_the_page() {
         };
         assert_in_view(&scene);
         let found = detect(&scene).unwrap_or_else(|e| panic!("page grey {page}: {e}"));
-        assert!(found.confidence >= last, "page grey {page}: {} < {last}", found.confidence);
+        assert!(
+            found.confidence >= last,
+            "page grey {page}: {} < {last}",
+            found.confidence
+        );
         last = found.confidence;
     }
     assert!(last > 0.8);
@@ -517,11 +617,42 @@ fn confidence_grows_with_the_contrast_of_the_page() {
 fn options_out_of_range_are_refused_by_name() {
     let img = Image::filled(100, 100, PixelFormat::Gray, &[0]).unwrap();
     let cases: [(DetectOptions, &str); 5] = [
-        (DetectOptions { working_size: 10, ..Default::default() }, "working_size"),
-        (DetectOptions { blur_sigma: f32::NAN, ..Default::default() }, "blur_sigma"),
-        (DetectOptions { high_threshold: 1.0, ..Default::default() }, "high_threshold"),
-        (DetectOptions { min_area_fraction: 0.9, max_area_fraction: 0.5, ..Default::default() }, "max_area_fraction"),
-        (DetectOptions { min_confidence: 1.5, ..Default::default() }, "min_confidence"),
+        (
+            DetectOptions {
+                working_size: 10,
+                ..Default::default()
+            },
+            "working_size",
+        ),
+        (
+            DetectOptions {
+                blur_sigma: f32::NAN,
+                ..Default::default()
+            },
+            "blur_sigma",
+        ),
+        (
+            DetectOptions {
+                high_threshold: 1.0,
+                ..Default::default()
+            },
+            "high_threshold",
+        ),
+        (
+            DetectOptions {
+                min_area_fraction: 0.9,
+                max_area_fraction: 0.5,
+                ..Default::default()
+            },
+            "max_area_fraction",
+        ),
+        (
+            DetectOptions {
+                min_confidence: 1.5,
+                ..Default::default()
+            },
+            "min_confidence",
+        ),
     ];
     for (options, name) in cases {
         match detect_page(&img, &options) {
@@ -536,7 +667,10 @@ fn an_image_too_small_to_hold_a_page_is_an_error() {
     let img = Image::filled(640, 20, PixelFormat::Gray, &[0]).unwrap();
     assert_eq!(
         detect_page(&img, &DetectOptions::default()),
-        Err(DetectError::ImageTooSmall { width: 640, height: 20 })
+        Err(DetectError::ImageTooSmall {
+            width: 640,
+            height: 20
+        })
     );
 }
 
@@ -545,7 +679,10 @@ fn an_image_too_small_to_hold_a_page_is_an_error() {
 /// `docam::io` as the displayed image: per scene the Jaccard index in the image and in the
 /// page's frame (both quadrilaterals mapped back by the true homography, as in ICDAR 2015
 /// SmartDoc), and the largest corner error; a failed detection counts as JI 0.
-fn scene_figures(category: docam_scenes::Category, seeds: std::ops::Range<u64>) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+fn scene_figures(
+    category: docam_scenes::Category,
+    seeds: std::ops::Range<u64>,
+) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     use docam_scenes::{GenerateOptions, SceneSpec};
     let options = GenerateOptions {
         size: Some((1024, 768)),
@@ -560,8 +697,11 @@ fn scene_figures(category: docam_scenes::Category, seeds: std::ops::Range<u64>) 
         let ginv = g.try_inverse().expect("G is invertible");
         let to_page = |q: &[V2; 4]| q.map(|p| project(&ginv, p));
         let rendered = spec.render().expect("render");
-        let file = docam_scenes::encode_scene(&spec, &rendered, "scene", PngCompression::Fast).expect("encode");
-        let photo = decode_image(&file.bytes, &ReadOptions::default()).expect("decode").image;
+        let file = docam_scenes::encode_scene(&spec, &rendered, "scene", PngCompression::Fast)
+            .expect("encode");
+        let photo = decode_image(&file.bytes, &ReadOptions::default())
+            .expect("decode")
+            .image;
         match detect_page(&photo, &DetectOptions::default()) {
             Ok(found) => {
                 image_ji.push(convex_iou(&found.corners, &want));
@@ -571,7 +711,11 @@ fn scene_figures(category: docam_scenes::Category, seeds: std::ops::Range<u64>) 
                 let worst = found
                     .corners
                     .iter()
-                    .map(|c| want.iter().map(|w| (c - w).norm()).fold(f64::INFINITY, f64::min))
+                    .map(|c| {
+                        want.iter()
+                            .map(|w| (c - w).norm())
+                            .fold(f64::INFINITY, f64::min)
+                    })
                     .fold(0.0, f64::max);
                 errors.push(worst);
             }
@@ -602,12 +746,19 @@ fn clean_generated_scenes_have_a_mean_jaccard_index_of_at_least_0_98() {
         mean(&errors)
     );
     assert!(mean(&image_ji) >= 0.98, "mean JI {}", mean(&image_ji));
-    assert!(mean(&page_ji) >= 0.98, "mean page-frame JI {}", mean(&page_ji));
+    assert!(
+        mean(&page_ji) >= 0.98,
+        "mean page-frame JI {}",
+        mean(&page_ji)
+    );
 }
 
 #[test]
 fn generated_receipts_and_cards_are_found() {
-    for category in [docam_scenes::Category::Receipt, docam_scenes::Category::Card] {
+    for category in [
+        docam_scenes::Category::Receipt,
+        docam_scenes::Category::Card,
+    ] {
         let (image_ji, page_ji, errors) = scene_figures(category, 100..106);
         println!(
             "6 {} scenes: mean JI {:.5}, page-frame JI {:.5}, max corner error {:.3} px",
@@ -616,7 +767,12 @@ fn generated_receipts_and_cards_are_found() {
             mean(&page_ji),
             errors.iter().copied().fold(0.0, f64::max)
         );
-        assert!(mean(&image_ji) >= 0.98, "{}: mean JI {}", category.name(), mean(&image_ji));
+        assert!(
+            mean(&image_ji) >= 0.98,
+            "{}: mean JI {}",
+            category.name(),
+            mean(&image_ji)
+        );
     }
 }
 

@@ -67,7 +67,16 @@ pub(crate) fn edge_points(g: &Gradient, low: f32, high: f32) -> Vec<EdgePoint> {
                 mag: m,
             });
             // Candidates are interior pixels, so every neighbour index is in range.
-            for j in [i - w - 1, i - w, i - w + 1, i - 1, i + 1, i + w - 1, i + w, i + w + 1] {
+            for j in [
+                i - w - 1,
+                i - w,
+                i - w + 1,
+                i - 1,
+                i + 1,
+                i + w - 1,
+                i + w,
+                i + w + 1,
+            ] {
                 if class[j] == 1 || class[j] == 2 {
                     class[j] = 3;
                     stack.push(j);
@@ -86,13 +95,18 @@ mod tests {
     #[test]
     fn a_blurred_step_gives_one_thin_line_of_edge_points() {
         let (w, h) = (40, 30);
-        let step: Vec<f32> = (0..w * h).map(|i| if i % w < 20 { 50.0 } else { 150.0 }).collect();
+        let step: Vec<f32> = (0..w * h)
+            .map(|i| if i % w < 20 { 50.0 } else { 150.0 })
+            .collect();
         let mut smooth = step.clone();
         blur(&mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
         let g = gradient(&[&smooth], w, h);
         let pts = edge_points(&g, 2.0, 5.0);
         assert_eq!(pts.len(), h - 2);
-        assert!(pts.iter().all(|p| (p.x == 19.0 || p.x == 20.0) && (p.nx - 1.0).abs() < 1e-6));
+        assert!(
+            pts.iter()
+                .all(|p| (p.x == 19.0 || p.x == 20.0) && (p.nx - 1.0).abs() < 1e-6)
+        );
         assert!(edge_points(&g, 1000.0, 1000.0).is_empty());
     }
 }

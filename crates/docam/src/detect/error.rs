@@ -24,7 +24,9 @@ pub enum DetectError {
     /// The image is so large that the downscale factor it needs exceeds
     /// [`MAX_DOWNSCALE_FACTOR`](super::MAX_DOWNSCALE_FACTOR) (raise
     /// [`DetectOptions::working_size`](super::DetectOptions::working_size)).
-    #[error("an image of {width}×{height} pixels needs a downscale factor above the supported maximum")]
+    #[error(
+        "an image of {width}×{height} pixels needs a downscale factor above the supported maximum"
+    )]
     ImageTooLarge {
         /// The width (pixels).
         width: u32,

@@ -123,7 +123,8 @@ pub(crate) fn signed_area(poly: &[Vector2<f64>]) -> f64 {
 /// Whether four points, in this order, make a strictly convex quadrilateral (either
 /// orientation). Four turns of one sign cannot wind twice, so the quadrilateral is also simple.
 pub(crate) fn is_convex(q: &[Vector2<f64>; 4]) -> bool {
-    let turns = [0, 1, 2, 3].map(|i| (q[(i + 1) % 4] - q[i]).perp(&(q[(i + 2) % 4] - q[(i + 1) % 4])));
+    let turns =
+        [0, 1, 2, 3].map(|i| (q[(i + 1) % 4] - q[i]).perp(&(q[(i + 2) % 4] - q[(i + 1) % 4])));
     turns.iter().all(|t| *t > 0.0) || turns.iter().all(|t| *t < 0.0)
 }
 
@@ -236,9 +237,15 @@ mod tests {
     #[test]
     fn total_least_squares_recovers_a_line_from_exact_points() {
         let truth = Line::from_angle(2.2, 13.0);
-        let pts: Vec<_> = (0..10).map(|i| truth.point_at(f64::from(i) * 3.0 - 7.0)).collect();
+        let pts: Vec<_> = (0..10)
+            .map(|i| truth.point_at(f64::from(i) * 3.0 - 7.0))
+            .collect();
         let fit = Line::fit(&pts, &[1.0; 10]).unwrap();
-        let fit = if fit.n.dot(&truth.n) < 0.0 { fit.flipped() } else { fit };
+        let fit = if fit.n.dot(&truth.n) < 0.0 {
+            fit.flipped()
+        } else {
+            fit
+        };
         assert!((fit.n - truth.n).norm() < 1e-12 && (fit.c - truth.c).abs() < 1e-9);
         assert!(Line::fit(&pts[..1], &[1.0]).is_none());
         assert!(Line::fit(&[pts[0], pts[0]], &[1.0, 1.0]).is_none());
@@ -264,9 +271,24 @@ mod tests {
 
     #[test]
     fn convexity_rejects_a_bowtie_and_a_dart() {
-        assert!(is_convex(&[v(0.0, 0.0), v(1.0, 0.0), v(1.0, 1.0), v(0.0, 1.0)]));
-        assert!(!is_convex(&[v(0.0, 0.0), v(1.0, 1.0), v(1.0, 0.0), v(0.0, 1.0)]));
-        assert!(!is_convex(&[v(0.0, 0.0), v(2.0, 0.0), v(0.5, 0.5), v(0.0, 2.0)]));
+        assert!(is_convex(&[
+            v(0.0, 0.0),
+            v(1.0, 0.0),
+            v(1.0, 1.0),
+            v(0.0, 1.0)
+        ]));
+        assert!(!is_convex(&[
+            v(0.0, 0.0),
+            v(1.0, 1.0),
+            v(1.0, 0.0),
+            v(0.0, 1.0)
+        ]));
+        assert!(!is_convex(&[
+            v(0.0, 0.0),
+            v(2.0, 0.0),
+            v(0.5, 0.5),
+            v(0.0, 2.0)
+        ]));
     }
 
     #[test]

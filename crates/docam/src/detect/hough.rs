@@ -232,7 +232,11 @@ fn refit(index: &PointIndex<'_>, line: &Line, near: &mut Vec<usize>) -> Option<F
             Vector2::new(f64::from(p.x), f64::from(p.y))
         }));
         let fit = Line::fit(&pts, &vec![1.0; pts.len()])?;
-        line = if fit.n.dot(&line.n) < 0.0 { fit.flipped() } else { fit };
+        line = if fit.n.dot(&line.n) < 0.0 {
+            fit.flipped()
+        } else {
+            fit
+        };
         found = Some(FoundLine {
             line,
             support: near.len(),
@@ -286,13 +290,20 @@ mod tests {
         pts.extend(segment((20.0, 120.0), (20.0, 10.0), 111));
         let lines = find_lines(&pts, 200, 130, 40.0, 400.0, 10);
         assert_eq!(lines.len(), 4);
-        for (n, c) in [((0.0, 1.0), 10.0), ((1.0, 0.0), 180.0), ((0.0, 1.0), 120.0), ((1.0, 0.0), 20.0)] {
+        for (n, c) in [
+            ((0.0, 1.0), 10.0),
+            ((1.0, 0.0), 180.0),
+            ((0.0, 1.0), 120.0),
+            ((1.0, 0.0), 20.0),
+        ] {
             let want = Line {
                 n: Vector2::new(n.0, n.1),
                 c,
             };
             assert!(
-                lines.iter().any(|l| same_line(&l.line, &want, &Vector2::new(100.0, 65.0), 120.0)),
+                lines
+                    .iter()
+                    .any(|l| same_line(&l.line, &want, &Vector2::new(100.0, 65.0), 120.0)),
                 "missing line {want:?} in {lines:?}"
             );
         }

@@ -78,7 +78,10 @@ where
         let out = by * w;
         if nplanes == 1 {
             // Grey, or grey + alpha: the first byte of each pixel.
-            for (o, block) in planes[0][out..out + w].iter_mut().zip(acc.chunks_exact(factor * c)) {
+            for (o, block) in planes[0][out..out + w]
+                .iter_mut()
+                .zip(acc.chunks_exact(factor * c))
+            {
                 let s: u32 = block.iter().step_by(c).map(|&v| v.into()).sum();
                 *o = s as f32 * scale;
             }
@@ -137,7 +140,10 @@ pub(crate) fn blur(
     scratch.clear();
     scratch.resize(width * height, 0.0);
     let mut pad = vec![0f32; width + 2 * r];
-    for (row, out) in plane.chunks_exact(width).zip(scratch.chunks_exact_mut(width)) {
+    for (row, out) in plane
+        .chunks_exact(width)
+        .zip(scratch.chunks_exact_mut(width))
+    {
         let (first, last) = (row[0], row[width - 1]);
         pad[..r].fill(first);
         pad[r..r + width].copy_from_slice(row);
@@ -241,10 +247,18 @@ pub(crate) fn gradient(planes: &[&[f32]], width: usize, height: usize) -> Gradie
             let lambda = 0.5 * (sxx + syy) + disc;
             // Eigenvector (λ − J_yy, J_xy) when J_xx ≥ J_yy, else (J_xy, λ − J_xx): the
             // better conditioned of the two.
-            let (vx, vy) = if sxx >= syy { (lambda - syy, sxy) } else { (sxy, lambda - sxx) };
+            let (vx, vy) = if sxx >= syy {
+                (lambda - syy, sxy)
+            } else {
+                (sxy, lambda - sxx)
+            };
             let norm = (vx * vx + vy * vy).sqrt();
             let mg = lambda.max(0.0).sqrt();
-            let sign = if vx * fx[i] + vy * fy[i] < 0.0 { -1.0 } else { 1.0 };
+            let sign = if vx * fx[i] + vy * fy[i] < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
             let scale = if norm > 0.0 { sign * mg / norm } else { 0.0 };
             ox[i] = vx * scale;
             oy[i] = vy * scale;
@@ -274,7 +288,10 @@ mod tests {
             stride: 28,
             channels: 4,
         };
-        let (a, b) = (downscale_with::<u16>(&view, 2), downscale_with::<u32>(&view, 2));
+        let (a, b) = (
+            downscale_with::<u16>(&view, 2),
+            downscale_with::<u32>(&view, 2),
+        );
         assert_eq!(a.planes, b.planes);
         assert_eq!((a.width, a.height), (3, 2));
     }
@@ -318,7 +335,9 @@ mod tests {
     #[test]
     fn gradient_of_a_ramp_is_its_slope_in_every_channel_combination() {
         let (w, h) = (8, 6);
-        let ramp: Vec<f32> = (0..w * h).map(|i| 2.0 * (i % w) as f32 + 0.5 * (i / w) as f32).collect();
+        let ramp: Vec<f32> = (0..w * h)
+            .map(|i| 2.0 * (i % w) as f32 + 0.5 * (i / w) as f32)
+            .collect();
         let flat = vec![3f32; w * h];
         let one = gradient(&[&ramp], w, h);
         let three = gradient(&[&ramp, &flat, &flat], w, h);

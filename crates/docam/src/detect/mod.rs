@@ -402,7 +402,8 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
 
     // Candidates are visited by their bound and the search stops once the best VERIFIED
     // ranking scores found are above every later bound.
-    let to_full = |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
+    let to_full =
+        |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
     let mut plausible: Vec<(usize, f64, f64)> = Vec::new(); // (index, score, plausibility)
     for (i, s) in scored.iter().enumerate() {
         let b = bound(s);
@@ -440,8 +441,8 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         }
         let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
         let (corners, inliers) = if o.refine {
-            let polarities = [0, 1, 2, 3]
-                .map(|k| polarity(&chosen.contrast.difference[k], planes.planes.len()));
+            let polarities =
+                [0, 1, 2, 3].map(|k| polarity(&chosen.contrast.difference[k], planes.planes.len()));
             let r = refine(view, &coarse_full, &polarities, factor, o.srgb);
             (r.corners, r.inliers)
         } else {
@@ -534,7 +535,11 @@ fn contrast_term(c: f64) -> f64 {
 
 /// c / (c + 20) for c > 0, else 0: the contrast factor of [`Scored::rank`].
 fn rank_contrast(c: f64) -> f64 {
-    if c > 0.0 { c / (c + RANK_CONTRAST_HALF) } else { 0.0 }
+    if c > 0.0 {
+        c / (c + RANK_CONTRAST_HALF)
+    } else {
+        0.0
+    }
 }
 
 /// 1 / (1 + (u / 60)²) for the surround inconsistency u (grey levels): the selection's
@@ -547,8 +552,10 @@ fn surround_term(u: f64) -> f64 {
 /// Whether two outlines (working pixels) have every corner within [`SAME_OUTLINE_PX`] of one of
 /// the other's.
 fn same_outline(a: &[Vector2<f64>; 4], b: &[Vector2<f64>; 4]) -> bool {
-    a.iter()
-        .all(|p| b.iter().any(|q| (p - q).norm_squared() <= SAME_OUTLINE_PX * SAME_OUTLINE_PX))
+    a.iter().all(|p| {
+        b.iter()
+            .any(|q| (p - q).norm_squared() <= SAME_OUTLINE_PX * SAME_OUTLINE_PX)
+    })
 }
 
 /// The ranking's preference for larger outlines: (area fraction)^¼.

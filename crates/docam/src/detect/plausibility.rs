@@ -92,7 +92,12 @@ mod tests {
     #[test]
     fn a_kite_that_no_camera_sees_as_a_rectangle_is_implausible() {
         // Both vanishing points on the same side of the centre: f² < 0 for any camera.
-        let kite = [v(1000.0, 400.0), v(3400.0, 1500.0), v(1000.0, 2600.0), v(600.0, 1500.0)];
+        let kite = [
+            v(1000.0, 400.0),
+            v(3400.0, 1500.0),
+            v(1000.0, 2600.0),
+            v(600.0, 1500.0),
+        ];
         let kite = super::super::geometry::clockwise(kite);
         assert_eq!(plausibility(&kite, 4000, 3000, None), 0.0);
     }

@@ -24,8 +24,13 @@ pub(crate) struct Coverage {
 /// whose cosine is `cos_tol` of the line's normal (either sign).
 pub(crate) fn coverage(line: &Line, g: &Gradient, threshold: f32, cos_tol: f32) -> Coverage {
     let (w, h) = (g.width as f64, g.height as f64);
-    let ts = [(0.0, 0.0), (w - 1.0, 0.0), (0.0, h - 1.0), (w - 1.0, h - 1.0)]
-        .map(|(x, y)| line.abscissa(&Vector2::new(x, y)));
+    let ts = [
+        (0.0, 0.0),
+        (w - 1.0, 0.0),
+        (0.0, h - 1.0),
+        (w - 1.0, h - 1.0),
+    ]
+    .map(|(x, y)| line.abscissa(&Vector2::new(x, y)));
     let lo = ts.iter().copied().fold(f64::INFINITY, f64::min).floor() - 1.0;
     let hi = ts.iter().copied().fold(f64::NEG_INFINITY, f64::max).ceil() + 1.0;
     let n = (hi - lo).max(0.0) as usize + 1;
@@ -65,7 +70,8 @@ pub(crate) fn coverage(line: &Line, g: &Gradient, threshold: f32, cos_tol: f32) 
 fn pixel(x: f64, y: f64, w: usize, h: usize) -> Option<usize> {
     let (fx, fy) = (x + 0.5, y + 0.5);
     // Non-negative, so truncation is the floor.
-    (fx >= 0.0 && fy >= 0.0 && fx < w as f64 && fy < h as f64).then(|| fy as usize * w + fx as usize)
+    (fx >= 0.0 && fy >= 0.0 && fx < w as f64 && fy < h as f64)
+        .then(|| fy as usize * w + fx as usize)
 }
 
 impl Coverage {
@@ -210,7 +216,11 @@ fn side_support(
     let (ta, tb) = (line.abscissa(a), line.abscissa(b));
     let len = (tb - ta).abs();
     let skip = (END_SKIP * len).max(END_SKIP_PX);
-    let (ta, tb) = if ta < tb { (ta + skip, tb - skip) } else { (ta - skip, tb + skip) };
+    let (ta, tb) = if ta < tb {
+        (ta + skip, tb - skip)
+    } else {
+        (ta - skip, tb + skip)
+    };
     let (s, frac, inside) = coverage.support(ta, tb);
     (frac >= MIN_SIDE_IN_FRAME && inside >= MIN_SIDE_SAMPLES && s >= MIN_SIDE_SUPPORT)
         .then_some((s, frac, len))
@@ -259,8 +269,12 @@ fn candidate(
     let mut support = [0.0; 4];
     let (mut inside_total, mut all_total) = (0.0, 0.0);
     for k in 0..4 {
-        let (s, frac, len) =
-            side_support(&l[k], &coverages[idx[k]], &corners[k], &corners[(k + 1) % 4])?;
+        let (s, frac, len) = side_support(
+            &l[k],
+            &coverages[idx[k]],
+            &corners[k],
+            &corners[(k + 1) % 4],
+        )?;
         support[k] = s;
         inside_total += frac * len;
         all_total += len;
@@ -362,7 +376,11 @@ fn surround(colours: &[Option<[f32; 3]>; 4]) -> f64 {
         let mut v: Vec<f32> = known.iter().map(|c| c[ch]).collect();
         v.sort_by(f32::total_cmp);
         let n = v.len();
-        if n.is_multiple_of(2) { 0.5 * (v[n / 2 - 1] + v[n / 2]) } else { v[n / 2] }
+        if n.is_multiple_of(2) {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        } else {
+            v[n / 2]
+        }
     });
     known
         .iter()

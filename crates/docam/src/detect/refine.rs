@@ -35,7 +35,11 @@ fn srgb_to_linear_table() -> [f32; 256] {
     let mut t = [0f32; 256];
     for (i, v) in t.iter_mut().enumerate() {
         let c = i as f64 / 255.0;
-        let lin = if c <= 0.04045 { c / 12.92 } else { ((c + 0.055) / 1.055).powf(2.4) };
+        let lin = if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        };
         *v = (255.0 * lin) as f32;
     }
     t
@@ -76,7 +80,11 @@ pub(crate) fn refine(
     factor: usize,
     srgb: bool,
 ) -> Refined {
-    let table = if srgb { srgb_to_linear_table() } else { identity_table() };
+    let table = if srgb {
+        srgb_to_linear_table()
+    } else {
+        identity_table()
+    };
     let coarse_band = (1.5 * factor as f64 + 3.0).ceil() as usize;
     let mut lines: [Option<Line>; 4] = [None; 4];
     for k in 0..4 {
@@ -226,10 +234,18 @@ fn fit_side(
         let offset = if dm > 0.0 && dp > 0.0 {
             let (lm, l0, lp) = (dm.ln(), d0.ln(), dp.ln());
             let den = lm - 2.0 * l0 + lp;
-            if den < 0.0 { 0.5 * (lm - lp) / den } else { 0.0 }
+            if den < 0.0 {
+                0.5 * (lm - lp) / den
+            } else {
+                0.0
+            }
         } else {
             let den = dm - 2.0 * d0 + dp;
-            if den < 0.0 { 0.5 * (dm - dp) / den } else { 0.0 }
+            if den < 0.0 {
+                0.5 * (dm - dp) / den
+            } else {
+                0.0
+            }
         };
         let offset = f64::from(offset.clamp(-0.5, 0.5));
         let s = (i as i32 - r) as f64 + offset;
@@ -275,7 +291,11 @@ fn robust_fit(points: &[Vector2<f64>], weights: &mut [f64]) -> Option<Line> {
         let c = 4.685 * (1.4826 * mad).max(0.1);
         for ((w, p), w0) in weights.iter_mut().zip(points).zip(&prior) {
             let u = line.distance(p) / c;
-            *w = if u.abs() < 1.0 { w0 * (1.0 - u * u).powi(2) } else { 0.0 };
+            *w = if u.abs() < 1.0 {
+                w0 * (1.0 - u * u).powi(2)
+            } else {
+                0.0
+            };
         }
         line = Line::fit(points, weights)?;
     }
