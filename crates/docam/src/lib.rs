@@ -7,5 +7,7 @@
 
 pub mod camera;
 pub mod estimate;
+pub mod image;
 pub mod paper;
 pub mod rectify;
+pub mod warp;
