@@ -10,4 +10,5 @@ pub mod estimate;
 pub mod image;
 pub mod paper;
 pub mod rectify;
+pub mod scan;
 pub mod warp;

@@ -1,0 +1,256 @@
+//! The scanner: from a photo of a page and its four corners to the flat page at its true aspect
+//! ratio (the data flow of DESIGN.md: choose K → plane pose by Sec. 6 → output size → warp).
+//!
+//! [`scan_page`] is one page; the `docam scan` command adds decoding, detection, batches, files
+//! and reports around it. Coordinates are pixels of the displayed image (x right, y down, (0, 0) at
+//! the centre of the top-left pixel); corners are TL, TR, BR, BL of the page as it appears in the
+//! output — [`order_corners`] puts four points in that order, the top being the side nearest the
+//! top of the photo.
+
+mod geometry;
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+use crate::camera::{EulerZyz, Intrinsics, NormalizedFrame};
+use crate::image::Image;
+use crate::rectify::{
+    self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
+};
+use crate::warp::{self, Interpolation, WarpError, WarpOptions};
+
+pub use geometry::{order_corners, output_size};
+
+/// Millimetres per inch.
+const MM_PER_INCH: f64 = 25.4;
+
+/// An error of [`scan_page`].
+#[derive(Debug, thiserror::Error)]
+pub enum ScanError {
+    /// The corners or K do not describe a page that a camera can see.
+    #[error("{0}")]
+    Rectify(#[from] RectifyError),
+    /// The warp failed (e.g. an output too large to address).
+    #[error("warp: {0}")]
+    Warp(#[from] WarpError),
+    /// An option has a value that cannot work.
+    #[error("{name} must be {expected}, got {value}")]
+    InvalidOption {
+        /// The option.
+        name: &'static str,
+        /// What it must be.
+        expected: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}
+
+/// Where the intrinsic matrix K comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum FocalPolicy {
+    /// A calibrated camera (`--camera FILE`), in the pixels of the displayed image.
+    Camera(Intrinsics),
+    /// A focal length in pixels (`--focal PX`), principal point at the image centre, square pixels.
+    Given(f64),
+    /// A focal length in pixels fitted jointly to a batch of pages from one camera
+    /// (`--same-camera`, [`rectify::focal_from_pages`]).
+    SameCamera(f64),
+    /// Try in turn: the page's own vanishing points ([`rectify::focal_from_page`]), the EXIF
+    /// focal length, the prior ([`rectify::focal_prior`]).
+    Auto,
+}
+
+/// Which paper size the page is snapped to.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PaperPolicy {
+    /// The nearest standard size within the tolerance ([`rectify::snap`]), else none.
+    Auto,
+    /// This size, whatever the measured aspect (in the measured orientation).
+    Fixed(Paper),
+    /// Keep the measured aspect; no physical size.
+    None,
+}
+
+/// The settings of [`scan_page`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanOptions {
+    /// Where K comes from. Default: [`FocalPolicy::Auto`].
+    pub focal: FocalPolicy,
+    /// Snapping to a paper size. Default: [`PaperPolicy::Auto`].
+    pub paper: PaperPolicy,
+    /// The relative tolerance of [`PaperPolicy::Auto`]. Default: [`rectify::DEFAULT_SNAP_TOLERANCE`].
+    pub snap_tolerance: f64,
+    /// Output resolution (dots per inch) when the page's physical size is known. Default: 300.
+    pub dpi: f64,
+    /// The warp's interpolation. Default: bilinear.
+    pub interpolation: Interpolation,
+    /// Worker threads of the warp (0 = all cores). Default: 0.
+    pub threads: usize,
+}
+
+impl Default for ScanOptions {
+    fn default() -> Self {
+        Self {
+            focal: FocalPolicy::Auto,
+            paper: PaperPolicy::Auto,
+            snap_tolerance: rectify::DEFAULT_SNAP_TOLERANCE,
+            dpi: 300.0,
+            interpolation: Interpolation::Bilinear,
+            threads: 0,
+        }
+    }
+}
+
+/// The focal length used, and where it came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FocalReport {
+    /// The focal length (pixels; for a camera file, f_x).
+    pub px: f64,
+    /// Its source.
+    pub source: FocalSource,
+}
+
+/// The plane of the page in the camera frame (Sec. 6; lengths in units of half the page's
+/// diagonal).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneReport {
+    /// q_3, the unit normal (Eq. 99).
+    pub normal: Vector3<f64>,
+    /// s, the page's centre (Eq. 100–104).
+    pub s: Vector3<f64>,
+    /// φ, θ, γ (Eq. 105, 116), radians.
+    pub angles: EulerZyz,
+}
+
+/// What [`scan_page`] found and made.
+#[derive(Debug, Clone)]
+pub struct PageScan {
+    /// The flat page.
+    pub page: Image,
+    /// The corners used, TL, TR, BR, BL (pixels of the displayed photo).
+    pub corners: [Vector2<f64>; 4],
+    /// K's focal length and its source.
+    pub focal: FocalReport,
+    /// The page's aspect ratio (height / width) as measured.
+    pub measured_aspect: f64,
+    /// The paper size snapped to, if any (its aspect is the output's).
+    pub paper: Option<PaperFit>,
+    /// The pose of the page.
+    pub plane: PlaneReport,
+    /// The output resolution (dpi) when the physical size is known.
+    pub dpi: Option<f64>,
+}
+
+/// Rectifies one page: K by `options.focal` (`exif_focal_px` is the photo's EXIF focal length in
+/// pixels, if any), the page's pose by Sec. 6 refined on the corners ([`rectify::refine_pose`]),
+/// the aspect snapped by `options.paper`, the output size by [`output_size`], and the warp.
+///
+/// `corners` are four points in any order ([`order_corners`] orders them).
+///
+/// ```
+/// use docam::image::{Image, PixelFormat};
+/// use docam::scan::{scan_page, FocalPolicy, PaperPolicy, ScanOptions};
+/// use nalgebra::Vector2;
+/// // A photo of a page seen head-on: a 300 × 200 px bright rectangle.
+/// let photo = Image::from_fn(400, 300, PixelFormat::Gray, |x, y, p| {
+///     p[0] = if (50..350).contains(&x) && (50..250).contains(&y) { 230 } else { 20 }
+/// })?;
+/// let v = Vector2::new;
+/// let corners = [v(49.5, 49.5), v(349.5, 49.5), v(349.5, 249.5), v(49.5, 249.5)];
+/// let opts = ScanOptions { focal: FocalPolicy::Given(500.0), paper: PaperPolicy::None, ..ScanOptions::default() };
+/// let scan = scan_page(&photo, corners, None, &opts)?;
+/// assert!((scan.measured_aspect - 2.0 / 3.0).abs() < 1e-9);
+/// assert_eq!((scan.page.width(), scan.page.height()), (300, 200));
+/// assert!(scan.page.data().iter().all(|&v| v == 230));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`ScanError::Rectify`] when the corners cannot be a rectangle's (collinear, not convex, seen
+/// edge-on); [`ScanError::InvalidOption`] for a non-positive dpi, focal length or tolerance;
+/// [`ScanError::Warp`] when the output cannot be made.
+pub fn scan_page(
+    photo: &Image,
+    corners: [Vector2<f64>; 4],
+    exif_focal_px: Option<f64>,
+    options: &ScanOptions,
+) -> Result<PageScan, ScanError> {
+    check_positive("dpi", options.dpi)?;
+    check_positive("the snap tolerance", options.snap_tolerance)?;
+    let corners = order_corners(corners)?;
+    let page_corners = PageCorners::from_report_order(corners)?;
+    let (k, focal) = intrinsics(photo, &page_corners, exif_focal_px, options.focal)?;
+    let sec6 = rectify::estimate_pose(&page_corners, &k.matrix())?;
+    let pose = rectify::refine_pose(&page_corners, &k.matrix(), &sec6.pose, &RefineOptions::default())?.pose;
+
+    let paper = match options.paper {
+        PaperPolicy::Auto => rectify::snap(pose.aspect, options.snap_tolerance),
+        PaperPolicy::Fixed(p) => p.fit(pose.aspect, f64::INFINITY),
+        PaperPolicy::None => None,
+    };
+    let aspect = paper.map_or(pose.aspect, |p| p.aspect);
+    let physical_mm = paper.map(|p| (p.width_mm, p.height_mm));
+    let (width, height) = output_size(&corners, aspect, physical_mm, options.dpi);
+
+    // Output pixel (u, v) → page frame ρ (ρ_x right, ρ_y down, corners (±a, ±b) on the unit
+    // circle) → photo μ = P_G[ρ]. Pixel edges −½ and width − ½ are the page's edges.
+    let a = 1.0 / aspect.hypot(1.0);
+    let b = aspect * a;
+    let (w, h) = (f64::from(width), f64::from(height));
+    let out_to_page = Matrix3::new(
+        2.0 * a / w, 0.0, -a + a / w,
+        0.0, 2.0 * b / h, -b + b / h,
+        0.0, 0.0, 1.0,
+    );
+    let out_to_photo = pose.homography.matrix() * out_to_page;
+    let warp_options = WarpOptions {
+        interpolation: options.interpolation,
+        threads: options.threads,
+        ..WarpOptions::default()
+    };
+    let page = warp::warp(photo, &out_to_photo, width, height, &warp_options)?;
+    Ok(PageScan {
+        page,
+        corners,
+        focal,
+        measured_aspect: pose.aspect,
+        paper,
+        plane: PlaneReport { normal: pose.normal, s: pose.translation, angles: pose.angles },
+        dpi: paper.map(|_| options.dpi),
+    })
+}
+
+/// K for the photo by `policy` (see [`FocalPolicy`]): pixel units of the displayed image.
+fn intrinsics(
+    photo: &Image,
+    corners: &PageCorners,
+    exif_focal_px: Option<f64>,
+    policy: FocalPolicy,
+) -> Result<(Intrinsics, FocalReport), ScanError> {
+    let (width, height) = (photo.width(), photo.height());
+    let (px, source) = match policy {
+        FocalPolicy::Camera(k) => return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile })),
+        FocalPolicy::Given(f) => (f, FocalSource::Given),
+        FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
+        FocalPolicy::Auto => match rectify::focal_from_page(corners, width, height, &FocalOptions::default()) {
+            Ok(estimate) => (estimate.focal, FocalSource::PageVanishingPoints),
+            Err(_) => match exif_focal_px {
+                Some(f) if f.is_finite() && f > 0.0 => (f, FocalSource::Exif),
+                _ => (rectify::focal_prior(width, height), FocalSource::Prior),
+            },
+        },
+    };
+    check_positive("the focal length", px)?;
+    let centre = NormalizedFrame::new(width, height)
+        .map_err(RectifyError::Camera)?
+        .centre();
+    let k = Intrinsics { fx: px, fy: px, skew: 0.0, cx: centre.x, cy: centre.y };
+    Ok((k, FocalReport { px, source }))
+}
+
+fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(ScanError::InvalidOption { name, expected: "a positive number", value })
+    }
+}

@@ -1,0 +1,147 @@
+//! The scanner end to end on a photo rendered from a known flat page under a known camera.
+
+use docam::camera::{EulerZyz, Intrinsics};
+use docam::image::{Image, PixelFormat};
+use docam::rectify::{FocalSource, Paper};
+use docam::scan::{FocalPolicy, PaperPolicy, ScanOptions, scan_page};
+use docam::warp::{WarpOptions, warp};
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+const PAGE_W: u32 = 420;
+const PAGE_H: u32 = 594; // A4 at 50.8 dpi
+const FOCAL: f64 = 1400.0;
+
+/// A flat A4 page with content: a grey frame, bars and a checker, on white.
+fn flat_page() -> Image {
+    Image::from_fn(PAGE_W, PAGE_H, PixelFormat::Rgb, |x, y, p| {
+        let v = if x < 12 || y < 12 || x >= PAGE_W - 12 || y >= PAGE_H - 12 {
+            90
+        } else if (100..500).contains(&y) && (x / 30 + y / 30) % 2 == 0 {
+            30
+        } else {
+            235
+        };
+        p.copy_from_slice(&[v, v, (v as u16 * 9 / 10) as u8]);
+    })
+    .unwrap()
+}
+
+/// Maps page pixels (u, v) to the page frame ρ of docam::rectify (corners (±a, ±b) on the unit
+/// circle, ρ_y down).
+fn page_pixels_to_frame() -> Matrix3<f64> {
+    let aspect = f64::from(PAGE_H) / f64::from(PAGE_W);
+    let a = 1.0 / aspect.hypot(1.0);
+    let b = aspect * a;
+    let (w, h) = (f64::from(PAGE_W), f64::from(PAGE_H));
+    Matrix3::new(2.0 * a / w, 0.0, -a + a / w, 0.0, 2.0 * b / h, -b + b / h, 0.0, 0.0, 1.0)
+}
+
+/// A 1600 × 1200 photo of the page tilted by `tilt` radians, with the true corners (TL, TR, BR, BL).
+fn shoot(tilt: f64) -> (Image, [Vector2<f64>; 4], Intrinsics) {
+    let k = Intrinsics { fx: FOCAL, fy: FOCAL, skew: 0.0, cx: 799.5, cy: 599.5 };
+    let q = EulerZyz { phi: 0.7, theta: tilt, gamma: -0.6 }.rotation();
+    let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.02, -0.03, 2.3));
+    let page_to_photo = g * page_pixels_to_frame();
+    let edge = |x: f64, y: f64| hom::project(&page_to_photo, &Vector2::new(x, y)).unwrap();
+    let (w, h) = (f64::from(PAGE_W) - 0.5, f64::from(PAGE_H) - 0.5);
+    let corners = [edge(-0.5, -0.5), edge(w, -0.5), edge(w, h), edge(-0.5, h)];
+    let photo = warp(
+        &flat_page(),
+        &page_to_photo.try_inverse().unwrap(),
+        1600,
+        1200,
+        &WarpOptions { fill: [40, 60, 50, 255], ..WarpOptions::default() },
+    )
+    .unwrap();
+    (photo, corners, k)
+}
+
+fn psnr(a: &Image, b: &Image) -> f64 {
+    let mse = a
+        .data()
+        .iter()
+        .zip(b.data())
+        .map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2))
+        .sum::<f64>()
+        / a.data().len() as f64;
+    10.0 * (255.0f64.powi(2) / mse).log10()
+}
+
+#[test]
+fn scan_recovers_the_flat_page_from_exact_corners_and_k() {
+    let (photo, corners, k) = shoot(0.6);
+    let options = ScanOptions {
+        focal: FocalPolicy::Camera(k),
+        paper: PaperPolicy::Fixed(Paper::A4),
+        dpi: 50.8,
+        ..ScanOptions::default()
+    };
+    // corners in a scrambled order: the scanner orders them
+    let scrambled = [corners[2], corners[0], corners[3], corners[1]];
+    let scan = scan_page(&photo, scrambled, None, &options).unwrap();
+    assert!((scan.measured_aspect - f64::from(PAGE_H) / f64::from(PAGE_W)).abs() < 1e-9, "{}", scan.measured_aspect);
+    assert_eq!((scan.page.width(), scan.page.height()), (PAGE_W, PAGE_H));
+    let quality = psnr(&scan.page, &flat_page());
+    // two bilinear resamplings of sharp edges: measured 29.0 dB
+    assert!(quality > 27.0, "PSNR {quality:.1} dB");
+    assert_eq!(scan.focal.source, FocalSource::CameraFile);
+}
+
+#[test]
+fn scan_measures_the_true_aspect_and_snaps_to_a4() {
+    for tilt in [0.0, 0.3, 0.6, 1.0] {
+        let (photo, corners, _) = shoot(tilt);
+        let options = ScanOptions { focal: FocalPolicy::Given(FOCAL), ..ScanOptions::default() };
+        let scan = scan_page(&photo, corners, None, &options).unwrap();
+        let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
+        assert!((scan.measured_aspect / truth - 1.0).abs() < 1e-9, "tilt {tilt}: {}", scan.measured_aspect);
+        let paper = scan.paper.expect("snapped");
+        assert_eq!(paper.paper, Paper::A4);
+        // A4 at 300 dpi
+        assert_eq!((scan.page.width(), scan.page.height()), (2480, 3508));
+        assert_eq!(scan.dpi, Some(300.0));
+        assert!((scan.plane.angles.theta - tilt).abs() < 1e-9, "tilt {tilt}");
+    }
+}
+
+#[test]
+fn scan_without_k_takes_the_focal_length_from_a_tilted_page() {
+    let (photo, corners, _) = shoot(0.8);
+    let scan = scan_page(&photo, corners, Some(1000.0), &ScanOptions::default()).unwrap();
+    assert_eq!(scan.focal.source, FocalSource::PageVanishingPoints);
+    assert!((scan.focal.px / FOCAL - 1.0).abs() < 1e-6, "{}", scan.focal.px);
+    // a frontal page: f is not observable, EXIF is next
+    let (photo, corners, _) = shoot(0.0);
+    let scan = scan_page(&photo, corners, Some(1000.0), &ScanOptions::default()).unwrap();
+    assert_eq!((scan.focal.source, scan.focal.px), (FocalSource::Exif, 1000.0));
+    let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
+    assert_eq!(scan.focal.source, FocalSource::Prior);
+}
+
+#[test]
+fn scan_without_a_paper_size_keeps_the_source_resolution() {
+    let (photo, corners, k) = shoot(0.5);
+    let options = ScanOptions { focal: FocalPolicy::Camera(k), paper: PaperPolicy::None, ..ScanOptions::default() };
+    let scan = scan_page(&photo, corners, None, &options).unwrap();
+    assert!(scan.paper.is_none() && scan.dpi.is_none());
+    let [tl, tr, br, bl] = scan.corners;
+    let across = (tr - tl).norm().max((br - bl).norm());
+    let down = (bl - tl).norm().max((br - tr).norm());
+    let (w, h) = (f64::from(scan.page.width()), f64::from(scan.page.height()));
+    assert!(w >= across.round() && h >= down.round(), "{w}×{h} for sides {across:.1}, {down:.1}");
+    assert!((h / w / scan.measured_aspect - 1.0).abs() < 0.01);
+}
+
+#[test]
+fn scan_refuses_corners_that_are_no_page() {
+    let (photo, _, k) = shoot(0.5);
+    let options = ScanOptions { focal: FocalPolicy::Camera(k), ..ScanOptions::default() };
+    let v = Vector2::new;
+    let collinear = [v(0.0, 0.0), v(100.0, 0.0), v(200.0, 0.0), v(50.0, 80.0)];
+    assert!(scan_page(&photo, collinear, None, &options).is_err());
+    let nan = [v(f64::NAN, 0.0), v(100.0, 0.0), v(100.0, 100.0), v(0.0, 100.0)];
+    assert!(scan_page(&photo, nan, None, &options).is_err());
+    let bad_dpi = ScanOptions { dpi: 0.0, ..options };
+    let square = [v(0.0, 0.0), v(100.0, 0.0), v(100.0, 100.0), v(0.0, 100.0)];
+    assert!(scan_page(&photo, square, None, &bad_dpi).is_err());
+}
