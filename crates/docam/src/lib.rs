@@ -8,6 +8,7 @@
 pub mod camera;
 pub mod estimate;
 pub mod image;
+pub mod io;
 pub mod paper;
 pub mod rectify;
 pub mod scan;
