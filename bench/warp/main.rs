@@ -15,7 +15,10 @@ use nalgebra::Matrix3;
 
 /// Command line of `docam-bench-warp`.
 #[derive(Parser)]
-#[command(version, about = "docam's half of the warp benchmark (driven by bench/run warp)")]
+#[command(
+    version,
+    about = "docam's half of the warp benchmark (driven by bench/run warp)"
+)]
 struct Cli {
     /// The source: width · height · channels bytes, rows top to bottom, channels interleaved.
     #[arg(long)]
@@ -47,6 +50,9 @@ struct Cli {
     /// Turn the antialiasing prefilter off.
     #[arg(long)]
     no_antialias: bool,
+    /// Use the portable kernels instead of AVX2 (`WarpOptions::simd = false`).
+    #[arg(long)]
+    no_simd: bool,
     /// Untimed warps per thread count before timing.
     #[arg(long, default_value_t = 1)]
     warmup: usize,
@@ -92,6 +98,7 @@ fn run(cli: &Cli) -> Result<String, Box<dyn std::error::Error>> {
             Interp::Bicubic => Interpolation::Bicubic,
         },
         antialias: !cli.no_antialias,
+        simd: !cli.no_simd,
         threads,
         ..WarpOptions::default()
     };
