@@ -5,6 +5,7 @@
 
 mod homography;
 mod points;
+mod scan;
 
 use std::process::ExitCode;
 
@@ -21,6 +22,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Scan photos of pages into flat pages at their true aspect ratio (PNG, JPEG or PDF).
+    Scan(scan::Args),
     /// Estimate the homography G that maps --src points to --dst points (dst = P_G(src)).
     Homography(homography::Args),
 }
@@ -47,6 +50,7 @@ fn main() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Scan(args) => scan::run(&args),
         Command::Homography(args) => homography::run(&args),
     };
     match result {

@@ -1,0 +1,131 @@
+//! The JSON report of `docam scan --report FILE.json`: an array with one object per input, in
+//! input order, with the fields of DESIGN.md; an input that failed has `input` and `error` only.
+
+use docam::scan::PageScan;
+use serde::Serialize;
+
+/// One input's entry.
+#[derive(Serialize)]
+#[serde(untagged)]
+pub enum Entry {
+    /// A page that was scanned.
+    Scanned(Box<PageReport>),
+    /// An input that failed, and why.
+    Failed {
+        /// The input as given.
+        input: String,
+        /// The error.
+        error: String,
+    },
+}
+
+/// The report of a scanned page.
+#[derive(Serialize)]
+pub struct PageReport {
+    input: String,
+    image: Size,
+    corners: [[f64; 2]; 4],
+    corners_source: &'static str,
+    detection: Option<Detection>,
+    focal: Focal,
+    aspect: f64,
+    measured_aspect: f64,
+    paper: Option<Paper>,
+    plane: Plane,
+    output: Output,
+    timing_ms: Timing,
+}
+
+#[derive(Serialize)]
+struct Size {
+    width: u32,
+    height: u32,
+}
+
+#[derive(Serialize)]
+struct Detection {
+    confidence: f64,
+}
+
+#[derive(Serialize)]
+struct Focal {
+    px: f64,
+    source: &'static str,
+}
+
+#[derive(Serialize)]
+struct Paper {
+    name: &'static str,
+    width_mm: f64,
+    height_mm: f64,
+}
+
+#[derive(Serialize)]
+struct Plane {
+    normal: [f64; 3],
+    s: [f64; 3],
+    phi: f64,
+    theta: f64,
+    gamma: f64,
+}
+
+#[derive(Serialize)]
+struct Output {
+    path: String,
+    width: u32,
+    height: u32,
+    dpi: Option<f64>,
+}
+
+/// Milliseconds spent per stage.
+#[derive(Serialize, Default, Clone, Copy)]
+pub struct Timing {
+    /// Reading and decoding the photo.
+    pub decode: f64,
+    /// Finding the page (0 when the corners were given).
+    pub detect: f64,
+    /// Choosing K, the pose and the warp.
+    pub rectify: f64,
+    /// Encoding and writing the output.
+    pub encode: f64,
+}
+
+/// Where the corners came from: the detector (with its confidence) or the user.
+pub enum CornersSource {
+    /// Found by the page detector, with its confidence in [0, 1].
+    Detected(f64),
+    /// Given with `--corners` or `--corners-from`.
+    Given,
+}
+
+impl PageReport {
+    /// The report of `scan` of the input `input` (a photo of `width × height` displayed pixels),
+    /// written to `output`.
+    pub fn new(input: &str, (width, height): (u32, u32), scan: &PageScan, source: &CornersSource, output: &str, timing: Timing) -> Self {
+        let (corners_source, detection) = match *source {
+            CornersSource::Detected(confidence) => ("detected", Some(Detection { confidence })),
+            CornersSource::Given => ("given", None),
+        };
+        let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        Self {
+            input: input.to_owned(),
+            image: Size { width, height },
+            corners: scan.corners.map(|c| [c.x, c.y]),
+            corners_source,
+            detection,
+            focal: Focal { px: scan.focal.px, source: scan.focal.source.name() },
+            aspect: scan.paper.map_or(scan.measured_aspect, |p| p.aspect),
+            measured_aspect: scan.measured_aspect,
+            paper: scan.paper.map(|p| Paper { name: p.paper.name(), width_mm: p.width_mm, height_mm: p.height_mm }),
+            plane: Plane {
+                normal: v3(&scan.plane.normal),
+                s: v3(&scan.plane.s),
+                phi: scan.plane.angles.phi,
+                theta: scan.plane.angles.theta,
+                gamma: scan.plane.angles.gamma,
+            },
+            output: Output { path: output.to_owned(), width: scan.page.width(), height: scan.page.height(), dpi: scan.dpi },
+            timing_ms: timing,
+        }
+    }
+}

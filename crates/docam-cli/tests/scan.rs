@@ -1,0 +1,151 @@
+//! `docam scan` run as a user would, on photos rendered by the test from a known page and camera.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use docam::camera::{EulerZyz, Intrinsics};
+use docam::image::{Image, PixelFormat};
+use docam::io::{self, PngOptions, ReadOptions};
+use docam::warp::{WarpOptions, warp};
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+const FOCAL: f64 = 1400.0;
+
+/// A fresh directory for one test.
+fn workdir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("docam-cli-scan-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn docam(dir: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_docam")).current_dir(dir).args(args).output().expect("the docam binary runs")
+}
+
+fn stderr_of(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// Writes a 1600 × 1200 PNG photo of an A4 page (210 × 297 units) tilted by `tilt` and returns its
+/// corners (TL, TR, BR, BL) as a `--corners` argument.
+fn write_photo(path: &Path, tilt: f64) -> String {
+    let (pw, ph) = (210u32, 297u32);
+    let page = Image::from_fn(pw, ph, PixelFormat::Rgb, |x, y, p| {
+        let v = if (x / 15 + y / 15) % 2 == 0 { 40 } else { 230 };
+        p.copy_from_slice(&[v, v, v]);
+    })
+    .unwrap();
+    let aspect = f64::from(ph) / f64::from(pw);
+    let (a, b) = (1.0 / aspect.hypot(1.0), aspect / aspect.hypot(1.0));
+    let (w, h) = (f64::from(pw), f64::from(ph));
+    let to_frame = Matrix3::new(2.0 * a / w, 0.0, -a + a / w, 0.0, 2.0 * b / h, -b + b / h, 0.0, 0.0, 1.0);
+    let k = Intrinsics { fx: FOCAL, fy: FOCAL, skew: 0.0, cx: 799.5, cy: 599.5 };
+    let q = EulerZyz { phi: 0.4, theta: tilt, gamma: -0.3 }.rotation();
+    let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.0, 0.0, 2.5)) * to_frame;
+    let photo = warp(&page, &g.try_inverse().unwrap(), 1600, 1200, &WarpOptions { fill: [20, 60, 30, 255], ..WarpOptions::default() }).unwrap();
+    io::write_png(path, &photo, &PngOptions::default()).unwrap();
+    let at = |x: f64, y: f64| hom::project(&g, &Vector2::new(x, y)).unwrap();
+    [at(-0.5, -0.5), at(w - 0.5, -0.5), at(w - 0.5, h - 0.5), at(-0.5, h - 0.5)]
+        .iter()
+        .map(|c| format!("{},{}", c.x, c.y))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+fn image_size(path: &Path) -> (u32, u32) {
+    let decoded = io::read_image(path, &ReadOptions::default()).unwrap();
+    (decoded.image.width(), decoded.image.height())
+}
+
+#[test]
+fn scan_writes_the_page_at_its_paper_size_and_a_report() {
+    let dir = workdir("one");
+    let corners = write_photo(&dir.join("photo.png"), 0.7);
+    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--focal", "1400", "-o", "page.png", "--report", "r.json"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote page.png"));
+    assert_eq!(image_size(&dir.join("page.png")), (2480, 3508)); // A4 at 300 dpi
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    let page = &report[0];
+    assert_eq!(page["input"], "photo.png");
+    assert_eq!(page["image"]["width"], 1600);
+    assert_eq!(page["corners_source"], "given");
+    assert_eq!(page["focal"]["source"], "given");
+    assert_eq!(page["paper"]["name"], "a4");
+    assert!((page["measured_aspect"].as_f64().unwrap() / (297.0 / 210.0) - 1.0).abs() < 1e-9);
+    assert!((page["plane"]["theta"].as_f64().unwrap() - 0.7).abs() < 1e-9);
+    assert_eq!(page["output"]["width"], 2480);
+    assert_eq!(page["output"]["dpi"], 300.0);
+    assert!(page["timing_ms"]["rectify"].as_f64().unwrap() >= 0.0);
+}
+
+#[test]
+fn a_batch_goes_on_past_a_bad_file_names_it_and_exits_non_zero() {
+    let dir = workdir("batch");
+    let c1 = write_photo(&dir.join("a.png"), 0.5);
+    std::fs::write(dir.join("b.png"), b"not an image").unwrap();
+    let c3 = write_photo(&dir.join("c.png"), 0.9);
+    std::fs::write(dir.join("corners.csv"), format!("input,x1,y1,x2,y2,x3,y3,x4,y4\na.png,{}\nc.png,{}\n", c1.replace(' ', ","), c3.replace(' ', ","))).unwrap();
+    std::fs::create_dir_all(dir.join("out")).unwrap();
+    std::fs::write(dir.join("out/b-scan.png"), b"old").unwrap();
+    let out = docam(&dir, &["scan", "a.png", "b.png", "c.png", "--corners-from", "corners.csv", "--focal", "1400", "-o", "out", "--report", "r.json"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr_of(&out).contains("b.png"), "{}", stderr_of(&out));
+    assert_eq!(image_size(&dir.join("out/a-scan.png")), (2480, 3508));
+    assert_eq!(image_size(&dir.join("out/c-scan.png")), (2480, 3508));
+    assert_eq!(std::fs::read(dir.join("out/b-scan.png")).unwrap(), b"old", "an existing output is never clobbered by a failure");
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    assert_eq!(report.as_array().unwrap().len(), 3);
+    assert_eq!(report[1]["input"], "b.png");
+    assert!(report[1]["error"].is_string());
+}
+
+#[test]
+fn merge_writes_one_pdf_in_input_order() {
+    let dir = workdir("merge");
+    let c1 = write_photo(&dir.join("a.png"), 0.4);
+    let c2 = write_photo(&dir.join("b.png"), 0.8);
+    let table = format!(r#"{{"a.png": {}, "b.png": {}}}"#, json_corners(&c1), json_corners(&c2));
+    std::fs::write(dir.join("corners.json"), table).unwrap();
+    let out = docam(&dir, &["scan", "a.png", "b.png", "--corners-from", "corners.json", "--merge", "-o", "both.pdf"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let pdf = std::fs::read(dir.join("both.pdf")).unwrap();
+    assert!(pdf.starts_with(b"%PDF-"));
+    let count = |needle: &[u8]| pdf.windows(needle.len()).filter(|w| *w == needle).count();
+    assert_eq!(count(b"/Type /Page") - count(b"/Type /Pages"), 2, "two pages");
+}
+
+fn json_corners(arg: &str) -> String {
+    let pts: Vec<String> = arg.split(' ').map(|p| format!("[{p}]")).collect();
+    format!("[{}]", pts.join(","))
+}
+
+#[test]
+fn bad_arguments_exit_with_code_2_and_one_line() {
+    let dir = workdir("args");
+    let corners = write_photo(&dir.join("photo.png"), 0.5);
+    for (args, needle) in [
+        (vec!["scan", "photo.png", "--corners", &corners, "--dpi", "0"], "--dpi"),
+        (vec!["scan", "photo.png", "--corners", &corners, "--paper", "a3"], "a3"),
+        (vec!["scan", "photo.png", "--corners", "1,2 3,4 5,6"], "4 points"),
+        (vec!["scan", "photo.png", "--corners", &corners, "--focal", "-3"], "--focal"),
+        (vec!["scan", "photo.png", "--corners", &corners, "--merge", "--format", "png"], "--merge"),
+    ] {
+        let out = docam(&dir, &args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {}", stderr_of(&out));
+        let err = stderr_of(&out);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(err.contains(needle), "{err}");
+    }
+}
+
+#[test]
+fn corners_that_are_no_page_fail_with_code_1() {
+    let dir = workdir("nopage");
+    write_photo(&dir.join("photo.png"), 0.5);
+    let out = docam(&dir, &["scan", "photo.png", "--corners", "0,0 100,0 200,0 50,80", "-o", "x.png"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr_of(&out).contains("collinear"), "{}", stderr_of(&out));
+    assert!(!dir.join("x.png").exists());
+}
