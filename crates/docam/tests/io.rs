@@ -10,9 +10,9 @@ use std::path::PathBuf;
 
 use docam::image::{Image, PixelFormat};
 use docam::io::{
-    Decoded, FULL_FRAME_DIAGONAL_MM, FocalSource, ImageFormat, IoError, JpegOptions, Orientation,
-    PageSize, PdfDocument, PngOptions, ReadOptions, decode_image, encode_jpeg, encode_png,
-    read_image, write_jpeg, write_png,
+    ChromaSubsampling, Decoded, FocalSource, ImageFormat, IoError,
+    JpegOptions, Orientation, PageSize, PdfDocument, PngOptions, ReadOptions, decode_image,
+    encode_jpeg, encode_png, read_image, write_jpeg, write_png,
 };
 
 // ------------------------------------------------------------------------------------------
@@ -841,7 +841,7 @@ fn the_35mm_equivalent_focal_length_scales_with_the_image_diagonal() {
     assert_eq!(info.focal_length_mm, Some(4.25));
     let expected = 28.0 * 500.0 / (36.0f64.hypot(24.0));
     assert!((info.focal_px.unwrap() - expected).abs() < 1e-9 * expected);
-    assert!((FULL_FRAME_DIAGONAL_MM - 36.0f64.hypot(24.0)).abs() < 1e-12);
+    assert!((docam::camera::FULL_FRAME_DIAGONAL_MM - 36.0f64.hypot(24.0)).abs() < 1e-12);
 }
 
 #[test]
@@ -1030,6 +1030,55 @@ fn jpeg_of_gray_stays_gray_and_rgba_drops_its_alpha() {
     assert!(psnr(&rgb, d.image.data()) > 38.0);
 }
 
+/// The (H, V) sampling factors of each component in the JPEG's frame header (SOF0).
+fn sampling_factors(jpeg: &[u8]) -> Vec<(u8, u8)> {
+    let sof = find(jpeg, &[0xFF, 0xC0]).expect("a baseline frame header");
+    let n = jpeg[sof + 9] as usize;
+    (0..n)
+        .map(|i| {
+            let hv = jpeg[sof + 10 + 3 * i + 1];
+            (hv >> 4, hv & 0x0F)
+        })
+        .collect()
+}
+
+#[test]
+fn chroma_is_halved_by_default_and_kept_whole_on_request() {
+    // Fine coloured detail: a red/blue checkerboard of 1-pixel squares on equal luminance is
+    // lost at half chroma resolution and kept at full.
+    let img = Image::from_fn(64, 64, PixelFormat::Rgb, |x, y, p| {
+        p.copy_from_slice(if (x + y) % 2 == 0 {
+            &[200, 40, 40]
+        } else {
+            &[40, 40, 255]
+        });
+    })
+    .unwrap();
+    let half = encode_jpeg(&img, &JpegOptions::default()).unwrap();
+    let full = encode_jpeg(
+        &img,
+        &JpegOptions {
+            chroma: ChromaSubsampling::Full,
+            ..JpegOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(sampling_factors(&half), [(2, 2), (1, 1), (1, 1)]);
+    assert_eq!(sampling_factors(&full), [(1, 1), (1, 1), (1, 1)]);
+    let p_half = psnr(img.data(), decode(&half).unwrap().image.data());
+    let p_full = psnr(img.data(), decode(&full).unwrap().image.data());
+    assert!(
+        p_full > p_half + 6.0,
+        "full {p_full:.1} dB, half {p_half:.1} dB"
+    );
+    // A gray image has one component whatever the option.
+    let gray = smooth(16, 16, PixelFormat::Gray);
+    assert_eq!(
+        sampling_factors(&encode_jpeg(&gray, &JpegOptions::default()).unwrap()),
+        [(1, 1)]
+    );
+}
+
 #[test]
 fn a_jpeg_side_above_65535_pixels_is_refused() {
     let wide = Image::new(65_536, 1, PixelFormat::Gray).unwrap();
@@ -1078,6 +1127,27 @@ fn the_resolution_is_written_in_the_jfif_and_phys_headers() {
     assert_eq!(&png[phys + 4..phys + 8], &11_811u32.to_be_bytes());
     assert_eq!(&png[phys + 8..phys + 12], &11_811u32.to_be_bytes());
     assert_eq!(png[phys + 12], 1);
+
+    for dpi in [0.0, -1.0, f64::NAN, 70_000.0] {
+        let j = JpegOptions {
+            dpi: Some(dpi),
+            ..JpegOptions::default()
+        };
+        assert!(
+            matches!(encode_jpeg(&img, &j), Err(IoError::InvalidResolution(_))),
+            "{dpi}"
+        );
+    }
+    for dpi in [0.0, -1.0, f64::INFINITY] {
+        let p = PngOptions {
+            dpi: Some(dpi),
+            ..PngOptions::default()
+        };
+        assert!(
+            matches!(encode_png(&img, &p), Err(IoError::InvalidResolution(_))),
+            "{dpi}"
+        );
+    }
 }
 
 #[test]
@@ -1398,11 +1468,18 @@ fn a_jpeg_page_with_an_exif_orientation_is_placed_as_displayed() {
 fn page_sizes_must_be_finite_positive_and_within_pdf_limits() {
     let img = smooth(100, 100, PixelFormat::Gray);
     let mut pdf = PdfDocument::new();
+    for dpi in [0.0, f64::NAN, -300.0] {
+        assert!(
+            matches!(
+                pdf.add_image(&img, PageSize::Dpi(dpi)),
+                Err(IoError::InvalidResolution(_))
+            ),
+            "{dpi} dpi"
+        );
+    }
     for size in [
-        PageSize::Dpi(0.0),
-        PageSize::Dpi(f64::NAN),
-        PageSize::Dpi(-300.0),
-        PageSize::Dpi(0.4), // 100 px at 0.4 dpi = 250 in, beyond 200 in
+        PageSize::Dpi(0.4),    // 100 px at 0.4 dpi = 250 in, beyond 200 in
+        PageSize::Dpi(2500.0), // 100 px at 2500 dpi = 2.9 pt, below 3 pt
         PageSize::Millimetres {
             width: 0.0,
             height: 297.0,
@@ -1411,21 +1488,41 @@ fn page_sizes_must_be_finite_positive_and_within_pdf_limits() {
             width: 210.0,
             height: f64::INFINITY,
         },
+        PageSize::Millimetres {
+            width: -210.0,
+            height: 297.0,
+        },
     ] {
         assert!(
             matches!(pdf.add_image(&img, size), Err(IoError::InvalidPageSize(_))),
             "{size:?}"
         );
     }
-    assert_eq!(pdf.page_count(), 0);
-    assert!(matches!(pdf.to_bytes(), Err(IoError::EmptyDocument)));
+    // The limits themselves are allowed: 100 px at 0.5 dpi = 200 in = 14 400 pt.
+    assert!(pdf.add_image(&img, PageSize::Dpi(0.5)).is_ok());
+    assert_eq!(pdf.page_count(), 1);
+    assert!(matches!(
+        PdfDocument::new().to_bytes(),
+        Err(IoError::EmptyDocument)
+    ));
 }
 
 #[test]
 fn only_jpeg_bytes_are_accepted_as_a_jpeg_page() {
     let png = encode_png(&smooth(8, 8, PixelFormat::Rgb), &PngOptions::default()).unwrap();
     let mut pdf = PdfDocument::new();
-    assert!(pdf.add_jpeg(png, PageSize::Dpi(72.0)).is_err());
+    assert!(matches!(
+        pdf.add_jpeg(png, PageSize::Dpi(72.0)),
+        Err(IoError::NotJpeg { found: "PNG" })
+    ));
+    assert!(matches!(
+        pdf.add_jpeg(b"GIF89a\x01\x00".to_vec(), PageSize::Dpi(72.0)),
+        Err(IoError::NotJpeg { found: "GIF" })
+    ));
+    assert!(matches!(
+        pdf.add_jpeg(b"text".to_vec(), PageSize::Dpi(72.0)),
+        Err(IoError::NotJpeg { found: "no image" })
+    ));
     let jpeg = jpeg_file(&smooth(8, 8, PixelFormat::Rgb), 80);
     assert!(matches!(
         pdf.add_jpeg(jpeg[..6].to_vec(), PageSize::Dpi(72.0)),

@@ -4,10 +4,10 @@
 //! [`read_image`] (a file) and [`decode_image`] (bytes) tell the format from the signature, never
 //! from the file name ([`detect_format`]), check the pixel size declared in the header against
 //! [`ReadOptions::max_pixels`] **before** the image is allocated, decode into an
-//! [`Image`](crate::image::Image) (8-bit gray, RGB or RGBA; see below), read the EXIF block and
+//! [`Image`] (8-bit gray, RGB or RGBA; see below), read the EXIF block and
 //! apply its orientation ([`Orientation`]), so that every coordinate docam takes and gives is in
 //! the **displayed** image. The EXIF focal length is turned into pixels by the rule documented
-//! in [`exif`](ExifInfo) — FocalLengthIn35mmFilm by the diagonal, else FocalLength with the focal
+//! in [`ExifInfo`] — FocalLengthIn35mmFilm by the diagonal, else FocalLength with the focal
 //! plane resolution — and returned in [`ExifInfo`].
 //!
 //! Layouts: JPEG gray and YCbCr/RGB (baseline and progressive) decode to gray and RGB; CMYK,
@@ -36,9 +36,9 @@ use std::path::Path;
 
 pub use self::atomic::{write_atomic, write_atomic_with};
 pub use self::error::IoError;
-pub use self::exif::{ExifInfo, FULL_FRAME_DIAGONAL_MM, FocalSource};
+pub use self::exif::{ExifInfo, FocalSource};
 pub use self::format::{ImageFormat, detect_format};
-pub use self::jpeg::JpegOptions;
+pub use self::jpeg::{ChromaSubsampling, JpegOptions};
 pub use self::orientation::Orientation;
 pub use self::pdf::{MM_PER_INCH, PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
 pub use self::png::{PngCompression, PngOptions};
@@ -145,7 +145,7 @@ pub fn read_image(path: impl AsRef<Path>, options: &ReadOptions) -> Result<Decod
 /// The PNG file of `image` (8 bits per sample, gray, RGB or RGBA as the image).
 ///
 /// # Errors
-/// [`IoError::InvalidPageSize`] for a resolution that is not positive; [`IoError::Encode`] if
+/// [`IoError::InvalidResolution`] for a resolution that is not positive; [`IoError::Encode`] if
 /// the encoder fails.
 pub fn encode_png(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoError> {
     png::encode(image, options)
@@ -166,7 +166,7 @@ pub fn encode_png(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoErro
 ///
 /// # Errors
 /// [`IoError::InvalidQuality`] outside 1–100; [`IoError::TooLargeForFormat`] for a side above
-/// 65 535 pixels; [`IoError::InvalidPageSize`] for a resolution outside 1–65 535 dpi;
+/// 65 535 pixels; [`IoError::InvalidResolution`] for a resolution outside 1–65 535 dpi;
 /// [`IoError::Encode`] for an EXIF block too large for one APP1 segment.
 pub fn encode_jpeg(image: &Image, options: &JpegOptions) -> Result<Vec<u8>, IoError> {
     jpeg::encode(image, options)
