@@ -327,7 +327,7 @@ fn scan_one(
 
     let start = Instant::now();
     let page_size = scan.paper.map_or(PageSize::Dpi(plan.options.dpi), |p| PageSize::Millimetres { width: p.width_mm, height: p.height_mm });
-    let jpeg = JpegOptions { quality: plan.quality, dpi: scan.dpi, exif: None };
+    let jpeg = JpegOptions { quality: plan.quality, dpi: scan.dpi, ..JpegOptions::default() };
     let written = match (plan.format, merged) {
         (Format::Pdf, Some(doc)) => {
             let bytes = io::encode_jpeg(&scan.page, &jpeg).map_err(|e| e.to_string())?;
