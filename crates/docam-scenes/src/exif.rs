@@ -9,6 +9,7 @@
 use nalgebra::Vector2;
 use serde::{Deserialize, Serialize};
 
+use docam::camera::FULL_FRAME_DIAGONAL_MM;
 use docam::image::Image;
 
 use crate::SceneError;
@@ -102,9 +103,6 @@ impl Orientation {
 /// FocalLengthIn35mmFilm (0xA405): by the diagonal, f₃₅ = f_px · 43.2666 / √(w² + h²), 43.2666 mm
 /// being the diagonal of the 36 × 24 mm frame. The tag holds f₃₅ rounded to whole millimetres.
 pub const FOCAL_35MM_RULE: &str = "diagonal: f35 = f_px * 43.2666 / hypot(width, height)";
-
-/// The diagonal of the 36 × 24 mm film frame (mm).
-pub const FILM_DIAGONAL_MM: f64 = 43.266_615_305_567_87;
 
 /// The EXIF tags a scene's photo would carry.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -280,16 +278,19 @@ pub fn tiff_block(exif: &Exif) -> Option<Vec<u8>> {
 }
 
 /// The 35 mm-equivalent focal length (mm, unrounded) of a focal length of `focal_px` pixels in an
-/// image of `width × height` pixels, by [`FOCAL_35MM_RULE`].
+/// image of `width × height` pixels, by [`FOCAL_35MM_RULE`]: the inverse of
+/// `docam::camera::equivalent_focal_to_pixels`, the rule docam reads EXIF with.
 ///
 /// ```
 /// use docam_scenes::exif::focal_35mm;
 /// // A 4000 × 3000 photo with f = 3000 px: 3000 · 43.27 / 5000 ≈ 26 mm.
 /// assert!((focal_35mm(3000.0, 4000, 3000) - 25.96).abs() < 0.01);
+/// let back = docam::camera::equivalent_focal_to_pixels(focal_35mm(3000.0, 4000, 3000), 4000, 3000);
+/// assert!((back - 3000.0).abs() < 1e-9);
 /// ```
 #[must_use]
 pub fn focal_35mm(focal_px: f64, width: u32, height: u32) -> f64 {
-    focal_px * FILM_DIAGONAL_MM / f64::from(width).hypot(f64::from(height))
+    focal_px * FULL_FRAME_DIAGONAL_MM / f64::from(width).hypot(f64::from(height))
 }
 
 /// The pixels a camera would store for the `displayed` image under orientation `o`: viewing the

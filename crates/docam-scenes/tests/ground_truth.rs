@@ -1,7 +1,8 @@
 //! The ground truth is exact and self-consistent, and scenes are drawn within their stated ranges.
 
 use docam::camera::{Camera, Extrinsics, Intrinsics};
-use docam_scenes::exif::{FILM_DIAGONAL_MM, focal_35mm};
+use docam::camera::{FULL_FRAME_DIAGONAL_MM, equivalent_focal_to_pixels};
+use docam_scenes::exif::focal_35mm;
 use docam_scenes::{
     Category, GenerateOptions, GroundTruth, Orientation, PageKind, SceneSpec, matrix_from_rows,
     truth_json,
@@ -177,7 +178,9 @@ fn exif_focal_tag_is_the_rounded_35mm_equivalent_by_the_diagonal_rule() {
     assert!(!tagged.is_empty() && tagged.len() < all.len());
     for t in tagged {
         let diag = f64::from(t.image.width).hypot(f64::from(t.image.height));
-        let exact = t.camera.fx * FILM_DIAGONAL_MM / diag;
+        let exact = t.camera.fx * FULL_FRAME_DIAGONAL_MM / diag;
+        let back = equivalent_focal_to_pixels(exact, t.image.width, t.image.height);
+        assert!((back / t.camera.fx - 1.0).abs() < 1e-12);
         assert!((exact - focal_35mm(t.camera.fx, t.image.width, t.image.height)).abs() < 1e-12);
         assert!((t.exif.focal_35mm_exact - exact).abs() < 1e-12);
         assert_eq!(t.exif.tags.focal_length_35mm, Some(exact.round() as u16));
