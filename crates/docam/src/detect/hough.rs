@@ -1,0 +1,323 @@
+//! Straight lines through edge points: a Hough transform in (θ, ρ) in which each point votes
+//! only near its own normal direction (O'Gorman & Clowes, "Finding picture edges through
+//! collinearity of feature points", IEEE Trans. Computers C-25(4), 1976), then a total
+//! least-squares refit of each peak to the points near it.
+
+use nalgebra::Vector2;
+
+use super::edges::EdgePoint;
+use super::geometry::Line;
+
+/// Angular resolution of the accumulator: bins over [0, π) (1°; the refit does the rest).
+const THETA_BINS: usize = 180;
+/// Each point votes in the bins within this many of its own normal angle (±4°: wide enough for
+/// the gradient directions along an aliased staircase edge).
+const VOTE_SPREAD: isize = 4;
+/// Refit: points within this distance of the line (working pixels)…
+const FIT_DISTANCE: f64 = 1.5;
+/// …whose normal is within this angle of the line's (cos 10°).
+const FIT_COS: f64 = 0.984_807_7;
+/// Two lines are one when their normals are within 2° and they are within this distance of
+/// each other everywhere over the image (working pixels).
+const SAME_LINE_DISTANCE: f64 = 3.0;
+const SAME_LINE_COS: f64 = 0.999_391;
+
+/// A line found in the working image, with the edge points that support it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct FoundLine {
+    /// The line in working-image pixels.
+    pub line: Line,
+    /// The number of edge points within [`FIT_DISTANCE`] and aligned with it.
+    pub support: usize,
+    /// The sum of their gradient magnitudes (grey levels per pixel).
+    pub strength: f32,
+}
+
+/// At most this many accumulator peaks per line asked for are refitted.
+const PEAKS_PER_LINE: usize = 8;
+
+/// Up to `max_lines` distinct lines through the edge points of a `width × height` image, each
+/// supported by at least `min_votes` points, strongest (by the sum of their gradient
+/// magnitudes) first. Votes are weighted by the gradient magnitude, so a long high-contrast edge
+/// outweighs texture; accumulator cells below `min_strength` are not peaks.
+pub(crate) fn find_lines(
+    points: &[EdgePoint],
+    width: usize,
+    height: usize,
+    min_votes: f32,
+    min_strength: f32,
+    max_lines: usize,
+) -> Vec<FoundLine> {
+    let cx = (width as f64 - 1.0) / 2.0;
+    let cy = (height as f64 - 1.0) / 2.0;
+    let radius = ((width * width + height * height) as f64).sqrt() / 2.0 + 2.0;
+    let r = radius.ceil() as usize;
+    let nrho = 2 * r + 1;
+    let dtheta = std::f64::consts::PI / THETA_BINS as f64;
+    let table: Vec<(f32, f32)> = (0..THETA_BINS)
+        .map(|t| {
+            let a = t as f64 * dtheta;
+            (a.cos() as f32, a.sin() as f32)
+        })
+        .collect();
+    let mut acc = vec![0f32; THETA_BINS * nrho];
+    for p in points {
+        let (x, y) = (p.x - cx as f32, p.y - cy as f32);
+        // The normal's angle folded into [0, π).
+        let mut a = p.ny.atan2(p.nx);
+        if a < 0.0 {
+            a += std::f32::consts::PI;
+        }
+        // a ≥ 0, so truncation after adding ½ rounds (without a libm call).
+        let centre = (a / dtheta as f32 + 0.5) as isize;
+        for dt in -VOTE_SPREAD..=VOTE_SPREAD {
+            let t = (centre + dt).rem_euclid(THETA_BINS as isize) as usize;
+            let (c, s) = table[t];
+            // ρ + r > 0 for points in the image: truncation is the floor.
+            let rho = x * c + y * s + r as f32;
+            let i0 = rho as usize;
+            let frac = rho - i0 as f32;
+            if i0 + 1 < nrho {
+                acc[t * nrho + i0] += (1.0 - frac) * p.mag;
+                acc[t * nrho + i0 + 1] += frac * p.mag;
+            }
+        }
+    }
+    // Local maxima over ±2 bins in θ (wrapping to −ρ across θ = π) and ±2 in ρ.
+    let mut peaks: Vec<(f32, usize, usize)> = Vec::new();
+    for t in 0..THETA_BINS {
+        for i in 2..nrho - 2 {
+            let v = acc[t * nrho + i];
+            if v < min_strength {
+                continue;
+            }
+            let mut is_max = true;
+            'nb: for dt in -2isize..=2 {
+                let tt = t as isize + dt;
+                let (tt, mirror) = if tt < 0 {
+                    (tt + THETA_BINS as isize, true)
+                } else if tt >= THETA_BINS as isize {
+                    (tt - THETA_BINS as isize, true)
+                } else {
+                    (tt, false)
+                };
+                let ii = if mirror { nrho - 1 - i } else { i };
+                for di in -2isize..=2 {
+                    if dt == 0 && di == 0 {
+                        continue;
+                    }
+                    let j = (ii as isize + di) as usize;
+                    let u = acc[tt as usize * nrho + j];
+                    // Ties go to the earlier cell, so a flat top yields one peak.
+                    if u > v || (u == v && (dt, di) < (0, 0)) {
+                        is_max = false;
+                        break 'nb;
+                    }
+                }
+            }
+            if is_max {
+                peaks.push((v, t, i));
+            }
+        }
+    }
+    peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
+    peaks.truncate(PEAKS_PER_LINE * max_lines);
+    let mut at = vec![u32::MAX; width * height];
+    for (k, p) in points.iter().enumerate() {
+        // Edge points sit on pixel centres of the image.
+        at[p.y as usize * width + p.x as usize] = k as u32;
+    }
+    let index = PointIndex {
+        points,
+        at: &at,
+        width,
+        height,
+    };
+    let centre = Vector2::new(cx, cy);
+    let mut lines: Vec<FoundLine> = Vec::new();
+    let mut near = Vec::new();
+    for &(_, t, i) in &peaks {
+        if lines.len() >= max_lines {
+            break;
+        }
+        let theta = t as f64 * dtheta;
+        let rho = i as f64 - r as f64;
+        let n = Vector2::new(theta.cos(), theta.sin());
+        // Back to image coordinates: n · (p − centre) = ρ.
+        let coarse = Line {
+            n,
+            c: rho + n.dot(&centre),
+        };
+        let Some(found) = refit(&index, &coarse, &mut near) else {
+            continue;
+        };
+        if (found.support as f32) < min_votes {
+            continue;
+        }
+        if lines
+            .iter()
+            .any(|l| same_line(&l.line, &found.line, &centre, radius))
+        {
+            continue;
+        }
+        lines.push(found);
+    }
+    lines.sort_by(|a, b| b.strength.total_cmp(&a.strength));
+    lines
+}
+
+/// Edge points and, per pixel, the index of the point on it (`u32::MAX` for none).
+struct PointIndex<'a> {
+    points: &'a [EdgePoint],
+    at: &'a [u32],
+    width: usize,
+    height: usize,
+}
+
+impl PointIndex<'_> {
+    /// The points within [`FIT_DISTANCE`] of `line` whose normal is within the angle of
+    /// [`FIT_COS`] of the line's, found by walking the pixels of the band column by column (a
+    /// line nearer horizontal) or row by row: each pixel is visited once.
+    fn near(&self, line: &Line, out: &mut Vec<usize>) {
+        out.clear();
+        let (nx, ny) = (line.n.x, line.n.y);
+        let horizontal = ny.abs() >= nx.abs();
+        let (along, across, a, b) = if horizontal {
+            (self.width, self.height, nx, ny)
+        } else {
+            (self.height, self.width, ny, nx)
+        };
+        // Pixels (u, v) with u along the walk: the line is a·u + b·v = c, |b| ≥ 1/√2.
+        let half = FIT_DISTANCE / b.abs();
+        let top = across as f64 - 1.0;
+        for u in 0..along {
+            let v = (line.c - a * u as f64) / b;
+            let (lo, hi) = ((v - half).max(0.0), (v + half).min(top));
+            if !(hi >= 0.0 && lo <= top) {
+                continue;
+            }
+            // Non-negative, so truncation is the floor; the distance test below trims the
+            // range's ends.
+            for v in lo as usize..=hi as usize {
+                let pixel = if horizontal {
+                    v * self.width + u
+                } else {
+                    u * self.width + v
+                };
+                let k = self.at[pixel];
+                if k == u32::MAX {
+                    continue;
+                }
+                let p = &self.points[k as usize];
+                let q = Vector2::new(f64::from(p.x), f64::from(p.y));
+                let cos = nx * f64::from(p.nx) + ny * f64::from(p.ny);
+                if line.distance(&q).abs() <= FIT_DISTANCE && cos.abs() >= FIT_COS {
+                    out.push(k as usize);
+                }
+            }
+        }
+    }
+}
+
+/// Two refits of `line` to the aligned edge points near it.
+fn refit(index: &PointIndex<'_>, line: &Line, near: &mut Vec<usize>) -> Option<FoundLine> {
+    let mut line = *line;
+    let mut pts = Vec::new();
+    let mut found = None;
+    for _ in 0..2 {
+        index.near(&line, near);
+        pts.clear();
+        pts.extend(near.iter().map(|&k| {
+            let p = &index.points[k];
+            Vector2::new(f64::from(p.x), f64::from(p.y))
+        }));
+        let fit = Line::fit(&pts, &vec![1.0; pts.len()])?;
+        line = if fit.n.dot(&line.n) < 0.0 { fit.flipped() } else { fit };
+        found = Some(FoundLine {
+            line,
+            support: near.len(),
+            strength: near.iter().map(|&k| index.points[k].mag).sum(),
+        });
+    }
+    found
+}
+
+/// Whether two lines are nearly parallel and within [`SAME_LINE_DISTANCE`] of each other over
+/// the disc of radius `radius` about `centre` that holds the image.
+fn same_line(a: &Line, b: &Line, centre: &Vector2<f64>, radius: f64) -> bool {
+    let b = if a.n.dot(&b.n) < 0.0 { b.flipped() } else { *b };
+    if a.n.dot(&b.n) < SAME_LINE_COS {
+        return false;
+    }
+    // Distance of b's points from a at the two ends of b's chord through the disc.
+    let foot = b.point_at(b.abscissa(centre));
+    let d = b.direction();
+    [foot + d * radius, foot - d * radius]
+        .iter()
+        .all(|p| a.distance(p).abs() <= SAME_LINE_DISTANCE)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn segment(from: (f32, f32), to: (f32, f32), n: usize) -> Vec<EdgePoint> {
+        let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+        let len = (dx * dx + dy * dy).sqrt();
+        (0..n)
+            .map(|k| {
+                let t = k as f32 / (n - 1) as f32;
+                EdgePoint {
+                    x: (from.0 + t * dx).round(),
+                    y: (from.1 + t * dy).round(),
+                    nx: -dy / len,
+                    ny: dx / len,
+                    mag: 10.0,
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn finds_the_four_sides_of_a_rectangle_and_nothing_else() {
+        let mut pts = segment((20.0, 10.0), (180.0, 10.0), 161);
+        pts.extend(segment((180.0, 10.0), (180.0, 120.0), 111));
+        pts.extend(segment((180.0, 120.0), (20.0, 120.0), 161));
+        pts.extend(segment((20.0, 120.0), (20.0, 10.0), 111));
+        let lines = find_lines(&pts, 200, 130, 40.0, 400.0, 10);
+        assert_eq!(lines.len(), 4);
+        for (n, c) in [((0.0, 1.0), 10.0), ((1.0, 0.0), 180.0), ((0.0, 1.0), 120.0), ((1.0, 0.0), 20.0)] {
+            let want = Line {
+                n: Vector2::new(n.0, n.1),
+                c,
+            };
+            assert!(
+                lines.iter().any(|l| same_line(&l.line, &want, &Vector2::new(100.0, 65.0), 120.0)),
+                "missing line {want:?} in {lines:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn finds_an_oblique_line_across_the_angle_wrap() {
+        // Normal at 179.5°: votes straddle θ = 0 / π.
+        let a = 179.5f32.to_radians();
+        let (nx, ny) = (a.cos(), a.sin());
+        let pts: Vec<EdgePoint> = (0..150)
+            .map(|k| {
+                let t = k as f32 - 75.0;
+                EdgePoint {
+                    x: (100.0 - ny * t + nx * 3.0).round(),
+                    y: (80.0 + nx * t + ny * 3.0).round(),
+                    nx,
+                    ny,
+                    mag: 10.0,
+                }
+            })
+            .collect();
+        let lines = find_lines(&pts, 200, 160, 40.0, 400.0, 10);
+        assert_eq!(lines.len(), 1);
+        let l = lines[0].line;
+        assert!(l.n.dot(&Vector2::new(f64::from(nx), f64::from(ny))).abs() > 0.9999);
+    }
+}

@@ -1,0 +1,552 @@
+//! Page detection, first version: the four corners of a page in a clean photo (a page that
+//! contrasts with its background, little clutter), with a confidence.
+//!
+//! The method ([`detect_page`]):
+//! 1. **Working copy.** An area-average downscale by the smallest integer factor k that brings
+//!    the long side to at most [`DetectOptions::working_size`] pixels (k = 7 for 4000 × 3000).
+//!    RGB becomes luma and two chroma planes (BT.601 Y, Cb, Cr), each blurred by a separable
+//!    Gaussian of [`DetectOptions::blur_sigma`].
+//! 2. **Edges.** The Scharr gradient of the three planes combined by Di Zenzo's structure tensor
+//!    (so an edge between colours of equal luma still counts), non-maximum suppression across
+//!    the edge and hysteresis between [`DetectOptions::low_threshold`] and
+//!    [`DetectOptions::high_threshold`] (Canny).
+//! 3. **Lines.** A Hough transform in which every edge point votes, weighted by its gradient
+//!    magnitude, only within ±4° of its own normal direction; the peaks refitted by total least
+//!    squares to the aligned edge points within 1.5 px: up to [`DetectOptions::max_lines`]
+//!    distinct lines, strongest first.
+//! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
+//!    (an angle above 17°, at most 10% of the frame outside it — a corner slightly out of view is
+//!    still found, corners being line intersections), the corners form a convex quadrilateral
+//!    of [`DetectOptions::min_area_fraction`] to [`DetectOptions::max_area_fraction`] of the
+//!    frame, and every side has edge support (the cycles of the graph of lines that meet at a
+//!    corner are walked, and a path is dropped at its first unsupported side). Each candidate's
+//!    [`Evidence`] is measured: edge support along its sides, the part of its outline inside the
+//!    frame, the contrast across its sides, and whether it can be the image of a rectangle seen
+//!    by a pinhole camera (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
+//! 5. **Choice.** Candidates are ranked by edge support × c / (c + 20) × in-frame part ×
+//!    (area fraction)^¼ × plausibility (c the contrast; near-duplicates dropped), and the best
+//!    four (those within half of the first's rank) are refined at full resolution. The
+//!    answer is the refined candidate of highest confidence × (area fraction)^¼: between equally
+//!    convincing outlines the page is the larger one (a table, a text block or a coloured band
+//!    on a page also has four straight sides), while an outline that follows a desk's texture
+//!    along part of a side loses contrast and refinement inliers there.
+//! 6. **Refinement** at full resolution: along normals across each side, the strongest change
+//!    of colour (the length of the colour derivative, of the side's polarity, in linear light
+//!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
+//!    logarithms of three samples, in a band about the side; a robust (Tukey) total-least-squares
+//!    line through those points, twice with a narrowing band; the corners where neighbouring
+//!    lines meet.
+//!
+//! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
+//! (0, 0) the centre of the top-left pixel), ordered TL, TR, BR, BL as the page appears: the
+//! side nearest the top of the photo (its midpoint highest) is the top side, and the corners run
+//! clockwise on the screen. When nothing is convincing the result is
+//! [`DetectError::NoPageFound`] — never the whole frame.
+//!
+//! The confidence is the product of factors in [0, 1], each nondecreasing in its evidence (see
+//! [`Evidence`] for the definitions):
+//! `edge · contrast · in_frame · plausibility · refined`, with
+//! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
+//! `contrast = min(1, c / 60)` for the contrast c of the outline's weakest part in grey levels,
+//! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
+//! refinement). A clean page on a contrasting desk scores above 0.95; below
+//! [`DetectOptions::min_confidence`] nothing is returned.
+
+mod edges;
+mod error;
+mod geometry;
+mod hough;
+mod kernels;
+mod plausibility;
+mod quad;
+mod refine;
+
+use nalgebra::Vector2;
+
+pub use error::DetectError;
+pub use geometry::convex_iou;
+
+use crate::camera::Intrinsics;
+use crate::image::Image;
+use edges::edge_points;
+use geometry::{Line, report_order};
+use hough::find_lines;
+use kernels::{View, blur, downscale, gaussian_kernel, gradient};
+use quad::{Candidate, QuadLimits, candidates, contrast, coverage};
+use refine::{Polarity, refine};
+
+/// The shorter side of the working copy must have at least this many pixels.
+pub const MIN_WORKING_SIDE: u32 = 32;
+
+/// The largest downscale factor (an image up to 4096 × [`DetectOptions::working_size`] pixels
+/// on its long side); beyond it the block sums of the downscale could overflow.
+pub const MAX_DOWNSCALE_FACTOR: u32 = 4096;
+
+/// A line must be supported by at least this fraction of the working copy's long side in edge
+/// points (and at least [`MIN_LINE_VOTES`]).
+const MIN_LINE_FRACTION: f32 = 0.06;
+const MIN_LINE_VOTES: f32 = 15.0;
+/// Edge support along a side: the gradient within 20° of the side's normal (cos 20°).
+const SUPPORT_COS: f32 = 0.939_692_6;
+/// Candidates kept after the cheap ranking (before contrast and plausibility).
+const TOP_CANDIDATES: usize = 64;
+/// Contrast of [`Evidence::contrast`] from which an outline counts as fully contrasted
+/// (grey levels).
+const CONTRAST_FULL: f64 = 60.0;
+/// The contrast at which the ranking's contrast factor is ½ (grey levels).
+const RANK_CONTRAST_HALF: f64 = 20.0;
+/// Candidates whose corners are all this close to a better one's are dropped (working pixels).
+const SAME_OUTLINE_PX: f64 = 2.0;
+/// At most this many plausible candidates, those scoring at least [`VERIFY_RATIO`] times the
+/// best, are refined at full resolution before the choice.
+const VERIFIED: usize = 4;
+const VERIFY_RATIO: f64 = 0.5;
+/// A side's colour difference below this (grey levels) leaves its polarity unknown.
+const MIN_POLARITY_CONTRAST: f32 = 2.0;
+
+/// Parameters of [`detect_page`]. [`Default`] gives the values documented per field.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetectOptions {
+    /// Upper bound on the long side of the working copy (pixels; default 640, at least 64).
+    /// The downscale factor is the smallest integer that meets it.
+    pub working_size: u32,
+    /// Standard deviation of the Gaussian blur of the working copy (working pixels; default
+    /// 1.0, in (0, 8]).
+    pub blur_sigma: f32,
+    /// Hysteresis thresholds on the gradient magnitude of the working copy (grey levels per
+    /// working pixel; defaults 2 and 5; 0 < low ≤ high). `low` also decides which samples of a
+    /// side count as supported.
+    pub low_threshold: f32,
+    /// See [`DetectOptions::low_threshold`].
+    pub high_threshold: f32,
+    /// The number of strongest lines from which quadrilaterals are formed (default 30, 4 to
+    /// 60; the work grows with the number of 4-cycles among them).
+    pub max_lines: usize,
+    /// The smallest and largest page area as a fraction of the frame (defaults 0.15 and 0.95;
+    /// 0 ≤ min < max ≤ 1).
+    pub min_area_fraction: f64,
+    /// See [`DetectOptions::min_area_fraction`].
+    pub max_area_fraction: f64,
+    /// Below this confidence the result is [`DetectError::NoPageFound`] (default 0.25, in
+    /// [0, 1]).
+    pub min_confidence: f64,
+    /// The camera's intrinsics in pixels of this image, when known: the plausibility check then
+    /// uses this K instead of a range of focal lengths (default `None`).
+    pub intrinsics: Option<Intrinsics>,
+    /// Whether to refine the corners at full resolution (default `true`); without it they are
+    /// the working copy's line intersections, scaled up.
+    pub refine: bool,
+    /// Whether the pixel values are sRGB-encoded, as in JPEG and PNG photos (default `true`):
+    /// the refinement then locates edges in linear light, where a lens's blur is symmetric about
+    /// them. Set it to `false` for linear data.
+    pub srgb: bool,
+}
+
+impl Default for DetectOptions {
+    fn default() -> Self {
+        Self {
+            working_size: 640,
+            blur_sigma: 1.0,
+            low_threshold: 2.0,
+            high_threshold: 5.0,
+            max_lines: 30,
+            min_area_fraction: 0.15,
+            max_area_fraction: 0.95,
+            min_confidence: 0.25,
+            intrinsics: None,
+            refine: true,
+            srgb: true,
+        }
+    }
+}
+
+impl DetectOptions {
+    /// The first option outside its range, as an error.
+    fn validate(&self) -> Result<(), DetectError> {
+        let bad = |name, value: f64| Err(DetectError::InvalidOption { name, value });
+        if self.working_size < 64 {
+            return bad("working_size", f64::from(self.working_size));
+        }
+        if !(self.blur_sigma > 0.0 && self.blur_sigma <= 8.0) {
+            return bad("blur_sigma", f64::from(self.blur_sigma));
+        }
+        if !(self.low_threshold > 0.0 && self.low_threshold.is_finite()) {
+            return bad("low_threshold", f64::from(self.low_threshold));
+        }
+        if !(self.high_threshold >= self.low_threshold && self.high_threshold.is_finite()) {
+            return bad("high_threshold", f64::from(self.high_threshold));
+        }
+        if !(4..=60).contains(&self.max_lines) {
+            return bad("max_lines", self.max_lines as f64);
+        }
+        if !(self.min_area_fraction >= 0.0 && self.min_area_fraction < 1.0) {
+            return bad("min_area_fraction", self.min_area_fraction);
+        }
+        if !(self.max_area_fraction > self.min_area_fraction && self.max_area_fraction <= 1.0) {
+            return bad("max_area_fraction", self.max_area_fraction);
+        }
+        if !(0.0..=1.0).contains(&self.min_confidence) {
+            return bad("min_confidence", self.min_confidence);
+        }
+        Ok(())
+    }
+}
+
+/// What a detection rests on. Side k runs from corner k to corner k + 1 of
+/// [`PageDetection::corners`] (0: TL–TR, 1: TR–BR, 2: BR–BL, 3: BL–TL).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    /// Per side, the fraction of its samples inside the frame (one per working pixel, its ends
+    /// left out) with a gradient of at least [`DetectOptions::low_threshold`] within 20° of the
+    /// side's normal, within one working pixel of the side.
+    pub edge_support: [f64; 4],
+    /// The fraction of the outline's length inside the frame (1 when all corners are in view).
+    pub in_frame: f64,
+    /// The contrast of the weakest part of the outline (grey levels, 0–255 per channel): each
+    /// side is cut into quarters, and for each quarter the mean over 4 points of the distance
+    /// (Euclidean over R, G, B, or grey) between the colours 3 working pixels inside and outside
+    /// the side; the smallest over the quarters in the frame.
+    pub contrast: f64,
+    /// Whether the coarse quadrilateral can be a rectangle seen by a pinhole camera, in [0, 1]:
+    /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
+    /// square pixels), or the given [`DetectOptions::intrinsics`], makes the page's two axes
+    /// perpendicular within |cos| ≤ 0.1 by Sec. 6 ([`crate::rectify::estimate_pose`]), falling
+    /// linearly to 0 at |cos| = 0.35.
+    pub plausibility: f64,
+    /// The quadrilateral's area over the frame's.
+    pub area_fraction: f64,
+    /// Per side, the fraction of the refinement's sample positions whose edge point lies within
+    /// 1 pixel of the refined side (1 each without refinement).
+    pub refined_inliers: [f64; 4],
+}
+
+/// A detected page.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PageDetection {
+    /// The corners TL, TR, BR, BL (full-resolution pixels, DESIGN.md convention; they may lie
+    /// slightly outside the image when a corner is out of view).
+    pub corners: [Vector2<f64>; 4],
+    /// The confidence in [0, 1] (see the [module documentation](self)).
+    pub confidence: f64,
+    /// The evidence the confidence is made of.
+    pub evidence: Evidence,
+}
+
+/// Finds the page in a photo: the four corners, TL, TR, BR, BL, in full-resolution pixels, and a
+/// confidence (method and confidence in the [module documentation](self)). Grey, RGB and RGBA
+/// images are accepted (alpha is ignored).
+///
+/// ```
+/// use docam::detect::{DetectOptions, detect_page};
+/// use docam::image::{Image, PixelFormat};
+/// // A light page with corners (100, 80), (520, 100), (500, 400), (120, 380) on a dark desk.
+/// let corners = [(100.0, 80.0), (520.0, 100.0), (500.0, 400.0), (120.0, 380.0)];
+/// let inside = |x: f64, y: f64| {
+///     (0..4).all(|k| {
+///         let (a, b) = (corners[k], corners[(k + 1) % 4]);
+///         (b.0 - a.0) * (y - a.1) - (b.1 - a.1) * (x - a.0) >= 0.0
+///     })
+/// };
+/// let photo = Image::from_fn(640, 480, PixelFormat::Gray, |x, y, p| {
+///     p[0] = if inside(f64::from(x), f64::from(y)) { 210 } else { 60 };
+/// })?;
+/// let page = detect_page(&photo, &DetectOptions::default())?;
+/// for (found, want) in page.corners.iter().zip(corners) {
+///     assert!((found.x - want.0).abs() < 1.0 && (found.y - want.1).abs() < 1.0);
+/// }
+/// assert!(page.confidence > 0.8);
+///
+/// let blank = Image::filled(640, 480, PixelFormat::Gray, &[128])?;
+/// assert!(detect_page(&blank, &DetectOptions::default()).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`DetectError::NoPageFound`] when no candidate is convincing, [`DetectError::ImageTooSmall`]
+/// / [`DetectError::ImageTooLarge`] for images outside the working range,
+/// [`DetectError::InvalidOption`] for an option outside its range.
+pub fn detect_page(image: &Image, options: &DetectOptions) -> Result<PageDetection, DetectError> {
+    options.validate()?;
+    let view = View {
+        data: image.data(),
+        width: image.width() as usize,
+        height: image.height() as usize,
+        stride: image.stride(),
+        channels: image.channels(),
+    };
+    if !view.is_consistent() {
+        // An `Image` always is; this guards the kernels' slicing all the same.
+        return Err(DetectError::ImageTooSmall {
+            width: image.width(),
+            height: image.height(),
+        });
+    }
+    detect(&view, options)
+}
+
+/// A candidate with its contrast and the confidence before plausibility and refinement.
+struct Scored {
+    candidate: Candidate,
+    contrast: quad::Contrast,
+    /// edge · contrast · in_frame: the confidence before plausibility and refinement.
+    partial: f64,
+    /// edge · c / (c + 20) · in_frame · (area fraction)^¼: the order in which candidates are
+    /// considered for refinement. Its contrast factor keeps growing where the confidence's has
+    /// saturated, so an outline along the page's edge comes before one that follows a desk's
+    /// texture along part of a side.
+    rank: f64,
+}
+
+/// A candidate after refinement.
+struct Verified {
+    index: usize,
+    plausibility: f64,
+    confidence: f64,
+    /// confidence · (area fraction)^¼.
+    score: f64,
+    corners: [Vector2<f64>; 4],
+    inliers: [f64; 4],
+}
+
+fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectError> {
+    let (w, h) = (view.width, view.height);
+    let factor = w.max(h).div_ceil(o.working_size as usize).max(1);
+    let too_small = DetectError::ImageTooSmall {
+        width: w as u32,
+        height: h as u32,
+    };
+    if factor > MAX_DOWNSCALE_FACTOR as usize {
+        return Err(DetectError::ImageTooLarge {
+            width: w as u32,
+            height: h as u32,
+        });
+    }
+    if (w / factor).min(h / factor) < MIN_WORKING_SIDE as usize {
+        return Err(too_small);
+    }
+    let planes = downscale(view, factor);
+    let (pw, ph) = (planes.width, planes.height);
+
+    // Edge channels: Y, Cb, Cr (BT.601) for colour, the grey plane otherwise; blurred.
+    let kernel = gaussian_kernel(o.blur_sigma);
+    let mut scratch = Vec::new();
+    let mut channels = edge_channels(&planes.planes);
+    for c in &mut channels {
+        blur(c, &mut scratch, pw, ph, &kernel);
+    }
+    drop(scratch);
+    let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
+    let grad = gradient(&refs, pw, ph);
+
+    let points = edge_points(&grad, o.low_threshold, o.high_threshold);
+    let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
+    let min_strength = min_votes * o.low_threshold;
+    let lines: Vec<Line> = find_lines(&points, pw, ph, min_votes, min_strength, o.max_lines)
+        .iter()
+        .map(|f| f.line)
+        .collect();
+    let coverages: Vec<_> = lines
+        .iter()
+        .map(|l| coverage(l, &grad, o.low_threshold, SUPPORT_COS))
+        .collect();
+    let limits = QuadLimits {
+        min_area_fraction: o.min_area_fraction,
+        max_area_fraction: o.max_area_fraction,
+    };
+    let mut cands = candidates(&lines, &coverages, pw, ph, &limits);
+    if cands.is_empty() {
+        return Err(DetectError::NoPageFound {
+            best_confidence: None,
+        });
+    }
+    // The best by edge support alone, without near-duplicates (from near-duplicate lines).
+    let cheap = |c: &Candidate| edge_term(&c.support) * c.in_frame * area_weight(c.area_fraction);
+    cands.sort_by(|a, b| cheap(b).total_cmp(&cheap(a)));
+    let mut kept: Vec<Candidate> = Vec::with_capacity(TOP_CANDIDATES);
+    for c in cands {
+        if kept.len() == TOP_CANDIDATES {
+            break;
+        }
+        if !kept.iter().any(|k| same_outline(&k.corners, &c.corners)) {
+            kept.push(c);
+        }
+    }
+    let mut scored: Vec<Scored> = kept
+        .into_iter()
+        .map(|candidate| {
+            let contrast = contrast(&candidate, &planes);
+            let support = edge_term(&candidate.support) * candidate.in_frame;
+            Scored {
+                partial: support * contrast_term(contrast.weakest),
+                rank: support
+                    * rank_contrast(contrast.weakest)
+                    * area_weight(candidate.area_fraction),
+                candidate,
+                contrast,
+            }
+        })
+        .collect();
+    // Plausibility ≤ 1, so `rank` bounds a candidate's ranking score rank · plausibility.
+    let bound = |s: &Scored| s.rank;
+    scored.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
+
+    // Plausibility ≤ 1, so candidates are visited by their bound and the search stops once the
+    // best VERIFIED scores found are above every later bound.
+    let to_full = |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
+    let mut plausible: Vec<(usize, f64, f64)> = Vec::new(); // (index, score, plausibility)
+    for (i, s) in scored.iter().enumerate() {
+        let b = bound(s);
+        if b <= 0.0 || plausible.len() == VERIFIED && plausible[VERIFIED - 1].1 >= b {
+            break;
+        }
+        let full = s.candidate.corners.map(|p| to_full(&p));
+        let p = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
+        if p > 0.0 {
+            let score = b * p;
+            let at = plausible.partition_point(|e| e.1 >= score);
+            plausible.insert(at, (i, score, p));
+            plausible.truncate(VERIFIED);
+        }
+    }
+    // Every candidate has confidence 0: no contrast, or no rectangle a camera could see.
+    let Some(&(_, top_score, _)) = plausible.first() else {
+        return Err(DetectError::NoPageFound {
+            best_confidence: Some(0.0),
+        });
+    };
+    // The leading candidates are refined at full resolution, and the refinement's inliers
+    // decide between them (an outline that follows the desk's texture along part of a side
+    // loses them there).
+    let mut best: Option<Verified> = None;
+    for &(index, _, plaus) in plausible.iter().filter(|e| e.1 >= VERIFY_RATIO * top_score) {
+        let chosen = &scored[index];
+        // Refinement can only lower the confidence: skip what cannot beat the best.
+        let ceiling = chosen.partial * plaus * area_weight(chosen.candidate.area_fraction);
+        if best.as_ref().is_some_and(|b| b.score >= ceiling) {
+            continue;
+        }
+        let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
+        let (corners, inliers) = if o.refine {
+            let polarities = [0, 1, 2, 3]
+                .map(|k| polarity(&chosen.contrast.difference[k], planes.planes.len()));
+            let r = refine(view, &coarse_full, &polarities, factor, o.srgb);
+            (r.corners, r.inliers)
+        } else {
+            (coarse_full, [1.0; 4])
+        };
+        let refined_term = inliers.iter().product::<f64>().powf(0.25);
+        let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
+        let score = confidence * area_weight(chosen.candidate.area_fraction);
+                if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
+            best = Some(Verified {
+                index,
+                plausibility: plaus,
+                confidence,
+                score,
+                corners,
+                inliers,
+            });
+        }
+        if !o.refine {
+            // Without refinement nothing new is learnt: the highest-scoring candidate it is.
+            break;
+        }
+    }
+    let Some(Verified {
+        index,
+        plausibility: plaus,
+        confidence,
+        corners,
+        inliers,
+        ..
+    }) = best
+    else {
+        return Err(DetectError::NoPageFound {
+            best_confidence: Some(0.0),
+        });
+    };
+    if confidence < o.min_confidence {
+        return Err(DetectError::NoPageFound {
+            best_confidence: Some(confidence),
+        });
+    }
+    let chosen = &scored[index];
+    let cand = &chosen.candidate;
+    let (corners, shift) = report_order(corners);
+    let side = |a: [f64; 4]| [0, 1, 2, 3].map(|k| a[(k + shift) % 4]);
+    Ok(PageDetection {
+        corners,
+        confidence,
+        evidence: Evidence {
+            edge_support: side(cand.support),
+            in_frame: cand.in_frame,
+            contrast: chosen.contrast.weakest,
+            plausibility: plaus,
+            area_fraction: cand.area_fraction,
+            refined_inliers: side(inliers),
+        },
+    })
+}
+
+/// The planes the edges are computed on: Y, Cb, Cr (BT.601) of RGB planes, or the grey plane.
+fn edge_channels(planes: &[Vec<f32>]) -> Vec<Vec<f32>> {
+    match planes {
+        [r, g, b] => {
+            let n = r.len();
+            let (mut y, mut cb, mut cr) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
+            for i in 0..n {
+                let luma = 0.299 * r[i] + 0.587 * g[i] + 0.114 * b[i];
+                y[i] = luma;
+                cb[i] = 0.564 * (b[i] - luma);
+                cr[i] = 0.713 * (r[i] - luma);
+            }
+            vec![y, cb, cr]
+        }
+        other => other.to_vec(),
+    }
+}
+
+/// √(s₁ s₂ s₃ s₄): the squared geometric mean of the side supports.
+fn edge_term(support: &[f64; 4]) -> f64 {
+    support.iter().product::<f64>().max(0.0).sqrt()
+}
+
+/// min(1, c / 30) for c > 0, else 0.
+fn contrast_term(c: f64) -> f64 {
+    (c / CONTRAST_FULL).clamp(0.0, 1.0)
+}
+
+/// c / (c + 20) for c > 0, else 0: the contrast factor of [`Scored::rank`].
+fn rank_contrast(c: f64) -> f64 {
+    if c > 0.0 { c / (c + RANK_CONTRAST_HALF) } else { 0.0 }
+}
+
+/// Whether two outlines (working pixels) have every corner within [`SAME_OUTLINE_PX`] of one of
+/// the other's.
+fn same_outline(a: &[Vector2<f64>; 4], b: &[Vector2<f64>; 4]) -> bool {
+    a.iter()
+        .all(|p| b.iter().any(|q| (p - q).norm_squared() <= SAME_OUTLINE_PX * SAME_OUTLINE_PX))
+}
+
+/// The ranking's preference for larger outlines: (area fraction)^¼.
+fn area_weight(area_fraction: f64) -> f64 {
+    area_fraction.max(0.0).powf(0.25)
+}
+
+/// The polarity for refining a side whose inside − outside colour difference is `d`: d / |d|,
+/// or unknown when |d| is tiny.
+fn polarity(d: &[f32; 3], nplanes: usize) -> Polarity {
+    let d = if nplanes == 1 { [d[0], 0.0, 0.0] } else { *d };
+    let norm = d.iter().map(|v| v * v).sum::<f32>().sqrt();
+    if norm >= MIN_POLARITY_CONTRAST {
+        Polarity {
+            direction: d.map(|v| v / norm),
+            known: true,
+        }
+    } else {
+        Polarity {
+            direction: [0.0; 3],
+            known: false,
+        }
+    }
+}
