@@ -149,3 +149,26 @@ fn corners_that_are_no_page_fail_with_code_1() {
     assert!(stderr_of(&out).contains("collinear"), "{}", stderr_of(&out));
     assert!(!dir.join("x.png").exists());
 }
+
+#[test]
+fn scan_with_no_input_scans_the_built_in_sample_and_says_where() {
+    let dir = workdir("sample");
+    let out = docam(&dir, &["scan", "--report", "r.json"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote sample-page-scan.png"));
+    assert!(dir.join("sample-page-scan.png").exists());
+    // the detected corners are the ground truth's (examples/sample-page.json), up to where the
+    // cycle starts: the report's TL is the photo's top, the ground truth's is the print's
+    let truth: serde_json::Value =
+        serde_json::from_str(include_str!("../../../examples/sample-page.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    assert_eq!(report[0]["corners_source"], "detected");
+    let point = |v: &serde_json::Value| Vector2::new(v[0].as_f64().unwrap(), v[1].as_f64().unwrap());
+    let found: Vec<_> = (0..4).map(|k| point(&report[0]["corners"][k])).collect();
+    let expected: Vec<_> = (0..4).map(|k| point(&truth["corners"][k])).collect();
+    let worst = (0..4)
+        .map(|shift| (0..4).map(|k| (found[k] - expected[(k + shift) % 4]).norm()).fold(0.0, f64::max))
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst < 1.0, "corner error {worst:.2} px");
+    assert_eq!(report[0]["paper"]["name"], "a4");
+}

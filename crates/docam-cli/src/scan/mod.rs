@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::ValueEnum;
+use docam::detect::{self, DetectOptions};
 use docam::image::Image;
 use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions, ReadOptions};
 use docam::rectify::{self, JointFocalOptions, PageCorners, Paper};
@@ -266,13 +267,18 @@ fn find_corners(input: &Input, photo: &Image, plan: &Plan) -> Result<([Vector2<f
             .map(|c| (c, CornersSource::Given))
             .ok_or_else(|| "no corners for this input in --corners-from".to_owned());
     }
-    detect_page(photo)
+    detect_page(photo, plan)
 }
 
 /// The page detector: the four corners and a confidence, or why no page was found.
-fn detect_page(photo: &Image) -> Result<([Vector2<f64>; 4], CornersSource), String> {
-    let _ = photo;
-    Err("no page found (give its corners with --corners)".to_owned())
+fn detect_page(photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], CornersSource), String> {
+    let intrinsics = match &plan.camera {
+        Some(camera) => Some(camera.for_image(photo.width(), photo.height())?),
+        None => None,
+    };
+    let options = DetectOptions { intrinsics, ..DetectOptions::default() };
+    let found = detect::detect_page(photo, &options).map_err(|e| format!("{e} (give the corners with --corners)"))?;
+    Ok((found.corners, CornersSource::Detected(found.confidence)))
 }
 
 /// Decodes a photo and finds its corners.
