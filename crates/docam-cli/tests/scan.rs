@@ -62,7 +62,7 @@ fn image_size(path: &Path) -> (u32, u32) {
 fn scan_writes_the_page_at_its_paper_size_and_a_report() {
     let dir = workdir("one");
     let corners = write_photo(&dir.join("photo.png"), 0.7);
-    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--focal", "1400", "-o", "page.png", "--report", "r.json"]);
+    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--focal", "1400", "-o", "page.png", "--report", "r.json", "--interpolation", "bicubic"]);
     assert!(out.status.success(), "{}", stderr_of(&out));
     assert!(String::from_utf8_lossy(&out.stdout).contains("wrote page.png"));
     assert_eq!(image_size(&dir.join("page.png")), (2480, 3508)); // A4 at 300 dpi

@@ -13,6 +13,7 @@ use docam::image::Image;
 use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions, ReadOptions};
 use docam::rectify::{self, JointFocalOptions, PageCorners, Paper};
 use docam::scan::{self, FocalPolicy, PaperPolicy, ScanOptions};
+use docam::warp::Interpolation;
 use nalgebra::Vector2;
 
 use self::inputs::{CameraModel, CornerTable};
@@ -71,9 +72,21 @@ pub struct Args {
     /// Write a JSON report (an array, one object per input) to this file.
     #[arg(long)]
     report: Option<PathBuf>,
+    /// How the photo is resampled.
+    #[arg(long, value_enum, default_value_t = InterpolationArg::Bilinear)]
+    interpolation: InterpolationArg,
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
+}
+
+/// The warp's interpolation.
+#[derive(Clone, Copy, ValueEnum)]
+enum InterpolationArg {
+    /// Bilinear (the default).
+    Bilinear,
+    /// Bicubic (Keys, a = -0.5): sharper.
+    Bicubic,
 }
 
 /// An output format.
@@ -232,7 +245,11 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         Some(f) => FocalPolicy::Given(f),
         None => FocalPolicy::Auto,
     };
-    let options = ScanOptions { focal, paper, dpi: args.dpi, threads: args.threads, ..ScanOptions::default() };
+    let interpolation = match args.interpolation {
+        InterpolationArg::Bilinear => Interpolation::Bilinear,
+        InterpolationArg::Bicubic => Interpolation::Bicubic,
+    };
+    let options = ScanOptions { focal, paper, dpi: args.dpi, interpolation, threads: args.threads, ..ScanOptions::default() };
     Ok(Plan { format, options, camera, corners, table, quality: args.quality })
 }
 
