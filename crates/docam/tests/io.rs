@@ -8,6 +8,9 @@
 
 use std::path::PathBuf;
 
+mod common;
+
+use common::noise;
 use docam::image::{Image, PixelFormat};
 use docam::io::{
     ChromaSubsampling, Decoded, FocalSource, ImageFormat, IoError,
@@ -19,19 +22,6 @@ use docam::io::{
 // Helpers: images, files, CRC-32, PNG chunks, a TIFF/EXIF writer, JPEG segments.
 // ------------------------------------------------------------------------------------------
 
-/// A deterministic pseudo-random image (xorshift).
-fn noise(width: u32, height: u32, format: PixelFormat, seed: u64) -> Image {
-    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    Image::from_fn(width, height, format, |_, _, p| {
-        for c in p {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            *c = (s >> 32) as u8;
-        }
-    })
-    .unwrap()
-}
 
 /// A smooth image with a distinct, asymmetric pattern: JPEG keeps it well.
 fn smooth(width: u32, height: u32, format: PixelFormat) -> Image {

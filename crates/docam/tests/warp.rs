@@ -1,6 +1,9 @@
 //! Integration and property tests of `docam::warp`: the pixel convention, exactness, edges and
 //! fill, the fast kernels against a plain f64 reference, antialiasing and threads.
 
+mod common;
+
+use common::noise;
 use docam::image::{Image, PixelFormat};
 use docam::warp::{Interpolation, WarpError, WarpOptions, warp, warp_forward, warp_into};
 use nalgebra::{Matrix3, Vector3};
@@ -9,19 +12,6 @@ use proptest::prelude::*;
 const FORMATS: [PixelFormat; 3] = [PixelFormat::Gray, PixelFormat::Rgb, PixelFormat::Rgba];
 const INTERPOLATIONS: [Interpolation; 2] = [Interpolation::Bilinear, Interpolation::Bicubic];
 
-/// A deterministic pseudo-random image (xorshift), the hardest content for interpolation.
-fn noise(width: u32, height: u32, format: PixelFormat, seed: u64) -> Image {
-    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    Image::from_fn(width, height, format, |_, _, p| {
-        for c in p {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            *c = (s >> 32) as u8;
-        }
-    })
-    .unwrap()
-}
 
 fn translation(tx: f64, ty: f64) -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, tx, 0.0, 1.0, ty, 0.0, 0.0, 1.0)
