@@ -1,0 +1,479 @@
+"""bench/scan: docam's scanner against the OpenCV tutorial recipe on generated scenes with exact
+ground truth (accuracy), and a 12 MP JPEG -> one-page PDF end to end (speed, peak RSS).
+Run through `bench/run scan`; see bench/scan/README.md."""
+
+import argparse
+import json
+import os
+import platform
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import recipe  # noqa: E402
+
+BENCH = Path(__file__).resolve().parent.parent
+OUT = BENCH / "out" / "scan"
+CATEGORIES = ["clean", "receipt", "card"]
+
+
+def run(cmd, check=True):
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
+    if check and r.returncode != 0:
+        sys.exit(f"failed ({r.returncode}): {' '.join(map(str, cmd))}\n{r.stderr}")
+    return r
+
+
+# ---------------------------------------------------------------- geometry
+
+
+def shape(a):
+    """Aspect ratio made orientation-free: long side / short side."""
+    return max(a, 1.0 / a)
+
+
+def aspect_error(measured, true):
+    """Relative error of the page's shape, |measured / true - 1|, orientation-free."""
+    return abs(shape(measured) / shape(true) - 1.0)
+
+
+def poly_area(p):
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+
+
+def clip(poly, w, h):
+    """Sutherland-Hodgman clip of a polygon to the rectangle [0, w] x [0, h]."""
+    def edge(pts, inside, cross):
+        out = []
+        for i in range(len(pts)):
+            a, b = pts[i - 1], pts[i]
+            if inside(b):
+                if not inside(a):
+                    out.append(cross(a, b))
+                out.append(b)
+            elif inside(a):
+                out.append(cross(a, b))
+        return out
+
+    def at_x(x0):
+        return lambda a, b: np.array([x0, a[1] + (b[1] - a[1]) * (x0 - a[0]) / (b[0] - a[0])])
+
+    def at_y(y0):
+        return lambda a, b: np.array([a[0] + (b[0] - a[0]) * (y0 - a[1]) / (b[1] - a[1]), y0])
+
+    pts = list(poly)
+    for inside, cross in [
+        (lambda p: p[0] >= 0, at_x(0.0)),
+        (lambda p: p[0] <= w, at_x(w)),
+        (lambda p: p[1] >= 0, at_y(0.0)),
+        (lambda p: p[1] <= h, at_y(h)),
+    ]:
+        pts = edge(pts, inside, cross)
+        if not pts:
+            return np.zeros((0, 2))
+    return np.array(pts)
+
+
+def jaccard(quad, truth):
+    """ICDAR 2015 SmartDoc Jaccard index: the detected quad mapped into the page's frame by the
+    true homography G^-1, then its IoU with the page rectangle (0 when a corner maps beyond the
+    horizon or the mapped quad is not simple)."""
+    g_inv = np.linalg.inv(np.array(truth["homography"]))
+    q = np.c_[np.asarray(quad, float), np.ones(4)] @ g_inv.T
+    if np.any(q[:, 2] <= 0):
+        return 0.0
+    p = q[:, :2] / q[:, 2:3]
+    # order the mapped quad around its centroid (a self-crossing detection scores by its hull order)
+    c = p.mean(axis=0)
+    p = p[np.argsort(np.arctan2(p[:, 1] - c[1], p[:, 0] - c[0]))]
+    w, h = truth["page"]["width_mm"] / 1000.0, truth["page"]["height_mm"] / 1000.0
+    inter = clip(p, w, h)
+    ai = poly_area(inter) if len(inter) >= 3 else 0.0
+    union = poly_area(p) + w * h - ai
+    return ai / union if union > 0 else 0.0
+
+
+def corner_error(quad, truth):
+    """Max distance (px) between detected and true corners, over the best of the 8 matchings
+    that keep the quad's cyclic order."""
+    q = np.asarray(quad, float)
+    t = np.asarray(truth["corners"], float)
+    best = np.inf
+    for order in (q, q[::-1]):
+        for k in range(4):
+            best = min(best, np.max(np.linalg.norm(np.roll(order, k, axis=0) - t, axis=1)))
+    return float(best)
+
+
+# ---------------------------------------------------------------- scenes
+
+
+def generate(args):
+    scenes = OUT / "scenes"
+    stems = [f"{CATEGORIES[i % 3]}-{args.seed + i:06d}" for i in range(args.count)]
+    if not all((scenes / f"{s}.json").exists() for s in stems):
+        print(f"generating {args.count} scenes into {scenes} ...", flush=True)
+        t0 = time.time()
+        run([args.docam_scenes, "batch", "--out", scenes, "--count", args.count, "--seed", args.seed,
+             "--category", "mixed"])
+        print(f"  {time.time() - t0:.0f} s", flush=True)
+    truths = [json.loads((scenes / f"{s}.json").read_text()) for s in stems]
+    for t in truths:
+        t["path"] = scenes / t["file"]["name"]
+    same = OUT / "same-camera"
+    marker = f"{args.batches} {args.pages}"
+    if not (same / "done").exists() or (same / "done").read_text() != marker:
+        print(f"generating shared-camera batches into {same} ...", flush=True)
+        shutil.rmtree(same, ignore_errors=True)
+        run([args.bench_scenes, "--out", same, "--batches", args.batches, "--pages", args.pages])
+        (same / "done").write_text(marker)
+    batches = []
+    for d in sorted(same.glob("cam*")):
+        b = []
+        for j in sorted(d.glob("*.json")):
+            t = json.loads(j.read_text())
+            t["path"] = d / t["file"]["name"]
+            b.append(t)
+        batches.append(b)
+    return truths, batches
+
+
+def no_exif_copies(truths):
+    """PNG copies of the displayed pixels (no EXIF, no orientation) of the JPEG scenes; PNG scenes
+    as they are."""
+    d = OUT / "no-exif"
+    d.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for t in truths:
+        if t["file"]["format"] == "png":
+            paths.append(t["path"])
+            continue
+        p = d / (Path(t["file"]["name"]).stem + ".png")
+        if not p.exists():
+            img = cv2.imread(str(t["path"]), cv2.IMREAD_COLOR)  # EXIF orientation applied
+            if img.shape[1] != t["image"]["width"] or img.shape[0] != t["image"]["height"]:
+                sys.exit(f"{t['path']}: cv2 displayed size differs from the ground truth")
+            cv2.imwrite(str(p), img, [cv2.IMWRITE_PNG_COMPRESSION, 1])
+        paths.append(p)
+    return paths
+
+
+# ---------------------------------------------------------------- docam runs
+
+
+def camera_file(t, d):
+    p = d / (Path(t["file"]["name"]).stem + "-camera.json")
+    p.write_text(json.dumps({"camera_matrix": t["camera"]["k"], "image_width": t["image"]["width"],
+                             "image_height": t["image"]["height"]}))
+    return p
+
+
+def docam_batch(args, name, paths, extra=()):
+    """One `docam scan` process over all paths; the report entries in input order."""
+    d = OUT / "runs" / name
+    shutil.rmtree(d, ignore_errors=True)
+    d.mkdir(parents=True)
+    rep = d / "report.json"
+    t0 = time.time()
+    run([args.docam, "scan", *paths, "-o", d, "--format", "jpg", "--quality", "75", "--dpi", "100",
+         "--report", rep, *extra], check=False)
+    print(f"  docam {name}: {len(paths)} inputs, {time.time() - t0:.0f} s", flush=True)
+    entries = json.loads(rep.read_text())
+    if len(entries) != len(paths):
+        sys.exit(f"{name}: {len(entries)} report entries for {len(paths)} inputs")
+    return entries
+
+
+def docam_each(args, name, truths, per_scene):
+    """One `docam scan` process per scene, with the options per_scene(t, dir) gives."""
+    d = OUT / "runs" / name
+    shutil.rmtree(d, ignore_errors=True)
+    d.mkdir(parents=True)
+    entries = []
+    t0 = time.time()
+    for i, t in enumerate(truths):
+        rep = d / f"report-{i}.json"
+        run([args.docam, "scan", t["path"], "-o", d / f"page-{i}.jpg", "--quality", "75", "--dpi", "100",
+             "--report", rep, *per_scene(t, d)], check=False)
+        entries.append(json.loads(rep.read_text())[0] if rep.exists() else {"error": "no report"})
+    print(f"  docam {name}: {len(truths)} processes, {time.time() - t0:.0f} s", flush=True)
+    return entries
+
+
+def score_docam(entries, truths):
+    rows = []
+    for e, t in zip(entries, truths):
+        r = {"scene": t["file"]["name"], "category": category(t), "tilt": t["pose"]["tilt_deg"], "true_aspect": t["page"]["aspect"]}
+        if "error" in e:
+            r.update(found=False, error=e["error"])
+        else:
+            q = e["corners"]
+            r.update(found=True, ji=jaccard(q, t), corner_px=corner_error(q, t),
+                     aspect_err=aspect_error(e["measured_aspect"], t["page"]["aspect"]),
+                     snapped_err=aspect_error(e["aspect"], t["page"]["aspect"]),
+                     paper=(e.get("paper") or {}).get("name"),
+                     confidence=(e.get("detection") or {}).get("confidence"),
+                     focal_source=e["focal"]["source"],
+                     focal_err=abs(e["focal"]["px"] / t["camera"]["fx"] - 1.0))
+        rows.append(r)
+    return rows
+
+
+def score_opencv(truths):
+    rows = []
+    t0 = time.time()
+    for t in truths:
+        r = {"scene": t["file"]["name"], "category": category(t), "tilt": t["pose"]["tilt_deg"]}
+        img = cv2.imread(str(t["path"]), cv2.IMREAD_COLOR)
+        q = recipe.detect(img)
+        if q is None:
+            r.update(found=False)
+        else:
+            w, h = recipe.output_size(q)
+            r.update(found=True, ji=jaccard(q, t), corner_px=corner_error(q, t),
+                     aspect_err=aspect_error(h / w, t["page"]["aspect"]), snapped_err=None)
+        rows.append(r)
+    print(f"  OpenCV recipe: {len(truths)} scenes, {time.time() - t0:.0f} s", flush=True)
+    return rows
+
+
+def category(t):
+    return str(t["scene"]["category"]).lower()
+
+
+# ---------------------------------------------------------------- tables
+
+
+def pct(xs, q):
+    return float(np.percentile(xs, q)) if xs else float("nan")
+
+
+def fmt_pair(xs, scale=1.0, digits=2):
+    if not xs:
+        return "—"
+    return f"{scale * pct(xs, 50):.{digits}f} / {scale * pct(xs, 90):.{digits}f}"
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def summary_row(label, cat, rows):
+    n = len(rows)
+    found = [r for r in rows if r["found"]]
+    ji_all = [r["ji"] if r["found"] else 0.0 for r in rows]
+    ji = [r["ji"] for r in found]
+    snapped = [r["snapped_err"] for r in found if r.get("snapped_err") is not None]
+    sources = {}
+    for r in found:
+        if r.get("focal_source"):
+            sources[r["focal_source"]] = sources.get(r["focal_source"], 0) + 1
+    return [label, cat, n, f"{100 * len(found) / n:.0f}%" if n else "—",
+            f"{np.mean(ji_all):.4f}" if n else "—", f"{pct(ji, 50):.4f}" if ji else "—",
+            f"{min(ji):.3f}" if ji else "—",
+            fmt_pair([r["corner_px"] for r in found], 1, 1),
+            fmt_pair([r["aspect_err"] for r in found], 100),
+            f"{100 * max(r['aspect_err'] for r in found):.2f}" if found else "—",
+            fmt_pair(snapped, 100) if snapped else "—",
+            fmt_pair([r["focal_err"] for r in found if "focal_err" in r], 100, 1) if sources else "—",
+            " ".join(f"{k}:{v}" for k, v in sorted(sources.items())) or "—"]
+
+
+HEADER = ["method", "category", "scenes", "found", "JI mean (miss = 0)", "JI median", "JI min",
+          "max corner err px (med / p90)", "aspect err % (med / p90)", "aspect err % max",
+          "snapped aspect err % (med / p90)", "focal err % (med / p90)", "K source"]
+
+
+def accuracy_tables(results):
+    rows = []
+    for label, rs in results:
+        for cat in CATEGORIES + ["all"]:
+            sub = [r for r in rs if cat == "all" or r["category"] == cat]
+            if sub:
+                rows.append(summary_row(label, cat, sub))
+    return table(HEADER, rows)
+
+
+def confidence_table(rs):
+    bins = [0.0, 0.5, 0.7, 0.8, 0.9, 0.95, 1.0001]
+    rows = []
+    found = [r for r in rs if r["found"] and r.get("confidence") is not None]
+    for lo, hi in zip(bins, bins[1:]):
+        sub = [r for r in found if lo <= r["confidence"] < hi]
+        ji = [r["ji"] for r in sub]
+        rows.append([f"[{lo:.2f}, {min(hi, 1):.2f}{']' if hi > 1 else ')'}", len(sub),
+                     f"{np.mean(ji):.4f}" if ji else "—", f"{pct(ji, 50):.4f}" if ji else "—",
+                     f"{min(ji):.3f}" if ji else "—", sum(1 for j in ji if j < 0.9)])
+    return table(["docam confidence", "pages", "JI mean", "JI median", "JI min", "JI < 0.9"], rows)
+
+
+def tilt_table(rs):
+    rows = []
+    for lo, hi in [(0, 20), (20, 40), (40, 50), (50, 60.01)]:
+        sub = [r for r in rs if r["found"] and lo <= r["tilt"] < hi]
+        e = [r["aspect_err"] for r in sub]
+        rows.append([f"{lo}–{min(hi, 60):.0f}°", len(sub), fmt_pair(e, 100, 3),
+                     f"{100 * max(e):.3f}" if e else "—", sum(1 for x in e if x > 0.001)])
+    return table(["tilt", "pages", "aspect err % (med / p90)", "max %", "> 0.1 %"], rows)
+
+
+# ---------------------------------------------------------------- end to end
+
+
+def timed(cmd):
+    """Wall time (s) and peak RSS (MB) of one process, through /usr/bin/time -v."""
+    t0 = time.perf_counter()
+    r = subprocess.run(["/usr/bin/time", "-v", *map(str, cmd)], capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if r.returncode != 0:
+        sys.exit(f"failed: {' '.join(map(str, cmd))}\n{r.stderr}")
+    rss = int(re.search(r"Maximum resident set size \(kbytes\): (\d+)", r.stderr).group(1)) / 1024
+    return wall, rss
+
+
+def end_to_end(args):
+    d = OUT / "e2e"
+    if not (d / "done").exists():
+        shutil.rmtree(d, ignore_errors=True)
+        run([args.docam_scenes, "batch", "--out", d, "--count", 8, "--seed", 900, "--size", "4000x3000",
+             "--category", "clean"])
+        (d / "done").write_text("")
+    photo = None
+    for j in sorted(d.glob("*.json")):
+        t = json.loads(j.read_text())
+        if t["file"]["format"] == "jpeg" and t["page"]["kind"].lower() == "a4":
+            photo, truth = d / t["file"]["name"], t
+            break
+    if photo is None:
+        sys.exit("no 12 MP A4 JPEG scene among the end-to-end seeds")
+    py = sys.executable
+    script = Path(__file__).resolve().parent / "opencv_pdf.py"
+    cases = [
+        ("docam scan (all threads)", [args.docam, "scan", photo, "-o", d / "docam.pdf"]),
+        ("OpenCV pipeline (all threads)", [py, script, photo, d / "opencv.pdf"]),
+        ("docam scan --threads 1", [args.docam, "scan", photo, "-o", d / "docam1.pdf", "--threads", "1"]),
+        ("OpenCV pipeline, cv2.setNumThreads(1)", [py, script, photo, d / "opencv1.pdf", "--threads", "1"]),
+    ]
+    for _, cmd in cases:  # warm-up: page cache, first-run costs
+        timed(cmd)
+    times = {n: [] for n, _ in cases}
+    rss = {n: [] for n, _ in cases}
+    for _ in range(args.runs):
+        for n, cmd in cases:
+            w, m = timed(cmd)
+            times[n].append(w)
+            rss[n].append(m)
+    cv_all = statistics.median(times[cases[1][0]])
+    cv_one = statistics.median(times[cases[3][0]])
+    rows = []
+    for i, (n, _) in enumerate(cases):
+        med = statistics.median(times[n])
+        ref = cv_all if i < 2 else cv_one
+        rows.append([n, f"{1000 * med:.0f}", f"{1000 * min(times[n]):.0f}", f"{1000 * max(times[n]):.0f}",
+                     f"{med / ref:.2f}", f"{max(rss[n]):.0f}"])
+    sizes = {n: (d / f).stat().st_size // 1024 for n, f in
+             [("docam", "docam.pdf"), ("OpenCV", "opencv.pdf")]}
+    info = (f"input: {photo.name}, {truth['image']['width']}×{truth['image']['height']}, "
+            f"{photo.stat().st_size // 1024} KB JPEG, A4 page, tilt {truth['pose']['tilt_deg']:.1f}°; "
+            f"outputs: docam.pdf {sizes['docam']} KB, opencv.pdf {sizes['OpenCV']} KB; "
+            f"{args.runs} timed rounds after one warm-up, cases interleaved")
+    return table(["pipeline (whole process)", "wall ms median", "min", "max", "time / OpenCV (same threads)",
+                  "peak RSS MB (max)"], rows), info
+
+
+# ---------------------------------------------------------------- main
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--docam", required=True)
+    ap.add_argument("--docam-scenes", required=True)
+    ap.add_argument("--bench-scenes", required=True)
+    ap.add_argument("--count", type=int, default=102)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--batches", type=int, default=2)
+    ap.add_argument("--pages", type=int, default=10)
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--skip-accuracy", action="store_true")
+    ap.add_argument("--skip-e2e", action="store_true")
+    args = ap.parse_args()
+    OUT.mkdir(parents=True, exist_ok=True)
+    md = ["# bench/scan results", ""]
+    md.append(f"Machine: {platform.machine()}, {os.cpu_count()} logical CPUs (shared), "
+              f"load average at start {os.getloadavg()[0]:.1f}; OpenCV {cv2.__version__}, "
+              f"numpy {np.__version__}, Python {platform.python_version()}.")
+    md.append("")
+    raw = {}
+    if not args.skip_accuracy:
+        truths, batches = generate(args)
+        rng = np.random.default_rng(12345)
+        noise = {t["file"]["name"]: rng.uniform(-0.5, 0.5, (4, 2)) for t in truths}
+
+        def true_corners(t, d):
+            c = np.asarray(t["corners"]) + noise[t["file"]["name"]]
+            return ["--corners", " ".join(f"{x:.4f},{y:.4f}" for x, y in c), "--camera", camera_file(t, d)]
+
+        auto = score_docam(docam_batch(args, "auto", [t["path"] for t in truths]), truths)
+        has_exif = [bool(t["exif"].get("focal_length_35mm") or t["exif"].get("sensor")) for t in truths]
+        true_k = score_docam(docam_each(args, "true-k", truths, lambda t, d: ["--camera", camera_file(t, d)]),
+                             truths)
+        nox = score_docam(docam_batch(args, "no-exif", no_exif_copies(truths)), truths)
+        corners = score_docam(docam_each(args, "true-corners", truths, true_corners), truths)
+        cv = score_opencv(truths)
+        results = [
+            ("docam, auto K (file as generated)", auto),
+            ("docam, auto K, scenes with EXIF focal", [r for r, e in zip(auto, has_exif) if e]),
+            ("docam, true K (--camera)", true_k),
+            ("docam, no EXIF (PNG of displayed pixels)", nox),
+            ("OpenCV tutorial recipe", cv),
+            ("docam, true corners ±0.5 px + true K", corners),
+        ]
+        raw["accuracy"] = {label: rs for label, rs in results}
+        md += ["## Accuracy: generated scenes", "",
+               f"{len(truths)} scenes from `docam-scenes batch --count {args.count} --seed {args.seed} "
+               "--category mixed` (sizes drawn from 1600×1200 to 4000×3000, tilt 0–60°, 70 % JPEG, "
+               "EXIF focal on some JPEGs).", "", accuracy_tables(results), "",
+               "### JI against docam's confidence (auto K run)", "", confidence_table(auto), "",
+               "### Given the true corners (uniform ±0.5 px noise per coordinate) and the true K", "",
+               tilt_table(corners), ""]
+        same_rows = []
+        for b, batch in enumerate(batches):
+            paths = [t["path"] for t in batch]
+            per = score_docam(docam_batch(args, f"cam{b}-per-page", paths), batch)
+            joint = score_docam(docam_batch(args, f"cam{b}-same-camera", paths, ["--same-camera"]), batch)
+            raw[f"cam{b}"] = {"per-page": per, "same-camera": joint}
+            size = f"{batch[0]['image']['width']}×{batch[0]['image']['height']}"
+            f = batch[0]["camera"]["fx"]
+            for label, rs in [("per page (auto K, no EXIF)", per), ("--same-camera", joint)]:
+                found = [r for r in rs if r["found"]]
+                same_rows.append([f"cam{b}: {size}, f {f:.0f} px", label, len(rs), len(found),
+                                  fmt_pair([r["aspect_err"] for r in found], 100),
+                                  f"{100 * max(r['aspect_err'] for r in found):.2f}" if found else "—",
+                                  fmt_pair([r["focal_err"] for r in found], 100, 1)])
+        md += ["## `--same-camera` on batches from one camera", "",
+               "Generated by `docam-bench-scenes` (bench/scan/scenes.rs): PNG, no EXIF, one K per batch.", "",
+               table(["batch", "K", "pages", "found", "aspect err % (med / p90)", "max %",
+                      "focal err % (med / p90)"], same_rows), ""]
+    if not args.skip_e2e:
+        t, info = end_to_end(args)
+        md += ["## End to end: 12 MP JPEG → one-page PDF", "", info, "", t, ""]
+    text = "\n".join(md)
+    print("\n" + text)
+    (BENCH / "out" / "scan.md").write_text(text)
+    (OUT / "results.json").write_text(json.dumps(raw, indent=1, default=str))
+    print(f"written to {BENCH / 'out' / 'scan.md'}")
+
+
+if __name__ == "__main__":
+    main()
