@@ -170,6 +170,16 @@ def no_exif_copies(truths):
 # ---------------------------------------------------------------- docam runs
 
 
+def exif_focal_px(t):
+    """The focal length in pixels that the scene's EXIF gives by docam::io's rule: the 35 mm
+    equivalent over the full-frame diagonal (43.2666 mm) first, else FocalLength x
+    FocalPlaneResolution."""
+    e, w, h = t["exif"], t["image"]["width"], t["image"]["height"]
+    if e.get("focal_length_35mm"):
+        return e["focal_length_35mm"] * float(np.hypot(w, h)) / 43.2666
+    return e["sensor"]["focal_length_mm"] * e["sensor"]["pixels_per_cm"] / 10.0
+
+
 def camera_file(t, d):
     p = d / (Path(t["file"]["name"]).stem + "-camera.json")
     p.write_text(json.dumps({"camera_matrix": t["camera"]["k"], "image_width": t["image"]["width"],
@@ -306,13 +316,13 @@ def accuracy_tables(results):
 
 
 def confidence_table(rs):
-    bins = [0.0, 0.5, 0.7, 0.8, 0.9, 0.95, 1.0001]
+    bins = [0.0, 0.5, 0.9, 0.98, 0.99, 0.999, 1.0001]
     rows = []
     found = [r for r in rs if r["found"] and r.get("confidence") is not None]
     for lo, hi in zip(bins, bins[1:]):
         sub = [r for r in found if lo <= r["confidence"] < hi]
         ji = [r["ji"] for r in sub]
-        rows.append([f"[{lo:.2f}, {min(hi, 1):.2f}{']' if hi > 1 else ')'}", len(sub),
+        rows.append([f"[{lo:g}, {min(hi, 1):g}{']' if hi > 1 else ')'}", len(sub),
                      f"{np.mean(ji):.4f}" if ji else "—", f"{pct(ji, 50):.4f}" if ji else "—",
                      f"{min(ji):.3f}" if ji else "—", sum(1 for j in ji if j < 0.9)])
     return table(["docam confidence", "pages", "JI mean", "JI median", "JI min", "JI < 0.9"], rows)
@@ -402,7 +412,7 @@ def main():
     ap.add_argument("--bench-scenes", required=True)
     ap.add_argument("--count", type=int, default=102)
     ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--batches", type=int, default=2)
+    ap.add_argument("--batches", type=int, default=3)
     ap.add_argument("--pages", type=int, default=10)
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--skip-accuracy", action="store_true")
@@ -424,20 +434,30 @@ def main():
             c = np.asarray(t["corners"]) + noise[t["file"]["name"]]
             return ["--corners", " ".join(f"{x:.4f},{y:.4f}" for x, y in c), "--camera", camera_file(t, d)]
 
+        def exact_corners(t, d):
+            c = np.asarray(t["corners"])
+            return ["--corners", " ".join(f"{x:.6f},{y:.6f}" for x, y in c), "--camera", camera_file(t, d)]
+
         auto = score_docam(docam_batch(args, "auto", [t["path"] for t in truths]), truths)
         has_exif = [bool(t["exif"].get("focal_length_35mm") or t["exif"].get("sensor")) for t in truths]
+        exif_truths = [t for t, e in zip(truths, has_exif) if e]
+        exif_k = score_docam(docam_each(args, "exif-focal", exif_truths,
+                                        lambda t, d: ["--focal", f"{exif_focal_px(t):.6f}"]), exif_truths)
         true_k = score_docam(docam_each(args, "true-k", truths, lambda t, d: ["--camera", camera_file(t, d)]),
                              truths)
         nox = score_docam(docam_batch(args, "no-exif", no_exif_copies(truths)), truths)
         corners = score_docam(docam_each(args, "true-corners", truths, true_corners), truths)
+        exact = score_docam(docam_each(args, "exact-corners", truths, exact_corners), truths)
         cv = score_opencv(truths)
         results = [
             ("docam, auto K (file as generated)", auto),
             ("docam, auto K, scenes with EXIF focal", [r for r, e in zip(auto, has_exif) if e]),
+            ("docam, --focal = EXIF focal (docam's rule), scenes with it", exif_k),
             ("docam, true K (--camera)", true_k),
             ("docam, no EXIF (PNG of displayed pixels)", nox),
             ("OpenCV tutorial recipe", cv),
             ("docam, true corners ±0.5 px + true K", corners),
+            ("docam, true corners exact + true K", exact),
         ]
         raw["accuracy"] = {label: rs for label, rs in results}
         md += ["## Accuracy: generated scenes", "",

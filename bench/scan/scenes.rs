@@ -2,7 +2,8 @@
 //! `--same-camera` rows of `bench/run scan`. Each scene is drawn by `docam_scenes::SceneSpec::
 //! generate` (PNG, no EXIF, the batch's fixed image size), then given the batch's camera K in
 //! place of its own drawn one; the pose stays. A scene whose page would then leave the frame
-//! (a corner closer than 2 % of the short side to the border) is skipped and the next seed drawn,
+//! (a corner closer than 2 % of the short side to the border) or shrink below the generator's
+//! least share of the frame (15 %) is skipped and the next seed drawn,
 //! so the ground truth (written by `write_scene`) is exact for the shared K.
 #![deny(missing_docs)]
 
@@ -21,7 +22,7 @@ struct Cli {
     #[arg(long)]
     out: PathBuf,
     /// How many batches (cameras).
-    #[arg(long, default_value_t = 2)]
+    #[arg(long, default_value_t = 3)]
     batches: u32,
     /// Pages per batch.
     #[arg(long, default_value_t = 10)]
@@ -65,7 +66,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             let inside = truth.corners.iter().all(|&[x, y]| {
                 x >= margin && y >= margin && x <= f64::from(w) - 1.0 - margin && y <= f64::from(h) - 1.0 - margin
             });
-            if !inside || truth.page_fraction < 0.1 {
+            if !inside || truth.page_fraction < 0.15 {
                 continue;
             }
             let image = spec.render().map_err(|e| e.to_string())?;
