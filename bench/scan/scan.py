@@ -219,6 +219,25 @@ def docam_each(args, name, truths, per_scene):
     return entries
 
 
+def orientation_ok(e, truth):
+    """Whether docam kept the page's orientation in the photo: its corners TL, TR, BR, BL start at
+    the left end of the side nearest the top of the photo (smallest mean y; the true corners are
+    clockwise in the image, y down), and the output is portrait exactly when that orientation of
+    the true page is. A near tie of two sides (mean y within 2 px) counts as kept either way."""
+    t = np.asarray(truth["corners"], float)
+    mean_y = [(t[k, 1] + t[(k + 1) % 4, 1]) / 2 for k in range(4)]
+    order = np.argsort(mean_y)
+    starts = [order[0]] + ([order[1]] if mean_y[order[1]] - mean_y[order[0]] < 2.0 else [])
+    q = np.asarray(e["corners"], float)
+    for k in starts:
+        expected = np.roll(t, -k, axis=0)
+        aspect = truth["page"]["aspect"] if k % 2 == 0 else 1.0 / truth["page"]["aspect"]
+        portrait = e["output"]["height"] > e["output"]["width"]
+        if np.max(np.linalg.norm(q - expected, axis=1)) < 20.0 and portrait == (aspect > 1.0):
+            return True
+    return False
+
+
 def score_docam(entries, truths):
     rows = []
     for e, t in zip(entries, truths):
@@ -232,7 +251,7 @@ def score_docam(entries, truths):
                      snapped_err=aspect_error(e["aspect"], t["page"]["aspect"]),
                      paper=(e.get("paper") or {}).get("name"),
                      confidence=(e.get("detection") or {}).get("confidence"),
-                     focal_source=e["focal"]["source"],
+                     focal_source=e["focal"]["source"], orientation_ok=orientation_ok(e, t),
                      focal_err=abs(e["focal"]["px"] / t["camera"]["fx"] - 1.0))
         rows.append(r)
     return rows
@@ -297,12 +316,13 @@ def summary_row(label, cat, rows):
             f"{100 * max(r['aspect_err'] for r in found):.2f}" if found else "—",
             fmt_pair(snapped, 100) if snapped else "—",
             fmt_pair([r["focal_err"] for r in found if "focal_err" in r], 100, 1) if sources else "—",
+            f"{sum(r['orientation_ok'] for r in found)}/{len(found)}" if sources else "—",
             " ".join(f"{k}:{v}" for k, v in sorted(sources.items())) or "—"]
 
 
 HEADER = ["method", "category", "scenes", "found", "JI mean (miss = 0)", "JI median", "JI min",
           "max corner err px (med / p90)", "aspect err % (med / p90)", "aspect err % max",
-          "snapped aspect err % (med / p90)", "focal err % (med / p90)", "K source"]
+          "snapped aspect err % (med / p90)", "focal err % (med / p90)", "orientation kept", "K source"]
 
 
 def accuracy_tables(results):
