@@ -105,15 +105,17 @@ fn scan_measures_the_true_aspect_and_snaps_to_a4() {
 }
 
 #[test]
-fn scan_without_k_takes_the_focal_length_from_a_tilted_page() {
+fn scan_without_k_takes_exif_then_the_page_then_the_prior() {
+    // EXIF first
     let (photo, corners, _) = shoot(0.8);
     let scan = scan_page(&photo, corners, Some(1000.0), &ScanOptions::default()).unwrap();
+    assert_eq!((scan.focal.source, scan.focal.px), (FocalSource::Exif, 1000.0));
+    // without EXIF, the page's vanishing points
+    let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
     assert_eq!(scan.focal.source, FocalSource::PageVanishingPoints);
     assert!((scan.focal.px / FOCAL - 1.0).abs() < 1e-6, "{}", scan.focal.px);
-    // a frontal page: f is not observable, EXIF is next
+    // a frontal page: f is not observable, the prior is next
     let (photo, corners, _) = shoot(0.0);
-    let scan = scan_page(&photo, corners, Some(1000.0), &ScanOptions::default()).unwrap();
-    assert_eq!((scan.focal.source, scan.focal.px), (FocalSource::Exif, 1000.0));
     let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
     assert_eq!(scan.focal.source, FocalSource::Prior);
 }

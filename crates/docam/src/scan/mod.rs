@@ -54,8 +54,10 @@ pub enum FocalPolicy {
     /// A focal length in pixels fitted jointly to a batch of pages from one camera
     /// (`--same-camera`, [`rectify::focal_from_pages`]).
     SameCamera(f64),
-    /// Try in turn: the page's own vanishing points ([`rectify::focal_from_page`]), the EXIF
-    /// focal length, the prior ([`rectify::focal_prior`]).
+    /// Try in turn (DESIGN.md): the EXIF focal length, the page's own vanishing points
+    /// ([`rectify::focal_from_page`], refused when a view is too frontal for f to be observable),
+    /// the prior ([`rectify::focal_prior`]). EXIF comes first because on generated scenes its
+    /// focal error was p90 1.2 % against 7.3 % from the page (bench/scan/README.md).
     Auto,
 }
 
@@ -231,11 +233,11 @@ fn intrinsics(
         FocalPolicy::Camera(k) => return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile })),
         FocalPolicy::Given(f) => (f, FocalSource::Given),
         FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
-        FocalPolicy::Auto => match rectify::focal_from_page(corners, width, height, &FocalOptions::default()) {
-            Ok(estimate) => (estimate.focal, FocalSource::PageVanishingPoints),
-            Err(_) => match exif_focal_px {
-                Some(f) if f.is_finite() && f > 0.0 => (f, FocalSource::Exif),
-                _ => (rectify::focal_prior(width, height), FocalSource::Prior),
+        FocalPolicy::Auto => match exif_focal_px {
+            Some(f) if f.is_finite() && f > 0.0 => (f, FocalSource::Exif),
+            _ => match rectify::focal_from_page(corners, width, height, &FocalOptions::default()) {
+                Ok(estimate) => (estimate.focal, FocalSource::PageVanishingPoints),
+                Err(_) => (rectify::focal_prior(width, height), FocalSource::Prior),
             },
         },
     };
