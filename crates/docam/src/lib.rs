@@ -12,4 +12,5 @@ pub mod image;
 pub mod io;
 pub mod paper;
 pub mod rectify;
+pub mod scan;
 pub mod warp;
