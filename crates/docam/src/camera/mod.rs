@@ -28,6 +28,7 @@
 //! | tan φ = q_23 / q_13, cos θ = q_33 | Eq. 105 | [`EulerZyz::from_rotation`] |
 //! | Q̄_z^T(γ) | Eq. 110 | [`qz_bar_transpose`] |
 //! | axis-angle (Rodrigues vector) | — | [`rotation_from_rodrigues`], [`rodrigues_from_rotation`] |
+//! | lens distortion (Brown–Conrady, OpenCV's order) | — | [`Distortion`], [`LensCamera`] |
 //!
 //! ```
 //! use docam::camera::{Camera, Extrinsics, Intrinsics};
@@ -43,14 +44,17 @@
 //! # Ok::<(), docam::camera::CameraError>(())
 //! ```
 
+mod distortion;
 mod error;
 mod extrinsics;
 mod homography;
 mod intrinsics;
+mod lens;
 mod normalized;
 mod pinhole;
 mod rotation;
 
+pub use distortion::Distortion;
 pub use error::CameraError;
 pub use extrinsics::Extrinsics;
 pub use homography::{PlaneHomography, SINGULARITY_TOLERANCE};
@@ -58,6 +62,7 @@ pub use intrinsics::{
     FULL_FRAME_DIAGONAL_MM, Intrinsics, PhysicalIntrinsics, Sampling, equivalent_focal_to_pixels, focal_from_k,
     physical_from_k,
 };
+pub use lens::LensCamera;
 pub use normalized::NormalizedFrame;
 pub use pinhole::Camera;
 pub use rotation::{
