@@ -5,6 +5,7 @@
 //! error value of the module it comes from.
 #![deny(missing_docs)]
 
+pub mod calib;
 pub mod camera;
 pub mod detect;
 pub mod estimate;
