@@ -443,3 +443,35 @@ fn corner_file_errors_name_the_line() {
     assert!(matches!(points_file::read_views(r#"[{"board": [[0, 0]], "image": []}]"#), Err(CalibError::Parse { .. })));
     assert!(matches!(points_file::read_views("[{"), Err(CalibError::Parse { .. })));
 }
+
+#[test]
+fn views_that_defeat_the_closed_form_still_calibrate_from_the_image_centre_with_a_warning() {
+    let camera = truth(DistortionModel::K1, 0.0);
+    let poses: Vec<_> = (0..6)
+        .map(|i| {
+            let a = f64::from(i);
+            pose((1.0 + 0.5 * (a * 0.9).sin().abs()).to_radians(), a * 1.1, 0.2 * a, (0.01 * a.cos(), 0.01 * a.sin()))
+        })
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let views = synthesize(&camera, &poses, 0.3, &mut rng);
+    // The full closed form (on the paper's normalized units) finds no definite W̃ here.
+    let frame = docam::camera::NormalizedFrame::new(640, 480).unwrap();
+    let gs: Vec<Matrix3<f64>> = views
+        .iter()
+        .map(|v| {
+            let image: Vec<_> = v.image.iter().map(|p| frame.to_normalized(p)).collect();
+            docam::estimate::dlt_normalized(&v.board, &image).unwrap()
+        })
+        .collect();
+    let direct = closed_form(&gs, true);
+    println!("closed form: {direct:?}");
+    assert!(direct.is_err());
+    let result = calibrate(&views, 640, 480, &CalibrationOptions { model: DistortionModel::K1, ..CalibrationOptions::default() }).unwrap();
+    for w in &result.warnings {
+        println!("warning: {w}");
+    }
+    assert!(matches!(result.warnings[0], CalibWarning::ClosedFormFailed { .. }));
+    assert!(result.warnings.iter().any(|w| matches!(w, CalibWarning::TooFrontal { .. })));
+    assert!(result.rms_px < 0.5, "rms {}", result.rms_px);
+}

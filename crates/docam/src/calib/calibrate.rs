@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 
-use super::closed_form::{closed_form, minimum_views, pose_from_homography};
+use super::closed_form::{closed_form, focal_only, minimum_views, pose_from_homography};
 use super::lm::{self, CameraVector, LmResult, LmSettings, Parametrization, Pose, CX, CY, FULL, FX, FY, K1, SKEW};
 use super::{CalibError, CalibWarning, Calibration, CalibrationOptions, ParameterStdDev, PlanarView, ViewResult};
 use crate::camera::{Intrinsics, LensCamera, NormalizedFrame};
@@ -36,6 +36,10 @@ const ALIGN_ITERATIONS: usize = 10;
 /// of `options.model` (started at zero) and every pose, with an analytic Jacobian and the Schur
 /// complement of the block-arrow normal equations. `width` × `height` is the image size
 /// (pixels).
+///
+/// When the views defeat the full closed form (W̃ not definite, typically nearly frontal views),
+/// the refinement starts instead from the principal point at the image centre, zero skew and the
+/// focal lengths of the same constraints, and [`CalibWarning::ClosedFormFailed`] says so.
 ///
 /// The result carries σ of every estimated parameter, per-view and overall RMS, outlier views,
 /// the split-half cross-validation figure and warnings (see [`Calibration`], [`CalibWarning`]).
@@ -83,6 +87,8 @@ struct Fit {
     covariance: Option<[[f64; FULL]; FULL]>,
     rms_px: f64,
     lm: LmResult,
+    /// Why the full closed form failed, when the refinement started from [`focal_only`].
+    closed_form_error: Option<CalibError>,
     points: Vec<usize>,
 }
 
@@ -151,7 +157,15 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
             dlt_normalized(&view.board, &image).map_err(|source| CalibError::DegenerateHomography { view: v, source })
         })
         .collect::<Result<Vec<Matrix3<f64>>, CalibError>>()?;
-    let mut k = frame.denormalize_intrinsics(&closed_form(&homographies, !options.skew)?);
+    let (k_normalized, closed_form_error) = match closed_form(&homographies, !options.skew) {
+        Ok(k) => (k, None),
+        Err(error @ (CalibError::NotPositiveDefinite { .. } | CalibError::DegenerateViews { .. })) => {
+            // The frame is centred on the image: this presumes the principal point there.
+            (focal_only(&homographies).map_err(|_| error.clone())?, Some(error))
+        }
+        Err(error) => return Err(error),
+    };
+    let mut k = frame.denormalize_intrinsics(&k_normalized);
     if options.fix_principal_point {
         let centre = frame.centre();
         k.cx = centre.x;
@@ -222,7 +236,7 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
         height,
     };
     let rms_px = (ssr / points.iter().sum::<usize>() as f64).sqrt();
-    Ok(Fit { camera, std_dev: ParameterStdDev::from_array(sigma), covariance, rms_px, lm, points })
+    Ok(Fit { camera, std_dev: ParameterStdDev::from_array(sigma), covariance, rms_px, lm, points, closed_form_error })
 }
 
 /// The angle (degrees) between two unit vectors.
@@ -265,6 +279,9 @@ fn view_results(fit: &Fit) -> Vec<ViewResult> {
 
 fn warnings(fit: &Fit, views: &[ViewResult], options: &CalibrationOptions) -> Vec<CalibWarning> {
     let mut warnings = Vec::new();
+    if let Some(error) = &fit.closed_form_error {
+        warnings.push(CalibWarning::ClosedFormFailed { reason: error.to_string() });
+    }
     let recommended = minimum_views(!options.skew).0 + 1;
     if views.len() < recommended {
         warnings.push(CalibWarning::TooFewViews { views: views.len(), recommended });

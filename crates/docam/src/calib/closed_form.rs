@@ -235,6 +235,44 @@ pub fn closed_form(homographies: &[Matrix3<f64>], zero_skew: bool) -> Result<Int
     Ok(k)
 }
 
+/// A fallback for views the full closed form cannot use (nearly frontal or noisy views make W̃
+/// indefinite): the same constraints (Eq. 136, 141) with the principal point at the origin of the
+/// image coordinates and zero skew, so that W = diag(1/fx², 1/fy², 1) and only w11, w22, w33
+/// are unknown (or, when that is still not definite, one focal length for both axes). The
+/// homographies must map to coordinates centred on the presumed principal point (e.g. the
+/// paper's normalized units, Eq. 157, centred on the image).
+pub(crate) fn focal_only(homographies: &[Matrix3<f64>]) -> Result<Intrinsics, CalibError> {
+    let full = stacked_system(homographies);
+    let solve = |columns: &[Vec<(usize, f64)>]| -> Option<Vec<f64>> {
+        // Each unknown is a combination of the columns of 𝕍 (column, coefficient).
+        let n = columns.len();
+        let mut system = DMatrix::<f64>::zeros(full.nrows().max(n), n);
+        for (c, parts) in columns.iter().enumerate() {
+            for &(source, coefficient) in parts {
+                for r in 0..full.nrows() {
+                    system[(r, c)] += coefficient * full[(r, source)];
+                }
+            }
+        }
+        let svd = system.try_svd(false, true, f64::EPSILON, MAX_SVD_ITERATIONS)?;
+        let v_t = svd.v_t?;
+        let smallest = (0..svd.singular_values.len())
+            .min_by(|&i, &j| svd.singular_values[i].total_cmp(&svd.singular_values[j]))?;
+        let w: Vec<f64> = v_t.row(smallest).iter().copied().collect();
+        let sign = if w[n - 1] < 0.0 { -1.0 } else { 1.0 };
+        let w: Vec<f64> = w.iter().map(|x| x * sign).collect();
+        w.iter().all(|&x| x > 0.0 && x.is_finite()).then_some(w)
+    };
+    if let Some(w) = solve(&[vec![(0, 1.0)], vec![(1, 1.0)], vec![(2, 1.0)]]) {
+        return Ok(Intrinsics { fx: (w[2] / w[0]).sqrt(), fy: (w[2] / w[1]).sqrt(), skew: 0.0, cx: 0.0, cy: 0.0 });
+    }
+    if let Some(w) = solve(&[vec![(0, 1.0), (1, 1.0)], vec![(2, 1.0)]]) {
+        let f = (w[1] / w[0]).sqrt();
+        return Ok(Intrinsics { fx: f, fy: f, skew: 0.0, cx: 0.0, cy: 0.0 });
+    }
+    Err(CalibError::NotPositiveDefinite { eigenvalues: [f64::NAN; 3] })
+}
+
 /// The pose of the camera for one view (B.2, Eq. 151–154), in the paper's convention
 /// ([`Extrinsics`]: orientation R and position t of the camera in the board's frame, the board
 /// being the plane z = 0).

@@ -60,7 +60,7 @@ pub enum CalibError {
         /// What the estimator reported.
         source: EstimateError,
     },
-    /// A homography given to [`closed_form`](super::closed_form) that is not finite or is
+    /// A homography given to [`closed_form`](super::closed_form()) that is not finite or is
     /// singular.
     #[error("homography {index} is singular or not finite")]
     InvalidHomography {
@@ -81,7 +81,7 @@ pub enum CalibError {
     /// W̃ (Eq. 145) is neither positive nor negative definite, so it is not λ K^-T K^-1 for any K:
     /// the homographies are too noisy or the views too alike.
     #[error(
-        "the estimated W of Eq. 145 is not definite (eigenvalues {eigenvalues:?}): no intrinsic \
+        "the estimated W of Eq. 145 is not definite (eigenvalues {eigenvalues:.4?}): no intrinsic \
          matrix fits the views; use views with more varied orientations"
     )]
     NotPositiveDefinite {

@@ -221,6 +221,13 @@ impl ViewResult {
 /// with a suggestion.
 #[derive(Debug, Clone, PartialEq)]
 pub enum CalibWarning {
+    /// The closed form of App. B found no intrinsics (W̃ not definite, or the views do not
+    /// determine it): the refinement started from the principal point at the image centre and
+    /// focal lengths alone. A sign of weak views.
+    ClosedFormFailed {
+        /// The closed form's error.
+        reason: String,
+    },
     /// Fewer views than recommended: with the minimum (2 with zero skew, 3 with skew) the closed
     /// form has no redundancy; one more is recommended, ten or more are usual.
     TooFewViews {
@@ -267,6 +274,11 @@ pub enum CalibWarning {
 impl fmt::Display for CalibWarning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            CalibWarning::ClosedFormFailed { reason } => write!(
+                f,
+                "the closed-form solution failed ({reason}); the refinement started from the image centre \
+                 instead: the views are weak, add tilted views"
+            ),
             CalibWarning::TooFewViews { views, recommended } => write!(
                 f,
                 "only {views} views: the calibration has little redundancy; use at least {recommended}, \
