@@ -362,6 +362,18 @@ fn zhang_with_skew_and_k1_k2_reproduces_the_published_calibration() {
 }
 
 #[test]
+fn zhang_without_skew_is_close_to_the_published_figures_and_its_halves_disagree() {
+    // Default options: no skew, k1 k2. Five views: halves of 3 and 2 views.
+    let result = calibrate(&zhang_views(), 640, 480, &CalibrationOptions::default()).unwrap();
+    let k = result.camera.intrinsics;
+    println!("no skew: {k:?} {:?} rms {:.4} cv {:?} / {:?}", result.camera.distortion, result.rms_px, result.cross_validation_px, result.cross_validation_max_px);
+    assert!(relative(k.fx, 832.5) < 1e-3 && relative(k.fy, 832.53) < 1e-3);
+    assert!((result.rms_px - 0.3364).abs() < 2e-3);
+    let cv = result.cross_validation_px.unwrap();
+    assert!(result.warnings.contains(&CalibWarning::HalvesDisagree { rms_px: cv }), "{:?}", result.warnings);
+}
+
+#[test]
 fn zhang_without_distortion_reproduces_the_published_pinhole_calibration() {
     let options = CalibrationOptions { model: DistortionModel::None, skew: true, ..CalibrationOptions::default() };
     let result = calibrate(&zhang_views(), 640, 480, &options).unwrap();
@@ -474,4 +486,20 @@ fn views_that_defeat_the_closed_form_still_calibrate_from_the_image_centre_with_
     assert!(matches!(result.warnings[0], CalibWarning::ClosedFormFailed { .. }));
     assert!(result.warnings.iter().any(|w| matches!(w, CalibWarning::TooFrontal { .. })));
     assert!(result.rms_px < 0.5, "rms {}", result.rms_px);
+}
+
+#[test]
+fn two_views_suffice_with_zero_skew_and_warn_of_too_few_views() {
+    let camera = truth(DistortionModel::K1, 0.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let views = synthesize(&camera, &good_poses()[..2], 0.0, &mut rng);
+    let options = CalibrationOptions { model: DistortionModel::K1, ..CalibrationOptions::default() };
+    let result = calibrate(&views, 640, 480, &options).unwrap();
+    assert!(relative(result.camera.intrinsics.fx, 800.0) < 1e-8);
+    assert!(relative(result.camera.intrinsics.cy, 236.0) < 1e-8);
+    assert!(relative(result.camera.distortion.k1, -0.25) < 1e-8);
+    assert!(result.warnings.contains(&CalibWarning::TooFewViews { views: 2, recommended: 3 }));
+    assert_eq!(result.cross_validation_px, None); // halves of one view cannot be calibrated
+    let with_skew = CalibrationOptions { skew: true, ..options };
+    assert!(matches!(calibrate(&views, 640, 480, &with_skew), Err(CalibError::TooFewViews { needed: 3, got: 2, .. })));
 }

@@ -24,6 +24,10 @@ const ALIKE_NORMALS_DEG: f64 = 10.0;
 const OUTLIER_FACTOR: f64 = 3.0;
 /// … and this many pixels.
 const OUTLIER_FLOOR_PX: f64 = 0.1;
+/// The halves disagree when the cross-validation RMS exceeds this (pixels) …
+const HALVES_LIMIT_PX: f64 = 1.0;
+/// … and this times the overall RMS.
+const HALVES_FACTOR: f64 = 3.0;
 /// The cross-validation grid of pixels, columns × rows.
 const GRID: (u32, u32) = (16, 12);
 /// Gauss–Newton iterations aligning the two halves' camera frames.
@@ -66,7 +70,15 @@ pub fn calibrate(
     } else {
         (None, None)
     };
-    let warnings = warnings(&fit, &views_out, options);
+    let mut warnings = warnings(&fit, &views_out, options);
+    if let Some(rms_px) = cross_validation_px.filter(|&cv| cv > HALVES_LIMIT_PX && cv > HALVES_FACTOR * fit.rms_px) {
+        // After the parameter warnings, before outliers and convergence (the enum's order).
+        let at = warnings
+            .iter()
+            .position(|w| matches!(w, CalibWarning::OutlierViews { .. } | CalibWarning::NotConverged { .. }))
+            .unwrap_or(warnings.len());
+        warnings.insert(at, CalibWarning::HalvesDisagree { rms_px });
+    }
     Ok(Calibration {
         camera: fit.camera,
         std_dev: fit.std_dev,

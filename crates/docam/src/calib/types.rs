@@ -259,6 +259,13 @@ pub enum CalibWarning {
         /// Its σ relative to its scale, as above.
         relative_sigma: f64,
     },
+    /// The split-half cross-validation differs by more than 1 px RMS and more than 3 × the
+    /// overall RMS: the two halves of the views give different cameras, so the whole set
+    /// probably does not pin the camera down either.
+    HalvesDisagree {
+        /// [`Calibration::cross_validation_px`].
+        rms_px: f64,
+    },
     /// Views whose RMS is far above the others' (see [`ViewResult::outlier`]).
     OutlierViews {
         /// The views (numbered from 0).
@@ -302,6 +309,11 @@ impl fmt::Display for CalibWarning {
                 };
                 write!(f, "{parameter} is poorly determined (relative σ {relative_sigma:.3}): {hint}")
             }
+            CalibWarning::HalvesDisagree { rms_px } => write!(
+                f,
+                "calibrations on two halves of the views disagree by {rms_px:.2} px RMS over the image: add \
+                 views (tilted, covering the whole image) or choose a simpler distortion model"
+            ),
             CalibWarning::OutlierViews { views } => write!(
                 f,
                 "views {views:?} fit much worse than the others: check their corners, or leave them out"
