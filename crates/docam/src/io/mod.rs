@@ -1,4 +1,5 @@
-//! Image and document files: JPEG and PNG in, PNG, JPEG and PDF out.
+//! Image and document files: JPEG and PNG in, PNG, JPEG and PDF out; camera files (docam JSON,
+//! OpenCV FileStorage YAML, ROS camera_info YAML) in and out ([`camera_file`]).
 //!
 //! # Reading
 //! [`read_image`] (a file) and [`decode_image`] (bytes) tell the format from the signature, never
@@ -24,6 +25,7 @@
 //! `kamadak-exif` (the TIFF structure of EXIF), `pdf-writer`.
 
 mod atomic;
+pub mod camera_file;
 mod error;
 mod exif;
 mod format;
@@ -35,6 +37,11 @@ mod png;
 use std::path::Path;
 
 pub use self::atomic::{write_atomic, write_atomic_with};
+pub use self::camera_file::{
+    CameraFile, CameraFileError, CameraFileFormat, CameraMetadata, format_camera, format_camera_with,
+    parse_camera, parse_camera_file, read_camera_file, read_camera_file_with_metadata, write_camera_file,
+    write_camera_file_with,
+};
 pub use self::error::IoError;
 pub use self::exif::{ExifInfo, FocalSource};
 pub use self::format::{ImageFormat, detect_format};
