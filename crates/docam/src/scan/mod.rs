@@ -6,12 +6,18 @@
 //! the centre of the top-left pixel); corners are TL, TR, BR, BL of the page as it appears in the
 //! output — [`order_corners`] puts four points in that order, the top being the side nearest the
 //! top of the photo.
+//!
+//! With a calibrated lens ([`FocalPolicy::Lens`]) the corners, found on the distorted photo, are
+//! undistorted ([`LensCamera::undistort_pixel`]) before the geometry of Sec. 6, which holds for
+//! the ideal pinhole image only; the warp then maps each output pixel through the page homography
+//! to the ideal image and on through the distortion to the photo ([`warp::warp_through_lens`]),
+//! so that the page's straight edges come out straight.
 
 mod geometry;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::camera::{EulerZyz, Intrinsics, NormalizedFrame};
+use crate::camera::{EulerZyz, Intrinsics, LensCamera, NormalizedFrame};
 use crate::image::Image;
 use crate::rectify::{
     self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
@@ -32,6 +38,24 @@ pub enum ScanError {
     /// The warp failed (e.g. an output too large to address).
     #[error("warp: {0}")]
     Warp(#[from] WarpError),
+    /// A corner where the lens distortion cannot be inverted (far outside the calibrated field).
+    #[error("corner {index} cannot be undistorted: the lens model cannot be inverted there")]
+    Undistort {
+        /// The corner (0 = TL, 1 = TR, 2 = BR, 3 = BL).
+        index: usize,
+    },
+    /// A lens camera for another image size than the photo's.
+    #[error("the camera is for {camera_width}×{camera_height} images; the photo is {width}×{height}")]
+    CameraSize {
+        /// The camera's image width (pixels).
+        camera_width: u32,
+        /// The camera's image height (pixels).
+        camera_height: u32,
+        /// The photo's width (pixels).
+        width: u32,
+        /// The photo's height (pixels).
+        height: u32,
+    },
     /// An option has a value that cannot work.
     #[error("{name} must be {expected}, got {value}")]
     InvalidOption {
@@ -47,8 +71,12 @@ pub enum ScanError {
 /// Where the intrinsic matrix K comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FocalPolicy {
-    /// A calibrated camera (`--camera FILE`), in the pixels of the displayed image.
+    /// A calibrated pinhole camera, in the pixels of the displayed image.
     Camera(Intrinsics),
+    /// A calibrated camera with lens distortion (`--camera FILE`), in the pixels of the displayed
+    /// image: its width and height must be the photo's (scale K for a resized photo first). The
+    /// corners are undistorted and the warp goes through the distortion (module docs).
+    Lens(LensCamera),
     /// A focal length in pixels (`--focal PX`), principal point at the image centre, square pixels.
     Given(f64),
     /// A focal length in pixels fitted jointly to a batch of pages from one camera
@@ -130,6 +158,9 @@ pub struct PageScan {
     pub page: Image,
     /// The corners used, TL, TR, BR, BL (pixels of the displayed photo).
     pub corners: [Vector2<f64>; 4],
+    /// With [`FocalPolicy::Lens`], the corners undistorted (pixels of the ideal pinhole image
+    /// with the same K) on which the geometry was computed; `None` otherwise.
+    pub undistorted_corners: Option<[Vector2<f64>; 4]>,
     /// K's focal length and its source.
     pub focal: FocalReport,
     /// The page's aspect ratio (height / width) as measured.
@@ -179,7 +210,16 @@ pub fn scan_page(
     check_positive("dpi", options.dpi)?;
     check_positive("the snap tolerance", options.snap_tolerance)?;
     let corners = order_corners(corners)?;
-    let page_corners = PageCorners::from_report_order(corners)?;
+    let lens = match options.focal {
+        FocalPolicy::Lens(camera) => Some(checked_lens(photo, camera)?),
+        _ => None,
+    };
+    let undistorted_corners = match lens {
+        Some(camera) => Some(undistort_corners(&camera, &corners)?),
+        None => None,
+    };
+    let ideal = undistorted_corners.unwrap_or(corners);
+    let page_corners = PageCorners::from_report_order(ideal)?;
     let (k, focal) = intrinsics(photo, &page_corners, exif_focal_px, options.focal)?;
     let sec6 = rectify::estimate_pose(&page_corners, &k.matrix())?;
     let pose = rectify::refine_pose(&page_corners, &k.matrix(), &sec6.pose, &RefineOptions::default())?.pose;
@@ -191,10 +231,11 @@ pub fn scan_page(
     };
     let aspect = paper.map_or(pose.aspect, |p| p.aspect);
     let physical_mm = paper.map(|p| (p.width_mm, p.height_mm));
-    let (width, height) = output_size(&corners, aspect, physical_mm, options.dpi);
+    let (width, height) = output_size(&ideal, aspect, physical_mm, options.dpi);
 
     // Output pixel (u, v) → page frame ρ (ρ_x right, ρ_y down, corners (±a, ±b) on the unit
-    // circle) → photo μ = P_G[ρ]. Pixel edges −½ and width − ½ are the page's edges.
+    // circle) → photo μ = P_G[ρ] (the ideal photo, with a lens). Pixel edges −½ and width − ½
+    // are the page's edges.
     let a = 1.0 / aspect.hypot(1.0);
     let b = aspect * a;
     let (w, h) = (f64::from(width), f64::from(height));
@@ -209,10 +250,14 @@ pub fn scan_page(
         threads: options.threads,
         ..WarpOptions::default()
     };
-    let page = warp::warp(photo, &out_to_photo, width, height, &warp_options)?;
+    let page = match lens {
+        Some(camera) if !camera.distortion.is_zero() => warp::warp_through_lens(photo, &out_to_photo, &camera, width, height, &warp_options)?,
+        _ => warp::warp(photo, &out_to_photo, width, height, &warp_options)?,
+    };
     Ok(PageScan {
         page,
         corners,
+        undistorted_corners,
         focal,
         measured_aspect: pose.aspect,
         paper,
@@ -231,6 +276,10 @@ fn intrinsics(
     let (width, height) = (photo.width(), photo.height());
     let (px, source) = match policy {
         FocalPolicy::Camera(k) => return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile })),
+        FocalPolicy::Lens(camera) => {
+            let k = camera.intrinsics;
+            return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile }));
+        }
         FocalPolicy::Given(f) => (f, FocalSource::Given),
         FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
         FocalPolicy::Auto => match exif_focal_px {
@@ -247,6 +296,33 @@ fn intrinsics(
         .centre();
     let k = Intrinsics { fx: px, fy: px, skew: 0.0, cx: centre.x, cy: centre.y };
     Ok((k, FocalReport { px, source }))
+}
+
+/// The lens camera, if it is for the photo's size.
+fn checked_lens(photo: &Image, camera: LensCamera) -> Result<LensCamera, ScanError> {
+    if (camera.width, camera.height) == (photo.width(), photo.height()) {
+        Ok(camera)
+    } else {
+        Err(ScanError::CameraSize {
+            camera_width: camera.width,
+            camera_height: camera.height,
+            width: photo.width(),
+            height: photo.height(),
+        })
+    }
+}
+
+/// The corners (TL, TR, BR, BL, observed pixels) moved to the ideal pinhole image (unchanged
+/// without distortion).
+fn undistort_corners(camera: &LensCamera, corners: &[Vector2<f64>; 4]) -> Result<[Vector2<f64>; 4], ScanError> {
+    let mut ideal = *corners;
+    if camera.distortion.is_zero() {
+        return Ok(ideal);
+    }
+    for (index, (out, corner)) in ideal.iter_mut().zip(corners).enumerate() {
+        *out = camera.undistort_pixel(corner).ok_or(ScanError::Undistort { index })?;
+    }
+    Ok(ideal)
 }
 
 fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {

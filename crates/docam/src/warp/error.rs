@@ -26,6 +26,31 @@ pub enum WarpError {
     /// The requested output size is not a valid image size.
     #[error("invalid output size: {0}")]
     OutputSize(#[from] ImageError),
+    /// A lens camera ([`crate::camera::LensCamera`]) or K' with a non-finite value or a singular
+    /// K.
+    #[error("invalid lens camera: {0}")]
+    InvalidLens(&'static str),
+    /// A photo of another size than the lens camera was calibrated for.
+    #[error(
+        "the camera was calibrated for {camera_width}×{camera_height} images; this image is {width}×{height}"
+    )]
+    CameraSize {
+        /// The camera's image width (pixels).
+        camera_width: u32,
+        /// The camera's image height (pixels).
+        camera_height: u32,
+        /// The photo's width (pixels).
+        width: u32,
+        /// The photo's height (pixels).
+        height: u32,
+    },
+    /// An α of [`super::NewCamera::Alpha`] outside [0, 1].
+    #[error("alpha must be between 0 and 1, got {0}")]
+    InvalidAlpha(f64),
+    /// The photo's border cannot be undistorted (the distortion cannot be inverted there), so
+    /// [`super::NewCamera::Alpha`] has no field to fit.
+    #[error("the distortion cannot be inverted at the image border: no undistorted field to fit")]
+    NoUndistortedField,
     /// The worker threads for [`super::WarpOptions::threads`] could not be started.
     #[error("could not start {threads} worker threads: {source}")]
     Threads {

@@ -85,7 +85,6 @@ impl Map {
     }
 
     /// The source point P_H[(u, v)] (source pixels), or `None` on or beyond the vanishing line.
-    #[cfg(target_arch = "x86_64")]
     pub(crate) fn point(&self, u: f64, v: f64) -> Option<(f64, f64)> {
         let m = &self.m;
         let eval = |r: usize| m[r][0] * u + m[r][1] * v + m[r][2];

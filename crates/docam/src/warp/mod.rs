@@ -1,4 +1,5 @@
-//! Perspective warping of an [`Image`] by inverse mapping through a homography.
+//! Perspective warping of an [`Image`] by inverse mapping through a homography, and through a
+//! lens with distortion ([`undistort`], [`warp_through_lens`]; see their module notes there).
 //!
 //! # The map
 //! [`warp`] takes the 3 × 3 matrix H that maps **output** pixel coordinates to **source** pixel
@@ -66,9 +67,11 @@
 mod avx2;
 mod error;
 mod geometry;
+mod lens;
 mod scalar;
 
 pub use error::WarpError;
+pub use lens::{NewCamera, UndistortOptions, undistort, undistorted_intrinsics, warp_through_lens};
 
 use nalgebra::Matrix3;
 use rayon::prelude::*;

@@ -84,31 +84,35 @@ pub(crate) fn bilinear_row<const C: usize>(
     fill: &[u8; 4],
     out: &mut [u8],
 ) {
+    debug_assert_eq!(src.data.len(), src.stride * src.height);
+    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| bilinear_at::<C>(src, x, y, px));
+}
+
+/// The bilinear value at the source point (x, y) (an inside point: −1 ≤ x, y) into `px` (C
+/// channels), as [`bilinear_row`] computes it.
+#[inline(always)]
+pub(crate) fn bilinear_at<const C: usize>(src: &Source, x: f64, y: f64, px: &mut [u8]) {
     let data = src.data;
-    debug_assert_eq!(data.len(), src.stride * src.height);
-    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| {
-        let (ix, fx) = tap(x, src.width);
-        let (iy, fy) = tap(y, src.height);
-        let ix1 = (ix + 1).min(src.width - 1);
-        let iy1 = (iy + 1).min(src.height - 1);
-        // Rounded to nearest: fx, fy ≥ 0.
-        let wx = (fx * FRAC_ONE + 0.5) as u32;
-        let wy = (fy * FRAC_ONE + 0.5) as u32;
-        let one = 1u32 << FRAC_BITS;
-        let (r0, r1) = (iy * src.stride, iy1 * src.stride);
-        let (c0, c1) = (ix * C, ix1 * C);
-        for (ch, o) in px.iter_mut().enumerate() {
-            // SAFETY: ix, ix1 < width and iy, iy1 < height (clamped above), ch < C, so every
-            // index is below height · stride = data.len().
-            let p = |r: usize, c: usize| u32::from(unsafe { *data.get_unchecked(r + c + ch) });
-            let top = p(r0, c0) * (one - wx) + p(r0, c1) * wx;
-            let bottom = p(r1, c0) * (one - wx) + p(r1, c1) * wx;
-            // ≤ 255 · 2^22 < 2^32.
-            let v =
-                (top * (one - wy) + bottom * wy + (1 << (2 * FRAC_BITS - 1))) >> (2 * FRAC_BITS);
-            *o = v as u8;
-        }
-    });
+    let (ix, fx) = tap(x, src.width);
+    let (iy, fy) = tap(y, src.height);
+    let ix1 = (ix + 1).min(src.width - 1);
+    let iy1 = (iy + 1).min(src.height - 1);
+    // Rounded to nearest: fx, fy ≥ 0.
+    let wx = (fx * FRAC_ONE + 0.5) as u32;
+    let wy = (fy * FRAC_ONE + 0.5) as u32;
+    let one = 1u32 << FRAC_BITS;
+    let (r0, r1) = (iy * src.stride, iy1 * src.stride);
+    let (c0, c1) = (ix * C, ix1 * C);
+    for (ch, o) in px.iter_mut().enumerate().take(C) {
+        // SAFETY: ix, ix1 < width and iy, iy1 < height (clamped above), ch < C, so every
+        // index is below height · stride = data.len().
+        let p = |r: usize, c: usize| u32::from(unsafe { *data.get_unchecked(r + c + ch) });
+        let top = p(r0, c0) * (one - wx) + p(r0, c1) * wx;
+        let bottom = p(r1, c0) * (one - wx) + p(r1, c1) * wx;
+        // ≤ 255 · 2^22 < 2^32.
+        let v = (top * (one - wy) + bottom * wy + (1 << (2 * FRAC_BITS - 1))) >> (2 * FRAC_BITS);
+        *o = v as u8;
+    }
 }
 
 /// The four Keys cubic-convolution weights (a = −½) of the taps at floor(p) − 1 … floor(p) + 2
@@ -135,49 +139,51 @@ pub(crate) fn bicubic_row<const C: usize>(
     fill: &[u8; 4],
     out: &mut [u8],
 ) {
+    debug_assert_eq!(src.data.len(), src.stride * src.height);
+    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| bicubic_at::<C>(src, x, y, px));
+}
+
+/// The bicubic value at the source point (x, y) (an inside point) into `px` (C channels), as
+/// [`bicubic_row`] computes it.
+#[inline(always)]
+pub(crate) fn bicubic_at<const C: usize>(src: &Source, x: f64, y: f64, px: &mut [u8]) {
     let data = src.data;
-    debug_assert_eq!(data.len(), src.stride * src.height);
     let (w, h) = (src.width as isize, src.height as isize);
-    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| {
-        let (ix, iy) = (floor_index(x), floor_index(y));
-        let wx = keys_weights((x - ix as f64) as f32);
-        let wy = keys_weights((y - iy as f64) as f32);
-        // Byte offsets of the four tap columns and rows: consecutive inside the image, clamped
-        // to the edge pixel near the border.
-        let (cols, rows): ([usize; 4], [usize; 4]) =
-            if ix >= 1 && ix + 2 < w && iy >= 1 && iy + 2 < h {
-                let (c, r) = ((ix - 1) as usize * C, (iy - 1) as usize * src.stride);
-                (
-                    [c, c + C, c + 2 * C, c + 3 * C],
-                    [r, r + src.stride, r + 2 * src.stride, r + 3 * src.stride],
-                )
-            } else {
-                (
-                    core::array::from_fn(|k| (ix + k as isize - 1).clamp(0, w - 1) as usize * C),
-                    core::array::from_fn(|k| {
-                        (iy + k as isize - 1).clamp(0, h - 1) as usize * src.stride
-                    }),
-                )
-            };
-        let mut acc = [0.0f32; C];
-        for (r, wr) in rows.iter().zip(wy) {
-            let mut hsum = [0.0f32; C];
-            for (c, wc) in cols.iter().zip(wx) {
-                for (ch, hv) in hsum.iter_mut().enumerate() {
-                    // SAFETY: every tap column is < width and every tap row < height (by the
-                    // interior test or the clamps above) and ch < C, so the index is below
-                    // height · stride = data.len().
-                    let p = unsafe { *data.get_unchecked(r + c + ch) };
-                    *hv += wc * f32::from(p);
-                }
-            }
-            for (a, hv) in acc.iter_mut().zip(hsum) {
-                *a += wr * hv;
+    let (ix, iy) = (floor_index(x), floor_index(y));
+    let wx = keys_weights((x - ix as f64) as f32);
+    let wy = keys_weights((y - iy as f64) as f32);
+    // Byte offsets of the four tap columns and rows: consecutive inside the image, clamped
+    // to the edge pixel near the border.
+    let (cols, rows): ([usize; 4], [usize; 4]) = if ix >= 1 && ix + 2 < w && iy >= 1 && iy + 2 < h {
+        let (c, r) = ((ix - 1) as usize * C, (iy - 1) as usize * src.stride);
+        (
+            [c, c + C, c + 2 * C, c + 3 * C],
+            [r, r + src.stride, r + 2 * src.stride, r + 3 * src.stride],
+        )
+    } else {
+        (
+            core::array::from_fn(|k| (ix + k as isize - 1).clamp(0, w - 1) as usize * C),
+            core::array::from_fn(|k| (iy + k as isize - 1).clamp(0, h - 1) as usize * src.stride),
+        )
+    };
+    let mut acc = [0.0f32; C];
+    for (r, wr) in rows.iter().zip(wy) {
+        let mut hsum = [0.0f32; C];
+        for (c, wc) in cols.iter().zip(wx) {
+            for (ch, hv) in hsum.iter_mut().enumerate() {
+                // SAFETY: every tap column is < width and every tap row < height (by the
+                // interior test or the clamps above) and ch < C, so the index is below
+                // height · stride = data.len().
+                let p = unsafe { *data.get_unchecked(r + c + ch) };
+                *hv += wc * f32::from(p);
             }
         }
-        for (o, a) in px.iter_mut().zip(acc) {
-            // Round half up and saturate: `as u8` maps below 0 to 0 and above 255 to 255.
-            *o = (a + 0.5) as u8;
+        for (a, hv) in acc.iter_mut().zip(hsum) {
+            *a += wr * hv;
         }
-    });
+    }
+    for (o, a) in px.iter_mut().zip(acc) {
+        // Round half up and saturate: `as u8` maps below 0 to 0 and above 255 to 255.
+        *o = (a + 0.5) as u8;
+    }
 }
