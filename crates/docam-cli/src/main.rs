@@ -3,9 +3,11 @@
 //! Exit codes: 0 success; 1 the input was read but the computation failed (e.g. a degenerate
 //! point configuration); 2 bad arguments.
 
+mod camera;
 mod homography;
 mod points;
 mod scan;
+mod undistort;
 
 use std::process::ExitCode;
 
@@ -26,6 +28,8 @@ enum Command {
     Scan(scan::Args),
     /// Estimate the homography G that maps --src points to --dst points (dst = P_G(src)).
     Homography(homography::Args),
+    /// Remove the lens distortion from photos taken with a calibrated camera (--camera FILE).
+    Undistort(undistort::Args),
 }
 
 /// A failure of a subcommand: a one-line message and the exit code it maps to.
@@ -52,6 +56,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Scan(args) => scan::run(&args),
         Command::Homography(args) => homography::run(&args),
+        Command::Undistort(args) => undistort::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,9 +16,10 @@ use docam::scan::{self, FocalPolicy, PaperPolicy, ScanOptions};
 use docam::warp::Interpolation;
 use nalgebra::Vector2;
 
-use self::inputs::{CameraModel, CornerTable};
+use self::inputs::CornerTable;
 use self::report::{CornersSource, Entry, PageReport, Timing};
 use crate::Failure;
+use crate::camera::CameraModel;
 use crate::points::parse_points;
 
 /// The sample photo `docam scan` scans when no input is given: an A4 page photographed by the
@@ -47,7 +48,9 @@ pub struct Args {
     /// The focal length in pixels (principal point at the image centre).
     #[arg(long, conflicts_with = "camera", allow_negative_numbers = true)]
     focal: Option<f64>,
-    /// A camera file (JSON with camera_matrix, image_width, image_height).
+    /// A camera file: docam JSON, OpenCV FileStorage YAML or ROS camera_info YAML (K, lens
+    /// distortion, image size). The corners are undistorted before the geometry and the page is
+    /// resampled through the lens.
     #[arg(long)]
     camera: Option<PathBuf>,
     /// All photos are from one camera: fit one focal length to all pages jointly.
@@ -290,7 +293,7 @@ fn find_corners(input: &Input, photo: &Image, plan: &Plan) -> Result<([Vector2<f
 /// The page detector: the four corners and a confidence, or why no page was found.
 fn detect_page(photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], CornersSource), String> {
     let intrinsics = match &plan.camera {
-        Some(camera) => Some(camera.for_image(photo.width(), photo.height())?),
+        Some(camera) => Some(camera.for_image(photo.width(), photo.height())?.intrinsics),
         None => None,
     };
     let options = DetectOptions { intrinsics, ..DetectOptions::default() };
@@ -341,7 +344,7 @@ fn scan_one(
     let start = Instant::now();
     let mut options = plan.options;
     if let Some(camera) = &plan.camera {
-        options.focal = FocalPolicy::Camera(camera.for_image(width, height)?);
+        options.focal = FocalPolicy::Lens(camera.for_image(width, height)?);
     } else if let Some(f) = same_camera_focal {
         options.focal = FocalPolicy::SameCamera(f);
     }
@@ -370,8 +373,9 @@ fn scan_one(
     prepared.timing.encode = ms_since(start);
     if written {
         let paper = scan.paper.map_or_else(|| "no standard size".to_owned(), |p| p.paper.name().to_owned());
+        let lens = if scan.undistorted_corners.is_some() && plan.camera.is_some() { ", lens distortion corrected" } else { "" };
         println!(
-            "wrote {} ({}×{} px, {paper}, aspect {:.4}; focal {:.0} px from {})",
+            "wrote {} ({}×{} px, {paper}, aspect {:.4}; focal {:.0} px from {}{lens})",
             target.display(),
             scan.page.width(),
             scan.page.height(),
@@ -380,7 +384,8 @@ fn scan_one(
             scan.focal.source.name()
         );
     }
-    Ok(PageReport::new(&input.name, (width, height), &scan, &prepared.source, &target.to_string_lossy(), prepared.timing))
+    let camera = plan.camera.as_ref().map(|c| (c.path(), options.focal));
+    Ok(PageReport::new(&input.name, (width, height), &scan, &prepared.source, camera, &target.to_string_lossy(), prepared.timing))
 }
 
 fn ms_since(start: Instant) -> f64 {

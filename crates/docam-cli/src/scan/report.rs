@@ -1,7 +1,7 @@
 //! The JSON report of `docam scan --report FILE.json`: an array with one object per input, in
 //! input order, with the fields of DESIGN.md; an input that failed has `input` and `error` only.
 
-use docam::scan::PageScan;
+use docam::scan::{FocalPolicy, PageScan};
 use serde::Serialize;
 
 /// One input's entry.
@@ -28,6 +28,7 @@ pub struct PageReport {
     corners_source: &'static str,
     detection: Option<Detection>,
     focal: Focal,
+    camera: Option<CameraUsed>,
     aspect: f64,
     measured_aspect: f64,
     paper: Option<Paper>,
@@ -51,6 +52,16 @@ struct Detection {
 struct Focal {
     px: f64,
     source: &'static str,
+}
+
+/// The camera file used (`--camera`): its path, the K and distortion applied to this photo (K
+/// scaled to its size) and the corners undistorted for the geometry.
+#[derive(Serialize)]
+struct CameraUsed {
+    file: String,
+    camera_matrix: [[f64; 3]; 3],
+    distortion_coefficients: [f64; 5],
+    undistorted_corners: Option<[[f64; 2]; 4]>,
 }
 
 #[derive(Serialize)]
@@ -100,13 +111,33 @@ pub enum CornersSource {
 
 impl PageReport {
     /// The report of `scan` of the input `input` (a photo of `width × height` displayed pixels),
-    /// written to `output`.
-    pub fn new(input: &str, (width, height): (u32, u32), scan: &PageScan, source: &CornersSource, output: &str, timing: Timing) -> Self {
+    /// written to `output`; `camera` is the camera file's path and the policy made of it.
+    pub fn new(
+        input: &str,
+        (width, height): (u32, u32),
+        scan: &PageScan,
+        source: &CornersSource,
+        camera: Option<(&str, FocalPolicy)>,
+        output: &str,
+        timing: Timing,
+    ) -> Self {
         let (corners_source, detection) = match *source {
             CornersSource::Detected(confidence) => ("detected", Some(Detection { confidence })),
             CornersSource::Given => ("given", None),
         };
         let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        let camera = match camera {
+            Some((path, FocalPolicy::Lens(lens))) => {
+                let k = lens.intrinsics.matrix();
+                Some(CameraUsed {
+                    file: path.to_owned(),
+                    camera_matrix: std::array::from_fn(|r| std::array::from_fn(|c| k[(r, c)])),
+                    distortion_coefficients: lens.distortion.to_array(),
+                    undistorted_corners: scan.undistorted_corners.map(|c| c.map(|p| [p.x, p.y])),
+                })
+            }
+            _ => None,
+        };
         Self {
             input: input.to_owned(),
             image: Size { width, height },
@@ -114,6 +145,7 @@ impl PageReport {
             corners_source,
             detection,
             focal: Focal { px: scan.focal.px, source: scan.focal.source.name() },
+            camera,
             aspect: scan.paper.map_or(scan.measured_aspect, |p| p.aspect),
             measured_aspect: scan.measured_aspect,
             paper: scan.paper.map(|p| Paper { name: p.paper.name(), width_mm: p.width_mm, height_mm: p.height_mm }),
