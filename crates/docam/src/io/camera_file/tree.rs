@@ -7,9 +7,14 @@
 //! kept on the node), `#` comments, the `%YAML:1.0` (OpenCV) or `%YAML 1.2` directive and the
 //! `---` document marker. Refused with the line and the problem: tabs in indentation, block
 //! scalars (`|`, `>`), anchors and aliases, duplicate keys, a second document, unclosed brackets
-//! and quotes. Scalars stay text; the caller decides what they mean.
+//! and quotes, nesting deeper than [`MAX_DEPTH`]. Scalars stay text; the caller decides what
+//! they mean. Work is linear in the size of the text.
 
 use std::fmt;
+
+/// The deepest nesting of mappings and sequences read (camera files need 3); deeper text is
+/// refused rather than recursed into.
+const MAX_DEPTH: usize = 32;
 
 /// A node of the tree: its value, its tag (without the `!`s, e.g. `opencv-matrix`) and the
 /// 1-based line where it starts (`None` for nodes not read from text).
@@ -168,7 +173,7 @@ pub(crate) fn parse(text: &str) -> Result<Node, SyntaxError> {
     let Some(first) = lines.first().copied() else {
         return Ok(Node { value: Value::Null, tag: None, line: 1 });
     };
-    let mut parser = Parser { lines, pos: 0 };
+    let mut parser = Parser { lines, pos: 0, depth: 0 };
     let node = if is_flow_start(first.text) {
         parser.pos = 1;
         parser.value_after(first.text, first.number, None)?
@@ -263,6 +268,8 @@ fn quoted(text: &str, q: char) -> Result<(String, usize), String> {
 struct Parser<'a> {
     lines: Vec<Line<'a>>,
     pos: usize,
+    /// How many block nodes enclose the one being read.
+    depth: usize,
 }
 
 impl Parser<'_> {
@@ -271,11 +278,13 @@ impl Parser<'_> {
         let Some(first) = self.lines.get(self.pos).copied() else {
             return Ok(Node { value: Value::Null, tag: None, line: 1 });
         };
-        if is_seq_entry(first.text) {
-            self.sequence(indent)
-        } else {
-            self.mapping(indent)
+        if self.depth >= MAX_DEPTH {
+            return error(first.number, format!("nesting deeper than {MAX_DEPTH} levels"));
         }
+        self.depth += 1;
+        let node = if is_seq_entry(first.text) { self.sequence(indent) } else { self.mapping(indent) };
+        self.depth -= 1;
+        node
     }
 
     fn mapping(&mut self, indent: usize) -> Result<Node, SyntaxError> {
@@ -324,7 +333,7 @@ impl Parser<'_> {
                 if let Some(slot) = self.lines.get_mut(self.pos) {
                     *slot = Line { number: line.number, indent: indent + offset, text: rest };
                 }
-                items.push(self.mapping(indent + offset)?);
+                items.push(self.block(indent + offset)?);
             } else {
                 self.pos += 1;
                 items.push(self.value_after(rest, line.number, Some((indent, false)))?);
@@ -394,21 +403,19 @@ impl Parser<'_> {
     fn flow(&mut self, first: &str, number: usize) -> Result<Node, SyntaxError> {
         let mut text = first.to_owned();
         let mut starts = vec![(0usize, number)]; // byte offset in `text` → line number
-        loop {
-            match brackets_closed(&text) {
-                Ok(true) => break,
-                Ok(false) => {}
-                Err(offset) => return error(line_at(&starts, offset), "a closing bracket without an opening one"),
-            }
+        let stray = |line: usize| error(line, "a closing bracket without an opening one");
+        let mut depth = bracket_depth(first, 0).or_else(|()| stray(number))?;
+        while depth > 0 {
             let Some(next) = self.lines.get(self.pos).copied() else {
                 return error(number, "unclosed bracket: the file ends before it is closed");
             };
+            depth = bracket_depth(next.text, depth).or_else(|()| stray(next.number))?;
             text.push('\n');
             starts.push((text.len(), next.number));
             text.push_str(next.text);
             self.pos += 1;
         }
-        let mut flow = Flow { text: &text, at: 0, starts: &starts };
+        let mut flow = Flow { text: &text, at: 0, starts: &starts, depth: self.depth };
         let node = flow.value()?;
         flow.skip_blanks();
         if flow.at < text.len() {
@@ -428,13 +435,12 @@ fn split_tag(rest: &str) -> (Option<String>, &str) {
     (Some(tag.to_owned()), rest[end..].trim_start())
 }
 
-/// Whether every bracket of `text` is closed (quotes respected); `Err(offset)` at a stray
-/// closing bracket.
-fn brackets_closed(text: &str) -> Result<bool, usize> {
-    let mut depth = 0usize;
+/// The bracket depth after one line of flow text that starts at `depth` (quotes respected: a
+/// quoted scalar ends on its line); `Err` at a stray closing bracket.
+fn bracket_depth(line: &str, mut depth: usize) -> Result<usize, ()> {
     let mut quote: Option<char> = None;
     let mut escaped = false;
-    for (i, c) in text.char_indices() {
+    for c in line.chars() {
         if let Some(q) = quote {
             if escaped {
                 escaped = false;
@@ -448,11 +454,11 @@ fn brackets_closed(text: &str) -> Result<bool, usize> {
         match c {
             '"' | '\'' => quote = Some(c),
             '[' | '{' => depth += 1,
-            ']' | '}' => depth = depth.checked_sub(1).ok_or(i)?,
+            ']' | '}' => depth = depth.checked_sub(1).ok_or(())?,
             _ => {}
         }
     }
-    Ok(depth == 0)
+    Ok(depth)
 }
 
 fn line_at(starts: &[(usize, usize)], offset: usize) -> usize {
@@ -464,6 +470,8 @@ struct Flow<'a> {
     text: &'a str,
     at: usize,
     starts: &'a [(usize, usize)],
+    /// How many nodes enclose the one being read.
+    depth: usize,
 }
 
 impl Flow<'_> {
@@ -497,6 +505,12 @@ impl Flow<'_> {
         } else {
             None
         };
+        if matches!(self.peek(), Some('[' | '{')) {
+            if self.depth >= MAX_DEPTH {
+                return error(line, format!("nesting deeper than {MAX_DEPTH} levels"));
+            }
+            self.depth += 1;
+        }
         let value = match self.peek() {
             Some('[') => {
                 self.at += 1;
@@ -550,8 +564,9 @@ impl Flow<'_> {
                 }
                 Value::Map(entries)
             }
-            _ => self.scalar(false)?,
+            _ => return Ok(Node { value: self.scalar(false)?, tag, line }),
         };
+        self.depth -= 1;
         Ok(Node { value, tag, line })
     }
 
@@ -657,6 +672,42 @@ mod tests {
             let e = parse(text).expect_err(text);
             assert_eq!(e.line, line, "{text:?}: {e}");
             assert!(e.problem.contains(problem), "{text:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn deep_nesting_is_refused_not_recursed_into() {
+        let deep_flow = format!("a: {}1{}\n", "[".repeat(100_000), "]".repeat(100_000));
+        let e = parse(&deep_flow).unwrap_err();
+        assert!(e.problem.contains("nesting deeper"), "{e}");
+        let deep_block: String = (0..1000).map(|i| format!("{}k{i}:\n", " ".repeat(i))).collect();
+        let e = parse(&deep_block).unwrap_err();
+        assert!(e.problem.contains("nesting deeper") && e.line == MAX_DEPTH + 1, "{e}");
+    }
+
+    #[test]
+    fn a_flow_list_over_many_lines_is_read_whole() {
+        let lines: Vec<String> = (0..50_000).map(|i| format!("    {i}.5,")).collect();
+        let text = format!("data: [\n{}\n    -1 ]\nnext: 2\n", lines.join("\n"));
+        let tree = parse(&text).unwrap();
+        let Value::Seq(items) = &tree.get("data").unwrap().value else { panic!() };
+        assert_eq!(items.len(), 50_001);
+        assert_eq!(scalar(&items[49_999]), "49999.5");
+        assert_eq!(scalar(tree.get("next").unwrap()), "2");
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn any_text_is_read_or_refused_without_panicking(text in "(?s)[ -~\n\t\u{e9}]{0,200}") {
+            let _ = parse(&text);
+        }
+
+        #[test]
+        fn camera_like_text_with_random_cuts_is_read_or_refused(cut in 0usize..400, insert in "[\\[\\]{}:,\"'# \n-]{0,3}") {
+            let base = "%YAML:1.0\n---\nm: !!opencv-matrix\n   rows: 3\n   data: [ 1., 2.,\n      3. ]\nn: {a: [1, {b: \"x\"}], c: 'y'}\n- z\n";
+            let at = cut.min(base.len());
+            let text = format!("{}{insert}{}", &base[..at], &base[at..]);
+            let _ = parse(&text);
         }
     }
 
