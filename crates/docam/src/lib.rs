@@ -7,6 +7,7 @@
 
 pub mod camera;
 pub mod detect;
+pub mod enhance;
 pub mod estimate;
 pub mod image;
 pub mod io;

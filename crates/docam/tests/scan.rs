@@ -1,6 +1,7 @@
 //! The scanner end to end on a photo rendered from a known flat page under a known camera.
 
 use docam::camera::{EulerZyz, Intrinsics};
+use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::rectify::{FocalSource, Paper};
 use docam::scan::{FocalPolicy, PaperPolicy, ScanOptions, scan_page};
@@ -74,6 +75,7 @@ fn scan_recovers_the_flat_page_from_exact_corners_and_k() {
         focal: FocalPolicy::Camera(k),
         paper: PaperPolicy::Fixed(Paper::A4),
         dpi: 50.8,
+        mode: Mode::Photo,
         ..ScanOptions::default()
     };
     // corners in a scrambled order: the scanner orders them

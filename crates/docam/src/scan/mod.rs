@@ -12,6 +12,7 @@ mod geometry;
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 use crate::camera::{EulerZyz, Intrinsics, NormalizedFrame};
+use crate::enhance::{self, EnhanceError, EnhanceOptions, Mode};
 use crate::image::Image;
 use crate::rectify::{
     self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
@@ -32,6 +33,9 @@ pub enum ScanError {
     /// The warp failed (e.g. an output too large to address).
     #[error("warp: {0}")]
     Warp(#[from] WarpError),
+    /// The enhancement failed.
+    #[error("enhance: {0}")]
+    Enhance(#[from] EnhanceError),
     /// An option has a value that cannot work.
     #[error("{name} must be {expected}, got {value}")]
     InvalidOption {
@@ -85,8 +89,11 @@ pub struct ScanOptions {
     pub dpi: f64,
     /// The warp's interpolation. Default: bilinear.
     pub interpolation: Interpolation,
-    /// Worker threads of the warp (0 = all cores). Default: 0.
+    /// Worker threads of the warp and the enhancement (0 = all cores). Default: 0.
     pub threads: usize,
+    /// The enhancement of the warped page ([`enhance::enhance`]). Default: [`Mode::Color`], a flat
+    /// white page.
+    pub mode: Mode,
 }
 
 impl Default for ScanOptions {
@@ -98,6 +105,7 @@ impl Default for ScanOptions {
             dpi: 300.0,
             interpolation: Interpolation::Bilinear,
             threads: 0,
+            mode: Mode::Color,
         }
     }
 }
@@ -144,12 +152,14 @@ pub struct PageScan {
 
 /// Rectifies one page: K by `options.focal` (`exif_focal_px` is the photo's EXIF focal length in
 /// pixels, if any), the page's pose by Sec. 6 refined on the corners ([`rectify::refine_pose`]),
-/// the aspect snapped by `options.paper`, the output size by [`output_size`], and the warp.
+/// the aspect snapped by `options.paper`, the output size by [`output_size`], the warp, and the
+/// enhancement by `options.mode`.
 ///
 /// `corners` are four points in any order ([`order_corners`] orders them).
 ///
 /// ```
 /// use docam::image::{Image, PixelFormat};
+/// use docam::enhance::Mode;
 /// use docam::scan::{scan_page, FocalPolicy, PaperPolicy, ScanOptions};
 /// use nalgebra::Vector2;
 /// // A photo of a page seen head-on: a 300 × 200 px bright rectangle.
@@ -158,7 +168,7 @@ pub struct PageScan {
 /// })?;
 /// let v = Vector2::new;
 /// let corners = [v(49.5, 49.5), v(349.5, 49.5), v(349.5, 249.5), v(49.5, 249.5)];
-/// let opts = ScanOptions { focal: FocalPolicy::Given(500.0), paper: PaperPolicy::None, ..ScanOptions::default() };
+/// let opts = ScanOptions { focal: FocalPolicy::Given(500.0), paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
 /// let scan = scan_page(&photo, corners, None, &opts)?;
 /// assert!((scan.measured_aspect - 2.0 / 3.0).abs() < 1e-9);
 /// assert_eq!((scan.page.width(), scan.page.height()), (300, 200));
@@ -169,7 +179,8 @@ pub struct PageScan {
 /// # Errors
 /// [`ScanError::Rectify`] when the corners cannot be a rectangle's (collinear, not convex, seen
 /// edge-on); [`ScanError::InvalidOption`] for a non-positive dpi, focal length or tolerance;
-/// [`ScanError::Warp`] when the output cannot be made.
+/// [`ScanError::Warp`] when the output cannot be made; [`ScanError::Enhance`] when the
+/// enhancement fails (its thread pool cannot start).
 pub fn scan_page(
     photo: &Image,
     corners: [Vector2<f64>; 4],
@@ -210,6 +221,10 @@ pub fn scan_page(
         ..WarpOptions::default()
     };
     let page = warp::warp(photo, &out_to_photo, width, height, &warp_options)?;
+    let page = match options.mode {
+        Mode::Photo => page,
+        mode => enhance::enhance(&page, &EnhanceOptions { mode, threads: options.threads, ..EnhanceOptions::default() })?,
+    };
     Ok(PageScan {
         page,
         corners,
