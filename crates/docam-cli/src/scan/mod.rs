@@ -9,6 +9,7 @@ use std::time::Instant;
 
 use clap::ValueEnum;
 use docam::detect::{self, DetectOptions};
+use docam::enhance::Mode;
 use docam::image::Image;
 use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions, ReadOptions};
 use docam::rectify::{self, JointFocalOptions, PageCorners, Paper};
@@ -78,6 +79,34 @@ pub struct Args {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// The look of the page: color (white paper, flattened light, ink colours kept), gray, bw
+    /// (black and white), photo (geometry only).
+    #[arg(long, value_enum, default_value_t = ModeArg::Color)]
+    mode: ModeArg,
+}
+
+/// The enhancement (docam::enhance::Mode).
+#[derive(Clone, Copy, ValueEnum)]
+enum ModeArg {
+    /// White paper, flattened illumination, ink colours kept (the default).
+    Color,
+    /// As color, in grey.
+    Gray,
+    /// Black and white (Sauvola's threshold on the flattened page).
+    Bw,
+    /// Geometry only: the warped photo as it is.
+    Photo,
+}
+
+impl ModeArg {
+    fn mode(self) -> Mode {
+        match self {
+            ModeArg::Color => Mode::Color,
+            ModeArg::Gray => Mode::Gray,
+            ModeArg::Bw => Mode::Bw,
+            ModeArg::Photo => Mode::Photo,
+        }
+    }
 }
 
 /// The warp's interpolation.
@@ -249,7 +278,7 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         InterpolationArg::Bilinear => Interpolation::Bilinear,
         InterpolationArg::Bicubic => Interpolation::Bicubic,
     };
-    let options = ScanOptions { focal, paper, dpi: args.dpi, interpolation, threads: args.threads, ..ScanOptions::default() };
+    let options = ScanOptions { focal, paper, dpi: args.dpi, interpolation, threads: args.threads, mode: args.mode.mode(), ..ScanOptions::default() };
     Ok(Plan { format, options, camera, corners, table, quality: args.quality })
 }
 
@@ -380,7 +409,7 @@ fn scan_one(
             scan.focal.source.name()
         );
     }
-    Ok(PageReport::new(&input.name, (width, height), &scan, &prepared.source, &target.to_string_lossy(), prepared.timing))
+    Ok(PageReport::new(&input.name, (width, height), &scan, plan.options.mode, &prepared.source, &target.to_string_lossy(), prepared.timing))
 }
 
 fn ms_since(start: Instant) -> f64 {

@@ -1,6 +1,7 @@
 //! The JSON report of `docam scan --report FILE.json`: an array with one object per input, in
 //! input order, with the fields of DESIGN.md; an input that failed has `input` and `error` only.
 
+use docam::enhance::Mode;
 use docam::scan::PageScan;
 use serde::Serialize;
 
@@ -33,6 +34,7 @@ pub struct PageReport {
     paper: Option<Paper>,
     plane: Plane,
     output: Output,
+    mode: &'static str,
     timing_ms: Timing,
 }
 
@@ -84,7 +86,7 @@ pub struct Timing {
     pub decode: f64,
     /// Finding the page (0 when the corners were given).
     pub detect: f64,
-    /// Choosing K, the pose and the warp.
+    /// Choosing K, the pose, the warp and the enhancement.
     pub rectify: f64,
     /// Encoding and writing the output.
     pub encode: f64,
@@ -100,8 +102,8 @@ pub enum CornersSource {
 
 impl PageReport {
     /// The report of `scan` of the input `input` (a photo of `width × height` displayed pixels),
-    /// written to `output`.
-    pub fn new(input: &str, (width, height): (u32, u32), scan: &PageScan, source: &CornersSource, output: &str, timing: Timing) -> Self {
+    /// enhanced by `mode`, written to `output`.
+    pub fn new(input: &str, (width, height): (u32, u32), scan: &PageScan, mode: Mode, source: &CornersSource, output: &str, timing: Timing) -> Self {
         let (corners_source, detection) = match *source {
             CornersSource::Detected(confidence) => ("detected", Some(Detection { confidence })),
             CornersSource::Given => ("given", None),
@@ -125,6 +127,7 @@ impl PageReport {
                 gamma: scan.plane.angles.gamma,
             },
             output: Output { path: output.to_owned(), width: scan.page.width(), height: scan.page.height(), dpi: scan.dpi },
+            mode: mode.name(),
             timing_ms: timing,
         }
     }
