@@ -46,6 +46,18 @@ pub enum Background {
         /// The seed of the per-thread variation.
         seed: u64,
     },
+    /// A flat colour with a soft mottle (laminate, stone, painted wood): the colour times
+    /// 1 + `amplitude` × fractal noise of feature size `scale_mm`.
+    Mottled {
+        /// The mean colour (sRGB).
+        color: Rgb8,
+        /// The mottle's relative amplitude (about ±amplitude / 2).
+        amplitude: f64,
+        /// The size of the mottle's largest features (mm).
+        scale_mm: f64,
+        /// The seed of the noise.
+        seed: u64,
+    },
 }
 
 /// A background prepared for sampling: colours in linear light, directions as unit vectors.
@@ -66,6 +78,12 @@ pub(crate) enum BackgroundRaster {
         weft: Linear,
         dir: (f64, f64),
         thread_mm: f64,
+        seed: u64,
+    },
+    Mottled {
+        color: Linear,
+        amplitude: f64,
+        scale_mm: f64,
         seed: u64,
     },
 }
@@ -107,6 +125,17 @@ impl BackgroundRaster {
                 weft: weft.to_linear(),
                 dir: (angle.cos(), angle.sin()),
                 thread_mm: thread_mm.max(1e-3),
+                seed,
+            },
+            Background::Mottled {
+                color,
+                amplitude,
+                scale_mm,
+                seed,
+            } => Self::Mottled {
+                color: color.to_linear(),
+                amplitude,
+                scale_mm: scale_mm.max(1e-3),
                 seed,
             },
         }
@@ -177,6 +206,28 @@ impl BackgroundRaster {
                 }
                 color.map(|c| c * shade)
             }
+            Self::Mottled {
+                color,
+                amplitude,
+                scale_mm,
+                seed,
+            } => {
+                // Three octaves, each faded by its own level of detail.
+                let mut m = 0.0;
+                let mut size = scale_mm;
+                let mut amp = 1.0;
+                for o in 0..3u64 {
+                    let k = detail(size, footprint_mm);
+                    if k > 0.0 {
+                        m +=
+                            amp * k * (value_noise(x / size, y / size, seed.wrapping_add(o)) - 0.5);
+                    }
+                    size *= 0.5;
+                    amp *= 0.5;
+                }
+                let shade = (1.0 + amplitude * m) as f32;
+                color.map(|c| c * shade)
+            }
         }
     }
 }
@@ -184,7 +235,7 @@ impl BackgroundRaster {
 /// How much of a texture feature of size `feature_mm` survives for a pixel footprint of
 /// `footprint_mm`: 1 when the feature spans two footprints or more, 0 at one footprint or less.
 #[inline]
-fn detail(feature_mm: f64, footprint_mm: f64) -> f64 {
+pub(crate) fn detail(feature_mm: f64, footprint_mm: f64) -> f64 {
     if footprint_mm > 0.0 {
         (feature_mm / footprint_mm - 1.0).clamp(0.0, 1.0)
     } else {
@@ -195,7 +246,7 @@ fn detail(feature_mm: f64, footprint_mm: f64) -> f64 {
 /// ⌊x⌋ for |x| < 2⁶³, without a library call (the baseline x86-64 target has no rounding
 /// instruction).
 #[inline]
-fn floor(x: f64) -> f64 {
+pub(crate) fn floor(x: f64) -> f64 {
     let t = x as i64 as f64;
     if t > x { t - 1.0 } else { t }
 }
@@ -203,7 +254,7 @@ fn floor(x: f64) -> f64 {
 /// A hash of the lattice point (i, j) and `seed` to [0, 1): the coordinates mixed by odd
 /// multipliers, then one multiply–xorshift round (enough to hide the lattice in a texture).
 #[inline]
-fn hash(i: i64, j: i64, seed: u64) -> f64 {
+pub(crate) fn hash(i: i64, j: i64, seed: u64) -> f64 {
     let mut h = seed
         ^ (i as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15)
         ^ (j as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f);

@@ -17,8 +17,9 @@ use rayon::prelude::*;
 use docam::image::{Image, PixelFormat};
 
 use crate::SceneError;
-use crate::background::BackgroundRaster;
+use crate::background::{BackgroundRaster, detail, floor, hash};
 use crate::color::{Encoder, Linear};
+use crate::hard::{Conditions, Prop, Shape};
 use crate::page::PageRaster;
 use crate::scene::SceneSpec;
 
@@ -56,6 +57,204 @@ struct Ctx<'a> {
     ne: u32,
     nb: u32,
     exhaustive: bool,
+    /// Props, shadow and glare; `None` for a scene without them, which then renders exactly as
+    /// before they existed.
+    hard: Option<HardRaster>,
+}
+
+/// A shape prepared for sampling.
+enum ShapeRaster {
+    /// A convex polygon as its sides' lines (a, b, c), a² + b² = 1, a x + b y + c the signed
+    /// distance (mm), positive outside.
+    Polygon(Vec<[f64; 3]>),
+    Ring {
+        cx: f64,
+        cy: f64,
+        r: f64,
+        half_width: f64,
+    },
+}
+
+impl ShapeRaster {
+    fn new(shape: &Shape) -> Self {
+        match shape {
+            Shape::Polygon { points_mm } => {
+                let n = points_mm.len();
+                let twice: f64 = (0..n)
+                    .map(|i| {
+                        let (a, b) = (points_mm[i], points_mm[(i + 1) % n]);
+                        a[0] * b[1] - b[0] * a[1]
+                    })
+                    .sum();
+                let s = if twice >= 0.0 { 1.0 } else { -1.0 };
+                let lines = (0..n)
+                    .filter_map(|i| {
+                        let (p, q) = (points_mm[i], points_mm[(i + 1) % n]);
+                        let (ex, ey) = (q[0] - p[0], q[1] - p[1]);
+                        let len = ex.hypot(ey);
+                        (len > 0.0).then(|| {
+                            let (a, b) = (s * ey / len, -s * ex / len);
+                            [a, b, -(a * p[0] + b * p[1])]
+                        })
+                    })
+                    .collect::<Vec<_>>();
+                // Fewer than three sides enclose nothing.
+                Self::Polygon(if lines.len() < 3 { Vec::new() } else { lines })
+            }
+            Shape::Ring {
+                centre_mm,
+                radius_mm,
+                width_mm,
+            } => Self::Ring {
+                cx: centre_mm[0],
+                cy: centre_mm[1],
+                r: *radius_mm,
+                half_width: width_mm / 2.0,
+            },
+        }
+    }
+
+    /// The signed distance (mm) at (x, y), negative inside (as `Shape::signed_distance`).
+    #[inline]
+    fn distance(&self, x: f64, y: f64) -> f64 {
+        match self {
+            Self::Polygon(lines) if lines.is_empty() => f64::INFINITY,
+            Self::Polygon(lines) => lines
+                .iter()
+                .map(|l| l[0] * x + l[1] * y + l[2])
+                .fold(f64::NEG_INFINITY, f64::max),
+            Self::Ring {
+                cx,
+                cy,
+                r,
+                half_width,
+            } => ((x - cx).hypot(y - cy) - r).abs() - half_width,
+        }
+    }
+}
+
+/// Printed lines on a prop, prepared.
+struct StripesRaster {
+    dir: (f64, f64),
+    period: f64,
+    width: f64,
+    words: bool,
+    color: Linear,
+    seed: u64,
+}
+
+/// The length of a word cell on a scrap's text line (mm), and the share of a cell a word fills.
+const WORD_CELL_MM: f64 = 7.0;
+const WORD_FILL: f64 = 0.8;
+/// The share of word cells that hold a word.
+const WORD_CHANCE: f64 = 0.8;
+
+struct PropRaster {
+    shape: ShapeRaster,
+    color: Linear,
+    opacity: f32,
+    over_page: bool,
+    stripes: Option<StripesRaster>,
+}
+
+impl PropRaster {
+    fn new(p: &Prop) -> Self {
+        Self {
+            shape: ShapeRaster::new(&p.shape),
+            color: p.color.to_linear(),
+            opacity: p.opacity.clamp(0.0, 1.0) as f32,
+            over_page: p.over_page,
+            stripes: p.stripes.map(|s| StripesRaster {
+                dir: (s.angle.cos(), s.angle.sin()),
+                period: s.period_mm.max(1e-3),
+                width: s.width_mm.clamp(0.0, s.period_mm.max(1e-3)),
+                words: s.words,
+                color: s.color.to_linear(),
+                seed: s.seed,
+            }),
+        }
+    }
+
+    /// The prop's own colour at (x, y) (mm), its print included, faded to the print's mean
+    /// coverage where the print is finer than the footprint.
+    #[inline]
+    fn surface(&self, x: f64, y: f64, footprint: f64) -> Linear {
+        let Some(s) = &self.stripes else {
+            return self.color;
+        };
+        let along = x * s.dir.0 + y * s.dir.1;
+        let across = -x * s.dir.1 + y * s.dir.0;
+        let line = floor(across / s.period);
+        let on_line = across - line * s.period < s.width;
+        let (inked, mean) = if s.words {
+            let cell = floor(along / WORD_CELL_MM);
+            let in_word = along - cell * WORD_CELL_MM < WORD_FILL * WORD_CELL_MM
+                && hash(cell as i64, line as i64, s.seed) < WORD_CHANCE;
+            (
+                on_line && in_word,
+                s.width / s.period * WORD_FILL * WORD_CHANCE,
+            )
+        } else {
+            (on_line, s.width / s.period)
+        };
+        let k = detail(s.width, footprint);
+        let t = (k * f64::from(u8::from(inked)) + (1.0 - k) * mean) as f32;
+        [0, 1, 2].map(|i| self.color[i] + (s.color[i] - self.color[i]) * t)
+    }
+
+    /// What is seen at (x, y) through this prop, given what lies under it: the prop where it is
+    /// opaque, a tint of `under` where it is a stain.
+    #[inline]
+    fn over(&self, under: Linear, x: f64, y: f64, footprint: f64) -> Linear {
+        if self.opacity >= 1.0 {
+            return self.surface(x, y, footprint);
+        }
+        let c = self.color;
+        let max = c[0].max(c[1]).max(c[2]).max(1e-6);
+        let op = self.opacity;
+        let dark = 1.0 - 0.3 * op;
+        [0, 1, 2].map(|i| under[i] * (1.0 - op + op * c[i] / max) * dark)
+    }
+}
+
+/// Shadow and highlights, prepared.
+struct HardRaster {
+    props: Vec<PropRaster>,
+    shadow: Option<(ShapeRaster, f64, f64)>,
+    /// Highlights: centre (mm), 1 / radius² (1/mm²), strength.
+    glare: Vec<(f64, f64, f64, f64)>,
+}
+
+impl HardRaster {
+    fn new(c: &Conditions) -> Option<Self> {
+        if c.is_empty() {
+            return None;
+        }
+        Some(Self {
+            props: c.props.iter().map(PropRaster::new).collect(),
+            shadow: c.shadow.as_ref().map(|s| {
+                (
+                    ShapeRaster::new(&Shape::Polygon {
+                        points_mm: s.points_mm.clone(),
+                    }),
+                    s.penumbra_mm.max(1e-3),
+                    s.strength.clamp(0.0, 1.0),
+                )
+            }),
+            glare: c
+                .glare
+                .iter()
+                .map(|g| {
+                    (
+                        g.centre_mm[0],
+                        g.centre_mm[1],
+                        1.0 / (g.radius_mm * g.radius_mm).max(1e-6),
+                        g.strength.max(0.0),
+                    )
+                })
+                .collect(),
+        })
+    }
 }
 
 impl Ctx<'_> {
@@ -183,6 +382,9 @@ impl Ctx<'_> {
 
     /// The colour of pixel (u, v) in linear light, vignetting included.
     fn pixel(&self, u: f64, v: f64) -> Linear {
+        if let Some(hard) = &self.hard {
+            return self.pixel_hard(u, v, hard);
+        }
         let fp = self.footprint(u, v);
         let d = self.edge_distance(u, v);
         let c = if d > HALF_DIAGONAL {
@@ -202,6 +404,95 @@ impl Ctx<'_> {
             }
         } else {
             self.supersample(u, v, self.ne, |su, sv| self.sample_any(su, sv, fp))
+        };
+        let (du, dv) = (u - self.principal.0, v - self.principal.1);
+        let vig = (1.0 - self.vignette * (du * du + dv * dv) * self.inv_r2max) as f32;
+        c.map(|c| c * vig)
+    }
+}
+
+impl Ctx<'_> {
+    /// The light at (x, y) (mm) with shadow and highlights: a factor on the surface's colour
+    /// and light added to it.
+    #[inline]
+    fn light_hard(&self, x: f64, y: f64, hard: &HardRaster) -> (f32, f32) {
+        let mut l = f64::from(self.light(x, y));
+        if let Some((shape, penumbra, strength)) = &hard.shadow {
+            let d = shape.distance(x, y);
+            let t = (0.5 - d / penumbra).clamp(0.0, 1.0);
+            l *= 1.0 - strength * t * t * (3.0 - 2.0 * t);
+        }
+        let mut add = 0.0;
+        for &(gx, gy, inv_r2, strength) in &hard.glare {
+            let d2 = (x - gx).powi(2) + (y - gy).powi(2);
+            add += strength * (-d2 * inv_r2).exp();
+        }
+        (l as f32, (add * self.exposure) as f32)
+    }
+
+    /// The unlit colour at desk point (x, y) (mm): props over the page, the page, props under
+    /// it, the desk.
+    #[inline]
+    fn surface_hard(&self, x: f64, y: f64, footprint: f64, hard: &HardRaster) -> Linear {
+        let mut c = if self.page.contains(x, y) {
+            self.page.sample(x, y)
+        } else {
+            let mut c = self.desk.sample(x, y, footprint);
+            for p in hard.props.iter().filter(|p| !p.over_page) {
+                if p.shape.distance(x, y) < 0.0 {
+                    c = p.over(c, x, y, footprint);
+                }
+            }
+            c
+        };
+        for p in hard.props.iter().filter(|p| p.over_page) {
+            if p.shape.distance(x, y) < 0.0 {
+                c = p.over(c, x, y, footprint);
+            }
+        }
+        c
+    }
+
+    /// The lit colour at pixel position (u, v) with props, shadow and highlights.
+    #[inline]
+    fn sample_hard(&self, u: f64, v: f64, footprint: f64, hard: &HardRaster) -> Linear {
+        match self.map(u, v) {
+            None => self.horizon.map(|c| c * self.exposure as f32),
+            Some((x, y, _)) => {
+                let c = self.surface_hard(x, y, footprint, hard);
+                let (mul, add) = self.light_hard(x, y, hard);
+                c.map(|c| c * mul + add)
+            }
+        }
+    }
+
+    /// The colour of pixel (u, v) of a scene with props, shadow or highlights: as
+    /// [`Ctx::pixel`], with pixels near a prop's outline sampled as finely as the page's edge.
+    fn pixel_hard(&self, u: f64, v: f64, hard: &HardRaster) -> Linear {
+        let fp = self.footprint(u, v);
+        let d = self.edge_distance(u, v);
+        let centre = self.map(u, v);
+        // A pixel's footprint reaches at most a few footprints from its centre, even foreshortened.
+        let reach = 3.0 * fp;
+        let (near_prop, under_prop) = match centre {
+            Some((x, y, _)) => hard.props.iter().fold((false, false), |(n, o), p| {
+                let dist = p.shape.distance(x, y);
+                (n || dist.abs() < reach, o || (p.over_page && dist < 0.0))
+            }),
+            None => (false, false),
+        };
+        let sample = |su: f64, sv: f64| self.sample_hard(su, sv, fp, hard);
+        let c = if near_prop || d.abs() <= HALF_DIAGONAL {
+            self.supersample(u, v, self.ne, sample)
+        } else if d < -HALF_DIAGONAL && !under_prop {
+            if self.exhaustive || self.pixel_may_ink(u, v) {
+                self.supersample(u, v, self.n, sample)
+            } else {
+                sample(u, v)
+            }
+        } else {
+            let n = if self.exhaustive { self.n } else { self.nb };
+            self.supersample(u, v, n, sample)
         };
         let (du, dv) = (u - self.principal.0, v - self.principal.1);
         let vig = (1.0 - self.vignette * (du * du + dv * dv) * self.inv_r2max) as f32;
@@ -278,6 +569,7 @@ pub(crate) fn render(spec: &SceneSpec) -> Result<Image, SceneError> {
         ne: ro.edge_samples,
         nb: ro.background_samples,
         exhaustive: ro.exhaustive,
+        hard: HardRaster::new(&spec.conditions),
     };
 
     let stride = w * 3;

@@ -21,11 +21,15 @@ use crate::background::Background;
 use crate::color::Rgb8;
 use crate::content;
 use crate::exif::{Exif, Orientation, SensorFocal, focal_35mm};
+use crate::hard::{self, Conditions, DeskKind, DeskMap, Layout, Recipe};
 use crate::page::{Page, PageKind};
 use crate::random::Draw;
 
-/// What a scene is meant to test. Variants are added as the generator learns harder cases
-/// (light desks, wood, cloth, clutter, shadows, glare, an occluded corner).
+/// What a scene is meant to test. The basic categories ([`Category::BASIC`]) show a page on a
+/// dark, contrasting desk and nothing else; the hard ones ([`Category::HARD`]) each add one
+/// condition of [`crate::hard`] (or change the desk, the light or the page's place in the frame),
+/// and [`Category::Combined`] mixes several. Hard categories show a document page (A4, Letter,
+/// Legal, A5) in 70 % of scenes, a receipt or a card in 15 % each.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
@@ -37,11 +41,81 @@ pub enum Category {
     Receipt,
     /// An ID-1 card on a contrasting desk.
     Card,
+    /// A white or light grey desk, solid or mottled, 0–55 grey levels below the paper (a third of
+    /// them within 12: near-white on white).
+    LightDesk,
+    /// A wood desk of any tone, pale to dark.
+    Wood,
+    /// A woven cloth of any colours, dark to white.
+    Cloth,
+    /// Other objects on a contrasting desk: blocks (phones, books), a pen (sometimes across the
+    /// page, never over a corner), a mug ring, and paper scraps partly in view, some over the
+    /// frame's edge.
+    Clutter,
+    /// A soft shadow (a hand's, an arm's or a phone's) across the page.
+    Shadow,
+    /// A strong light gradient: 35–75 % across the page.
+    Gradient,
+    /// Specular highlights that saturate, on the page and beside it.
+    Glare,
+    /// A mildly blurred photo: Gaussian σ 1.2–2.5 px.
+    Blur,
+    /// Heavy JPEG compression (quality 20–50) and sensor noise σ 2–5.
+    Jpeg,
+    /// One corner under an object (a thumb, a phone, a mug); the truth is the true corner.
+    Occluded,
+    /// One corner 0.5–4 % of the image's short side outside the frame.
+    OutOfFrame,
+    /// A small page: 15–25 % of the frame.
+    Small,
+    /// A large page: 60–95 % of the frame (documents and cards, tilt up to 25°).
+    Large,
+    /// Two to four of the conditions above together, on any desk.
+    Combined,
 }
 
 impl Category {
     /// Every category the generator can make, in a fixed order.
-    pub const ALL: [Category; 3] = [Category::Clean, Category::Receipt, Category::Card];
+    pub const ALL: [Category; 17] = [
+        Category::Clean,
+        Category::Receipt,
+        Category::Card,
+        Category::LightDesk,
+        Category::Wood,
+        Category::Cloth,
+        Category::Clutter,
+        Category::Shadow,
+        Category::Gradient,
+        Category::Glare,
+        Category::Blur,
+        Category::Jpeg,
+        Category::Occluded,
+        Category::OutOfFrame,
+        Category::Small,
+        Category::Large,
+        Category::Combined,
+    ];
+
+    /// The basic categories: a page on a dark, contrasting desk, every corner in view.
+    pub const BASIC: [Category; 3] = [Category::Clean, Category::Receipt, Category::Card];
+
+    /// The hard categories of page detection.
+    pub const HARD: [Category; 14] = [
+        Category::LightDesk,
+        Category::Wood,
+        Category::Cloth,
+        Category::Clutter,
+        Category::Shadow,
+        Category::Gradient,
+        Category::Glare,
+        Category::Blur,
+        Category::Jpeg,
+        Category::Occluded,
+        Category::OutOfFrame,
+        Category::Small,
+        Category::Large,
+        Category::Combined,
+    ];
 
     /// The lower-case name used in file names and on the command line.
     #[must_use]
@@ -50,6 +124,20 @@ impl Category {
             Category::Clean => "clean",
             Category::Receipt => "receipt",
             Category::Card => "card",
+            Category::LightDesk => "light_desk",
+            Category::Wood => "wood",
+            Category::Cloth => "cloth",
+            Category::Clutter => "clutter",
+            Category::Shadow => "shadow",
+            Category::Gradient => "gradient",
+            Category::Glare => "glare",
+            Category::Blur => "blur",
+            Category::Jpeg => "jpeg",
+            Category::Occluded => "occluded",
+            Category::OutOfFrame => "out_of_frame",
+            Category::Small => "small",
+            Category::Large => "large",
+            Category::Combined => "combined",
         }
     }
 
@@ -58,11 +146,79 @@ impl Category {
     /// ```
     /// use docam_scenes::Category;
     /// assert_eq!(Category::from_name("receipt"), Some(Category::Receipt));
-    /// assert_eq!(Category::from_name("glare"), None);
+    /// assert_eq!(Category::from_name("light_desk"), Some(Category::LightDesk));
+    /// assert_eq!(Category::from_name("bright"), None);
     /// ```
     #[must_use]
     pub fn from_name(name: &str) -> Option<Category> {
         Category::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Whether the category is one of [`Category::BASIC`].
+    #[must_use]
+    pub fn is_basic(self) -> bool {
+        Category::BASIC.contains(&self)
+    }
+
+    /// The conditions a scene of this category gets (`Combined` draws its own).
+    fn recipe(self, draw: &mut Draw) -> Recipe {
+        let plain = Recipe::PLAIN;
+        match self {
+            Category::Clean | Category::Receipt | Category::Card => plain,
+            Category::LightDesk => Recipe {
+                desk: DeskKind::Light,
+                ..plain
+            },
+            Category::Wood => Recipe {
+                desk: DeskKind::Wood,
+                ..plain
+            },
+            Category::Cloth => Recipe {
+                desk: DeskKind::Cloth,
+                ..plain
+            },
+            Category::Clutter => Recipe {
+                clutter: true,
+                ..plain
+            },
+            Category::Shadow => Recipe {
+                shadow: true,
+                ..plain
+            },
+            Category::Gradient => Recipe {
+                gradient: true,
+                ..plain
+            },
+            Category::Glare => Recipe {
+                glare: true,
+                ..plain
+            },
+            Category::Blur => Recipe {
+                blur: true,
+                ..plain
+            },
+            Category::Jpeg => Recipe {
+                jpeg: true,
+                ..plain
+            },
+            Category::Occluded => Recipe {
+                occluded: true,
+                ..plain
+            },
+            Category::OutOfFrame => Recipe {
+                out_of_frame: true,
+                ..plain
+            },
+            Category::Small => Recipe {
+                fill: Some((0.15, 0.25)),
+                ..plain
+            },
+            Category::Large => Recipe {
+                fill: Some((0.6, 0.95)),
+                ..plain
+            },
+            Category::Combined => Recipe::combined(draw),
+        }
     }
 }
 
@@ -207,6 +363,9 @@ pub struct SceneSpec {
     pub exif: Exif,
     /// Sampling of the renderer.
     pub render: RenderOptions,
+    /// Props, shadow and glare (none in the basic categories; left out of the JSON then).
+    #[serde(default, skip_serializing_if = "Conditions::is_empty")]
+    pub conditions: Conditions,
 }
 
 /// The ranges scenes are drawn from.
@@ -295,7 +454,17 @@ impl SceneSpec {
             .page
             .unwrap_or_else(|| page_kind(category, &mut draw));
         let page = content::page(kind, &mut draw);
-        let background = contrasting_desk(&mut draw);
+        // The basic categories draw exactly what they drew before the hard ones existed.
+        let recipe = if category.is_basic() {
+            Recipe::PLAIN
+        } else {
+            category.recipe(&mut draw)
+        };
+        let background = if category.is_basic() {
+            contrasting_desk(&mut draw)
+        } else {
+            hard::desk(recipe.desk, page.paper, &mut draw)
+        };
         let horizon = Rgb8([38, 40, 44]);
 
         // Photos saved as JPEG may carry EXIF; PNG files carry none.
@@ -350,7 +519,21 @@ impl SceneSpec {
             None
         };
 
-        let pose = place(&camera, width, height, kind, options, &mut draw)?;
+        let placing = placement_options(category, recipe, options);
+        let mut pose = place(&camera, width, height, kind, &placing, &mut draw)?;
+        if recipe.out_of_frame {
+            let mut pushed = None;
+            for _ in 0..10 {
+                pushed = push_corner_out(&camera, width, height, kind, &pose, &mut draw);
+                if pushed.is_some() {
+                    break;
+                }
+                pose = place(&camera, width, height, kind, &placing, &mut draw)?;
+            }
+            pose = pushed.ok_or(SceneError::NoPlacement {
+                attempts: PLACEMENT_ATTEMPTS,
+            })?;
+        }
 
         // The light peaks at 1 + gradient on the page; exposure keeps that below clipping.
         let gradient = draw.uniform(0.0, 0.25);
@@ -372,6 +555,20 @@ impl SceneSpec {
             noise_seed: draw.seed(),
             jpeg_quality,
         };
+        let mut photometric = photometric;
+        let mut conditions = Conditions::default();
+        if !category.is_basic() {
+            conditions = hard_conditions(
+                recipe,
+                &camera,
+                &pose,
+                (width, height),
+                &page,
+                options,
+                &mut photometric,
+                &mut draw,
+            )?;
+        }
         Ok(SceneSpec {
             seed,
             category,
@@ -389,6 +586,7 @@ impl SceneSpec {
                 sensor,
             },
             render: RenderOptions::default(),
+            conditions,
         })
     }
 
@@ -467,7 +665,187 @@ fn check_options(o: &GenerateOptions) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// The options `place` works with: the category's share of the frame (within the caller's
+/// range where they overlap) and, for large pages, a tilt of at most 25°.
+fn placement_options(
+    category: Category,
+    recipe: Recipe,
+    options: &GenerateOptions,
+) -> GenerateOptions {
+    let mut o = options.clone();
+    if let Some((lo, hi)) = recipe.fill {
+        let (a, b) = (lo.max(options.fill.0), hi.min(options.fill.1));
+        o.fill = if a <= b { (a, b) } else { (lo, hi) };
+    }
+    if category == Category::Large {
+        o.max_tilt_deg = o.max_tilt_deg.min(25.0);
+    }
+    o
+}
+
+/// The hard conditions of `recipe` for a scene with this camera, pose and page: the photometric
+/// changes (gradient, blur, JPEG) made in place, and the props, shadow and glare returned.
+#[allow(clippy::too_many_arguments)]
+fn hard_conditions(
+    recipe: Recipe,
+    pinhole: &Pinhole,
+    pose: &Pose,
+    (width, height): (u32, u32),
+    page: &Page,
+    options: &GenerateOptions,
+    photometric: &mut Photometric,
+    draw: &mut Draw,
+) -> Result<Conditions, SceneError> {
+    if recipe.gradient {
+        let gradient = draw.uniform(0.35, 0.75);
+        photometric.gradient = gradient;
+        photometric.exposure = draw.uniform(0.82, 0.97) / (1.0 + gradient);
+    }
+    if recipe.blur && options.blur {
+        photometric.blur_sigma_px = draw.uniform(1.2, 2.5);
+    }
+    if recipe.jpeg && options.jpeg {
+        photometric.jpeg_quality = Some(draw.int(20, 50) as u8);
+        if options.noise {
+            photometric.noise_sigma = draw.uniform(2.0, 5.0);
+        }
+    }
+    let camera = Camera::new(&pinhole.intrinsics(), pose.extrinsics())?;
+    let g = camera.plane_homography(&Rotation3::identity(), &Vector3::zeros())?;
+    let map = DeskMap::new(g.matrix(), width, height).ok_or(SceneError::PageNotInView)?;
+    let layout = Layout {
+        map: &map,
+        page_mm: page.kind.size_mm(),
+        paper: page.paper,
+    };
+    let mut conditions = Conditions::default();
+    if recipe.clutter {
+        conditions.props = hard::clutter(&layout, draw);
+    }
+    if recipe.occluded {
+        let first = draw.int(0, 3);
+        for k in 0..4 {
+            if let Some(p) = hard::occluder(&layout, (first + k) % 4, draw) {
+                conditions.props.push(p);
+                break;
+            }
+        }
+    }
+    if recipe.shadow {
+        conditions.shadow = Some(hard::shadow(&layout, draw));
+    }
+    if recipe.glare {
+        conditions.glare = hard::glare(&layout, draw);
+    }
+    Ok(conditions)
+}
+
+/// Moves the camera across its optical axis so that one page corner lies 0.5–4 % of the image's
+/// short side outside the frame, past the border nearest it, while the other three stay at least
+/// 1 % of the short side inside; `None` when no corner can be so placed.
+fn push_corner_out(
+    pinhole: &Pinhole,
+    width: u32,
+    height: u32,
+    kind: PageKind,
+    pose: &Pose,
+    draw: &mut Draw,
+) -> Option<Pose> {
+    let k = pinhole.intrinsics();
+    let (wmm, hmm) = kind.size_mm();
+    let page = corners_m(wmm, hmm);
+    let r = pose.rotation();
+    let t = Vector3::from(pose.position_m);
+    let (wf, hf) = (f64::from(width), f64::from(height));
+    let short = wf.min(hf);
+    let amount = draw.uniform(0.005, 0.04) * short;
+    let first = draw.int(0, 3);
+    let image = image_corners(&k, &r, &t, &page)?;
+    for j in 0..4 {
+        let i = (first + j) % 4;
+        let c = image[i];
+        let p = Vector3::new(page[i].x, page[i].y, 0.0);
+        let cam = r.inverse() * (p - t);
+        // The border nearest the corner, and the move along the camera's x or y axis that puts
+        // the corner at the target: u = fx X / Z + cx, so X must become (u − cx) Z / fx.
+        let borders = [c.x, wf - 1.0 - c.x, c.y, hf - 1.0 - c.y];
+        let nearest = (0..4)
+            .min_by(|&a, &b| borders[a].total_cmp(&borders[b]))
+            .unwrap_or(0);
+        let (axis, delta) = match nearest {
+            0 => (0, cam.x - (-amount - pinhole.cx) * cam.z / pinhole.fx),
+            1 => (
+                0,
+                cam.x - (wf - 1.0 + amount - pinhole.cx) * cam.z / pinhole.fx,
+            ),
+            2 => (1, cam.y - (-amount - pinhole.cy) * cam.z / pinhole.fy),
+            _ => (
+                1,
+                cam.y - (hf - 1.0 + amount - pinhole.cy) * cam.z / pinhole.fy,
+            ),
+        };
+        let moved = t + delta * r.matrix().column(axis).into_owned();
+        let Some(now) = image_corners(&k, &r, &moved, &page) else {
+            continue;
+        };
+        let margin = 0.01 * short;
+        let others_inside = (0..4).filter(|&m| m != i).all(|m| {
+            let q = now[m];
+            q.x >= margin && q.y >= margin && q.x <= wf - 1.0 - margin && q.y <= hf - 1.0 - margin
+        });
+        let q = now[i];
+        let out = q.x < -0.5 || q.y < -0.5 || q.x > wf - 0.5 || q.y > hf - 0.5;
+        if others_inside && out {
+            return Some(Pose {
+                position_m: [moved.x, moved.y, moved.z],
+                ..*pose
+            });
+        }
+    }
+    None
+}
+
 fn page_kind(category: Category, draw: &mut Draw) -> PageKind {
+    let document = |draw: &mut Draw| {
+        let kinds = [
+            PageKind::A4,
+            PageKind::A4,
+            PageKind::A4,
+            PageKind::Letter,
+            PageKind::Letter,
+            PageKind::Legal,
+            PageKind::A5,
+            PageKind::A5,
+        ];
+        draw.pick(&kinds).copied().unwrap_or(PageKind::A4)
+    };
+    let receipt = |draw: &mut Draw| PageKind::Receipt {
+        width_mm: draw.uniform(76.0, 80.0),
+        length_mm: draw.uniform(200.0, 320.0),
+    };
+    match category {
+        Category::Clean | Category::Receipt | Category::Card => basic_page_kind(category, draw),
+        Category::Large => {
+            if draw.chance(0.85) {
+                document(draw)
+            } else {
+                PageKind::Card
+            }
+        }
+        _ => {
+            let u = draw.uniform(0.0, 1.0);
+            if u < 0.7 {
+                document(draw)
+            } else if u < 0.85 {
+                receipt(draw)
+            } else {
+                PageKind::Card
+            }
+        }
+    }
+}
+
+fn basic_page_kind(category: Category, draw: &mut Draw) -> PageKind {
     match category {
         Category::Clean => {
             let kinds = [
@@ -486,12 +864,12 @@ fn page_kind(category: Category, draw: &mut Draw) -> PageKind {
             width_mm: draw.uniform(76.0, 80.0),
             length_mm: draw.uniform(200.0, 320.0),
         },
-        Category::Card => PageKind::Card,
+        _ => PageKind::Card,
     }
 }
 
 /// A dark desk that contrasts with paper: solid, wood-like or cloth.
-fn contrasting_desk(draw: &mut Draw) -> Background {
+pub(crate) fn contrasting_desk(draw: &mut Draw) -> Background {
     let dark = |draw: &mut Draw, lo: f64, hi: f64| {
         let v = draw.uniform(lo, hi);
         let tint = [

@@ -129,6 +129,18 @@ pub struct GroundTruth {
     pub exif: ExifTruth,
     /// The printed text, in painting order.
     pub text: Vec<TextLine>,
+    /// What makes the scene hard, as tags (see [`SceneSpec::condition_tags`]); left out of the
+    /// JSON when there is none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub conditions: Vec<String>,
+    /// Per corner (TL, TR, BR, BL as printed), whether an object lies over it (the corner is
+    /// still the page's true corner); left out of the JSON when none is.
+    #[serde(default, skip_serializing_if = "no_corner")]
+    pub corners_occluded: [bool; 4],
+    /// Per corner, whether it lies outside the image ([−½, width − ½] × [−½, height − ½]); left
+    /// out of the JSON when none does.
+    #[serde(default, skip_serializing_if = "no_corner")]
+    pub corners_out_of_frame: [bool; 4],
     /// Every parameter of the scene.
     pub scene: SceneSpec,
 }
@@ -212,6 +224,16 @@ impl SceneSpec {
                 focal_35mm_rule: FOCAL_35MM_RULE.to_string(),
             },
             text: self.page.text_lines().cloned().collect(),
+            conditions: self
+                .condition_tags()
+                .iter()
+                .map(|t| t.to_string())
+                .collect(),
+            corners_occluded: corners.map(|[x, y]| self.occluded_at(x, y, &g)),
+            corners_out_of_frame: corners.map(|[x, y]| {
+                let (w, h) = (f64::from(self.width), f64::from(self.height));
+                !(x >= -0.5 && y >= -0.5 && x <= w - 0.5 && y <= h - 0.5)
+            }),
             scene: self.clone(),
         })
     }
@@ -226,4 +248,121 @@ impl SceneSpec {
 #[must_use]
 pub fn matrix_from_rows(m: &[[f64; 3]; 3]) -> Matrix3<f64> {
     Matrix3::from_fn(|i, j| m[i][j])
+}
+
+/// Whether no flag is set (the JSON then leaves the field out).
+fn no_corner(flags: &[bool; 4]) -> bool {
+    !flags.iter().any(|&f| f)
+}
+
+impl SceneSpec {
+    /// Tags naming what makes the scene hard, in a fixed order: the desk (`light_desk` for a
+    /// desk whose mean luma is within 60 levels of the paper's, `wood_desk`, `cloth_desk`),
+    /// `clutter`, `paper_scraps`, `occluded_corner`, `corner_out_of_frame`, `shadow`, `glare`,
+    /// `strong_gradient` (over 25 %), `blur` (σ over 1 px), `heavy_jpeg` (quality under 60),
+    /// `small_page` (under 25 % of the frame), `large_page` (over 70 %).
+    ///
+    /// Errors: as [`SceneSpec::homography`].
+    ///
+    /// ```
+    /// use docam_scenes::{Category, GenerateOptions, SceneSpec};
+    /// let options = GenerateOptions { size: Some((320, 240)), ..GenerateOptions::default() };
+    /// let spec = SceneSpec::generate(Category::Shadow, 1, &options)?;
+    /// assert!(spec.condition_tags().contains(&"shadow"));
+    /// # Ok::<(), docam_scenes::SceneError>(())
+    /// ```
+    #[must_use]
+    pub fn condition_tags(&self) -> Vec<&'static str> {
+        use crate::hard::PropKind;
+        let mut tags = Vec::new();
+        let luma = |c: crate::Rgb8| {
+            0.299 * f64::from(c.0[0]) + 0.587 * f64::from(c.0[1]) + 0.114 * f64::from(c.0[2])
+        };
+        let desk = match self.background {
+            crate::Background::Solid { color } | crate::Background::Mottled { color, .. } => {
+                luma(color)
+            }
+            crate::Background::Wood { light, dark, .. } => (luma(light) + luma(dark)) / 2.0,
+            crate::Background::Cloth { warp, weft, .. } => (luma(warp) + luma(weft)) / 2.0,
+        };
+        if luma(self.page.paper) - desk < 60.0 {
+            tags.push("light_desk");
+        }
+        match self.background {
+            crate::Background::Wood { .. } if !self.category.is_basic() => tags.push("wood_desk"),
+            crate::Background::Cloth { .. } if !self.category.is_basic() => tags.push("cloth_desk"),
+            _ => {}
+        }
+        let props = &self.conditions.props;
+        if props
+            .iter()
+            .any(|p| !matches!(p.kind, PropKind::Scrap | PropKind::Occluder))
+        {
+            tags.push("clutter");
+        }
+        if props.iter().any(|p| p.kind == PropKind::Scrap) {
+            tags.push("paper_scraps");
+        }
+        if let Ok(t) = self.ground_truth_corners() {
+            if let Ok(g) = self.homography()
+                && t.iter().any(|&[x, y]| self.occluded_at(x, y, &g))
+            {
+                tags.push("occluded_corner");
+            }
+            let (w, h) = (f64::from(self.width), f64::from(self.height));
+            if t.iter()
+                .any(|&[x, y]| !(x >= -0.5 && y >= -0.5 && x <= w - 0.5 && y <= h - 0.5))
+            {
+                tags.push("corner_out_of_frame");
+            }
+            let area = crate::scene::polygon_area(&t.map(|[x, y]| nalgebra::Vector2::new(x, y)));
+            let share = area / (w * h);
+            if share < 0.25 {
+                tags.push("small_page");
+            }
+            if share > 0.7 {
+                tags.push("large_page");
+            }
+        }
+        if self.conditions.shadow.is_some() {
+            tags.push("shadow");
+        }
+        if !self.conditions.glare.is_empty() {
+            tags.push("glare");
+        }
+        let ph = &self.photometric;
+        if ph.gradient > 0.25 {
+            tags.push("strong_gradient");
+        }
+        if ph.blur_sigma_px > 1.0 {
+            tags.push("blur");
+        }
+        if ph.jpeg_quality.is_some_and(|q| q < 60) {
+            tags.push("heavy_jpeg");
+        }
+        tags
+    }
+
+    /// The page's corners in displayed pixels (TL, TR, BR, BL as printed).
+    fn ground_truth_corners(&self) -> Result<[[f64; 2]; 4], SceneError> {
+        let g = self.homography()?;
+        let mut out = [[0.0; 2]; 4];
+        for (o, rho) in out.iter_mut().zip(self.page_corners_m()) {
+            let p = g.project(&rho).ok_or(SceneError::PageNotInView)?;
+            *o = [p.x, p.y];
+        }
+        Ok(out)
+    }
+
+    /// Whether an object over the page covers the pixel (x, y).
+    fn occluded_at(&self, x: f64, y: f64, g: &docam::camera::PlaneHomography) -> bool {
+        let Some(rho) = g.project_inverse(&nalgebra::Vector2::new(x, y)) else {
+            return false;
+        };
+        let (mx, my) = (rho.x * 1000.0, rho.y * 1000.0);
+        self.conditions
+            .props
+            .iter()
+            .any(|p| p.over_page && p.opacity >= 1.0 && p.shape.signed_distance(mx, my) < 0.0)
+    }
 }

@@ -33,7 +33,7 @@ fn batch_writes_a_photo_and_a_ground_truth_per_scene() {
             "--seed",
             "40",
             "--category",
-            "mixed",
+            "basic",
         ])
         .args(["--size", "320x240", "--out"])
         .arg(&dir)
@@ -77,12 +77,61 @@ fn batch_writes_a_photo_and_a_ground_truth_per_scene() {
 fn an_unknown_category_is_an_error_naming_it() {
     let dir = scratch("bad");
     let out = bin()
-        .args(["batch", "--category", "glare", "--out"])
+        .args(["batch", "--category", "clean,bright", "--out"])
         .arg(&dir)
         .output()
         .unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("\"glare\""));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("\"bright\""));
+}
+
+#[test]
+fn batch_takes_hard_categories_by_name_and_their_ground_truth_names_the_conditions() {
+    let dir = scratch("hard");
+    let out = bin()
+        .args([
+            "batch",
+            "--count",
+            "2",
+            "--seed",
+            "7",
+            "--category",
+            "occluded,out_of_frame",
+            "--size",
+            "320x240",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read_truth = |stem: &str| -> GroundTruth {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(format!("{stem}.json"))).unwrap())
+            .unwrap()
+    };
+    let occluded = read_truth("occluded-000007");
+    assert!(occluded.conditions.iter().any(|c| c == "occluded_corner"));
+    assert_eq!(occluded.corners_occluded.iter().filter(|&&o| o).count(), 1);
+    let out_of_frame = read_truth("out_of_frame-000008");
+    assert!(
+        out_of_frame
+            .conditions
+            .iter()
+            .any(|c| c == "corner_out_of_frame")
+    );
+    assert_eq!(
+        out_of_frame
+            .corners_out_of_frame
+            .iter()
+            .filter(|&&o| o)
+            .count(),
+        1
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -46,7 +46,9 @@ fn a_photo_file_decodes_to_the_displayed_image_with_the_scenes_exif() {
                         ("jpeg", "x.jpg")
                     );
                     let p = psnr(photo.image.data(), image.data());
-                    assert!(p > 30.0, "quality {q}: PSNR {p:.1} dB");
+                    // Heavy compression (the `jpeg` category, quality 20–50) loses more.
+                    let least = if q >= 60 { 30.0 } else { 22.0 };
+                    assert!(p > least, "quality {q}: PSNR {p:.1} dB");
                 }
             }
             let o = spec.exif.orientation.unwrap_or(Orientation::Normal);
@@ -66,10 +68,13 @@ fn a_photo_file_decodes_to_the_displayed_image_with_the_scenes_exif() {
                     let got = photo.exif.focal_px.unwrap();
                     assert!((got / f - 1.0).abs() <= tol, "{got} vs {f}");
                 }
-                (None, Some(_)) => {
+                (None, Some(s)) => {
                     focal_sensor += 1;
                     let got = photo.exif.focal_px.unwrap();
-                    assert!((got / f - 1.0).abs() < 1e-6, "{got} vs {f}");
+                    // The rationals round the focal length to 1e-6 mm and the resolution to
+                    // 1e-3 px/cm (tiny on these small images' focal lengths).
+                    let tol = 0.5e-6 / s.focal_length_mm + 0.5e-3 / s.pixels_per_cm + 1e-9;
+                    assert!((got / f - 1.0).abs() <= tol, "{got} vs {f}");
                 }
                 (None, None) => assert_eq!(photo.exif.focal_px, None),
             }

@@ -94,6 +94,18 @@ fn page_pose_in_the_camera_frame_images_the_corners_and_its_normal_has_the_tilt(
 fn corners_are_in_view_within_the_margin_and_the_page_fills_15_to_95_percent() {
     let options = GenerateOptions::default();
     for truth in truths(&options, 0..40) {
+        // A corner out of view is what those categories are for (tests/hard.rs checks them).
+        if truth.corners_out_of_frame.contains(&true) {
+            assert!(
+                matches!(
+                    truth.scene.category,
+                    Category::OutOfFrame | Category::Combined
+                ),
+                "{:?}",
+                truth.scene.category
+            );
+            continue;
+        }
         let (w, h) = (f64::from(truth.image.width), f64::from(truth.image.height));
         let margin = options.corner_margin * w.min(h);
         for [x, y] in truth.corners {
@@ -140,16 +152,22 @@ fn page_size_and_aspect_are_those_of_the_page_kind() {
     assert!((t.page.aspect - 11.0 / 8.5).abs() < 1e-12);
     for truth in truths(&small(), 0..20) {
         assert!((truth.page.aspect - truth.page.height_mm / truth.page.width_mm).abs() < 1e-15);
-        match truth.scene.category {
-            Category::Receipt => {
+        match truth.page.kind.as_str() {
+            "receipt" => {
                 assert_eq!(truth.page.kind, "receipt");
                 assert!((76.0..=80.0).contains(&truth.page.width_mm));
                 assert!((200.0..=320.0).contains(&truth.page.height_mm));
             }
-            Category::Card => {
+            "card" => {
                 assert_eq!((truth.page.width_mm, truth.page.height_mm), (85.6, 53.98))
             }
             _ => assert!(["a4", "letter", "legal", "a5"].contains(&truth.page.kind.as_str())),
+        }
+        match truth.scene.category {
+            Category::Receipt => assert_eq!(truth.page.kind, "receipt"),
+            Category::Card => assert_eq!(truth.page.kind, "card"),
+            Category::Clean => assert!(truth.page.aspect > 1.0),
+            _ => {}
         }
     }
 }

@@ -43,8 +43,8 @@ fn srgb_to_linear(c: f64) -> f64 {
 }
 
 #[test]
-fn the_page_is_brighter_than_the_desk_in_every_category() {
-    for category in Category::ALL {
+fn the_page_is_brighter_than_the_desk_in_every_basic_category() {
+    for category in Category::BASIC {
         for seed in 0..6 {
             let spec = SceneSpec::generate(category, seed, &options(320, 240)).unwrap();
             let truth = spec.ground_truth().unwrap();
@@ -200,7 +200,7 @@ fn edge_pixels_mix_paper_and_desk_by_the_area_they_cover() {
 
 #[test]
 fn printed_marks_are_darker_than_bare_paper_where_the_ground_truth_puts_them() {
-    for category in Category::ALL {
+    for category in Category::BASIC {
         let spec = plain(category, 2, Rgb8([30, 30, 30]), (640, 480));
         let truth = spec.ground_truth().unwrap();
         let img = spec.render().unwrap();

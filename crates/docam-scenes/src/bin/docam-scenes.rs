@@ -2,7 +2,7 @@
 //! truth (JSON).
 //!
 //! ```text
-//! docam-scenes batch --out DIR [--count N] [--seed S] [--category clean|receipt|card|mixed]
+//! docam-scenes batch --out DIR [--count N] [--seed S] [--category NAME[,NAME…]|basic|hard|mixed]
 //!                    [--size WxH] [--max-tilt DEG]
 //! docam-scenes sample [--out examples]
 //! ```
@@ -42,7 +42,10 @@ enum Command {
         /// The seed of the first scene.
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// clean, receipt, card, or mixed (cycling through them).
+        /// A category name (clean, receipt, card, light_desk, wood, cloth, clutter, shadow,
+        /// gradient, glare, blur, jpeg, occluded, out_of_frame, small, large, combined), a
+        /// comma-separated list of them, basic (clean, receipt, card), hard (the others) or
+        /// mixed (all); scenes cycle through the list.
         #[arg(long, default_value = "clean")]
         category: String,
         /// A fixed stored image size WxH (pixels); default: drawn per scene up to 4000x3000.
@@ -118,12 +121,21 @@ fn run(cli: Cli) -> Result<(), String> {
             size,
             max_tilt,
         } => {
-            let categories: Vec<Category> = if category == "mixed" {
-                Category::ALL.to_vec()
-            } else {
-                vec![Category::from_name(&category).ok_or_else(|| {
-                    format!("unknown category {category:?} (clean, receipt, card, mixed)")
-                })?]
+            let categories: Vec<Category> = match category.as_str() {
+                "mixed" => Category::ALL.to_vec(),
+                "basic" => Category::BASIC.to_vec(),
+                "hard" => Category::HARD.to_vec(),
+                _ => category
+                    .split(',')
+                    .map(|name| {
+                        Category::from_name(name.trim()).ok_or_else(|| {
+                            format!(
+                                "unknown category {name:?} (expected {}, basic, hard or mixed)",
+                                Category::ALL.map(Category::name).join(", ")
+                            )
+                        })
+                    })
+                    .collect::<Result<_, _>>()?,
             };
             let options = GenerateOptions {
                 size: size.as_deref().map(parse_size).transpose()?,
