@@ -27,6 +27,7 @@
 mod background;
 mod color;
 mod content;
+pub mod board;
 pub mod exif;
 pub mod font;
 mod output;

@@ -55,6 +55,7 @@
 //! refinement). A clean page on a contrasting desk scores above 0.95; below
 //! [`DetectOptions::min_confidence`] nothing is returned.
 
+pub mod chessboard;
 mod edges;
 mod error;
 mod geometry;

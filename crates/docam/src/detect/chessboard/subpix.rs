@@ -1,0 +1,128 @@
+//! Subpixel refinement of an x-corner by the gradient-orthogonality criterion (Förstner 1987;
+//! the criterion of OpenCV's `cornerSubPix`): at every pixel q near the corner p the image
+//! gradient g(q) is orthogonal to q − p (on an edge through p g is normal to the edge; in a flat
+//! area g = 0), so p minimizes Σ w(q) (g(q)ᵀ (q − p))², solved by
+//! p = (Σ w g gᵀ)⁻¹ Σ w g gᵀ q and iterated with the window recentred on the new p.
+//!
+//! The window is an ellipse: the points p + A x with |x| < 1 for a 2 × 2 matrix A (for a
+//! board, A's columns are the fraction of the local grid steps of
+//! [`SubpixelWindow::Relative`](super::SubpixelWindow::Relative), so that the window follows
+//! the board's perspective and never reaches the next row or column of corners, whose edges do
+//! not pass through p). The weight is the biweight w = (1 − |A⁻¹ (q − p)|²)² (so the sum changes
+//! smoothly as the window moves). A blurred x-corner is point-symmetric about p, its
+//! gradient odd, so the fixed point is exactly p for a window centred on p: the blur does not
+//! bias it.
+
+use super::plane::Plane;
+use nalgebra::{Matrix2, Vector2};
+
+/// The refinement works on the image blurred by this σ (pixels): the gradient of a sharp edge
+/// sampled by pixels is centred on the edge only on average over many pixels; a little blur
+/// spreads it over a few pixels either side and keeps the point symmetry that makes the
+/// criterion unbiased.
+pub(crate) const REFINE_BLUR: f32 = 0.8;
+
+/// The iteration stops when p moves less than this (pixels).
+const CONVERGED: f64 = 1e-3;
+const MAX_ITERATIONS: usize = 40;
+
+/// The refined corner near `p` with the window p + A x, |x| < 1 (pixels), or `None` when the
+/// window leaves the image, the system is singular or the corner wanders out of the window
+/// about `p`.
+pub(crate) fn refine(
+    plane: &Plane,
+    p: Vector2<f64>,
+    window: &Matrix2<f64>,
+) -> Option<Vector2<f64>> {
+    let inv = window.try_inverse()?;
+    let extent = window.column(0).abs() + window.column(1).abs();
+    let reach = extent.x.max(extent.y).ceil() as isize + 1;
+    let (w, h) = (plane.width as isize, plane.height as isize);
+    let mut c = p;
+    for _ in 0..MAX_ITERATIONS {
+        let (cx, cy) = (c.x.round() as isize, c.y.round() as isize);
+        if cx - reach < 1 || cy - reach < 1 || cx + reach >= w - 1 || cy + reach >= h - 1 {
+            return None;
+        }
+        let mut a = Matrix2::<f64>::zeros();
+        let mut b = Vector2::<f64>::zeros();
+        for y in cy - reach..=cy + reach {
+            for x in cx - reach..=cx + reach {
+                let d = Vector2::new(x as f64 - c.x, y as f64 - c.y);
+                let t = (inv * d).norm_squared();
+                if t >= 1.0 {
+                    continue;
+                }
+                let wgt = (1.0 - t) * (1.0 - t);
+                let g = gradient(plane, x as usize, y as usize);
+                let gg = g * g.transpose() * wgt;
+                a += gg;
+                b += gg * Vector2::new(x as f64, y as f64);
+            }
+        }
+        let next = a.try_inverse()? * b;
+        if !next.x.is_finite() || !next.y.is_finite() || (inv * (next - p)).norm() > 1.0 {
+            return None;
+        }
+        let moved = (next - c).norm();
+        c = next;
+        if moved < CONVERGED {
+            break;
+        }
+    }
+    Some(c)
+}
+
+/// The Sobel gradient at an interior pixel (grey levels per pixel).
+fn gradient(p: &Plane, x: usize, y: usize) -> Vector2<f64> {
+    let v = |dx: isize, dy: isize| {
+        f64::from(p.at((x as isize + dx) as usize, (y as isize + dy) as usize))
+    };
+    let gx = (v(1, -1) + 2.0 * v(1, 0) + v(1, 1) - v(-1, -1) - 2.0 * v(-1, 0) - v(-1, 1)) / 8.0;
+    let gy = (v(-1, 1) + 2.0 * v(0, 1) + v(1, 1) - v(-1, -1) - 2.0 * v(0, -1) - v(1, -1)) / 8.0;
+    Vector2::new(gx, gy)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sheared_blurred_x_corner_off_the_pixel_grid_is_found_to_three_hundredths_of_a_pixel() {
+        // Edges through (20.3, 19.6) along (1, 0.3) and (−0.2, 1), 16 × 16 supersampled.
+        let (w, h) = (41usize, 41usize);
+        let c = Vector2::new(20.3, 19.6);
+        let (n1, n2) = (Vector2::new(-0.3, 1.0), Vector2::new(1.0, 0.2));
+        let mut data = vec![0f32; w * h];
+        for (i, v) in data.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for k in 0..256 {
+                let q = Vector2::new(
+                    (i % w) as f64 + ((k % 16) as f64 + 0.5) / 16.0 - 0.5,
+                    (i / w) as f64 + ((k / 16) as f64 + 0.5) / 16.0 - 0.5,
+                ) - c;
+                s += if (q.dot(&n1) > 0.0) == (q.dot(&n2) > 0.0) {
+                    200.0
+                } else {
+                    40.0
+                };
+            }
+            *v = s / 256.0;
+        }
+        let plane = Plane {
+            width: w,
+            height: h,
+            data,
+        };
+        // A lens blur of σ = 1 px, then the refinement's own. (A few hundredths of a pixel of
+        // bias remain on such an ideal corner off the pixel grid, falling as the window grows;
+        // OpenCV's cornerSubPix is off by 0.04–0.05 px on the same unblurred render.)
+        let found = refine(
+            &plane.blur(1.0).blur(REFINE_BLUR),
+            Vector2::new(21.0, 19.0),
+            &(Matrix2::identity() * 10.0),
+        )
+        .unwrap();
+        assert!((found - c).norm() < 0.03, "{found}");
+    }
+}
