@@ -5,6 +5,7 @@
 use docam::camera::{Distortion, EulerZyz, Intrinsics, LensCamera};
 use docam::image::{Image, PixelFormat};
 use docam::rectify::FocalSource;
+use docam::enhance::Mode;
 use docam::scan::{FocalPolicy, PaperPolicy, PageScan, ScanError, ScanOptions, scan_page};
 use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
@@ -127,7 +128,8 @@ fn bowing(page: &Image) -> f64 {
 }
 
 fn scan(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> PageScan {
-    let options = ScanOptions { focal, paper: PaperPolicy::None, ..ScanOptions::default() };
+    // Geometry only: the bowing is measured on the page as warped, not as enhanced.
+    let options = ScanOptions { focal, paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
     scan_page(photo, corners, None, &options).unwrap()
 }
 
