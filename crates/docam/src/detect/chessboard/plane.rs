@@ -92,15 +92,30 @@ impl Plane {
         let r = kernel.len() / 2;
         let (w, h) = (self.width, self.height);
         let mut tmp = vec![0f32; w * h];
-        for y in 0..h {
-            let line = &self.data[y * w..(y + 1) * w];
-            for x in 0..w {
-                let mut s = 0.0;
-                for (k, kv) in kernel.iter().enumerate() {
-                    let xx = (x + k).saturating_sub(r).min(w - 1);
-                    s += kv * line[xx];
+        for (line, out) in self.data.chunks_exact(w).zip(tmp.chunks_exact_mut(w)) {
+            let clamped = |x: usize| {
+                kernel
+                    .iter()
+                    .enumerate()
+                    .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
+                    .sum::<f32>()
+            };
+            if w > 2 * r {
+                for x in (0..r).chain(w - r..w) {
+                    out[x] = clamped(x);
                 }
-                tmp[y * w + x] = s;
+                // Tap by tap over the whole row (vectorizes, unlike a dot product per pixel).
+                let inner = &mut out[r..w - r];
+                inner.fill(0.0);
+                for (k, kv) in kernel.iter().enumerate() {
+                    for (o, v) in inner.iter_mut().zip(&line[k..k + w - 2 * r]) {
+                        *o += kv * v;
+                    }
+                }
+            } else {
+                for (x, o) in out.iter_mut().enumerate() {
+                    *o = clamped(x);
+                }
             }
         }
         let mut data = vec![0f32; w * h];

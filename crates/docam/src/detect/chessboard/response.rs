@@ -15,29 +15,35 @@ pub(crate) struct Response {
 }
 
 impl Response {
-    /// The larger of the saddle responses of `plane` blurred at each of `sigmas` (pixels).
+    /// The larger of the saddle responses of `plane` blurred at each of `sigmas` (pixels, in
+    /// increasing order: each blur starts from the previous one).
     pub fn of(plane: &Plane, sigmas: &[f32]) -> Self {
         let (w, h) = (plane.width, plane.height);
         let mut data = vec![0f32; w * h];
+        let mut l = plane.clone();
+        let mut done = 0f32;
         for &sigma in sigmas {
-            let l = plane.blur(sigma);
+            let extra = (sigma * sigma - done * done).max(0.0).sqrt();
+            if extra > 0.0 {
+                l = l.blur(extra);
+            }
+            done = sigma.max(done);
             let s2 = sigma * sigma;
-            for y in 1..h.saturating_sub(1) {
-                for x in 1..w.saturating_sub(1) {
-                    let c = l.data[y * w + x];
-                    let ixx = l.data[y * w + x + 1] - 2.0 * c + l.data[y * w + x - 1];
-                    let iyy = l.data[(y + 1) * w + x] - 2.0 * c + l.data[(y - 1) * w + x];
-                    let ixy = 0.25
-                        * (l.data[(y + 1) * w + x + 1]
-                            - l.data[(y - 1) * w + x + 1]
-                            - l.data[(y + 1) * w + x - 1]
-                            + l.data[(y - 1) * w + x - 1]);
-                    let neg_det = ixy * ixy - ixx * iyy;
-                    if neg_det > 0.0 {
-                        let r = s2 * neg_det.sqrt();
-                        let d = &mut data[y * w + x];
-                        *d = d.max(r);
-                    }
+            if w < 3 || h < 3 {
+                continue;
+            }
+            for y in 1..h - 1 {
+                let up = &l.data[(y - 1) * w..y * w];
+                let mid = &l.data[y * w..(y + 1) * w];
+                let down = &l.data[(y + 1) * w..(y + 2) * w];
+                let out = &mut data[y * w + 1..(y + 1) * w - 1];
+                let rows = up.windows(3).zip(mid.windows(3)).zip(down.windows(3));
+                for (((u, m), d), o) in rows.zip(out.iter_mut()) {
+                    let ixx = m[2] - 2.0 * m[1] + m[0];
+                    let iyy = d[1] - 2.0 * m[1] + u[1];
+                    let ixy = 0.25 * (d[2] - u[2] - d[0] + u[0]);
+                    let neg_det = (ixy * ixy - ixx * iyy).max(0.0);
+                    *o = o.max(s2 * neg_det.sqrt());
                 }
             }
         }

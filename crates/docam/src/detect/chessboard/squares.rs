@@ -8,7 +8,8 @@
 //!    that, and the pixels farthest on either side of the line through the two) covers 80–120%
 //!    of their pixel count are squares; those of 0.4–2.5 times the median area are kept.
 //! 2. **Grid.** The four squares at the corners of the grid are the vertices of the
-//!    largest-area quadrilateral on the convex hull of the centres. A homography from the grid
+//!    largest-area quadrilateral among the 12 sharpest vertices of the convex hull of the
+//!    centres. A homography from the grid
 //!    indices of these four to their centres, refitted to all, must put every centre within
 //!    0.3 of a distinct grid position; of the four rotations of the indices that do (two when
 //!    columns ≠ rows), the one whose rows run most nearly left to right in the image is used.
@@ -272,7 +273,7 @@ type Placement = (usize, usize, Matrix3<f64>);
 /// For each blob, its [`Placement`] (step 2).
 fn grid_indices(blobs: &[Blob], cols: usize, rows: usize) -> Option<Vec<Placement>> {
     let centres: Vec<Vector2<f64>> = blobs.iter().map(|b| b.centre).collect();
-    let hull = convex_hull(&centres);
+    let hull = sharpest(&convex_hull(&centres), SHARPEST);
     if hull.len() < 4 {
         return None;
     }
@@ -335,6 +336,27 @@ fn grid_indices(blobs: &[Blob], cols: usize, rows: usize) -> Option<Vec<Placemen
         }
     }
     chosen.map(|c| c.0)
+}
+
+/// The grid's corner squares are searched among this many hull vertices (the sharpest).
+const SHARPEST: usize = 12;
+
+/// The `n` vertices of a convex polygon with the smallest interior angles, in polygon order.
+fn sharpest(hull: &[Vector2<f64>], n: usize) -> Vec<Vector2<f64>> {
+    let m = hull.len();
+    if m <= n {
+        return hull.to_vec();
+    }
+    let turn = |k: usize| {
+        let (prev, p, next) = (hull[(k + m - 1) % m], hull[k], hull[(k + 1) % m]);
+        let (a, b) = (prev - p, next - p);
+        a.dot(&b) / (a.norm() * b.norm()).max(1e-12) // cos of the interior angle
+    };
+    let mut order: Vec<usize> = (0..m).collect();
+    order.sort_by(|&a, &b| turn(b).total_cmp(&turn(a)));
+    order.truncate(n);
+    order.sort_unstable();
+    order.into_iter().map(|k| hull[k]).collect()
 }
 
 /// Grid positions of the centres under `h` (grid → image), if every one is within 0.3 of a

@@ -35,18 +35,34 @@ pub(crate) fn refine(
     window: &Matrix2<f64>,
 ) -> Option<Vector2<f64>> {
     let inv = window.try_inverse()?;
-    let extent = window.column(0).abs() + window.column(1).abs();
-    let reach = extent.x.max(extent.y).ceil() as isize + 1;
+    // Half the extent of the ellipse along x and y.
+    let extent = window.row(0).norm().max(window.row(1).norm());
+    let reach = extent.ceil() as isize + 1;
+    // The corner stays within the window about p, so every window lies within 2 reach of p:
+    // the gradients there are computed once.
+    let (px, py) = (p.x.round() as isize, p.y.round() as isize);
+    let r = 2 * reach;
     let (w, h) = (plane.width as isize, plane.height as isize);
+    if px - r < 1 || py - r < 1 || px + r >= w - 1 || py + r >= h - 1 {
+        return None;
+    }
+    let side = (2 * r + 1) as usize;
+    let mut grads = Vec::with_capacity(side * side);
+    for y in py - r..=py + r {
+        for x in px - r..=px + r {
+            grads.push(gradient(plane, x as usize, y as usize));
+        }
+    }
     let mut c = p;
     for _ in 0..MAX_ITERATIONS {
         let (cx, cy) = (c.x.round() as isize, c.y.round() as isize);
-        if cx - reach < 1 || cy - reach < 1 || cx + reach >= w - 1 || cy + reach >= h - 1 {
+        if (cx - px).abs() > reach || (cy - py).abs() > reach {
             return None;
         }
         let mut a = Matrix2::<f64>::zeros();
         let mut b = Vector2::<f64>::zeros();
         for y in cy - reach..=cy + reach {
+            let row = ((y - py + r) as usize) * side;
             for x in cx - reach..=cx + reach {
                 let d = Vector2::new(x as f64 - c.x, y as f64 - c.y);
                 let t = (inv * d).norm_squared();
@@ -54,7 +70,7 @@ pub(crate) fn refine(
                     continue;
                 }
                 let wgt = (1.0 - t) * (1.0 - t);
-                let g = gradient(plane, x as usize, y as usize);
+                let g = grads[row + (x - px + r) as usize];
                 let gg = g * g.transpose() * wgt;
                 a += gg;
                 b += gg * Vector2::new(x as f64, y as f64);
@@ -89,9 +105,9 @@ mod tests {
 
     #[test]
     fn a_sheared_blurred_x_corner_off_the_pixel_grid_is_found_to_three_hundredths_of_a_pixel() {
-        // Edges through (20.3, 19.6) along (1, 0.3) and (−0.2, 1), 16 × 16 supersampled.
-        let (w, h) = (41usize, 41usize);
-        let c = Vector2::new(20.3, 19.6);
+        // Edges through (30.3, 29.6) along (1, 0.3) and (−0.2, 1), 16 × 16 supersampled.
+        let (w, h) = (61usize, 61usize);
+        let c = Vector2::new(30.3, 29.6);
         let (n1, n2) = (Vector2::new(-0.3, 1.0), Vector2::new(1.0, 0.2));
         let mut data = vec![0f32; w * h];
         for (i, v) in data.iter_mut().enumerate() {
@@ -119,7 +135,7 @@ mod tests {
         // OpenCV's cornerSubPix is off by 0.04–0.05 px on the same unblurred render.)
         let found = refine(
             &plane.blur(1.0).blur(REFINE_BLUR),
-            Vector2::new(21.0, 19.0),
+            Vector2::new(31.0, 29.0),
             &(Matrix2::identity() * 10.0),
         )
         .unwrap();
