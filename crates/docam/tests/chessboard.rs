@@ -241,10 +241,15 @@ fn subpixel_error_scales_with_the_square_and_beats_a_fixed_11x11_window() {
     // Renders with exact corners (8 × 8 supersampled), blur σ = 1 px, noise σ = 2 grey levels,
     // contrast 190, tilted 35°.
     println!("square px | RMS px: window 0.6 × square | fixed ±5 (11 × 11) | no refinement");
-    for square in [12.0, 22.0, 40.0, 80.0] {
+    for (square, width, height) in [
+        (12.0, 320, 240),
+        (22.0, 400, 300),
+        (40.0, 640, 480),
+        (80.0, 800, 600),
+    ] {
         let (cols, rows) = if square > 50.0 { (6, 4) } else { (9, 6) };
         let mut board =
-            BoardRender::looking_at(cols, rows, 800, 600, square, 12.0, 35.0, 30.0).unwrap();
+            BoardRender::looking_at(cols, rows, width, height, square, 12.0, 35.0, 30.0).unwrap();
         board.blur_sigma = 1.0;
         board.noise_sigma = 2.0;
         board.supersample = 8;

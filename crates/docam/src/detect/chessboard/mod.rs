@@ -55,6 +55,15 @@
 //!
 //! Corners are in pixels of the image as given (DESIGN.md: x right, y down, (0, 0) the centre
 //! of the top-left pixel).
+//!
+//! # Accuracy (tests/chessboard.rs)
+//! On renders with exact corners (tilted 35°, blur σ = 1 px, noise σ = 2 grey levels, contrast
+//! 190) the RMS corner error with the default window is about 0.034, 0.020, 0.022 and 0.013 px
+//! for squares of 12, 22, 40 and 80 px, against 0.050, 0.046, 0.053 and 0.048 px for the same
+//! refinement with a fixed ±5 px (11 × 11) window; OpenCV 5.1's findChessboardCorners +
+//! cornerSubPix 11 × 11 gave 0.035, 0.031, 0.042 and 0.034 px on the same images. Heavy blur on
+//! strongly foreshortened squares (σ = 1.8 px on rows 10 px apart) leaves errors of 0.1–0.3 px.
+//! The whole board, with the ring of squares round its inner corners, must be in view.
 
 mod error;
 mod grow;
@@ -138,8 +147,9 @@ pub enum SubpixelWindow {
     Off,
     /// The window is the ellipse of grid offsets of length below this fraction of a square
     /// round the corner (its axes this fraction of the local steps along the corner's row and
-    /// column, full-resolution pixels; at least 2 px across). In (0, 1): below 1 it never
-    /// reaches the next corners, whatever the perspective.
+    /// column, full-resolution pixels; scaled down to semi-axes of at most 40 px, up to at
+    /// least 2 px). In (0, 1): below 1 it never reaches the next corners, whatever the
+    /// perspective.
     Relative(f64),
     /// A fixed half-window in full-resolution pixels, in [1.5, 100] (5 ≈ OpenCV's 11 × 11).
     Fixed(f64),
@@ -203,6 +213,9 @@ impl ChessboardOptions {
         }
     }
 }
+
+/// The largest semi-axis of a [`SubpixelWindow::Relative`] window (pixels).
+const MAX_SEMI_AXIS: f64 = 40.0;
 
 /// A detected board.
 #[derive(Debug, Clone, PartialEq)]
@@ -379,9 +392,10 @@ fn finish(
                 SubpixelWindow::Relative(frac) => {
                     let (u, v) = steps_at(k);
                     let w = Matrix2::from_columns(&[u * frac, v * frac]);
-                    // At least 2 px across the narrower way.
+                    // Semi-axes at most 40 px (bounded work on large squares), at least 2.
                     let narrow = (u.norm().min(v.norm()) * frac).max(1e-9);
-                    w * (2.0 / narrow).max(1.0)
+                    let wide = u.norm().max(v.norm()) * frac;
+                    w * (MAX_SEMI_AXIS / wide).min(1.0).max(2.0 / narrow)
                 }
                 SubpixelWindow::Fixed(h) => Matrix2::identity() * h,
             };
