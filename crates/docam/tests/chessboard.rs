@@ -375,3 +375,24 @@ fn zhangs_square_corners_are_found_in_the_order_of_his_data_files() {
         assert!(r < 0.3 && m < 1.0, "image {i}: RMS {r}, max {m}");
     }
 }
+
+#[test]
+fn a_square_grid_of_another_size_or_a_chessboard_is_refused() {
+    let path = shared("zhang/images/CalibIm1.png");
+    let image = docam::io::read_image(&path, &Default::default())
+        .unwrap()
+        .image;
+    let r = find_square_grid(&image, size(8, 7));
+    assert_eq!(
+        r.err(),
+        Some(ChessboardError::SquareCount {
+            found: 64,
+            wanted: 56
+        })
+    );
+    let blank = Image::filled(320, 240, PixelFormat::Gray, &[200]).unwrap();
+    assert_eq!(
+        find_square_grid(&blank, size(8, 8)).err(),
+        Some(ChessboardError::NoCorners)
+    );
+}

@@ -42,4 +42,22 @@ pub enum ChessboardError {
         /// The largest grid found instead (columns × rows as it was found), if any.
         largest: Option<BoardSize>,
     },
+    /// A grid of squares ([`find_square_grid`](super::find_square_grid)) needs every square
+    /// found, and a different number of dark squares was.
+    #[error("found {found} dark squares, the grid needs {wanted}")]
+    SquareCount {
+        /// Squares found.
+        found: usize,
+        /// Squares the grid has (columns · rows).
+        wanted: usize,
+    },
+    /// The right number of squares was found but they do not lie on a grid of the requested
+    /// size (every centre within 0.3 of a distinct grid position under one homography).
+    #[error("the {found} squares found do not form a {wanted} grid")]
+    NotAGrid {
+        /// Squares found.
+        found: usize,
+        /// The grid size asked for (squares).
+        wanted: BoardSize,
+    },
 }

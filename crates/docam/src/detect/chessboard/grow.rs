@@ -99,29 +99,33 @@ const NEIGHBOUR_RESPONSE: f32 = 0.25;
 const SEPARATION: f32 = 0.3;
 
 impl Finder<'_> {
-    /// The mean grey of cell (i, j) (centre and four points ±0.2 of a cell from it along its
-    /// diagonals), `None` when a sample is outside the image.
-    fn cell(&self, h: &Matrix3<f64>, i: isize, j: isize) -> Option<f32> {
-        let (cx, cy) = (j as f64 + 0.5, i as f64 + 0.5);
+    /// The mean grey of the quadrant (di, dj) ∈ {−1, 1}² of corner (i, j): three points of the
+    /// cell there, within 0.4 of a square of the corner (grid offsets (0.3, 0.3), (0.4, 0.25),
+    /// (0.25, 0.4)), so a square of the ring partly out of view still counts; `None` when a
+    /// sample is outside the image.
+    fn quadrant(&self, h: &Matrix3<f64>, i: isize, j: isize, di: f64, dj: f64) -> Option<f32> {
         let mut s = 0.0;
-        for (dx, dy) in [
-            (0.0, 0.0),
-            (0.2, 0.2),
-            (-0.2, 0.2),
-            (0.2, -0.2),
-            (-0.2, -0.2),
-        ] {
-            s += self.plane.sample(&at(h, cx + dx, cy + dy)?)?;
+        for (a, b) in [(0.3, 0.3), (0.4, 0.25), (0.25, 0.4)] {
+            s += self
+                .plane
+                .sample(&at(h, j as f64 + dj * a, i as f64 + di * b)?)?;
         }
-        Some(s / 5.0)
+        Some(s / 3.0)
     }
 
     /// The contrast of corner (i, j) if its four cells alternate as a checkerboard's with
     /// cell (i, j) white when `white` (each white cell lighter than each black one by
     /// [`SEPARATION`] of the mean difference, the mean difference at least `min_contrast`).
     fn x_test(&self, h: &Matrix3<f64>, i: isize, j: isize, white: bool) -> Option<f32> {
-        let diag = [self.cell(h, i - 1, j - 1)?, self.cell(h, i, j)?];
-        let anti = [self.cell(h, i - 1, j)?, self.cell(h, i, j - 1)?];
+        // Cells (i − 1, j − 1) and (i, j) on one diagonal, (i − 1, j) and (i, j − 1) on the other.
+        let diag = [
+            self.quadrant(h, i, j, -1.0, -1.0)?,
+            self.quadrant(h, i, j, 1.0, 1.0)?,
+        ];
+        let anti = [
+            self.quadrant(h, i, j, -1.0, 1.0)?,
+            self.quadrant(h, i, j, 1.0, -1.0)?,
+        ];
         let (w, b) = if white { (diag, anti) } else { (anti, diag) };
         let contrast = 0.5 * (w[0] + w[1] - b[0] - b[1]);
         let ok = contrast >= self.min_contrast

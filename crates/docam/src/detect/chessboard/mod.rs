@@ -15,8 +15,8 @@
 //!    tried), steps u, v to two of its nearest candidates at an angle; the nine positions
 //!    s + a u + b v (a, b ∈ {−1, 0, 1}) must each hold a response maximum within 0.3 of a step,
 //!    fit one homography from grid indices, and every one of the nine must be an **x-corner**:
-//!    the four cells round it (their grey sampled at the cells' centres through the local
-//!    homography) alternate black and white — each white cell lighter than each black one by
+//!    the four cells round it (their grey sampled through the local homography at three points
+//!    of each, within 0.4 of a square of the corner) alternate black and white — each white cell lighter than each black one by
 //!    30% of the corner's contrast, the contrast at least [`ChessboardOptions::min_contrast`].
 //! 4. **Growth.** A row or column is added on any side while every one of its corners is found:
 //!    its position predicted by the homography fitted to the grid's corners within two rows and
@@ -63,7 +63,12 @@
 //! refinement with a fixed ±5 px (11 × 11) window; OpenCV 5.1's findChessboardCorners +
 //! cornerSubPix 11 × 11 gave 0.035, 0.031, 0.042 and 0.034 px on the same images. Heavy blur on
 //! strongly foreshortened squares (σ = 1.8 px on rows 10 px apart) leaves errors of 0.1–0.3 px.
-//! The whole board, with the ring of squares round its inner corners, must be in view.
+//! The whole board must be in view, and of the ring of squares round its inner corners at least
+//! the 0.4 of a square next to them. On 55 random renders (squares 10–70 px, tilt up to 60°,
+//! blur up to 2.5 px, noise up to 6 grey levels, contrast from 30, light gradients, barrel
+//! distortion) every board with its ring in view was found in the right order; five with
+//! squares of 11–17 px foreshortened by 46–59° under blur of 1.4–2.1 px had a corner off by
+//! 0.6–1 px (RMS 0.26–0.43 px).
 
 mod error;
 mod grow;

@@ -85,8 +85,8 @@ struct Blob {
 /// # Errors
 /// [`ChessboardError::InvalidSize`] for a size outside 3..=200, [`ChessboardError::ImageTooSmall`]
 /// under 16 px, [`ChessboardError::NoCorners`] when no square is found,
-/// [`ChessboardError::NotFound`] when the squares do not make a grid of this size (its
-/// `largest` is then the number of squares found, as columns × 1).
+/// [`ChessboardError::SquareCount`] when another number of squares is found,
+/// [`ChessboardError::NotAGrid`] when they do not make a grid of this size.
 pub fn find_square_grid(image: &Image, squares: BoardSize) -> Result<SquareGrid, ChessboardError> {
     let squares = squares.validate()?;
     let full = Plane::luma(image);
@@ -101,29 +101,29 @@ pub fn find_square_grid(image: &Image, squares: BoardSize) -> Result<SquareGrid,
     if blobs.is_empty() {
         return Err(ChessboardError::NoCorners);
     }
-    let not_found = |n: usize| ChessboardError::NotFound {
-        wanted: squares,
-        largest: Some(BoardSize {
-            columns: n as u32,
-            rows: 1,
-        }),
-    };
     if blobs.len() != squares.count() {
-        return Err(not_found(blobs.len()));
+        return Err(ChessboardError::SquareCount {
+            found: blobs.len(),
+            wanted: squares.count(),
+        });
     }
+    let not_grid = || ChessboardError::NotAGrid {
+        found: blobs.len(),
+        wanted: squares,
+    };
     let (cols, rows) = (squares.columns as usize, squares.rows as usize);
-    let index = grid_indices(&blobs, cols, rows).ok_or_else(|| not_found(blobs.len()))?;
+    let index = grid_indices(&blobs, cols, rows).ok_or_else(not_grid)?;
     let mut corners = vec![Vector2::zeros(); 4 * blobs.len()];
     for (blob, &(c, r, h)) in blobs.iter().zip(&index) {
         let refined = refine_quad(&blurred, &blob.quad).unwrap_or(blob.quad);
         // Which refined corner is which: by its position relative to the centre in grid
         // coordinates (x along rows, y down).
-        let inv = h.try_inverse().ok_or_else(|| not_found(blobs.len()))?;
-        let centre = hom::project(&inv, &blob.centre).ok_or_else(|| not_found(blobs.len()))?;
+        let inv = h.try_inverse().ok_or_else(not_grid)?;
+        let centre = hom::project(&inv, &blob.centre).ok_or_else(not_grid)?;
         let zhang_row = rows - 1 - r;
         let base = 4 * (zhang_row * cols + c);
         for p in refined {
-            let g = hom::project(&inv, &p).ok_or_else(|| not_found(blobs.len()))?;
+            let g = hom::project(&inv, &p).ok_or_else(not_grid)?;
             let slot = match (g.x > centre.x, g.y > centre.y) {
                 (false, false) => 0,
                 (true, false) => 1,
