@@ -340,3 +340,34 @@ fn blur(plane: &mut [f64], w: usize, h: usize, sigma: f64) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distorted_corners_map_back_through_the_division_model_to_the_homography() {
+        let mut b = BoardRender::looking_at(9, 6, 640, 480, 40.0, 20.0, 30.0, 10.0).unwrap();
+        b.distortion = -0.2;
+        for (k, p) in b.corners().unwrap().iter().enumerate() {
+            let (r, c) = ((k / 9) as f64, (k % 9) as f64);
+            let q = b.homography * Vector3::new(c, r, 1.0);
+            let want = Vector2::new(q.x / q.z, q.y / q.z);
+            assert!((b.undistort(*p) - want).norm() < 1e-9, "corner {k}");
+        }
+    }
+
+    #[test]
+    fn the_first_cell_is_black_and_its_neighbours_white() {
+        let b = BoardRender::looking_at(9, 6, 640, 480, 40.0, 0.0, 0.0, 0.0).unwrap();
+        let img = b.render().unwrap();
+        let c = b.corners().unwrap();
+        let grey = |k: [usize; 4]| {
+            let m = k.iter().map(|&i| c[i]).sum::<Vector2<f64>>() / 4.0;
+            img.pixel(m.x.round() as u32, m.y.round() as u32).unwrap()[0]
+        };
+        assert_eq!(grey([0, 1, 9, 10]), 30);
+        assert_eq!(grey([1, 2, 10, 11]), 220);
+        assert_eq!(grey([9, 10, 18, 19]), 220);
+    }
+}

@@ -1,31 +1,6 @@
 //! Grids of separate black squares on white, as in Zhang's calibration photographs
-//! (`shared/data/zhang`): [`find_square_grid`] and [`square_grid_points`].
-//!
-//! The method:
-//! 1. **Squares.** The luma, blurred by σ = 1 px, is thresholded by Otsu's method; the dark
-//!    4-connected components not touching the image border, of 20 px to 5% of the frame, whose
-//!    quadrilateral (its corners: the pixel farthest from the centroid, the pixel farthest from
-//!    that, and the pixels farthest on either side of the line through the two) covers 80–120%
-//!    of their pixel count are squares; those of 0.4–2.5 times the median area are kept.
-//! 2. **Grid.** The four squares at the corners of the grid are the vertices of the
-//!    largest-area quadrilateral among the 12 sharpest vertices of the convex hull of the
-//!    centres. A homography from the grid
-//!    indices of these four to their centres, refitted to all, must put every centre within
-//!    0.3 of a distinct grid position; of the four rotations of the indices that do (two when
-//!    columns ≠ rows), the one whose rows run most nearly left to right in the image is used.
-//! 3. **Refinement.** Each side of each square is located at points along its middle 60%: the
-//!    crossing of the grey halfway between the levels 4 px inside and outside, along the side's
-//!    normal, at full resolution (linear interpolation between samples ½ px apart); a
-//!    total-least-squares line through them; the corners are where neighbouring lines meet.
-//!    Twice, the second time from the first's corners.
-//!
-//! # Order (Zhang's `Model.txt` / `dataN.txt`)
-//! Board frame: x along the rows, y to the next row **down** the image (not mirrored). Squares
-//! row by row **from the bottom row up**, each row left to right; each square's four corners
-//! in the order top-left, top-right, bottom-right, bottom-left of the board frame — board
-//! points (x, y − side), (x + side, y − side), (x + side, y), (x, y) for the square whose
-//! bottom-left corner is (x, y); see [`square_grid_points`]. The choice among the grid's
-//! rotations is image-based (rows most nearly left to right), as Zhang's files are.
+//! (`shared/data/zhang`): [`find_square_grid`] (method and order in its documentation) and
+//! [`square_grid_points`].
 
 use super::plane::Plane;
 use super::{BoardSize, ChessboardError};
@@ -36,7 +11,7 @@ use nalgebra::{Matrix3, Vector2};
 /// A detected grid of squares.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SquareGrid {
-    /// Four corners per square, in the order of the [module documentation](self) (pixels).
+    /// Four corners per square, in the order of [`find_square_grid`] (pixels).
     pub corners: Vec<Vector2<f64>>,
     /// Squares along a row and rows of squares (as asked).
     pub size: BoardSize,
@@ -79,8 +54,42 @@ struct Blob {
 }
 
 /// Finds a grid of `squares` (columns × rows of separate dark squares on a light ground) and
-/// returns the four corners of every square in Zhang's order (method and order in the
-/// [module documentation](self)).
+/// returns the four corners of every square in Zhang's order. On his five photographs they lie
+/// 0.11–0.17 px RMS (at most 0.8 px) from the corners of his data files.
+///
+/// The method:
+/// 1. **Squares.** The luma, blurred by σ = 1 px, is thresholded by Otsu's method; the dark
+///    4-connected components not touching the image border, of 20 px to 5% of the frame, whose
+///    quadrilateral (its corners: the pixel farthest from the centroid, the pixel farthest from
+///    that, and the pixels farthest on either side of the line through the two) covers 80–120%
+///    of their pixel count are squares; those of 0.4–2.5 times the median area are kept.
+/// 2. **Grid.** The four squares at the corners of the grid are the vertices of the
+///    largest-area quadrilateral among the 12 sharpest vertices of the convex hull of the
+///    centres. A homography from the grid
+///    indices of these four to their centres, refitted to all, must put every centre within
+///    0.3 of a distinct grid position; of the four rotations of the indices that do (two when
+///    columns ≠ rows), the one whose rows run most nearly left to right in the image is used.
+/// 3. **Refinement.** Each side of each square is located at points along its middle 60%: the
+///    crossing of the grey halfway between the levels 4 px inside and outside, along the side's
+///    normal, at full resolution (linear interpolation between samples ½ px apart); a
+///    total-least-squares line through them; the corners are where neighbouring lines meet.
+///    Twice, the second time from the first's corners.
+///
+/// # Order (Zhang's `Model.txt` / `dataN.txt`)
+/// Board frame: x along the rows, y to the next row **down** the image (not mirrored). Squares
+/// row by row **from the bottom row up**, each row left to right; each square's four corners
+/// in the order top-left, top-right, bottom-right, bottom-left of the board frame — board
+/// points (x, y − side), (x + side, y − side), (x + side, y), (x, y) for the square whose
+/// bottom-left corner is (x, y); see [`square_grid_points`]. The choice among the grid's
+/// rotations is image-based (rows most nearly left to right), as Zhang's files are.
+///
+/// ```no_run
+/// use docam::detect::chessboard::{BoardSize, find_square_grid};
+/// let photo = docam::io::read_image("CalibIm1.png", &Default::default())?.image;
+/// let grid = find_square_grid(&photo, BoardSize { columns: 8, rows: 8 })?;
+/// assert_eq!(grid.corners.len(), 256); // in the order of Zhang's data1.txt
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 ///
 /// # Errors
 /// [`ChessboardError::InvalidSize`] for a size outside 3..=200, [`ChessboardError::ImageTooSmall`]
