@@ -396,3 +396,20 @@ fn a_square_grid_of_another_size_or_a_chessboard_is_refused() {
         Some(ChessboardError::NoCorners)
     );
 }
+
+#[test]
+fn a_large_photo_is_searched_on_a_downscaled_copy_and_refined_at_full_resolution() {
+    // 2000 × 1500: a working copy downscaled by 2; squares of 90 px at full resolution.
+    let mut board = BoardRender::looking_at(9, 6, 2000, 1500, 90.0, 8.0, 30.0, 60.0).unwrap();
+    board.supersample = 2;
+    board.blur_sigma = 2.0;
+    board.noise_sigma = 2.0;
+    let truth = board.corners().unwrap();
+    let image = board.render().unwrap();
+    let t = Instant::now();
+    let found = find_chessboard(&image, size(9, 6), &ChessboardOptions::default()).unwrap();
+    println!("2000 × 1500: found in {:?}", t.elapsed());
+    let e = max_error(&found.corners, &truth);
+    assert!(e < 0.15, "max error {e} px");
+    assert!((found.square_px - 90.0).abs() < 20.0, "{}", found.square_px);
+}
