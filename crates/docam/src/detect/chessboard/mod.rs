@@ -58,8 +58,8 @@
 //!
 //! # Accuracy (tests/chessboard.rs)
 //! On renders with exact corners (tilted 35°, blur σ = 1 px, noise σ = 2 grey levels, contrast
-//! 190) the RMS corner error with the default window is about 0.034, 0.020, 0.022 and 0.013 px
-//! for squares of 12, 22, 40 and 80 px, against 0.050, 0.046, 0.053 and 0.048 px for the same
+//! 190) the RMS corner error with the default window is about 0.032, 0.019, 0.021 and 0.013 px
+//! for squares of 12, 22, 40 and 80 px, against 0.048, 0.045, 0.050 and 0.044 px for the same
 //! refinement with a fixed ±5 px (11 × 11) window; OpenCV 5.1's findChessboardCorners +
 //! cornerSubPix 11 × 11 gave 0.035, 0.031, 0.042 and 0.034 px on the same images. Heavy blur on
 //! strongly foreshortened squares (σ = 1.8 px on rows 10 px apart) leaves errors of 0.1–0.3 px.
@@ -299,12 +299,11 @@ pub fn find_chessboard(
             height: image.height(),
         });
     }
-    let response = Response::of(&working, &[1.2, 2.4]);
+    let (response, colours) = Response::of(&working, &[subpix::REFINE_BLUR, 2.4]);
     let candidates = response.candidates(options.min_response, options.max_candidates);
     if candidates.is_empty() {
         return Err(ChessboardError::NoCorners);
     }
-    let colours = working.blur(1.0);
     let finder = Finder {
         plane: &colours,
         response: &response,
@@ -329,7 +328,8 @@ pub fn find_chessboard(
         let grid = finder.grow(seed, cap);
         let fits = |r: usize, c: usize| r == size.rows as usize && c == size.columns as usize;
         if fits(grid.rows, grid.cols) || fits(grid.cols, grid.rows) {
-            return Ok(finish(&full, &grid, size, factor, options.subpixel));
+            let same = (factor == 1).then_some(&colours);
+            return Ok(finish(&full, same, &grid, size, factor, options.subpixel));
         }
         for (u, (p, _)) in used.iter_mut().zip(&candidates) {
             if !*u && grid.pts.iter().any(|q| (p - q).norm_squared() < 4.0) {
@@ -355,6 +355,7 @@ pub fn find_chessboard(
 /// Orders the grid (see the module documentation), maps it to full resolution and refines it.
 fn finish(
     full: &Plane,
+    smoothed: Option<&Plane>,
     grid: &Grid,
     size: BoardSize,
     factor: usize,
@@ -381,9 +382,11 @@ fn finish(
         };
         (along, down)
     };
-    let smooth = match subpixel {
-        SubpixelWindow::Off => None,
-        _ => Some(full.blur(subpix::REFINE_BLUR)),
+    // The full-resolution image blurred by REFINE_BLUR (given when it is the working copy's).
+    let smooth = match (subpixel, smoothed) {
+        (SubpixelWindow::Off, _) => None,
+        (_, Some(p)) => Some(std::borrow::Cow::Borrowed(p)),
+        _ => Some(std::borrow::Cow::Owned(full.blur(subpix::REFINE_BLUR))),
     };
     let corners = coarse
         .iter()
@@ -404,7 +407,8 @@ fn finish(
                 }
                 SubpixelWindow::Fixed(h) => Matrix2::identity() * h,
             };
-            subpix::refine(smooth, p, &window).unwrap_or(p)
+            // The coarse corner is within about a working pixel of the true one.
+            subpix::refine(smooth, p, &window, 3 + factor as isize).unwrap_or(p)
         })
         .collect();
     let local_square = |k: usize| {

@@ -16,11 +16,13 @@ pub(crate) struct Response {
 
 impl Response {
     /// The larger of the saddle responses of `plane` blurred at each of `sigmas` (pixels, in
-    /// increasing order: each blur starts from the previous one).
-    pub fn of(plane: &Plane, sigmas: &[f32]) -> Self {
+    /// increasing order: each blur starts from the previous one), and the plane blurred at the
+    /// first of them (the plane itself when `sigmas` is empty).
+    pub fn of(plane: &Plane, sigmas: &[f32]) -> (Self, Plane) {
         let (w, h) = (plane.width, plane.height);
         let mut data = vec![0f32; w * h];
         let mut l = plane.clone();
+        let mut first = None;
         let mut done = 0f32;
         for &sigma in sigmas {
             let extra = (sigma * sigma - done * done).max(0.0).sqrt();
@@ -28,6 +30,9 @@ impl Response {
                 l = l.blur(extra);
             }
             done = sigma.max(done);
+            if first.is_none() {
+                first = Some(l.clone());
+            }
             let s2 = sigma * sigma;
             if w < 3 || h < 3 {
                 continue;
@@ -47,11 +52,12 @@ impl Response {
                 }
             }
         }
-        Self {
+        let response = Self {
             width: w,
             height: h,
             data,
-        }
+        };
+        (response, first.unwrap_or(l))
     }
 
     /// The value at (x, y), 0 outside.
@@ -169,7 +175,7 @@ mod tests {
 
     #[test]
     fn an_x_corner_responds_with_about_its_contrast_over_pi_at_its_centre() {
-        let r = Response::of(&x_corner(), &[1.5]);
+        let (r, _) = Response::of(&x_corner(), &[1.5]);
         let c = r.candidates(5.0, 10);
         assert!(!c.is_empty());
         let (p, v) = c[0];
@@ -185,6 +191,11 @@ mod tests {
             height: 30,
             data: vec![90.0; 900],
         };
-        assert!(Response::of(&p, &[1.0, 2.0]).candidates(1.0, 10).is_empty());
+        assert!(
+            Response::of(&p, &[1.0, 2.0])
+                .0
+                .candidates(1.0, 10)
+                .is_empty()
+        );
     }
 }

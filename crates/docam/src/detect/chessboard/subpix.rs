@@ -20,7 +20,7 @@ use nalgebra::{Matrix2, Vector2};
 /// sampled by pixels is centred on the edge only on average over many pixels; a little blur
 /// spreads it over a few pixels either side and keeps the point symmetry that makes the
 /// criterion unbiased.
-pub(crate) const REFINE_BLUR: f32 = 0.8;
+pub(crate) const REFINE_BLUR: f32 = 1.2;
 
 /// The iteration stops when p moves less than this (pixels).
 const CONVERGED: f64 = 1e-3;
@@ -28,20 +28,21 @@ const MAX_ITERATIONS: usize = 40;
 
 /// The refined corner near `p` with the window p + A x, |x| < 1 (pixels), or `None` when the
 /// window leaves the image, the system is singular or the corner wanders out of the window
-/// about `p`.
+/// about `p` or more than `margin` pixels (along x or y) from it.
 pub(crate) fn refine(
     plane: &Plane,
     p: Vector2<f64>,
     window: &Matrix2<f64>,
+    margin: isize,
 ) -> Option<Vector2<f64>> {
     let inv = window.try_inverse()?;
     // Half the extent of the ellipse along x and y.
     let extent = window.row(0).norm().max(window.row(1).norm());
     let reach = extent.ceil() as isize + 1;
-    // The corner stays within the window about p, so every window lies within 2 reach of p:
-    // the gradients there are computed once.
+    // The gradients are computed once, within `margin` of the windows about p; a corner that
+    // moves further is given up.
     let (px, py) = (p.x.round() as isize, p.y.round() as isize);
-    let r = 2 * reach;
+    let r = reach + margin;
     let (w, h) = (plane.width as isize, plane.height as isize);
     if px - r < 1 || py - r < 1 || px + r >= w - 1 || py + r >= h - 1 {
         return None;
@@ -56,7 +57,7 @@ pub(crate) fn refine(
     let mut c = p;
     for _ in 0..MAX_ITERATIONS {
         let (cx, cy) = (c.x.round() as isize, c.y.round() as isize);
-        if (cx - px).abs() > reach || (cy - py).abs() > reach {
+        if (cx - px).abs() > margin || (cy - py).abs() > margin {
             return None;
         }
         let mut a = Matrix2::<f64>::zeros();
@@ -137,6 +138,7 @@ mod tests {
             &plane.blur(1.0).blur(REFINE_BLUR),
             Vector2::new(31.0, 29.0),
             &(Matrix2::identity() * 10.0),
+            4,
         )
         .unwrap();
         assert!((found - c).norm() < 0.03, "{found}");
