@@ -144,6 +144,10 @@ fn noise_free_synthetic_boards_are_recovered_to_1e_8_relative_for_every_model() 
                 assert!(error < 1e-8, "{model} skew {skew}: {name} = {estimate}, truth {expected}, relative error {error:e}");
             }
             assert!(result.rms_px < 1e-9, "{model}: rms {}", result.rms_px);
+            for (view, input) in result.views.iter().zip(&views) {
+                let back = view.project(&result.camera, &input.board[10]).unwrap();
+                assert!((back - input.image[10]).norm() < 1e-8);
+            }
             for (view, (r, t)) in result.views.iter().zip(good_poses()) {
                 assert!((view.rotation.matrix() - r.matrix()).norm() < 1e-9);
                 assert!((view.translation - t).norm() < 1e-9);
@@ -415,6 +419,8 @@ fn malformed_views_are_refused_with_the_view_and_point_named() {
     assert!(matches!(calibrate(&views, 640, 480, &options), Err(CalibError::DegenerateHomography { view: 1, .. })));
     assert!(matches!(calibrate(&two_good_views()[..1], 640, 480, &options), Err(CalibError::TooFewViews { .. })));
     assert_eq!(calibrate(&two_good_views(), 0, 480, &options), Err(CalibError::InvalidImageSize { width: 0, height: 480 }));
+    let bad_ratio = CalibrationOptions { fix_aspect_ratio: true, aspect_ratio: -1.0, ..options };
+    assert_eq!(calibrate(&two_good_views(), 640, 480, &bad_ratio), Err(CalibError::InvalidOption { name: "aspect_ratio", value: -1.0 }));
 }
 
 // ---------------------------------------------------------------- readers

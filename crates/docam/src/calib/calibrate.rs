@@ -49,7 +49,8 @@ const ALIGN_ITERATIONS: usize = 10;
 /// the split-half cross-validation figure and warnings (see [`Calibration`], [`CalibWarning`]).
 ///
 /// # Errors
-/// [`CalibError::InvalidImageSize`], [`CalibError::TooFewViews`] (2 with zero skew, 3 with skew),
+/// [`CalibError::InvalidImageSize`], [`CalibError::InvalidOption`] (a fixed aspect ratio that
+/// is not positive, a negative tolerance), [`CalibError::TooFewViews`] (2 with zero skew, 3 with skew),
 /// [`CalibError::LengthMismatch`], [`CalibError::TooFewPoints`] (4 per view),
 /// [`CalibError::NonFinite`], [`CalibError::TooFewObservations`],
 /// [`CalibError::DegenerateHomography`], [`CalibError::DegenerateViews`],
@@ -108,6 +109,13 @@ fn validate(views: &[PlanarView], width: u32, height: u32, options: &Calibration
     if width == 0 || height == 0 {
         return Err(CalibError::InvalidImageSize { width, height });
     }
+    let ratio = options.aspect_ratio;
+    if options.fix_aspect_ratio && !(ratio.is_finite() && ratio > 0.0) {
+        return Err(CalibError::InvalidOption { name: "aspect_ratio", value: ratio });
+    }
+    if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
+        return Err(CalibError::InvalidOption { name: "tolerance", value: options.tolerance });
+    }
     let (needed, reason) = minimum_views(!options.skew);
     if views.len() < needed {
         return Err(CalibError::TooFewViews { needed, got: views.len(), reason });
@@ -157,9 +165,6 @@ fn parametrization(options: &CalibrationOptions) -> Parametrization {
 
 fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptions) -> Result<Fit, CalibError> {
     validate(views, width, height, options)?;
-    if !(options.aspect_ratio.is_finite() && options.aspect_ratio > 0.0) && options.fix_aspect_ratio {
-        return Err(CalibError::Refinement(format!("the aspect ratio must be positive, got {}", options.aspect_ratio)));
-    }
     let frame = NormalizedFrame::new(width, height).map_err(|_| CalibError::InvalidImageSize { width, height })?;
     let homographies = views
         .iter()

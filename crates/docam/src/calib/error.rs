@@ -103,6 +103,14 @@ pub enum CalibError {
         /// Height (pixels).
         height: u32,
     },
+    /// An option outside its valid range.
+    #[error("option `{name}` has the invalid value {value}")]
+    InvalidOption {
+        /// The option's field name.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// The Levenberg–Marquardt refinement failed; the text says why.
     #[error("the refinement failed: {0}")]
     Refinement(String),

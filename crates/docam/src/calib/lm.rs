@@ -10,7 +10,7 @@
 //! Jacobian at δ = 0 is −\[R p\]_× (no singularity), and stored as a rotation (its Rodrigues
 //! vector is reported).
 
-use nalgebra::{DMatrix, DVector, Matrix2, Matrix3, Matrix6, Rotation3, SMatrix, Vector2, Vector3, Vector6};
+use nalgebra::{DMatrix, Dyn, OMatrix, U6, DVector, Matrix2, Matrix3, Matrix6, Rotation3, SMatrix, SVector, Vector2, Vector3, Vector6};
 
 use super::{CalibError, PlanarView};
 use crate::camera::Distortion;
@@ -139,18 +139,9 @@ impl Parametrization {
         out
     }
 
-    /// J_full (2×10) times E (10×p), written into a 2×p slice pair.
-    fn reduce(&self, j: &Row10, out: &mut [[f64; 2]]) {
-        for (o, column) in out.iter_mut().zip(&self.columns) {
-            let mut a = [0.0; 2];
-            for (k, &e) in column.iter().enumerate() {
-                if e != 0.0 {
-                    a[0] += j[(0, k)] * e;
-                    a[1] += j[(1, k)] * e;
-                }
-            }
-            *o = a;
-        }
+    /// E, the 10 × p matrix of the columns.
+    fn matrix(&self) -> DMatrix<f64> {
+        DMatrix::from_fn(FULL, self.count(), |k, j| self.columns[j][k])
     }
 }
 
@@ -180,7 +171,7 @@ struct Normal {
     u: DMatrix<f64>,
     b_i: DVector<f64>,
     v: Vec<Matrix6<f64>>,
-    w: Vec<DMatrix<f64>>,
+    w: Vec<OMatrix<f64, Dyn, U6>>,
     b_p: Vec<Vector6<f64>>,
 }
 
@@ -209,48 +200,60 @@ pub(crate) fn project_only(c: &CameraVector, pose: &Pose, p: &Vector2<f64>) -> O
     Some(Vector2::new(c[FX] * xd.x + c[SKEW] * xd.y + c[CX], c[FY] * xd.y + c[CY]))
 }
 
+/// The normal equations, accumulated on the entries of the full camera vector that some free
+/// parameter moves (plain loops over the upper triangle per point) and reduced to the free
+/// parameters once: U = Eᵀ U_full E, W_j = Eᵀ W_full,j, b = Eᵀ b_full.
 fn normal_equations(
     c: &CameraVector,
     poses: &[Pose],
     views: &[PlanarView],
     param: &Parametrization,
 ) -> Option<Normal> {
-    let p = param.count();
-    let mut u = DMatrix::zeros(p, p);
-    let mut b_i = DVector::zeros(p);
+    let e = param.matrix();
+    let e_t = e.transpose();
+    let active: Vec<usize> = (0..FULL).filter(|&k| param.columns.iter().any(|col| col[k] != 0.0)).collect();
+    let mut u_full = [[0.0; FULL]; FULL];
+    let mut b_full = [0.0; FULL];
     let mut v = Vec::with_capacity(views.len());
     let mut w = Vec::with_capacity(views.len());
     let mut b_p = Vec::with_capacity(views.len());
-    let mut ji = vec![[0.0; 2]; p];
     for (view, pose) in views.iter().zip(poses) {
-        let mut v_j = Matrix6::zeros();
-        let mut w_j = DMatrix::zeros(p, 6);
-        let mut b_j = Vector6::zeros();
+        let mut v_j = [[0.0; 6]; 6];
+        let mut w_full = [[0.0; 6]; FULL];
+        let mut b_j = [0.0; 6];
         for (point, mu) in view.board.iter().zip(&view.image) {
             let (pixel, j_camera, j_pose) = project(c, pose, point)?;
             let r = pixel - mu;
-            param.reduce(&j_camera, &mut ji);
-            for a in 0..p {
-                for b in a..p {
-                    u[(a, b)] += ji[a][0] * ji[b][0] + ji[a][1] * ji[b][1];
+            let (a, b): ([f64; FULL], [f64; FULL]) =
+                (std::array::from_fn(|k| j_camera[(0, k)]), std::array::from_fn(|k| j_camera[(1, k)]));
+            let (pc, pd): ([f64; 6], [f64; 6]) =
+                (std::array::from_fn(|k| j_pose[(0, k)]), std::array::from_fn(|k| j_pose[(1, k)]));
+            for (n, &i) in active.iter().enumerate() {
+                let row = &mut u_full[i];
+                for &j in &active[n..] {
+                    row[j] += a[i] * a[j] + b[i] * b[j];
                 }
-                b_i[a] -= ji[a][0] * r.x + ji[a][1] * r.y;
+                let w_row = &mut w_full[i];
                 for k in 0..6 {
-                    w_j[(a, k)] += ji[a][0] * j_pose[(0, k)] + ji[a][1] * j_pose[(1, k)];
+                    w_row[k] += a[i] * pc[k] + b[i] * pd[k];
                 }
+                b_full[i] -= a[i] * r.x + b[i] * r.y;
             }
-            v_j += j_pose.transpose() * j_pose;
-            b_j -= j_pose.transpose() * r;
+            for k in 0..6 {
+                for l in k..6 {
+                    v_j[k][l] += pc[k] * pc[l] + pd[k] * pd[l];
+                }
+                b_j[k] -= pc[k] * r.x + pd[k] * r.y;
+            }
         }
+        let v_j = Matrix6::from_fn(|k, l| if k <= l { v_j[k][l] } else { v_j[l][k] });
         v.push(v_j);
-        w.push(w_j);
-        b_p.push(b_j);
+        w.push(&e_t * SMatrix::<f64, FULL, 6>::from_fn(|i, k| w_full[i][k]));
+        b_p.push(Vector6::from_column_slice(&b_j));
     }
-    for a in 0..p {
-        for b in 0..a {
-            u[(a, b)] = u[(b, a)];
-        }
-    }
+    let u_full = SMatrix::<f64, FULL, FULL>::from_fn(|i, j| if i <= j { u_full[i][j] } else { u_full[j][i] });
+    let u = &e_t * u_full * &e;
+    let b_i = &e_t * SVector::<f64, FULL>::from_column_slice(&b_full);
     Some(Normal { u, b_i, v, w, b_p })
 }
 
@@ -452,14 +455,14 @@ mod tests {
         let mut j = DMatrix::zeros(2 * n, p + 6 * views.len());
         let mut r = DVector::zeros(2 * n);
         let mut row = 0;
-        let mut ji = vec![[0.0; 2]; p];
+        let e = param.matrix();
         for (v, (view, pose)) in views.iter().zip(&poses).enumerate() {
             for (pt, mu) in view.board.iter().zip(&view.image) {
                 let (pixel, jc, jp) = project(&truth, pose, pt).unwrap();
-                param.reduce(&jc, &mut ji);
+                let ji = DMatrix::from_fn(2, FULL, |r, c| jc[(r, c)]) * &e;
                 for a in 0..p {
-                    j[(row, a)] = ji[a][0];
-                    j[(row + 1, a)] = ji[a][1];
+                    j[(row, a)] = ji[(0, a)];
+                    j[(row + 1, a)] = ji[(1, a)];
                 }
                 for k in 0..6 {
                     j[(row, p + 6 * v + k)] = jp[(0, k)];

@@ -208,6 +208,28 @@ impl ViewResult {
         rodrigues_from_rotation(&self.rotation)
     }
 
+    /// Where `camera` sees the board point `p` (plane Z = 0, board units) from this view: the
+    /// pixel of the calibrated model (distortion included). `None` when the point is not in front
+    /// of the camera.
+    ///
+    /// ```
+    /// use docam::calib::ViewResult;
+    /// use docam::camera::{Distortion, Intrinsics, LensCamera};
+    /// use nalgebra::{Rotation3, Vector2, Vector3};
+    /// let camera = LensCamera {
+    ///     intrinsics: Intrinsics { fx: 800.0, fy: 800.0, skew: 0.0, cx: 320.0, cy: 240.0 },
+    ///     distortion: Distortion::default(), width: 640, height: 480,
+    /// };
+    /// let view = ViewResult { rotation: Rotation3::identity(), translation: Vector3::new(0.0, 0.0, 2.0),
+    ///                         rms_px: 0.0, tilt_deg: 0.0, outlier: false };
+    /// assert_eq!(view.project(&camera, &Vector2::new(0.5, 0.0)), Some(Vector2::new(520.0, 240.0)));
+    /// ```
+    #[must_use]
+    pub fn project(&self, camera: &LensCamera, p: &Vector2<f64>) -> Option<Vector2<f64>> {
+        let q = self.rotation * Vector3::new(p.x, p.y, 0.0) + self.translation;
+        (q.z > 0.0).then(|| camera.normalized_to_pixel(&Vector2::new(q.x / q.z, q.y / q.z)))
+    }
+
     /// The camera pose in the paper's convention (Eq. 81, board frame = world): orientation
     /// Rᵀ, position −Rᵀ t.
     #[must_use]
