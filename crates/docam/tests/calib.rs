@@ -509,3 +509,24 @@ fn two_views_suffice_with_zero_skew_and_warn_of_too_few_views() {
     let with_skew = CalibrationOptions { skew: true, ..options };
     assert!(matches!(calibrate(&views, 640, 480, &with_skew), Err(CalibError::TooFewViews { needed: 3, got: 2, .. })));
 }
+
+#[test]
+fn a_strongly_distorted_wide_angle_lens_is_recovered_from_noise_free_views() {
+    let camera = LensCamera {
+        intrinsics: Intrinsics { fx: 420.0, fy: 418.0, skew: 0.0, cx: 317.0, cy: 243.0 },
+        distortion: Distortion { k1: -0.42, k2: 0.21, p1: 1e-3, p2: -2e-3, k3: -0.05 },
+        width: 640,
+        height: 480,
+    };
+    let poses: Vec<_> = good_poses().iter().map(|(r, t)| (*r, t * 0.55)).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let views = synthesize(&camera, &poses, 0.0, &mut rng);
+    let options = CalibrationOptions { model: DistortionModel::K1K2P1P2K3, ..CalibrationOptions::default() };
+    let result = calibrate(&views, 640, 480, &options).unwrap();
+    println!("{:?} {:?} iterations {}", result.camera.intrinsics, result.camera.distortion, result.iterations);
+    for (name, estimate, expected, sigma) in parameters(&result, &camera) {
+        if sigma.is_some() {
+            assert!(relative(estimate, expected) < 1e-8, "{name}: {estimate} vs {expected}");
+        }
+    }
+}

@@ -37,7 +37,8 @@ const ALIGN_ITERATIONS: usize = 10;
 /// on the paper's normalized image units of Eq. 157 for conditioning), the closed-form K of
 /// App. B (Eq. 138–147; zero skew unless `options.skew`), each view's pose (Eq. 151–154), then
 /// Levenberg–Marquardt on the reprojection error over the free intrinsics, the distortion terms
-/// of `options.model` (started at zero) and every pose, with an analytic Jacobian and the Schur
+/// of `options.model` (started from a linear least-squares fit with K and the poses held, Zhang
+/// Sec. 3.3, or from zero when that does not help) and every pose, with an analytic Jacobian and the Schur
 /// complement of the block-arrow normal equations. `width` × `height` is the image size
 /// (pixels).
 ///
@@ -217,7 +218,12 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
     if observations <= parameters {
         return Err(CalibError::TooFewObservations { parameters, observations });
     }
-    let camera0: CameraVector = [k.fx, k.fy, if options.skew { k.skew } else { 0.0 }, k.cx, k.cy, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut camera0: CameraVector = [k.fx, k.fy, if options.skew { k.skew } else { 0.0 }, k.cx, k.cy, 0.0, 0.0, 0.0, 0.0, 0.0];
+    if let Some(d) = initial_distortion(&camera0, &poses, views, options.model.terms()) {
+        for (&t, value) in options.model.terms().iter().zip(d) {
+            camera0[K1 + t] = value;
+        }
+    }
     let settings = LmSettings { max_iterations: options.max_iterations, tolerance: options.tolerance };
     let lm = lm::refine(camera0, poses, views, &param, settings)?;
 
@@ -254,6 +260,56 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
     };
     let rms_px = (ssr / points.iter().sum::<usize>() as f64).sqrt();
     Ok(Fit { camera, std_dev: ParameterStdDev::from_array(sigma), covariance, rms_px, lm, points, closed_form_error })
+}
+
+/// The distortion terms `terms` by linear least squares with K and the poses held (Zhang,
+/// Sec. 3.3, for any of the terms: the distortion is linear in its coefficients, so
+/// observed − ideal pixel = K_2×2 Σ_t c_t b_t(x)). `None` when the system is singular, or when
+/// the solution does not lower the reprojection error (the refinement then starts from zero).
+fn initial_distortion(camera: &CameraVector, poses: &[Pose], views: &[PlanarView], terms: &[usize]) -> Option<Vec<f64>> {
+    if terms.is_empty() {
+        return None;
+    }
+    let n = terms.len();
+    let mut ata = nalgebra::DMatrix::<f64>::zeros(n, n);
+    let mut atb = nalgebra::DVector::<f64>::zeros(n);
+    let (fx, fy, skew) = (camera[FX], camera[FY], camera[SKEW]);
+    let mut cost_zero = 0.0;
+    for (view, pose) in views.iter().zip(poses) {
+        for (p, mu) in view.board.iter().zip(&view.image) {
+            let q = pose.rotation * Vector3::new(p.x, p.y, 0.0) + pose.translation;
+            if q.z.is_nan() || q.z <= 0.0 {
+                return None;
+            }
+            let x = Vector2::new(q.x / q.z, q.y / q.z);
+            let ideal = lm::project_only(camera, pose, p)?;
+            let target = mu - ideal;
+            cost_zero += target.norm_squared();
+            let basis = lm::distortion_basis(&x);
+            let columns: Vec<Vector2<f64>> = terms
+                .iter()
+                .map(|&t| Vector2::new(fx * basis[t].x + skew * basis[t].y, fy * basis[t].y))
+                .collect();
+            for a in 0..n {
+                atb[a] += columns[a].dot(&target);
+                for b in 0..n {
+                    ata[(a, b)] += columns[a].dot(&columns[b]);
+                }
+            }
+        }
+    }
+    let solution = ata.cholesky()?.solve(&atb);
+    let mut trial = *camera;
+    for (&t, value) in terms.iter().zip(solution.iter()) {
+        trial[K1 + t] = *value;
+    }
+    let cost: Option<f64> = views
+        .iter()
+        .zip(poses)
+        .flat_map(|(view, pose)| view.board.iter().zip(&view.image).map(move |(p, mu)| (pose, p, mu)))
+        .map(|(pose, p, mu)| lm::project_only(&trial, pose, p).map(|pixel| (pixel - mu).norm_squared()))
+        .sum();
+    (cost? < cost_zero && solution.iter().all(|v| v.is_finite())).then(|| solution.iter().copied().collect())
 }
 
 /// The angle (degrees) between two unit vectors.
