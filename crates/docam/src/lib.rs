@@ -8,6 +8,7 @@
 pub mod calib;
 pub mod camera;
 pub mod detect;
+pub mod enhance;
 pub mod estimate;
 pub mod image;
 pub mod io;

@@ -6,12 +6,19 @@
 //! the centre of the top-left pixel); corners are TL, TR, BR, BL of the page as it appears in the
 //! output — [`order_corners`] puts four points in that order, the top being the side nearest the
 //! top of the photo.
+//!
+//! With a calibrated lens ([`FocalPolicy::Lens`]) the corners, found on the distorted photo, are
+//! undistorted ([`LensCamera::undistort_pixel`]) before the geometry of Sec. 6, which holds for
+//! the ideal pinhole image only; the warp then maps each output pixel through the page homography
+//! to the ideal image and on through the distortion to the photo ([`warp::warp_through_lens`]),
+//! so that the page's straight edges come out straight.
 
 mod geometry;
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::camera::{EulerZyz, Intrinsics, NormalizedFrame};
+use crate::camera::{EulerZyz, Intrinsics, LensCamera, NormalizedFrame};
+use crate::enhance::{self, EnhanceError, EnhanceOptions, Mode};
 use crate::image::Image;
 use crate::rectify::{
     self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
@@ -32,6 +39,27 @@ pub enum ScanError {
     /// The warp failed (e.g. an output too large to address).
     #[error("warp: {0}")]
     Warp(#[from] WarpError),
+    /// A corner where the lens distortion cannot be inverted (far outside the calibrated field).
+    #[error("corner {index} cannot be undistorted: the lens model cannot be inverted there")]
+    Undistort {
+        /// The corner (0 = TL, 1 = TR, 2 = BR, 3 = BL).
+        index: usize,
+    },
+    /// A lens camera for another image size than the photo's.
+    #[error("the camera is for {camera_width}×{camera_height} images; the photo is {width}×{height}")]
+    CameraSize {
+        /// The camera's image width (pixels).
+        camera_width: u32,
+        /// The camera's image height (pixels).
+        camera_height: u32,
+        /// The photo's width (pixels).
+        width: u32,
+        /// The photo's height (pixels).
+        height: u32,
+    },
+    /// The enhancement failed.
+    #[error("enhance: {0}")]
+    Enhance(#[from] EnhanceError),
     /// An option has a value that cannot work.
     #[error("{name} must be {expected}, got {value}")]
     InvalidOption {
@@ -47,8 +75,12 @@ pub enum ScanError {
 /// Where the intrinsic matrix K comes from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum FocalPolicy {
-    /// A calibrated camera (`--camera FILE`), in the pixels of the displayed image.
+    /// A calibrated pinhole camera, in the pixels of the displayed image.
     Camera(Intrinsics),
+    /// A calibrated camera with lens distortion (`--camera FILE`), in the pixels of the displayed
+    /// image: its width and height must be the photo's (scale K for a resized photo first). The
+    /// corners are undistorted and the warp goes through the distortion (module docs).
+    Lens(LensCamera),
     /// A focal length in pixels (`--focal PX`), principal point at the image centre, square pixels.
     Given(f64),
     /// A focal length in pixels fitted jointly to a batch of pages from one camera
@@ -85,8 +117,11 @@ pub struct ScanOptions {
     pub dpi: f64,
     /// The warp's interpolation. Default: bilinear.
     pub interpolation: Interpolation,
-    /// Worker threads of the warp (0 = all cores). Default: 0.
+    /// Worker threads of the warp and the enhancement (0 = all cores). Default: 0.
     pub threads: usize,
+    /// The enhancement of the warped page ([`enhance::enhance`]). Default: [`Mode::Color`], a flat
+    /// white page.
+    pub mode: Mode,
 }
 
 impl Default for ScanOptions {
@@ -98,6 +133,7 @@ impl Default for ScanOptions {
             dpi: 300.0,
             interpolation: Interpolation::Bilinear,
             threads: 0,
+            mode: Mode::Color,
         }
     }
 }
@@ -130,6 +166,9 @@ pub struct PageScan {
     pub page: Image,
     /// The corners used, TL, TR, BR, BL (pixels of the displayed photo).
     pub corners: [Vector2<f64>; 4],
+    /// With [`FocalPolicy::Lens`], the corners undistorted (pixels of the ideal pinhole image
+    /// with the same K) on which the geometry was computed; `None` otherwise.
+    pub undistorted_corners: Option<[Vector2<f64>; 4]>,
     /// K's focal length and its source.
     pub focal: FocalReport,
     /// The page's aspect ratio (height / width) as measured.
@@ -144,12 +183,14 @@ pub struct PageScan {
 
 /// Rectifies one page: K by `options.focal` (`exif_focal_px` is the photo's EXIF focal length in
 /// pixels, if any), the page's pose by Sec. 6 refined on the corners ([`rectify::refine_pose`]),
-/// the aspect snapped by `options.paper`, the output size by [`output_size`], and the warp.
+/// the aspect snapped by `options.paper`, the output size by [`output_size`], the warp, and the
+/// enhancement by `options.mode`.
 ///
 /// `corners` are four points in any order ([`order_corners`] orders them).
 ///
 /// ```
 /// use docam::image::{Image, PixelFormat};
+/// use docam::enhance::Mode;
 /// use docam::scan::{scan_page, FocalPolicy, PaperPolicy, ScanOptions};
 /// use nalgebra::Vector2;
 /// // A photo of a page seen head-on: a 300 × 200 px bright rectangle.
@@ -158,7 +199,7 @@ pub struct PageScan {
 /// })?;
 /// let v = Vector2::new;
 /// let corners = [v(49.5, 49.5), v(349.5, 49.5), v(349.5, 249.5), v(49.5, 249.5)];
-/// let opts = ScanOptions { focal: FocalPolicy::Given(500.0), paper: PaperPolicy::None, ..ScanOptions::default() };
+/// let opts = ScanOptions { focal: FocalPolicy::Given(500.0), paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
 /// let scan = scan_page(&photo, corners, None, &opts)?;
 /// assert!((scan.measured_aspect - 2.0 / 3.0).abs() < 1e-9);
 /// assert_eq!((scan.page.width(), scan.page.height()), (300, 200));
@@ -169,7 +210,8 @@ pub struct PageScan {
 /// # Errors
 /// [`ScanError::Rectify`] when the corners cannot be a rectangle's (collinear, not convex, seen
 /// edge-on); [`ScanError::InvalidOption`] for a non-positive dpi, focal length or tolerance;
-/// [`ScanError::Warp`] when the output cannot be made.
+/// [`ScanError::Warp`] when the output cannot be made; [`ScanError::Enhance`] when the
+/// enhancement fails (its thread pool cannot start).
 pub fn scan_page(
     photo: &Image,
     corners: [Vector2<f64>; 4],
@@ -179,7 +221,16 @@ pub fn scan_page(
     check_positive("dpi", options.dpi)?;
     check_positive("the snap tolerance", options.snap_tolerance)?;
     let corners = order_corners(corners)?;
-    let page_corners = PageCorners::from_report_order(corners)?;
+    let lens = match options.focal {
+        FocalPolicy::Lens(camera) => Some(checked_lens(photo, camera)?),
+        _ => None,
+    };
+    let undistorted_corners = match lens {
+        Some(camera) => Some(undistort_corners(&camera, &corners)?),
+        None => None,
+    };
+    let ideal = undistorted_corners.unwrap_or(corners);
+    let page_corners = PageCorners::from_report_order(ideal)?;
     let (k, focal) = intrinsics(photo, &page_corners, exif_focal_px, options.focal)?;
     let sec6 = rectify::estimate_pose(&page_corners, &k.matrix())?;
     let pose = rectify::refine_pose(&page_corners, &k.matrix(), &sec6.pose, &RefineOptions::default())?.pose;
@@ -191,10 +242,11 @@ pub fn scan_page(
     };
     let aspect = paper.map_or(pose.aspect, |p| p.aspect);
     let physical_mm = paper.map(|p| (p.width_mm, p.height_mm));
-    let (width, height) = output_size(&corners, aspect, physical_mm, options.dpi);
+    let (width, height) = output_size(&ideal, aspect, physical_mm, options.dpi);
 
     // Output pixel (u, v) → page frame ρ (ρ_x right, ρ_y down, corners (±a, ±b) on the unit
-    // circle) → photo μ = P_G[ρ]. Pixel edges −½ and width − ½ are the page's edges.
+    // circle) → photo μ = P_G[ρ] (the ideal photo, with a lens). Pixel edges −½ and width − ½
+    // are the page's edges.
     let a = 1.0 / aspect.hypot(1.0);
     let b = aspect * a;
     let (w, h) = (f64::from(width), f64::from(height));
@@ -209,10 +261,18 @@ pub fn scan_page(
         threads: options.threads,
         ..WarpOptions::default()
     };
-    let page = warp::warp(photo, &out_to_photo, width, height, &warp_options)?;
+    let page = match lens {
+        Some(camera) if !camera.distortion.is_zero() => warp::warp_through_lens(photo, &out_to_photo, &camera, width, height, &warp_options)?,
+        _ => warp::warp(photo, &out_to_photo, width, height, &warp_options)?,
+    };
+    let page = match options.mode {
+        Mode::Photo => page,
+        mode => enhance::enhance(&page, &EnhanceOptions { mode, threads: options.threads, ..EnhanceOptions::default() })?,
+    };
     Ok(PageScan {
         page,
         corners,
+        undistorted_corners,
         focal,
         measured_aspect: pose.aspect,
         paper,
@@ -231,6 +291,10 @@ fn intrinsics(
     let (width, height) = (photo.width(), photo.height());
     let (px, source) = match policy {
         FocalPolicy::Camera(k) => return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile })),
+        FocalPolicy::Lens(camera) => {
+            let k = camera.intrinsics;
+            return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile }));
+        }
         FocalPolicy::Given(f) => (f, FocalSource::Given),
         FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
         FocalPolicy::Auto => match exif_focal_px {
@@ -247,6 +311,33 @@ fn intrinsics(
         .centre();
     let k = Intrinsics { fx: px, fy: px, skew: 0.0, cx: centre.x, cy: centre.y };
     Ok((k, FocalReport { px, source }))
+}
+
+/// The lens camera, if it is for the photo's size.
+fn checked_lens(photo: &Image, camera: LensCamera) -> Result<LensCamera, ScanError> {
+    if (camera.width, camera.height) == (photo.width(), photo.height()) {
+        Ok(camera)
+    } else {
+        Err(ScanError::CameraSize {
+            camera_width: camera.width,
+            camera_height: camera.height,
+            width: photo.width(),
+            height: photo.height(),
+        })
+    }
+}
+
+/// The corners (TL, TR, BR, BL, observed pixels) moved to the ideal pinhole image (unchanged
+/// without distortion).
+fn undistort_corners(camera: &LensCamera, corners: &[Vector2<f64>; 4]) -> Result<[Vector2<f64>; 4], ScanError> {
+    let mut ideal = *corners;
+    if camera.distortion.is_zero() {
+        return Ok(ideal);
+    }
+    for (index, (out, corner)) in ideal.iter_mut().zip(corners).enumerate() {
+        *out = camera.undistort_pixel(corner).ok_or(ScanError::Undistort { index })?;
+    }
+    Ok(ideal)
 }
 
 fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
