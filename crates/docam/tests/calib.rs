@@ -13,6 +13,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const ZHANG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/zhang");
+const WEBCAM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/webcam-7x7");
 
 fn zhang_views() -> Vec<PlanarView> {
     let read = |name: &str| std::fs::read_to_string(format!("{ZHANG}/{name}")).unwrap();
@@ -528,5 +529,36 @@ fn a_strongly_distorted_wide_angle_lens_is_recovered_from_noise_free_views() {
         if sigma.is_some() {
             assert!(relative(estimate, expected) < 1e-8, "{name}: {estimate} vs {expected}");
         }
+    }
+}
+
+#[test]
+fn the_webcam_set_fits_like_opencv_and_is_flagged_as_badly_conditioned() {
+    use docam::detect::chessboard::{BoardSize, ChessboardOptions, board_points, find_chessboard};
+    let size: BoardSize = "7x7".parse().unwrap();
+    for camera in ["left", "right"] {
+        let views: Vec<PlanarView> = (0..5)
+            .map(|i| {
+                let image = docam::io::read_image(format!("{WEBCAM}/{camera}0{i}.jpg"), &Default::default()).unwrap().image;
+                let board = find_chessboard(&image, size, &ChessboardOptions::default()).unwrap();
+                PlanarView { board: board_points(size, 1.0), image: board.corners }
+            })
+            .collect();
+        let options = CalibrationOptions { model: DistortionModel::K1K2P1P2K3, ..CalibrationOptions::default() };
+        let result = calibrate(&views, 640, 480, &options).unwrap();
+        let k = result.camera.intrinsics;
+        println!("{camera}: fx {:.1} ± {:.1}, fy {:.1} ± {:.1}, k2 {:.2} ± {:.2}, rms {:.4} px, cross-validation {:?} px",
+            k.fx, result.std_dev.fx.unwrap(), k.fy, result.std_dev.fy.unwrap(),
+            result.camera.distortion.k2, result.std_dev.k2.unwrap(), result.rms_px, result.cross_validation_px);
+        for w in &result.warnings {
+            println!("  warning: {w}");
+        }
+        // OpenCV 5.1 on its own corners: about 0.34 px (SOURCE.md).
+        assert!(result.rms_px < 0.45, "{camera}: rms {}", result.rms_px);
+        assert!(
+            result.warnings.iter().any(|w| matches!(w, CalibWarning::PoorlyDetermined { parameter: "fx" | "fy", .. })),
+            "{camera}: {:?}",
+            result.warnings
+        );
     }
 }
