@@ -13,6 +13,7 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const ZHANG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/zhang");
+const WEBCAM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/webcam-7x7");
 
 fn zhang_views() -> Vec<PlanarView> {
     let read = |name: &str| std::fs::read_to_string(format!("{ZHANG}/{name}")).unwrap();
@@ -144,6 +145,10 @@ fn noise_free_synthetic_boards_are_recovered_to_1e_8_relative_for_every_model() 
                 assert!(error < 1e-8, "{model} skew {skew}: {name} = {estimate}, truth {expected}, relative error {error:e}");
             }
             assert!(result.rms_px < 1e-9, "{model}: rms {}", result.rms_px);
+            for (view, input) in result.views.iter().zip(&views) {
+                let back = view.project(&result.camera, &input.board[10]).unwrap();
+                assert!((back - input.image[10]).norm() < 1e-8);
+            }
             for (view, (r, t)) in result.views.iter().zip(good_poses()) {
                 assert!((view.rotation.matrix() - r.matrix()).norm() < 1e-9);
                 assert!((view.translation - t).norm() < 1e-9);
@@ -415,6 +420,8 @@ fn malformed_views_are_refused_with_the_view_and_point_named() {
     assert!(matches!(calibrate(&views, 640, 480, &options), Err(CalibError::DegenerateHomography { view: 1, .. })));
     assert!(matches!(calibrate(&two_good_views()[..1], 640, 480, &options), Err(CalibError::TooFewViews { .. })));
     assert_eq!(calibrate(&two_good_views(), 0, 480, &options), Err(CalibError::InvalidImageSize { width: 0, height: 480 }));
+    let bad_ratio = CalibrationOptions { fix_aspect_ratio: true, aspect_ratio: -1.0, ..options };
+    assert_eq!(calibrate(&two_good_views(), 640, 480, &bad_ratio), Err(CalibError::InvalidOption { name: "aspect_ratio", value: -1.0 }));
 }
 
 // ---------------------------------------------------------------- readers
@@ -502,4 +509,56 @@ fn two_views_suffice_with_zero_skew_and_warn_of_too_few_views() {
     assert_eq!(result.cross_validation_px, None); // halves of one view cannot be calibrated
     let with_skew = CalibrationOptions { skew: true, ..options };
     assert!(matches!(calibrate(&views, 640, 480, &with_skew), Err(CalibError::TooFewViews { needed: 3, got: 2, .. })));
+}
+
+#[test]
+fn a_strongly_distorted_wide_angle_lens_is_recovered_from_noise_free_views() {
+    let camera = LensCamera {
+        intrinsics: Intrinsics { fx: 420.0, fy: 418.0, skew: 0.0, cx: 317.0, cy: 243.0 },
+        distortion: Distortion { k1: -0.42, k2: 0.21, p1: 1e-3, p2: -2e-3, k3: -0.05 },
+        width: 640,
+        height: 480,
+    };
+    let poses: Vec<_> = good_poses().iter().map(|(r, t)| (*r, t * 0.55)).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let views = synthesize(&camera, &poses, 0.0, &mut rng);
+    let options = CalibrationOptions { model: DistortionModel::K1K2P1P2K3, ..CalibrationOptions::default() };
+    let result = calibrate(&views, 640, 480, &options).unwrap();
+    println!("{:?} {:?} iterations {}", result.camera.intrinsics, result.camera.distortion, result.iterations);
+    for (name, estimate, expected, sigma) in parameters(&result, &camera) {
+        if sigma.is_some() {
+            assert!(relative(estimate, expected) < 1e-8, "{name}: {estimate} vs {expected}");
+        }
+    }
+}
+
+#[test]
+fn the_webcam_set_fits_like_opencv_and_is_flagged_as_badly_conditioned() {
+    use docam::detect::chessboard::{BoardSize, ChessboardOptions, board_points, find_chessboard};
+    let size: BoardSize = "7x7".parse().unwrap();
+    for camera in ["left", "right"] {
+        let views: Vec<PlanarView> = (0..5)
+            .map(|i| {
+                let image = docam::io::read_image(format!("{WEBCAM}/{camera}0{i}.jpg"), &Default::default()).unwrap().image;
+                let board = find_chessboard(&image, size, &ChessboardOptions::default()).unwrap();
+                PlanarView { board: board_points(size, 1.0), image: board.corners }
+            })
+            .collect();
+        let options = CalibrationOptions { model: DistortionModel::K1K2P1P2K3, ..CalibrationOptions::default() };
+        let result = calibrate(&views, 640, 480, &options).unwrap();
+        let k = result.camera.intrinsics;
+        println!("{camera}: fx {:.1} ± {:.1}, fy {:.1} ± {:.1}, k2 {:.2} ± {:.2}, rms {:.4} px, cross-validation {:?} px",
+            k.fx, result.std_dev.fx.unwrap(), k.fy, result.std_dev.fy.unwrap(),
+            result.camera.distortion.k2, result.std_dev.k2.unwrap(), result.rms_px, result.cross_validation_px);
+        for w in &result.warnings {
+            println!("  warning: {w}");
+        }
+        // OpenCV 5.1 on its own corners: about 0.34 px (SOURCE.md).
+        assert!(result.rms_px < 0.45, "{camera}: rms {}", result.rms_px);
+        assert!(
+            result.warnings.iter().any(|w| matches!(w, CalibWarning::PoorlyDetermined { parameter: "fx" | "fy", .. })),
+            "{camera}: {:?}",
+            result.warnings
+        );
+    }
 }

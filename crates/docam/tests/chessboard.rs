@@ -241,10 +241,15 @@ fn subpixel_error_scales_with_the_square_and_beats_a_fixed_11x11_window() {
     // Renders with exact corners (8 × 8 supersampled), blur σ = 1 px, noise σ = 2 grey levels,
     // contrast 190, tilted 35°.
     println!("square px | RMS px: window 0.6 × square | fixed ±5 (11 × 11) | no refinement");
-    for square in [12.0, 22.0, 40.0, 80.0] {
+    for (square, width, height) in [
+        (12.0, 320, 240),
+        (22.0, 400, 300),
+        (40.0, 640, 480),
+        (80.0, 800, 600),
+    ] {
         let (cols, rows) = if square > 50.0 { (6, 4) } else { (9, 6) };
         let mut board =
-            BoardRender::looking_at(cols, rows, 800, 600, square, 12.0, 35.0, 30.0).unwrap();
+            BoardRender::looking_at(cols, rows, width, height, square, 12.0, 35.0, 30.0).unwrap();
         board.blur_sigma = 1.0;
         board.noise_sigma = 2.0;
         board.supersample = 8;
@@ -369,4 +374,42 @@ fn zhangs_square_corners_are_found_in_the_order_of_his_data_files() {
         );
         assert!(r < 0.3 && m < 1.0, "image {i}: RMS {r}, max {m}");
     }
+}
+
+#[test]
+fn a_square_grid_of_another_size_or_a_chessboard_is_refused() {
+    let path = shared("zhang/images/CalibIm1.png");
+    let image = docam::io::read_image(&path, &Default::default())
+        .unwrap()
+        .image;
+    let r = find_square_grid(&image, size(8, 7));
+    assert_eq!(
+        r.err(),
+        Some(ChessboardError::SquareCount {
+            found: 64,
+            wanted: 56
+        })
+    );
+    let blank = Image::filled(320, 240, PixelFormat::Gray, &[200]).unwrap();
+    assert_eq!(
+        find_square_grid(&blank, size(8, 8)).err(),
+        Some(ChessboardError::NoCorners)
+    );
+}
+
+#[test]
+fn a_large_photo_is_searched_on_a_downscaled_copy_and_refined_at_full_resolution() {
+    // 2000 × 1500: a working copy downscaled by 2; squares of 90 px at full resolution.
+    let mut board = BoardRender::looking_at(9, 6, 2000, 1500, 90.0, 8.0, 30.0, 60.0).unwrap();
+    board.supersample = 2;
+    board.blur_sigma = 2.0;
+    board.noise_sigma = 2.0;
+    let truth = board.corners().unwrap();
+    let image = board.render().unwrap();
+    let t = Instant::now();
+    let found = find_chessboard(&image, size(9, 6), &ChessboardOptions::default()).unwrap();
+    println!("2000 × 1500: found in {:?}", t.elapsed());
+    let e = max_error(&found.corners, &truth);
+    assert!(e < 0.15, "max error {e} px");
+    assert!((found.square_px - 90.0).abs() < 20.0, "{}", found.square_px);
 }
