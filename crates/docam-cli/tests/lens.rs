@@ -288,7 +288,7 @@ fn scan_with_a_camera_file_undistorts_the_corners_and_the_page_and_says_so() {
     io::write_camera_file(&dir.join("cam.yaml"), &camera, CameraFileFormat::RosYaml).unwrap();
     let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
 
-    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--camera", "cam.yaml", "--paper", "none", "-o", "with.png", "--report", "r.json"]);
+    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--camera", "cam.yaml", "--paper", "none", "--mode", "photo", "-o", "with.png", "--report", "r.json"]);
     assert!(out.status.success(), "{}", stderr_of(&out));
     assert!(String::from_utf8_lossy(&out.stdout).contains("from camera_file, lens distortion corrected"), "{}", String::from_utf8_lossy(&out.stdout));
     let with = report(&dir);
@@ -298,7 +298,7 @@ fn scan_with_a_camera_file_undistorts_the_corners_and_the_page_and_says_so() {
     assert!(with[0]["camera"]["undistorted_corners"][0][0].is_f64());
     let with_error = (with[0]["measured_aspect"].as_f64().unwrap() / truth - 1.0).abs();
 
-    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--focal", "1400", "--paper", "none", "-o", "without.png", "--report", "r.json"]);
+    let out = docam(&dir, &["scan", "photo.png", "--corners", &corners, "--focal", "1400", "--paper", "none", "--mode", "photo", "-o", "without.png", "--report", "r.json"]);
     assert!(out.status.success(), "{}", stderr_of(&out));
     let without = report(&dir);
     assert!(without[0]["camera"].is_null());
