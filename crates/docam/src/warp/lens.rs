@@ -104,11 +104,27 @@ impl Lens {
     }
 }
 
-/// K⁻¹ applied to a pixel.
-#[inline(always)]
-fn normalize(k: &Intrinsics, u: f64, v: f64) -> (f64, f64) {
-    let y = (v - k.cy) / k.fy;
-    ((u - k.cx - k.skew * y) / k.fx, y)
+/// K⁻¹ with the divisions done once: x = a u + b v + c, y = d v + e.
+#[derive(Debug, Clone, Copy)]
+struct InverseK {
+    a: f64,
+    b: f64,
+    c: f64,
+    d: f64,
+    e: f64,
+}
+
+impl InverseK {
+    fn new(k: &Intrinsics) -> Self {
+        let (d, e) = (1.0 / k.fy, -k.cy / k.fy);
+        let a = 1.0 / k.fx;
+        Self { a, b: -k.skew * d * a, c: (-k.cx - k.skew * e) * a, d, e }
+    }
+
+    #[inline(always)]
+    fn apply(&self, u: f64, v: f64) -> (f64, f64) {
+        (self.a * u + self.b * v + self.c, self.d * v + self.e)
+    }
 }
 
 /// The first r² > 0 where d/dr [r (1 + k1 r² + k2 r⁴ + k3 r⁶)] = 1 + 3 k1 r² + 5 k2 r⁴ + 7 k3 r⁶
@@ -143,14 +159,14 @@ trait SourceMap: Sync {
 
 /// [`undistort`]'s map: K'⁻¹, then the lens.
 struct UndistortMap {
-    new_k: Intrinsics,
+    new_k: InverseK,
     lens: Lens,
 }
 
 impl SourceMap for UndistortMap {
     #[inline(always)]
     fn source(&self, u: f64, v: f64) -> Option<(f64, f64)> {
-        let (x, y) = normalize(&self.new_k, u, v);
+        let (x, y) = self.new_k.apply(u, v);
         self.lens.observe(x, y)
     }
 }
@@ -158,6 +174,7 @@ impl SourceMap for UndistortMap {
 /// [`warp_through_lens`]'s map: P_H to the ideal image, K⁻¹, then the lens.
 struct HomographyLensMap {
     map: Map,
+    k_inv: InverseK,
     lens: Lens,
 }
 
@@ -165,7 +182,7 @@ impl SourceMap for HomographyLensMap {
     #[inline(always)]
     fn source(&self, u: f64, v: f64) -> Option<(f64, f64)> {
         let (iu, iv) = self.map.point(u, v)?;
-        let (x, y) = normalize(&self.lens.k, iu, iv);
+        let (x, y) = self.k_inv.apply(iu, iv);
         self.lens.observe(x, y)
     }
 }
@@ -309,7 +326,7 @@ pub fn undistort(image: &Image, camera: &LensCamera, options: &UndistortOptions)
     }
     let (width, height) = options.size.unwrap_or((image.width(), image.height()));
     let new_k = undistorted_intrinsics(camera, &options.camera, width, height)?;
-    let map = UndistortMap { new_k, lens: Lens::new(camera)? };
+    let map = UndistortMap { new_k: InverseK::new(&new_k), lens: Lens::new(camera)? };
     let mut dst = Image::new(width, height, image.format())?;
     render(image, &map, &mut dst, &options.warp)?;
     Ok(dst)
@@ -352,7 +369,11 @@ pub fn warp_through_lens(
     height: u32,
     options: &WarpOptions,
 ) -> Result<Image, WarpError> {
-    let map = HomographyLensMap { map: Map::new(out_to_ideal, width, height)?, lens: Lens::new(lens)? };
+    let map = HomographyLensMap {
+        map: Map::new(out_to_ideal, width, height)?,
+        k_inv: InverseK::new(&lens.intrinsics),
+        lens: Lens::new(lens)?,
+    };
     let mut dst = Image::new(width, height, src.format())?;
     render(src, &map, &mut dst, options)?;
     Ok(dst)
@@ -365,31 +386,32 @@ fn render<M: SourceMap>(src: &Image, map: &M, dst: &mut Image, options: &WarpOpt
         height: src.height() as usize,
         stride: src.stride(),
     };
-    match (src.channels(), options.interpolation) {
-        (1, Interpolation::Bilinear) => run::<M, 1>(source, map, dst, options, bilinear_at::<1>),
-        (1, Interpolation::Bicubic) => run::<M, 1>(source, map, dst, options, bicubic_at::<1>),
-        (3, Interpolation::Bilinear) => run::<M, 3>(source, map, dst, options, bilinear_at::<3>),
-        (3, Interpolation::Bicubic) => run::<M, 3>(source, map, dst, options, bicubic_at::<3>),
-        (_, Interpolation::Bilinear) => run::<M, 4>(source, map, dst, options, bilinear_at::<4>),
-        (_, Interpolation::Bicubic) => run::<M, 4>(source, map, dst, options, bicubic_at::<4>),
+    let bicubic = options.interpolation == Interpolation::Bicubic;
+    match (src.channels(), bicubic) {
+        (1, false) => run::<M, 1, false>(source, map, dst, options),
+        (1, true) => run::<M, 1, true>(source, map, dst, options),
+        (3, false) => run::<M, 3, false>(source, map, dst, options),
+        (3, true) => run::<M, 3, true>(source, map, dst, options),
+        (_, false) => run::<M, 4, false>(source, map, dst, options),
+        (_, true) => run::<M, 4, true>(source, map, dst, options),
     }
 }
 
-/// Renders every band of `dst`, in parallel as `options.threads` says.
-fn run<M: SourceMap, const C: usize>(
+/// Renders every band of `dst`, in parallel as `options.threads` says: C channels, bicubic or
+/// bilinear.
+fn run<M: SourceMap, const C: usize, const BICUBIC: bool>(
     source: Source<'_>,
     map: &M,
     dst: &mut Image,
     options: &WarpOptions,
-    sample: impl Fn(&Source<'_>, f64, f64, &mut [u8]) + Sync + Copy,
 ) -> Result<(), WarpError> {
     let width = dst.width() as usize;
     let stride = dst.stride();
     let band_bytes = BAND_ROWS * stride;
     let bounds = Bounds::of_source(source.width, source.height);
     let band = |(b, chunk): (usize, &mut [u8])| {
-        let renderer = Renderer { source, map, bounds, options, sample, width };
-        renderer.band::<C>(b * BAND_ROWS, chunk, stride);
+        let renderer = Renderer { source, map, bounds, options, width };
+        renderer.band::<C, BICUBIC>(b * BAND_ROWS, chunk, stride);
     };
     let data = dst.data_mut();
     match options.threads {
@@ -405,54 +427,62 @@ fn run<M: SourceMap, const C: usize>(
 }
 
 /// What one band needs.
-struct Renderer<'a, M, S> {
+struct Renderer<'a, M> {
     source: Source<'a>,
     map: &'a M,
     bounds: Bounds,
     options: &'a WarpOptions,
-    sample: S,
     width: usize,
 }
 
-impl<M: SourceMap, S: Fn(&Source<'_>, f64, f64, &mut [u8])> Renderer<'_, M, S> {
+impl<M: SourceMap> Renderer<'_, M> {
     /// Rows [v0, v0 + chunk.len() / stride) of the output.
-    fn band<const C: usize>(&self, v0: usize, chunk: &mut [u8], stride: usize) {
+    fn band<const C: usize, const BICUBIC: bool>(&self, v0: usize, chunk: &mut [u8], stride: usize) {
         let rows = chunk.len() / stride;
+        let mut points: Vec<(f64, f64)> = Vec::with_capacity(TILE);
         for u0 in (0..self.width).step_by(TILE) {
             let u1 = (u0 + TILE).min(self.width);
             let (ku, kv) = if self.options.antialias { self.supersampling(u0, u1, v0, v0 + rows) } else { (1, 1) };
             for (dv, row) in chunk.chunks_exact_mut(stride).enumerate() {
                 let v = (v0 + dv) as f64;
-                for (i, px) in row[u0 * C..u1 * C].chunks_exact_mut(C).enumerate() {
-                    let u = (u0 + i) as f64;
-                    if ku == 1 && kv == 1 {
-                        self.pixel::<C>(u, v, px);
-                    } else {
-                        self.supersampled::<C>(u, v, ku, kv, px);
+                let out = &mut row[u0 * C..u1 * C];
+                if ku == 1 && kv == 1 {
+                    points.clear();
+                    points.extend((u0..u1).map(|u| self.map.source(u as f64, v).unwrap_or((f64::NAN, f64::NAN))));
+                    for (&(x, y), px) in points.iter().zip(out.chunks_exact_mut(C)) {
+                        self.sample::<C, BICUBIC>(x, y, px);
+                    }
+                } else {
+                    for (i, px) in out.chunks_exact_mut(C).enumerate() {
+                        self.supersampled::<C, BICUBIC>((u0 + i) as f64, v, ku, kv, px);
                     }
                 }
             }
         }
     }
 
-    /// One sample at output point (u, v).
+    /// The value at source point (x, y), or the fill outside the source (NaN included).
     #[inline(always)]
-    fn pixel<const C: usize>(&self, u: f64, v: f64, px: &mut [u8]) {
-        match self.map.source(u, v) {
-            Some((x, y)) if self.bounds.contains(x, y) => (self.sample)(&self.source, x, y, px),
-            _ => fill_pixels::<C>(px, &self.options.fill),
+    fn sample<const C: usize, const BICUBIC: bool>(&self, x: f64, y: f64, px: &mut [u8]) {
+        if !self.bounds.contains(x, y) {
+            fill_pixels::<C>(px, &self.options.fill);
+        } else if BICUBIC {
+            bicubic_at::<C>(&self.source, x, y, px);
+        } else {
+            bilinear_at::<C>(&self.source, x, y, px);
         }
     }
 
     /// The mean of ku × kv samples on a regular grid inside output pixel (u, v).
-    fn supersampled<const C: usize>(&self, u: f64, v: f64, ku: u32, kv: u32, px: &mut [u8]) {
+    fn supersampled<const C: usize, const BICUBIC: bool>(&self, u: f64, v: f64, ku: u32, kv: u32, px: &mut [u8]) {
         let mut sums = [0u32; C];
         let mut one = [0u8; C];
         for j in 0..kv {
             let sv = v + (f64::from(j) + 0.5) / f64::from(kv) - 0.5;
             for i in 0..ku {
                 let su = u + (f64::from(i) + 0.5) / f64::from(ku) - 0.5;
-                self.pixel::<C>(su, sv, &mut one);
+                let (x, y) = self.map.source(su, sv).unwrap_or((f64::NAN, f64::NAN));
+                self.sample::<C, BICUBIC>(x, y, &mut one);
                 for (s, &p) in sums.iter_mut().zip(&one) {
                     *s += u32::from(p);
                 }
@@ -507,7 +537,7 @@ mod tests {
         };
         let lens = Lens::new(&camera).unwrap();
         for &(u, v) in &[(0.0, 0.0), (639.0, 479.0), (100.5, 400.25), (330.0, 250.0)] {
-            let (x, y) = normalize(&camera.intrinsics, u, v);
+            let (x, y) = InverseK::new(&camera.intrinsics).apply(u, v);
             let (a, b) = lens.observe(x, y).unwrap();
             let expected = camera.distort_pixel(&nalgebra::Vector2::new(u, v)).unwrap();
             assert!((a - expected.x).abs() < 1e-9 && (b - expected.y).abs() < 1e-9);
