@@ -1,6 +1,7 @@
-//! Integration tests of `docam::io::camera_file`: fixtures in the layouts OpenCV (calibration
-//! sample, tutorial, flow style, FileStorage JSON) and ROS (camera_calibration, camera_calibration_
-//! parsers) write, round trips through all three formats, and errors that name the line.
+//! Integration tests of `docam::io::camera_file`: fixtures written by OpenCV 5.1's
+//! `cv2.FileStorage` (YAML and JSON) and in the layouts OpenCV's calibration sample, tutorial
+//! and flow style and ROS's camera_calibration and camera_calibration_parsers write, round trips
+//! through all three formats, and errors that name the line.
 // The expected values are written digit for digit as the fixtures give them.
 #![allow(clippy::excessive_precision)]
 
@@ -79,6 +80,20 @@ fn eight_coefficients_are_read_when_the_rational_terms_are_zero_and_refused_othe
             assert!(e.to_string().contains("k1, k2, p1, p2, k3"), "{e}");
         }
         other => panic!("expected TooManyCoefficients at line 11, got {other:?}"),
+    }
+}
+
+/// Written by `cv2.FileStorage` of OpenCV 5.1.0 (`%YAML 1.2`, shortest round-trip numbers) in
+/// YAML and JSON.
+#[test]
+fn files_written_by_opencv_5_filestorage_are_read() {
+    for name in ["opencv5_filestorage.yml", "opencv5_filestorage.json"] {
+        let file = read_camera_file_with_metadata(&fixture(name)).unwrap();
+        let expected = if name.ends_with(".yml") { CameraFileFormat::OpenCvYaml } else { CameraFileFormat::Json };
+        assert_eq!(file.format, expected, "{name}");
+        assert_eq!((file.camera.width, file.camera.height), (4000, 3000));
+        assert_eq!(file.camera.intrinsics, intrinsics(3000.0, 3010.0, 1999.5, 1502.25));
+        assert_eq!(file.camera.distortion.to_array(), [-0.25, 0.08, 1e-3, -5e-4, 0.01], "{name}");
     }
 }
 

@@ -22,7 +22,8 @@
 //! reads too.
 //!
 //! **OpenCV FileStorage YAML** ([`CameraFileFormat::OpenCvYaml`]), as `cv::FileStorage` and
-//! OpenCV's calibration sample write it: `%YAML:1.0`, `image_width`, `image_height`,
+//! OpenCV's calibration sample write it: `%YAML:1.0` (OpenCV ≤ 4; docam writes this header, which
+//! OpenCV 5.1 reads) or `%YAML 1.2` (OpenCV 5), `image_width`, `image_height`,
 //! `camera_matrix: !!opencv-matrix` {rows: 3, cols: 3, dt: d, data: [...]},
 //! `distortion_coefficients: !!opencv-matrix` (1×n or n×1), and optionally `calibration_time`,
 //! `nr_of_frames` and `avg_reprojection_error`; other keys (per-view errors, extrinsics, image
