@@ -5,8 +5,10 @@
 //! error value of the module it comes from.
 #![deny(missing_docs)]
 
+pub mod calib;
 pub mod camera;
 pub mod detect;
+pub mod enhance;
 pub mod estimate;
 pub mod image;
 pub mod io;

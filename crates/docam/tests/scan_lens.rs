@@ -3,6 +3,7 @@
 //! lens model's inverse), scanned with and without the lens.
 
 use docam::camera::{Distortion, EulerZyz, Intrinsics, LensCamera};
+use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::rectify::FocalSource;
 use docam::scan::{FocalPolicy, PaperPolicy, PageScan, ScanError, ScanOptions, scan_page};
@@ -127,7 +128,8 @@ fn bowing(page: &Image) -> f64 {
 }
 
 fn scan(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> PageScan {
-    let options = ScanOptions { focal, paper: PaperPolicy::None, ..ScanOptions::default() };
+    // Geometry only: the enhancement would move the grey levels the bowing is measured on.
+    let options = ScanOptions { focal, paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
     scan_page(photo, corners, None, &options).unwrap()
 }
 

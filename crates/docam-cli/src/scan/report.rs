@@ -1,6 +1,7 @@
 //! The JSON report of `docam scan --report FILE.json`: an array with one object per input, in
 //! input order, with the fields of DESIGN.md; an input that failed has `input` and `error` only.
 
+use docam::enhance::Mode;
 use docam::scan::{FocalPolicy, PageScan};
 use serde::Serialize;
 
@@ -34,6 +35,7 @@ pub struct PageReport {
     paper: Option<Paper>,
     plane: Plane,
     output: Output,
+    mode: &'static str,
     timing_ms: Timing,
 }
 
@@ -95,7 +97,7 @@ pub struct Timing {
     pub decode: f64,
     /// Finding the page (0 when the corners were given).
     pub detect: f64,
-    /// Choosing K, the pose and the warp.
+    /// Choosing K, the pose, the warp and the enhancement.
     pub rectify: f64,
     /// Encoding and writing the output.
     pub encode: f64,
@@ -111,11 +113,14 @@ pub enum CornersSource {
 
 impl PageReport {
     /// The report of `scan` of the input `input` (a photo of `width × height` displayed pixels),
-    /// written to `output`; `camera` is the camera file's path and the policy made of it.
+    /// enhanced by `mode`, written to `output`; `camera` is the camera file's path and the policy
+    /// made of it.
+    #[allow(clippy::too_many_arguments)]
     pub fn new(
         input: &str,
         (width, height): (u32, u32),
         scan: &PageScan,
+        mode: Mode,
         source: &CornersSource,
         camera: Option<(&str, FocalPolicy)>,
         output: &str,
@@ -157,6 +162,7 @@ impl PageReport {
                 gamma: scan.plane.angles.gamma,
             },
             output: Output { path: output.to_owned(), width: scan.page.width(), height: scan.page.height(), dpi: scan.dpi },
+            mode: mode.name(),
             timing_ms: timing,
         }
     }
