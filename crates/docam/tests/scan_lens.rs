@@ -3,9 +3,9 @@
 //! lens model's inverse), scanned with and without the lens.
 
 use docam::camera::{Distortion, EulerZyz, Intrinsics, LensCamera};
+use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::rectify::FocalSource;
-use docam::enhance::Mode;
 use docam::scan::{FocalPolicy, PaperPolicy, PageScan, ScanError, ScanOptions, scan_page};
 use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
@@ -128,7 +128,7 @@ fn bowing(page: &Image) -> f64 {
 }
 
 fn scan(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> PageScan {
-    // Geometry only: the bowing is measured on the page as warped, not as enhanced.
+    // Geometry only: the enhancement would move the grey levels the bowing is measured on.
     let options = ScanOptions { focal, paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
     scan_page(photo, corners, None, &options).unwrap()
 }
