@@ -1,0 +1,298 @@
+"""bench/calibrate: `docam calibrate` side by side with OpenCV 5.1 (findChessboardCorners +
+cornerSubPix + calibrateCamera) and mrcal (on OpenCV's corners) on the same data: the real webcam
+chessboard set (left and right camera calibrated separately) and Zhang's data (his corner files;
+his photographs where a detector finds them). Run through `bench/run calibrate`; see
+bench/calibrate/README.md."""
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+BENCH = Path(__file__).resolve().parent.parent
+OUT = BENCH / "out" / "calibrate"
+DATA = BENCH.parent.parent / "shared" / "data"
+PARAMS = ["fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"]
+
+# cornerSubPix: winSize (5, 5) is an 11 × 11 px search window — the webcam squares are 20–40 px,
+# so OpenCV's tutorial (11, 11), a 23 × 23 window, would reach over a whole square on the small ones.
+SUBPIX_WIN = (5, 5)
+SUBPIX_CRITERIA = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 0.001)
+FIND_FLAGS = cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE  # OpenCV's default
+
+
+def run(cmd):
+    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
+
+
+def median_time(fn, runs):
+    """Runs fn once as a warm-up, then `runs` times; the median wall time (s) and the last result."""
+    result = fn()
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        result = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), result
+
+
+# ---------------------------------------------------------------- OpenCV
+
+
+def opencv_detect(paths, size):
+    """findChessboardCorners + cornerSubPix on each image (read as grey): the refined corners of each
+    image, None where no board was found."""
+    found = []
+    for p in paths:
+        grey = cv2.imread(str(p), cv2.IMREAD_GRAYSCALE)
+        ok, corners = cv2.findChessboardCorners(grey, size, flags=FIND_FLAGS)
+        if ok:
+            corners = cv2.cornerSubPix(grey, corners, SUBPIX_WIN, (-1, -1), SUBPIX_CRITERIA)
+        found.append(corners.reshape(-1, 2).astype(np.float64) if ok else None)
+    return found
+
+
+def opencv_calibrate(board, views, image_size, flags):
+    """calibrateCameraExtended on the views (board points in the plane Z = 0, pixels): RMS, K, dist,
+    σ of the intrinsics, per-view RMS."""
+    obj = [np.c_[board, np.zeros(len(board))].astype(np.float32) for _ in views]
+    img = [v.astype(np.float32).reshape(-1, 1, 2) for v in views]
+    rms, k, dist, _, _, sd, _, per_view = cv2.calibrateCameraExtended(obj, img, image_size, None, None, flags=flags)
+    d = dist.ravel()
+    values = dict(zip(PARAMS, [k[0, 0], k[1, 1], k[0, 2], k[1, 2], *d[:5]]))
+    sd = sd.ravel()
+    sigma = dict(zip(PARAMS, sd[:9]))
+    return {"rms_px": float(rms), "values": {n: float(v) for n, v in values.items()},
+            "sigma": {n: float(v) for n, v in sigma.items()}, "per_view": [float(e) for e in per_view.ravel()]}
+
+
+def chessboard_points(size):
+    """The board's inner corners in OpenCV's order (row by row, `size` = (columns, rows)), square 1."""
+    cols, rows = size
+    return np.array([[x, y] for y in range(rows) for x in range(cols)], dtype=np.float64)
+
+
+# ---------------------------------------------------------------- mrcal
+
+
+def mrcal_run(args, name, paths, corners, size, image_size, focal):
+    """mrcal-calibrate-cameras on OpenCV's corners (a corners cache), LENSMODEL_OPENCV5, plain least
+    squares (no regularization, no outlier rejection, no board warp) — OpenCV's problem. Returns
+    (result, None) or (None, why)."""
+    if not args.mrcal_python:
+        return None, args.mrcal_missing or "no mrcal venv"
+    py = Path(args.mrcal_python)
+    tool = py.parent / "mrcal-calibrate-cameras"
+    d = OUT / f"mrcal-{name}"
+    d.mkdir(parents=True, exist_ok=True)
+    cache = d / "corners.vnl"
+    with cache.open("w") as f:
+        f.write("# filename x y level\n")
+        for p, c in zip(paths, corners):
+            if c is None:
+                f.write(f"{p.name} - - -\n")
+            else:
+                f.writelines(f"{p.name} {float(x)!r} {float(y)!r} 0\n" for x, y in c)
+    glob = f"{paths[0].name[:-6]}*{paths[0].suffix}"  # left00.jpg -> left*.jpg
+    cmd = [py, tool, "--corners-cache", cache, "--lensmodel", "LENSMODEL_OPENCV5", "--focal", f"{focal:.0f}",
+           "--object-spacing", "1", "--object-width-n", size[0], "--object-height-n", size[1],
+           "--imagersize", image_size[0], image_size[1], "--outdir", d,
+           "--skip-regularization", "--skip-outlier-rejection", "--skip-calobject-warp-solve", glob]
+    r = run(cmd)
+    if r.returncode != 0:
+        return None, "mrcal-calibrate-cameras failed: " + " ".join((r.stderr or r.stdout).strip().splitlines()[-1:])
+    elapsed, _ = median_time(lambda: run(cmd), args.runs)
+    m = run([py, Path(__file__).resolve().parent / "mrcal_model.py", d / "camera-0.cameramodel"])
+    if m.returncode != 0:
+        return None, "reading mrcal's model failed: " + " ".join(m.stderr.strip().splitlines()[-1:])
+    model = json.loads(m.stdout)
+    return {"found": sum(c is not None for c in corners), "rms_px": model["rms_px"],
+            "values": dict(zip(PARAMS, model["intrinsics"])), "time_s": elapsed}, None
+
+
+# ---------------------------------------------------------------- docam
+
+
+def docam_run(args, name, cmd_args):
+    """`docam calibrate ... --report`, timed as a whole process (median of N). (result, None) or
+    (None, why)."""
+    report = OUT / f"docam-{name}.json"
+    cmd = [args.docam, "calibrate", *cmd_args, "--report", report]
+    r = run(cmd)
+    if r.returncode != 0:
+        return None, f"docam calibrate exited {r.returncode}: {r.stderr.strip()[:300]}"
+    (OUT / f"docam-{name}.txt").write_text(r.stdout)
+    elapsed, _ = median_time(lambda: run(cmd), args.runs)
+    rep = json.loads(report.read_text())
+    cam = rep["camera"]
+    values = {n: cam[n] for n in PARAMS}
+    values["skew"] = cam.get("skew", 0.0)
+    return {"found": sum(1 for i in rep["images"] if i["found"]), "rms_px": rep["rms_px"], "values": values,
+            "sigma": rep.get("std_dev", {}), "warnings": rep.get("warnings", []),
+            "cross_validation_px": rep.get("cross_validation_px"), "time_s": elapsed}, None
+
+
+# ---------------------------------------------------------------- tables
+
+
+def fmt(v, digits=4):
+    if v is None:
+        return "—"
+    if abs(v) >= 100:
+        return f"{v:.2f}"
+    return f"{v:.{digits}g}" if abs(v) < 1e-3 and v != 0 else f"{v:.{digits}f}"
+
+
+def table(header, rows):
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+HEADER = ["set", "method", "boards", "RMS px", "fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3", "time ms"]
+
+
+def row(set_name, method, res, total):
+    v = res["values"]
+    return [set_name, method, f"{res['found']}/{total}", fmt(res["rms_px"]), *(fmt(v.get(n)) for n in PARAMS),
+            f"{1000 * res['time_s']:.1f}" if res.get("time_s") is not None else "—"]
+
+
+def ratio_row(set_name, label, res, ref):
+    """docam (or mrcal) against OpenCV: RMS and time as ratios, intrinsics as relative differences."""
+    rel = [f"{100 * (res['values'][n] / ref['values'][n] - 1):+.2f}%" for n in PARAMS[:4]]
+    t = (f"{res['time_s'] / ref['time_s']:.2f}×" if res.get("time_s") and ref.get("time_s") else "—")
+    return [set_name, label, "", f"{res['rms_px'] / ref['rms_px']:.4f}×", *rel, "", "", "", "", "", t]
+
+
+# ---------------------------------------------------------------- sets
+
+
+def webcam(args, camera, rows, notes, details):
+    paths = sorted((DATA / "webcam-7x7").glob(f"{camera}0*.jpg"))
+    size = (7, 7)
+    name = f"webcam-{camera}"
+    image_size = cv2.imread(str(paths[0]), cv2.IMREAD_GRAYSCALE).shape[::-1]
+    board = chessboard_points(size)
+
+    def opencv_all():
+        corners = opencv_detect(paths, size)
+        views = [c for c in corners if c is not None]
+        return corners, opencv_calibrate(board, views, image_size, 0) if len(views) >= 3 else None
+
+    detect_s, _ = median_time(lambda: opencv_detect(paths, size), args.runs)
+    total_s, (corners, cv) = median_time(opencv_all, args.runs)
+    if cv is None:
+        notes.append(f"{name}: OpenCV found {sum(c is not None for c in corners)} boards, too few to calibrate")
+        return
+    cv.update(found=sum(c is not None for c in corners), time_s=total_s)
+    rows.append(row(name, "OpenCV 5.1", cv, len(paths)))
+    details.append((name, "OpenCV", cv))
+    notes.append(f"{name}: OpenCV time = {1000 * detect_s:.1f} ms detection + subpix, "
+                 f"{1000 * (total_s - detect_s):.1f} ms calibrateCamera (in process, imread included)")
+
+    dc, why = docam_run(args, name, [*paths, "--board", "7x7", "--square", "1", "--model", "k1k2p1p2k3"])
+    if dc:
+        rows.append(row(name, "docam", dc, len(paths)))
+        rows.append(ratio_row(name, "docam / OpenCV", dc, cv))
+        details.append((name, "docam", dc))
+    else:
+        notes.append(f"{name}: docam: {why}")
+
+    mr, why = mrcal_run(args, name, paths, corners, size, image_size, cv["values"]["fx"])
+    if mr:
+        rows.append(row(name, "mrcal (OpenCV's corners)", mr, len(paths)))
+        rows.append(ratio_row(name, "mrcal / OpenCV", mr, cv))
+    else:
+        notes.append(f"{name}: mrcal: {why}")
+
+
+def read_zhang(path):
+    """Zhang's format: 8 numbers a line (one square's four corners), see shared/data/zhang/SOURCE.md."""
+    return np.array([float(t) for t in path.read_text().split()]).reshape(-1, 2)
+
+
+def zhang(args, rows, notes, details):
+    d = DATA / "zhang"
+    model = read_zhang(d / "Model.txt")
+    data = [d / f"data{i}.txt" for i in range(1, 6)]
+    views = [read_zhang(p) for p in data]
+    flags = cv2.CALIB_ZERO_TANGENT_DIST | cv2.CALIB_FIX_K3
+    total_s, cv = median_time(lambda: opencv_calibrate(model, views, (640, 480), flags), args.runs)
+    cv.update(found=len(views), time_s=total_s)
+    rows.append(row("zhang corners", "OpenCV (ZERO_TANGENT_DIST|FIX_K3)", cv, 5))
+    details.append(("zhang corners", "OpenCV", cv))
+
+    published = {"found": 5, "rms_px": 0.3364, "time_s": None,
+                 "values": {"fx": 832.5, "fy": 832.53, "cx": 303.959, "cy": 206.585, "k1": -0.228601, "k2": 0.190353,
+                            "p1": 0.0, "p2": 0.0, "k3": 0.0}}
+    rows.append(row("zhang corners", "Zhang's published (skew 0.204494)", published, 5))
+
+    for label, extra in [("docam --model k1k2", []), ("docam --model k1k2 --skew", ["--skew"])]:
+        dc, why = docam_run(args, "zhang" + "-skew" * bool(extra), ["--zhang", d / "Model.txt", *data, "--model", "k1k2", *extra])
+        if dc:
+            rows.append(row("zhang corners", label, dc, 5))
+            rows.append(ratio_row("zhang corners", f"{label} / OpenCV", dc, cv))
+            details.append(("zhang corners", label, dc))
+        else:
+            notes.append(f"zhang corners: {label}: {why}")
+    notes.append("zhang corners: mrcal not run: mrcal's board is a regular grid of corners, Zhang's 16 × 16 corners "
+                 "are not (0.5 in squares at a 0.888889 in pitch)")
+
+    images = sorted((d / "images").glob("CalibIm*.png"))
+    tried = [(16, 16), (15, 15), (8, 8), (7, 7)]
+    hits = {s: sum(c is not None for c in opencv_detect(images, s)) for s in tried}
+    notes.append("zhang images: OpenCV findChessboardCorners finds " +
+                 ", ".join(f"{n}/{len(images)} at {s[0]}×{s[1]}" for s, n in hits.items()) +
+                 " — the photographs show a grid of separate black squares, not a chessboard. Where it "
+                 "succeeds (7×7) it returns the crossings of the white gaps between the squares, not the "
+                 "squares' corners that Zhang's model gives: no calibration is made from them")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--docam", required=True, help="the docam binary (release)")
+    ap.add_argument("--runs", type=int, default=5, help="timed runs per case (median)")
+    ap.add_argument("--mrcal-python", help="python of the mrcal venv")
+    ap.add_argument("--mrcal-missing", help="why there is no mrcal venv (printed)")
+    args = ap.parse_args()
+    cv2.setNumThreads(1)
+    OUT.mkdir(parents=True, exist_ok=True)
+
+    rows, notes, details = [], [], []
+    webcam(args, "left", rows, notes, details)
+    webcam(args, "right", rows, notes, details)
+    zhang(args, rows, notes, details)
+
+    out = [f"OpenCV {cv2.__version__}, cv2.setNumThreads(1); times are medians of {args.runs} runs after a warm-up: "
+           "OpenCV in process (imread + findChessboardCorners + cornerSubPix + calibrateCameraExtended), docam and "
+           "mrcal as whole processes (docam: decode + detection + calibration + report; mrcal: Python start-up + solve "
+           "on OpenCV's corners). RMS per point (sqrt of the mean squared pixel distance). Webcam: 5 coefficients "
+           "(OpenCV flags 0, docam --model k1k2p1p2k3, mrcal LENSMODEL_OPENCV5), square = 1 board unit.", "",
+           table(HEADER, rows), ""]
+    sigma_rows = []
+    for set_name, method, res in details:
+        s = res.get("sigma") or {}
+        if s:
+            sigma_rows.append([set_name, method, *(fmt(s.get(n)) for n in PARAMS)])
+    if sigma_rows:
+        out += ["Standard deviations (σ) as each reports them:", "", table(["set", "method", *PARAMS], sigma_rows), ""]
+    for set_name, method, res in details:
+        if res.get("warnings") or res.get("cross_validation_px") is not None:
+            cvx = res.get("cross_validation_px")
+            out.append(f"- {set_name}, {method}: cross-validation {fmt(cvx) if cvx is not None else '—'} px; warnings: "
+                       + ("; ".join(res.get("warnings", [])) or "none"))
+    out += [f"- {n}" for n in notes]
+    text = "\n".join(out)
+    print(text)
+    (BENCH / "out" / "calibrate.md").write_text(text + "\n")
+
+
+if __name__ == "__main__":
+    main()
