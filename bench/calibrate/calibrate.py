@@ -31,15 +31,18 @@ def run(cmd):
     return subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
 
 
-def median_time(fn, runs):
-    """Runs fn once as a warm-up, then `runs` times; the median wall time (s) and the last result."""
-    result = fn()
-    times = []
+def interleaved_times(cases, runs):
+    """Wall times (s) of each case, `runs` rounds with the cases interleaved (the machine's load
+    changes hit all alike), after a warm-up round: {name: median}."""
+    for fn in cases.values():
+        fn()
+    times = {name: [] for name in cases}
     for _ in range(runs):
-        t0 = time.perf_counter()
-        result = fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times), result
+        for name, fn in cases.items():
+            t0 = time.perf_counter()
+            fn()
+            times[name].append(time.perf_counter() - t0)
+    return {name: statistics.median(t) for name, t in times.items()}
 
 
 # ---------------------------------------------------------------- OpenCV
@@ -84,7 +87,7 @@ def chessboard_points(size):
 def mrcal_run(args, name, paths, corners, size, image_size, focal):
     """mrcal-calibrate-cameras on OpenCV's corners (a corners cache), LENSMODEL_OPENCV5, plain least
     squares (no regularization, no outlier rejection, no board warp) — OpenCV's problem. Returns
-    (result, None) or (None, why)."""
+    (result with the command to time, None) or (None, why)."""
     if not args.mrcal_python:
         return None, args.mrcal_missing or "no mrcal venv"
     py = Path(args.mrcal_python)
@@ -107,35 +110,32 @@ def mrcal_run(args, name, paths, corners, size, image_size, focal):
     r = run(cmd)
     if r.returncode != 0:
         return None, "mrcal-calibrate-cameras failed: " + " ".join((r.stderr or r.stdout).strip().splitlines()[-1:])
-    elapsed, _ = median_time(lambda: run(cmd), args.runs)
     m = run([py, Path(__file__).resolve().parent / "mrcal_model.py", d / "camera-0.cameramodel"])
     if m.returncode != 0:
         return None, "reading mrcal's model failed: " + " ".join(m.stderr.strip().splitlines()[-1:])
     model = json.loads(m.stdout)
     return {"found": sum(c is not None for c in corners), "rms_px": model["rms_px"],
-            "values": dict(zip(PARAMS, model["intrinsics"])), "time_s": elapsed}, None
+            "values": dict(zip(PARAMS, model["intrinsics"])), "cmd": cmd}, None
 
 
 # ---------------------------------------------------------------- docam
 
 
 def docam_run(args, name, cmd_args):
-    """`docam calibrate ... --report`, timed as a whole process (median of N). (result, None) or
-    (None, why)."""
+    """`docam calibrate ... --report` once: (result with the command to time, None) or (None, why)."""
     report = OUT / f"docam-{name}.json"
     cmd = [args.docam, "calibrate", *cmd_args, "--report", report]
     r = run(cmd)
     if r.returncode != 0:
         return None, f"docam calibrate exited {r.returncode}: {r.stderr.strip()[:300]}"
     (OUT / f"docam-{name}.txt").write_text(r.stdout)
-    elapsed, _ = median_time(lambda: run(cmd), args.runs)
     rep = json.loads(report.read_text())
     cam = rep["camera"]
     values = {n: cam[n] for n in PARAMS}
     values["skew"] = cam.get("skew", 0.0)
     return {"found": sum(1 for i in rep["images"] if i["found"]), "rms_px": rep["rms_px"], "values": values,
             "sigma": rep.get("std_dev", {}), "warnings": rep.get("warnings", []),
-            "cross_validation_px": rep.get("cross_validation_px"), "time_s": elapsed}, None
+            "cross_validation_px": rep.get("cross_validation_px"), "cmd": cmd}, None
 
 
 # ---------------------------------------------------------------- tables
@@ -186,31 +186,37 @@ def webcam(args, camera, rows, notes, details):
         views = [c for c in corners if c is not None]
         return corners, opencv_calibrate(board, views, image_size, 0) if len(views) >= 3 else None
 
-    detect_s, _ = median_time(lambda: opencv_detect(paths, size), args.runs)
-    total_s, (corners, cv) = median_time(opencv_all, args.runs)
+    corners, cv = opencv_all()
     if cv is None:
         notes.append(f"{name}: OpenCV found {sum(c is not None for c in corners)} boards, too few to calibrate")
         return
-    cv.update(found=sum(c is not None for c in corners), time_s=total_s)
+    cv["found"] = sum(c is not None for c in corners)
+    dc, why = docam_run(args, name, [*paths, "--board", "7x7", "--square", "1", "--model", "k1k2p1p2k3"])
+    if not dc:
+        notes.append(f"{name}: docam: {why}")
+    mr, why = mrcal_run(args, name, paths, corners, size, image_size, cv["values"]["fx"])
+    if not mr:
+        notes.append(f"{name}: mrcal: {why}")
+
+    cases = {"opencv": opencv_all, "opencv-detect": lambda: opencv_detect(paths, size)}
+    for key, res in (("docam", dc), ("mrcal", mr)):
+        if res:
+            cases[key] = lambda cmd=res["cmd"]: run(cmd)
+    t = interleaved_times(cases, args.runs)
+    cv["time_s"] = t["opencv"]
     rows.append(row(name, "OpenCV 5.1", cv, len(paths)))
     details.append((name, "OpenCV", cv))
-    notes.append(f"{name}: OpenCV time = {1000 * detect_s:.1f} ms detection + subpix, "
-                 f"{1000 * (total_s - detect_s):.1f} ms calibrateCamera (in process, imread included)")
-
-    dc, why = docam_run(args, name, [*paths, "--board", "7x7", "--square", "1", "--model", "k1k2p1p2k3"])
+    notes.append(f"{name}: OpenCV time = {1000 * t['opencv-detect']:.1f} ms imread + detection + subpix, "
+                 f"{1000 * (t['opencv'] - t['opencv-detect']):.1f} ms calibrateCamera (in process)")
     if dc:
+        dc["time_s"] = t["docam"]
         rows.append(row(name, "docam", dc, len(paths)))
         rows.append(ratio_row(name, "docam / OpenCV", dc, cv))
         details.append((name, "docam", dc))
-    else:
-        notes.append(f"{name}: docam: {why}")
-
-    mr, why = mrcal_run(args, name, paths, corners, size, image_size, cv["values"]["fx"])
     if mr:
+        mr["time_s"] = t["mrcal"]
         rows.append(row(name, "mrcal (OpenCV's corners)", mr, len(paths)))
         rows.append(ratio_row(name, "mrcal / OpenCV", mr, cv))
-    else:
-        notes.append(f"{name}: mrcal: {why}")
 
 
 def read_zhang(path):
@@ -224,26 +230,33 @@ def zhang(args, rows, notes, details):
     data = [d / f"data{i}.txt" for i in range(1, 6)]
     views = [read_zhang(p) for p in data]
     flags = cv2.CALIB_ZERO_TANGENT_DIST | cv2.CALIB_FIX_K3
-    total_s, cv = median_time(lambda: opencv_calibrate(model, views, (640, 480), flags), args.runs)
-    cv.update(found=len(views), time_s=total_s)
-    rows.append(row("zhang corners", "OpenCV (ZERO_TANGENT_DIST|FIX_K3)", cv, 5))
-    details.append(("zhang corners", "OpenCV", cv))
-
+    cv = opencv_calibrate(model, views, (640, 480), flags)
+    cv["found"] = len(views)
     published = {"found": 5, "rms_px": 0.3364, "time_s": None,
                  "values": {"fx": 832.5, "fy": 832.53, "cx": 303.959, "cy": 206.585, "k1": -0.228601, "k2": 0.190353,
                             "p1": 0.0, "p2": 0.0, "k3": 0.0}}
-    rows.append(row("zhang corners", "Zhang's published (skew 0.204494)", published, 5))
-
+    docam_rows = []
     for label, extra in [("docam --model k1k2", []), ("docam --model k1k2 --skew", ["--skew"])]:
         dc, why = docam_run(args, "zhang" + "-skew" * bool(extra), ["--zhang", d / "Model.txt", *data, "--model", "k1k2", *extra])
         if dc:
-            rows.append(row("zhang corners", label, dc, 5))
-            rows.append(ratio_row("zhang corners", f"{label} / OpenCV", dc, cv))
-            details.append(("zhang corners", label, dc))
+            docam_rows.append((label, dc))
         else:
             notes.append(f"zhang corners: {label}: {why}")
-    notes.append("zhang corners: mrcal not run: mrcal's board is a regular grid of corners, Zhang's 16 × 16 corners "
-                 "are not (0.5 in squares at a 0.888889 in pitch)")
+    cases = {"opencv": lambda: opencv_calibrate(model, views, (640, 480), flags)}
+    cases.update({label: lambda cmd=dc["cmd"]: run(cmd) for label, dc in docam_rows})
+    t = interleaved_times(cases, args.runs)
+    cv["time_s"] = t["opencv"]
+    rows.append(row("zhang corners", "OpenCV (ZERO_TANGENT_DIST|FIX_K3)", cv, 5))
+    details.append(("zhang corners", "OpenCV", cv))
+    rows.append(row("zhang corners", "Zhang's published (skew 0.204494)", published, 5))
+    for label, dc in docam_rows:
+        dc["time_s"] = t[label]
+        rows.append(row("zhang corners", label, dc, 5))
+        rows.append(ratio_row("zhang corners", f"{label} / OpenCV", dc, cv))
+        details.append(("zhang corners", label, dc))
+    notes.append("zhang corners: mrcal not run: its chessboard object is a regular grid of corners and Zhang's "
+                 "16 × 16 corners are not (0.5 in squares at a 0.888889 in pitch); nor has it a k1, k2-only model "
+                 "(LENSMODEL_OPENCV4 adds p1, p2) or a skew term")
 
     images = sorted((d / "images").glob("CalibIm*.png"))
     tried = [(16, 16), (15, 15), (8, 8), (7, 7)]
@@ -258,7 +271,7 @@ def zhang(args, rows, notes, details):
 def main():
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--docam", required=True, help="the docam binary (release)")
-    ap.add_argument("--runs", type=int, default=5, help="timed runs per case (median)")
+    ap.add_argument("--runs", type=int, default=7, help="timed runs per case (median)")
     ap.add_argument("--mrcal-python", help="python of the mrcal venv")
     ap.add_argument("--mrcal-missing", help="why there is no mrcal venv (printed)")
     args = ap.parse_args()
@@ -270,7 +283,7 @@ def main():
     webcam(args, "right", rows, notes, details)
     zhang(args, rows, notes, details)
 
-    out = [f"OpenCV {cv2.__version__}, cv2.setNumThreads(1); times are medians of {args.runs} runs after a warm-up: "
+    out = [f"OpenCV {cv2.__version__}, cv2.setNumThreads(1); times are medians of {args.runs} interleaved rounds after a warm-up: "
            "OpenCV in process (imread + findChessboardCorners + cornerSubPix + calibrateCameraExtended), docam and "
            "mrcal as whole processes (docam: decode + detection + calibration + report; mrcal: Python start-up + solve "
            "on OpenCV's corners). RMS per point (sqrt of the mean squared pixel distance). Webcam: 5 coefficients "
