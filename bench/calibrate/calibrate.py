@@ -135,7 +135,7 @@ def docam_run(args, name, cmd_args):
     values["skew"] = cam.get("skew", 0.0)
     return {"found": sum(1 for i in rep["images"] if i["found"]), "rms_px": rep["rms_px"], "values": values,
             "sigma": rep.get("std_dev", {}), "warnings": rep.get("warnings", []),
-            "cross_validation_px": rep.get("cross_validation_px"), "cmd": cmd}, None
+            "cross_validation_px": rep.get("cross_validation_px"), "timing_ms": rep.get("timing_ms", {}), "cmd": cmd}, None
 
 
 # ---------------------------------------------------------------- tables
@@ -197,9 +197,20 @@ def webcam(args, camera, rows, notes, details):
     mr, why = mrcal_run(args, name, paths, corners, size, image_size, cv["values"]["fx"])
     if not mr:
         notes.append(f"{name}: mrcal: {why}")
+    # docam's calibration on OpenCV's corners: the calibrators compared without the detectors
+    csv = OUT / f"opencv-corners-{name}.csv"
+    with csv.open("w") as f:
+        f.write("view,board_x,board_y,image_x,image_y\n")
+        for p, c in zip(paths, corners):
+            if c is not None:
+                f.writelines(f"{p.name},{float(b[0])!r},{float(b[1])!r},{float(x)!r},{float(y)!r}\n" for b, (x, y) in zip(board, c))
+    dp, why = docam_run(args, f"{name}-opencv-corners", ["--points", csv, "--image-size", f"{image_size[0]}x{image_size[1]}",
+                                                        "--model", "k1k2p1p2k3"])
+    if not dp:
+        notes.append(f"{name}: docam --points: {why}")
 
     cases = {"opencv": opencv_all, "opencv-detect": lambda: opencv_detect(paths, size)}
-    for key, res in (("docam", dc), ("mrcal", mr)):
+    for key, res in (("docam", dc), ("mrcal", mr), ("docam-points", dp)):
         if res:
             cases[key] = lambda cmd=res["cmd"]: run(cmd)
     t = interleaved_times(cases, args.runs)
@@ -213,6 +224,15 @@ def webcam(args, camera, rows, notes, details):
         rows.append(row(name, "docam", dc, len(paths)))
         rows.append(ratio_row(name, "docam / OpenCV", dc, cv))
         details.append((name, "docam", dc))
+    if dc:
+        ms = dc["timing_ms"]
+        notes.append(f"{name}: docam's own timing_ms: read {ms['read']:.1f}, detect {ms['detect']:.1f}, "
+                     f"calibrate {ms['calibrate']:.1f} (with the split-half cross-validation), total {ms['total']:.1f}")
+    if dp:
+        dp["time_s"] = t["docam-points"]
+        rows.append(row(name, "docam --points (OpenCV's corners)", dp, len(paths)))
+        rows.append(ratio_row(name, "docam --points / OpenCV", dp, cv))
+        details.append((name, "docam on OpenCV's corners", dp))
     if mr:
         mr["time_s"] = t["mrcal"]
         rows.append(row(name, "mrcal (OpenCV's corners)", mr, len(paths)))
@@ -236,8 +256,12 @@ def zhang(args, rows, notes, details):
                  "values": {"fx": 832.5, "fy": 832.53, "cx": 303.959, "cy": 206.585, "k1": -0.228601, "k2": 0.190353,
                             "p1": 0.0, "p2": 0.0, "k3": 0.0}}
     docam_rows = []
-    for label, extra in [("docam --model k1k2", []), ("docam --model k1k2 --skew", ["--skew"])]:
-        dc, why = docam_run(args, "zhang" + "-skew" * bool(extra), ["--zhang", d / "Model.txt", *data, "--model", "k1k2", *extra])
+    images = sorted((d / "images").glob("CalibIm*.png"))
+    for label, key, inputs in [("docam --model k1k2", "zhang", data),
+                               ("docam --model k1k2 --skew", "zhang-skew", [*data, "--skew"]),
+                               ("docam on his photos: --squares 8x8 --model k1k2 --skew", "zhang-photos",
+                                [*images, "--squares", "8x8", "--skew"])]:
+        dc, why = docam_run(args, key, ["--zhang", d / "Model.txt", *inputs, "--model", "k1k2"])
         if dc:
             docam_rows.append((label, dc))
         else:
@@ -251,14 +275,15 @@ def zhang(args, rows, notes, details):
     rows.append(row("zhang corners", "Zhang's published (skew 0.204494)", published, 5))
     for label, dc in docam_rows:
         dc["time_s"] = t[label]
-        rows.append(row("zhang corners", label, dc, 5))
-        rows.append(ratio_row("zhang corners", f"{label} / OpenCV", dc, cv))
-        details.append(("zhang corners", label, dc))
+        set_name = "zhang photos" if "photos" in label else "zhang corners"
+        rows.append(row(set_name, label, dc, 5))
+        if set_name == "zhang corners":
+            rows.append(ratio_row(set_name, f"{label} / OpenCV", dc, cv))
+        details.append((set_name, label, dc))
     notes.append("zhang corners: mrcal not run: its chessboard object is a regular grid of corners and Zhang's "
                  "16 × 16 corners are not (0.5 in squares at a 0.888889 in pitch); nor has it a k1, k2-only model "
                  "(LENSMODEL_OPENCV4 adds p1, p2) or a skew term")
 
-    images = sorted((d / "images").glob("CalibIm*.png"))
     tried = [(16, 16), (15, 15), (8, 8), (7, 7)]
     hits = {s: sum(c is not None for c in opencv_detect(images, s)) for s in tried}
     notes.append("zhang images: OpenCV findChessboardCorners finds " +

@@ -3,6 +3,7 @@
 //! Exit codes: 0 success; 1 the input was read but the computation failed (e.g. a degenerate
 //! point configuration); 2 bad arguments.
 
+mod calibrate;
 mod homography;
 mod points;
 mod scan;
@@ -24,6 +25,9 @@ struct Cli {
 enum Command {
     /// Scan photos of pages into flat pages at their true aspect ratio (PNG, JPEG or PDF).
     Scan(scan::Args),
+    /// Calibrate a camera (intrinsics, lens distortion) from photos of a chessboard, Zhang's data
+    /// (--zhang) or a corner file (--points).
+    Calibrate(calibrate::Args),
     /// Estimate the homography G that maps --src points to --dst points (dst = P_G(src)).
     Homography(homography::Args),
 }
@@ -52,6 +56,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Scan(args) => scan::run(&args),
         Command::Homography(args) => homography::run(&args),
+        Command::Calibrate(args) => calibrate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
