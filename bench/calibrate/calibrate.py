@@ -135,7 +135,28 @@ def docam_run(args, name, cmd_args):
     values["skew"] = cam.get("skew", 0.0)
     return {"found": sum(1 for i in rep["images"] if i["found"]), "rms_px": rep["rms_px"], "values": values,
             "sigma": rep.get("std_dev", {}), "warnings": rep.get("warnings", []),
-            "cross_validation_px": rep.get("cross_validation_px"), "timing_ms": rep.get("timing_ms", {}), "cmd": cmd}, None
+            "cross_validation_px": rep.get("cross_validation_px"), "timing_ms": rep.get("timing_ms", {}),
+            "images": rep["images"], "cmd": cmd}, None
+
+
+def corner_difference(ours, theirs, size):
+    """RMS distance (px) between two detections of the same board's corners, over the grid's
+    symmetries (the order of a board's corners is ambiguous up to them), and the mean offset."""
+    cols, rows = size
+    a = np.asarray(ours, float).reshape(rows, cols, 2)
+    b = np.asarray(theirs, float).reshape(rows, cols, 2)
+    best = None
+    for k in range(4):
+        for flip in (False, True):
+            g = np.rot90(a, k)
+            g = g[:, ::-1] if flip else g
+            if g.shape != b.shape:
+                continue
+            d = (g - b).reshape(-1, 2)
+            rms = float(np.sqrt(np.mean(np.sum(d**2, axis=1))))
+            if best is None or rms < best[0]:
+                best = (rms, d.mean(axis=0))
+    return best
 
 
 # ---------------------------------------------------------------- tables
@@ -174,69 +195,85 @@ def ratio_row(set_name, label, res, ref):
 # ---------------------------------------------------------------- sets
 
 
-def webcam(args, camera, rows, notes, details):
+def webcam(args, camera, model, rows, notes, details):
+    """One camera of the webcam set with one distortion model: k1k2p1p2k3 (OpenCV flags 0, mrcal
+    LENSMODEL_OPENCV5) or k1k2 (OpenCV ZERO_TANGENT_DIST|FIX_K3; mrcal has no such model)."""
     paths = sorted((DATA / "webcam-7x7").glob(f"{camera}0*.jpg"))
     size = (7, 7)
-    name = f"webcam-{camera}"
+    flags = 0 if model == "k1k2p1p2k3" else cv2.CALIB_ZERO_TANGENT_DIST | cv2.CALIB_FIX_K3
+    name = f"webcam-{camera} {model}"
+    key = f"webcam-{camera}-{model}"
     image_size = cv2.imread(str(paths[0]), cv2.IMREAD_GRAYSCALE).shape[::-1]
     board = chessboard_points(size)
 
     def opencv_all():
         corners = opencv_detect(paths, size)
         views = [c for c in corners if c is not None]
-        return corners, opencv_calibrate(board, views, image_size, 0) if len(views) >= 3 else None
+        return corners, opencv_calibrate(board, views, image_size, flags) if len(views) >= 3 else None
 
     corners, cv = opencv_all()
     if cv is None:
         notes.append(f"{name}: OpenCV found {sum(c is not None for c in corners)} boards, too few to calibrate")
         return
     cv["found"] = sum(c is not None for c in corners)
-    dc, why = docam_run(args, name, [*paths, "--board", "7x7", "--square", "1", "--model", "k1k2p1p2k3"])
+    dc, why = docam_run(args, key, [*paths, "--board", "7x7", "--square", "1", "--model", model])
     if not dc:
         notes.append(f"{name}: docam: {why}")
-    mr, why = mrcal_run(args, name, paths, corners, size, image_size, cv["values"]["fx"])
-    if not mr:
-        notes.append(f"{name}: mrcal: {why}")
+    mr = None
+    if model == "k1k2p1p2k3":
+        mr, why = mrcal_run(args, key, paths, corners, size, image_size, cv["values"]["fx"])
+        if not mr:
+            notes.append(f"{name}: mrcal: {why}")
     # docam's calibration on OpenCV's corners: the calibrators compared without the detectors
-    csv = OUT / f"opencv-corners-{name}.csv"
+    csv = OUT / f"opencv-corners-{key}.csv"
     with csv.open("w") as f:
         f.write("view,board_x,board_y,image_x,image_y\n")
         for p, c in zip(paths, corners):
             if c is not None:
                 f.writelines(f"{p.name},{float(b[0])!r},{float(b[1])!r},{float(x)!r},{float(y)!r}\n" for b, (x, y) in zip(board, c))
-    dp, why = docam_run(args, f"{name}-opencv-corners", ["--points", csv, "--image-size", f"{image_size[0]}x{image_size[1]}",
-                                                        "--model", "k1k2p1p2k3"])
+    dp, why = docam_run(args, f"{key}-opencv-corners", ["--points", csv, "--image-size", f"{image_size[0]}x{image_size[1]}",
+                                                       "--model", model])
     if not dp:
         notes.append(f"{name}: docam --points: {why}")
 
-    cases = {"opencv": opencv_all, "opencv-detect": lambda: opencv_detect(paths, size)}
+    views = [c for c in corners if c is not None]
+    cases = {"opencv": opencv_all, "opencv-detect": lambda: opencv_detect(paths, size),
+             "opencv-calibrate": lambda: opencv_calibrate(board, views, image_size, flags)}
     for key, res in (("docam", dc), ("mrcal", mr), ("docam-points", dp)):
         if res:
             cases[key] = lambda cmd=res["cmd"]: run(cmd)
     t = interleaved_times(cases, args.runs)
     cv["time_s"] = t["opencv"]
-    rows.append(row(name, "OpenCV 5.1", cv, len(paths)))
+    rows.append(row(name, f"OpenCV 5.1 (flags {'0' if flags == 0 else 'ZERO_TANGENT_DIST|FIX_K3'})", cv, len(paths)))
     details.append((name, "OpenCV", cv))
     notes.append(f"{name}: OpenCV time = {1000 * t['opencv-detect']:.1f} ms imread + detection + subpix, "
-                 f"{1000 * (t['opencv'] - t['opencv-detect']):.1f} ms calibrateCamera (in process)")
+                 f"{1000 * t['opencv-calibrate']:.1f} ms calibrateCameraExtended alone (in process)")
     if dc:
         dc["time_s"] = t["docam"]
         rows.append(row(name, "docam", dc, len(paths)))
         rows.append(ratio_row(name, "docam / OpenCV", dc, cv))
         details.append((name, "docam", dc))
     if dc:
+        diffs = [corner_difference(i["corners"], c, size) for i, c in zip(dc["images"], corners)
+                 if i["found"] and c is not None]
+        diffs = [d for d in diffs if d is not None]
+        if diffs:
+            notes.append(f"{name}: docam's corners vs OpenCV's, per image (best of the board's symmetries): RMS distance "
+                         + ", ".join(f"{d[0]:.3f}" for d in diffs) + " px; mean offsets "
+                         + ", ".join(f"({d[1][0]:+.2f}, {d[1][1]:+.2f})" for d in diffs) + " px")
         ms = dc["timing_ms"]
         notes.append(f"{name}: docam's own timing_ms: read {ms['read']:.1f}, detect {ms['detect']:.1f}, "
                      f"calibrate {ms['calibrate']:.1f} (with the split-half cross-validation), total {ms['total']:.1f}")
     if dp:
         dp["time_s"] = t["docam-points"]
         rows.append(row(name, "docam --points (OpenCV's corners)", dp, len(paths)))
-        rows.append(ratio_row(name, "docam --points / OpenCV", dp, cv))
+        cal = {**cv, "time_s": t["opencv-calibrate"]}
+        rows.append(ratio_row(name, "docam --points / OpenCV calibrateCamera alone", dp, cal))
         details.append((name, "docam on OpenCV's corners", dp))
     if mr:
         mr["time_s"] = t["mrcal"]
         rows.append(row(name, "mrcal (OpenCV's corners)", mr, len(paths)))
-        rows.append(ratio_row(name, "mrcal / OpenCV", mr, cv))
+        rows.append(ratio_row(name, "mrcal / OpenCV calibrateCamera alone", mr, {**cv, "time_s": t["opencv-calibrate"]}))
 
 
 def read_zhang(path):
@@ -304,15 +341,17 @@ def main():
     OUT.mkdir(parents=True, exist_ok=True)
 
     rows, notes, details = [], [], []
-    webcam(args, "left", rows, notes, details)
-    webcam(args, "right", rows, notes, details)
+    for model in ("k1k2p1p2k3", "k1k2"):
+        for camera in ("left", "right"):
+            webcam(args, camera, model, rows, notes, details)
     zhang(args, rows, notes, details)
 
     out = [f"OpenCV {cv2.__version__}, cv2.setNumThreads(1); times are medians of {args.runs} interleaved rounds after a warm-up: "
            "OpenCV in process (imread + findChessboardCorners + cornerSubPix + calibrateCameraExtended), docam and "
            "mrcal as whole processes (docam: decode + detection + calibration + report; mrcal: Python start-up + solve "
-           "on OpenCV's corners). RMS per point (sqrt of the mean squared pixel distance). Webcam: 5 coefficients "
-           "(OpenCV flags 0, docam --model k1k2p1p2k3, mrcal LENSMODEL_OPENCV5), square = 1 board unit.", "",
+           "on OpenCV's corners). RMS per point (sqrt of the mean squared pixel distance). Webcam, left and right camera "
+           "separately: 5 coefficients (OpenCV flags 0, docam --model k1k2p1p2k3, mrcal LENSMODEL_OPENCV5) and k1, k2 "
+           "(OpenCV ZERO_TANGENT_DIST|FIX_K3, docam --model k1k2); square = 1 board unit.", "",
            table(HEADER, rows), ""]
     sigma_rows = []
     for set_name, method, res in details:

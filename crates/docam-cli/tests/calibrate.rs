@@ -12,8 +12,12 @@ fn zhang_dir() -> PathBuf {
     Path::new(SHARED).join("zhang")
 }
 
+fn webcam(camera: &str) -> Vec<String> {
+    (0..5).map(|i| Path::new(SHARED).join(format!("webcam-7x7/{camera}{i:02}.jpg")).display().to_string()).collect()
+}
+
 fn webcam_left() -> Vec<String> {
-    (0..5).map(|i| Path::new(SHARED).join(format!("webcam-7x7/left{i:02}.jpg")).display().to_string()).collect()
+    webcam("left")
 }
 
 /// The arguments `--zhang Model.txt data1.txt … data5.txt`.
@@ -202,6 +206,19 @@ fn the_webcam_set_finds_every_left_board_and_warns_that_the_calibration_is_badly
     let summary = stdout_of(&out);
     assert!(summary.contains("warnings:"), "{summary}");
     assert!(summary.contains("calibrated from 5 of 5 inputs with a 7×7 chessboard"), "{summary}");
+}
+
+#[test]
+fn the_webcam_set_finds_every_right_board_too() {
+    let dir = workdir("webcam-right");
+    let mut args = webcam("right");
+    args.extend(["--board", "7x7", "--report", "report.json"].map(String::from));
+    let out = docam(&dir, &args);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let r = report(&dir);
+    let images = r["images"].as_array().unwrap();
+    assert_eq!(images.iter().filter(|i| i["found"] == true && i["corners"].as_array().unwrap().len() == 49).count(), 5);
+    assert!(!r["warnings"].as_array().unwrap().is_empty(), "five near-frontal views and no warning");
 }
 
 #[test]
