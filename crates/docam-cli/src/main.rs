@@ -4,9 +4,11 @@
 //! point configuration); 2 bad arguments.
 
 mod calibrate;
+mod camera;
 mod homography;
 mod points;
 mod scan;
+mod undistort;
 
 use std::process::ExitCode;
 
@@ -30,6 +32,8 @@ enum Command {
     Calibrate(calibrate::Args),
     /// Estimate the homography G that maps --src points to --dst points (dst = P_G(src)).
     Homography(homography::Args),
+    /// Remove the lens distortion from photos taken with a calibrated camera (--camera FILE).
+    Undistort(undistort::Args),
 }
 
 /// A failure of a subcommand: a one-line message and the exit code it maps to.
@@ -57,6 +61,7 @@ fn main() -> ExitCode {
         Command::Scan(args) => scan::run(&args),
         Command::Homography(args) => homography::run(&args),
         Command::Calibrate(args) => calibrate::run(&args),
+        Command::Undistort(args) => undistort::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -144,6 +144,10 @@ fn noise_free_synthetic_boards_are_recovered_to_1e_8_relative_for_every_model() 
                 assert!(error < 1e-8, "{model} skew {skew}: {name} = {estimate}, truth {expected}, relative error {error:e}");
             }
             assert!(result.rms_px < 1e-9, "{model}: rms {}", result.rms_px);
+            for (view, input) in result.views.iter().zip(&views) {
+                let back = view.project(&result.camera, &input.board[10]).unwrap();
+                assert!((back - input.image[10]).norm() < 1e-8);
+            }
             for (view, (r, t)) in result.views.iter().zip(good_poses()) {
                 assert!((view.rotation.matrix() - r.matrix()).norm() < 1e-9);
                 assert!((view.translation - t).norm() < 1e-9);
@@ -362,6 +366,18 @@ fn zhang_with_skew_and_k1_k2_reproduces_the_published_calibration() {
 }
 
 #[test]
+fn zhang_without_skew_is_close_to_the_published_figures_and_its_halves_disagree() {
+    // Default options: no skew, k1 k2. Five views: halves of 3 and 2 views.
+    let result = calibrate(&zhang_views(), 640, 480, &CalibrationOptions::default()).unwrap();
+    let k = result.camera.intrinsics;
+    println!("no skew: {k:?} {:?} rms {:.4} cv {:?} / {:?}", result.camera.distortion, result.rms_px, result.cross_validation_px, result.cross_validation_max_px);
+    assert!(relative(k.fx, 832.5) < 1e-3 && relative(k.fy, 832.53) < 1e-3);
+    assert!((result.rms_px - 0.3364).abs() < 2e-3);
+    let cv = result.cross_validation_px.unwrap();
+    assert!(result.warnings.contains(&CalibWarning::HalvesDisagree { rms_px: cv }), "{:?}", result.warnings);
+}
+
+#[test]
 fn zhang_without_distortion_reproduces_the_published_pinhole_calibration() {
     let options = CalibrationOptions { model: DistortionModel::None, skew: true, ..CalibrationOptions::default() };
     let result = calibrate(&zhang_views(), 640, 480, &options).unwrap();
@@ -403,6 +419,8 @@ fn malformed_views_are_refused_with_the_view_and_point_named() {
     assert!(matches!(calibrate(&views, 640, 480, &options), Err(CalibError::DegenerateHomography { view: 1, .. })));
     assert!(matches!(calibrate(&two_good_views()[..1], 640, 480, &options), Err(CalibError::TooFewViews { .. })));
     assert_eq!(calibrate(&two_good_views(), 0, 480, &options), Err(CalibError::InvalidImageSize { width: 0, height: 480 }));
+    let bad_ratio = CalibrationOptions { fix_aspect_ratio: true, aspect_ratio: -1.0, ..options };
+    assert_eq!(calibrate(&two_good_views(), 640, 480, &bad_ratio), Err(CalibError::InvalidOption { name: "aspect_ratio", value: -1.0 }));
 }
 
 // ---------------------------------------------------------------- readers
@@ -474,4 +492,41 @@ fn views_that_defeat_the_closed_form_still_calibrate_from_the_image_centre_with_
     assert!(matches!(result.warnings[0], CalibWarning::ClosedFormFailed { .. }));
     assert!(result.warnings.iter().any(|w| matches!(w, CalibWarning::TooFrontal { .. })));
     assert!(result.rms_px < 0.5, "rms {}", result.rms_px);
+}
+
+#[test]
+fn two_views_suffice_with_zero_skew_and_warn_of_too_few_views() {
+    let camera = truth(DistortionModel::K1, 0.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let views = synthesize(&camera, &good_poses()[..2], 0.0, &mut rng);
+    let options = CalibrationOptions { model: DistortionModel::K1, ..CalibrationOptions::default() };
+    let result = calibrate(&views, 640, 480, &options).unwrap();
+    assert!(relative(result.camera.intrinsics.fx, 800.0) < 1e-8);
+    assert!(relative(result.camera.intrinsics.cy, 236.0) < 1e-8);
+    assert!(relative(result.camera.distortion.k1, -0.25) < 1e-8);
+    assert!(result.warnings.contains(&CalibWarning::TooFewViews { views: 2, recommended: 3 }));
+    assert_eq!(result.cross_validation_px, None); // halves of one view cannot be calibrated
+    let with_skew = CalibrationOptions { skew: true, ..options };
+    assert!(matches!(calibrate(&views, 640, 480, &with_skew), Err(CalibError::TooFewViews { needed: 3, got: 2, .. })));
+}
+
+#[test]
+fn a_strongly_distorted_wide_angle_lens_is_recovered_from_noise_free_views() {
+    let camera = LensCamera {
+        intrinsics: Intrinsics { fx: 420.0, fy: 418.0, skew: 0.0, cx: 317.0, cy: 243.0 },
+        distortion: Distortion { k1: -0.42, k2: 0.21, p1: 1e-3, p2: -2e-3, k3: -0.05 },
+        width: 640,
+        height: 480,
+    };
+    let poses: Vec<_> = good_poses().iter().map(|(r, t)| (*r, t * 0.55)).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let views = synthesize(&camera, &poses, 0.0, &mut rng);
+    let options = CalibrationOptions { model: DistortionModel::K1K2P1P2K3, ..CalibrationOptions::default() };
+    let result = calibrate(&views, 640, 480, &options).unwrap();
+    println!("{:?} {:?} iterations {}", result.camera.intrinsics, result.camera.distortion, result.iterations);
+    for (name, estimate, expected, sigma) in parameters(&result, &camera) {
+        if sigma.is_some() {
+            assert!(relative(estimate, expected) < 1e-8, "{name}: {estimate} vs {expected}");
+        }
+    }
 }
