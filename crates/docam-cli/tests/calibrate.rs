@@ -140,6 +140,36 @@ fn zhangs_photographs_with_squares_8x8_give_every_grid_and_his_intrinsics_within
 }
 
 #[test]
+fn a_view_with_corrupted_corners_is_marked_as_an_outlier() {
+    let dir = workdir("outlier");
+    let d = zhang_dir();
+    // view 5 with every point moved by up to 3 px (a fixed pseudo-random pattern)
+    let text = std::fs::read_to_string(d.join("data5.txt")).unwrap();
+    let moved: Vec<String> = text
+        .split_whitespace()
+        .enumerate()
+        .map(|(k, t)| {
+            let v: f64 = t.parse().unwrap();
+            let k = k as f64;
+            format!("{}", v + 3.0 * if k % 2.0 == 0.0 { (1.7 * k).sin() } else { (2.3 * k).cos() })
+        })
+        .collect();
+    std::fs::write(dir.join("bad5.txt"), moved.join(" ")).unwrap();
+    let mut args = vec!["--zhang".to_owned(), d.join("Model.txt").display().to_string()];
+    args.extend((1..=4).map(|i| d.join(format!("data{i}.txt")).display().to_string()));
+    args.extend(["bad5.txt", "--report", "report.json"].map(String::from));
+    let out = docam(&dir, &args);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let r = report(&dir);
+    let flags: Vec<bool> = r["images"].as_array().unwrap().iter().map(|i| i["outlier"] == true).collect();
+    assert_eq!(flags, [false, false, false, false, true]);
+    let summary = stdout_of(&out);
+    let line = summary.lines().find(|l| l.trim_start().starts_with("bad5.txt")).unwrap_or_default();
+    assert!(line.contains("OUTLIER"), "{summary}");
+    assert!(!summary.lines().filter(|l| l.contains("data")).any(|l| l.contains("OUTLIER")), "{summary}");
+}
+
+#[test]
 fn a_corner_file_of_zhangs_points_gives_the_same_calibration_as_zhang() {
     let dir = workdir("points");
     let d = zhang_dir();
