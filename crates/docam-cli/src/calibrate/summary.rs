@@ -95,7 +95,7 @@ pub fn summary(inputs: &[Input], setup: &Setup<'_>, calibration: &Calibration) -
             );
         }
         (None, _) => {
-            let _ = writeln!(out, "cross-validation: not available (too few views to calibrate two halves)");
+            let _ = writeln!(out, "cross-validation: not available (too few views to calibrate two halves, or a half failed)");
         }
     }
     if calibration.warnings.is_empty() {
