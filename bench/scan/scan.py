@@ -22,7 +22,10 @@ import recipe  # noqa: E402
 
 BENCH = Path(__file__).resolve().parent.parent
 OUT = BENCH / "out" / "scan"
-CATEGORIES = ["clean", "receipt", "card"]
+# docam_scenes::Category::ALL, in its order: `docam-scenes batch --category mixed` cycles through it.
+CATEGORIES = ["clean", "receipt", "card", "light_desk", "wood", "cloth", "clutter", "shadow", "gradient",
+              "glare", "blur", "jpeg", "occluded", "out_of_frame", "small", "large", "combined"]
+BASIC = CATEGORIES[:3]
 
 
 def run(cmd, check=True):
@@ -117,9 +120,9 @@ def corner_error(quad, truth):
 # ---------------------------------------------------------------- scenes
 
 
-def generate(args):
+def generate(args, with_batches=True):
     scenes = OUT / "scenes"
-    stems = [f"{CATEGORIES[i % 3]}-{args.seed + i:06d}" for i in range(args.count)]
+    stems = [f"{CATEGORIES[i % len(CATEGORIES)]}-{args.seed + i:06d}" for i in range(args.count)]
     if not all((scenes / f"{s}.json").exists() for s in stems):
         print(f"generating {args.count} scenes into {scenes} ...", flush=True)
         t0 = time.time()
@@ -127,8 +130,13 @@ def generate(args):
              "--category", "mixed"])
         print(f"  {time.time() - t0:.0f} s", flush=True)
     truths = [json.loads((scenes / f"{s}.json").read_text()) for s in stems]
-    for t in truths:
+    for s, t in zip(stems, truths):
         t["path"] = scenes / t["file"]["name"]
+        if not s.startswith(category(t) + "-"):
+            sys.exit(f"{s}: the ground truth says category {category(t)} (CATEGORIES out of step with "
+                     "docam_scenes::Category::ALL?)")
+    if not with_batches:
+        return truths, []
     same = OUT / "same-camera"
     marker = f"{args.batches} {args.pages}"
     if not (same / "done").exists() or (same / "done").read_text() != marker:
@@ -328,11 +336,167 @@ HEADER = ["method", "category", "scenes", "found", "JI mean (miss = 0)", "JI med
 def accuracy_tables(results):
     rows = []
     for label, rs in results:
-        for cat in CATEGORIES + ["all"]:
-            sub = [r for r in rs if cat == "all" or r["category"] == cat]
+        for cat in BASIC + ["basic", "hard", "all"]:
+            sub = [r for r in rs if in_group(r["category"], cat)]
             if sub:
                 rows.append(summary_row(label, cat, sub))
     return table(HEADER, rows)
+
+
+def in_group(cat, group):
+    """Whether a scene of category `cat` belongs to the table row `group` (a category, basic, hard
+    or all)."""
+    return {"all": True, "basic": cat in BASIC, "hard": cat not in BASIC}.get(group, cat == group)
+
+
+# ---------------------------------------------------------------- detection
+
+
+def docam_detect(args, truths, name, repeat=1, ppm_dir=None):
+    """docam-bench-detect over the scenes' files (one process, one thread): corners, confidence,
+    error and times per scene, in order."""
+    d = OUT / "runs" / name
+    d.mkdir(parents=True, exist_ok=True)
+    lst = d / "list.txt"
+    lst.write_text("".join(f"{t['path']}\n" for t in truths))
+    out = d / "detect.json"
+    cmd = [args.bench_detect, "--list", lst, "--output", out, "--repeat", repeat]
+    if ppm_dir is not None:
+        ppm_dir.mkdir(parents=True, exist_ok=True)
+        cmd += ["--ppm-dir", ppm_dir]
+    t0 = time.time()
+    r = subprocess.run([str(c) for c in cmd], capture_output=True, text=True,
+                       env={**os.environ, "RAYON_NUM_THREADS": "1"})
+    if r.returncode != 0:
+        sys.exit(f"docam-bench-detect failed: {r.stderr}")
+    print(f"  docam detect {name}: {len(truths)} photos, {time.time() - t0:.0f} s", flush=True)
+    entries = json.loads(out.read_text())
+    for e, t in zip(entries, truths):
+        if (e["width"], e["height"]) != (t["image"]["width"], t["image"]["height"]):
+            sys.exit(f"{t['path']}: docam's displayed size differs from the ground truth")
+    return entries
+
+
+def score_detect(entries, truths):
+    rows = []
+    for e, t in zip(entries, truths):
+        r = {"scene": t["file"]["name"], "category": category(t), "confidence": e.get("confidence"),
+             "conditions": t.get("conditions", [])}
+        if e.get("corners") is None:
+            r.update(found=False, ji=0.0, error=e.get("error"))
+        else:
+            r.update(found=True, ji=jaccard(e["corners"], t), corner_px=corner_error(e["corners"], t))
+        rows.append(r)
+    return rows
+
+
+def detection_table(det, cv):
+    """Per category: docam's detector and the OpenCV recipe side by side."""
+    rows = []
+    for cat in CATEGORIES + ["basic", "hard", "all"]:
+        d = [r for r in det if in_group(r["category"], cat)]
+        o = [r for r in cv if in_group(r["category"], cat)]
+        if not d:
+            continue
+
+        def figs(rs):
+            ji = [r["ji"] if r["found"] else 0.0 for r in rs]
+            return [f"{100 * sum(r['found'] for r in rs) / len(rs):.0f}%", f"{np.mean(ji):.4f}",
+                    f"{100 * sum(j >= 0.95 for j in ji) / len(rs):.0f}%"]
+
+        corner = [r["corner_px"] for r in d if r["found"]]
+        rows.append([f"**{cat}**" if cat in ("basic", "hard", "all") else cat, len(d), *figs(d),
+                     f"{pct(corner, 50):.1f}" if corner else "—", *figs(o)])
+    return table(["category", "scenes", "docam found", "docam JI mean (miss = 0)", "docam JI ≥ 0.95",
+                  "docam max corner err px (med)", "OpenCV found", "OpenCV JI mean (miss = 0)",
+                  "OpenCV JI ≥ 0.95"], rows)
+
+
+def targets_table(det):
+    """The issue's accuracy targets against docam's detector."""
+    ji = [r["ji"] for r in det]
+    per_cat = {c: np.mean([r["ji"] for r in det if r["category"] == c]) for c in CATEGORIES
+               if any(r["category"] == c for r in det)}
+    worst = min(per_cat, key=per_cat.get)
+    good = sum(j >= 0.95 for j in ji) / len(ji)
+    rows = [["mean JI", "≥ 0.98", f"{np.mean(ji):.4f}", "met" if np.mean(ji) >= 0.98 else "not met"],
+            ["scenes with JI ≥ 0.95", "≥ 95 %", f"{100 * good:.1f} %", "met" if good >= 0.95 else "not met"],
+            ["every category's mean JI", "≥ 0.95", f"lowest: {worst} {per_cat[worst]:.4f}",
+             "met" if per_cat[worst] >= 0.95 else "not met"]]
+    return table(["check", "target", "docam", ""], rows)
+
+
+def detect_confidence_table(det):
+    """JI against docam's confidence: bins, then how well the confidence ranks failures."""
+    bins = [0.0, 0.25, 0.5, 0.7, 0.9, 0.95, 0.98, 0.99, 1.0001]
+    rows = []
+    rated = [r for r in det if r.get("confidence") is not None]
+    for lo, hi in zip(bins, bins[1:]):
+        sub = [r for r in rated if lo <= r["confidence"] < hi]
+        ji = [r["ji"] for r in sub]
+        rows.append([f"[{lo:g}, {min(hi, 1):g}{']' if hi > 1 else ')'}", len(sub),
+                     sum(not r["found"] for r in sub),
+                     f"{np.mean(ji):.4f}" if ji else "—",
+                     f"{100 * sum(j >= 0.95 for j in ji) / len(ji):.0f}%" if ji else "—"])
+    unrated = [r for r in det if r.get("confidence") is None]
+    rows.append(["no candidate", len(unrated), len(unrated), "0" if unrated else "—", "0%" if unrated else "—"])
+    bins_md = table(["docam confidence", "scenes", "of them no page reported", "JI mean (miss = 0)",
+                     "JI ≥ 0.95"], rows)
+    # Ranking: a failure is JI < 0.95 (a miss counts, with its best candidate's confidence, or 0).
+    conf = [r["confidence"] if r.get("confidence") is not None else 0.0 for r in det]
+    ok = [r["ji"] >= 0.95 for r in det]
+    pos = [c for c, k in zip(conf, ok) if k]
+    neg = [c for c, k in zip(conf, ok) if not k]
+    if pos and neg:
+        wins = sum((p > n) + 0.5 * (p == n) for p in pos for n in neg)
+        auc = f"{wins / (len(pos) * len(neg)):.3f}"
+    else:
+        auc = "— (no failures)" if pos else "— (no successes)"
+    thr_rows = []
+    for t in [0.25, 0.5, 0.7, 0.9, 0.95]:
+        acc = [k for c, k in zip(conf, ok) if c >= t]
+        rej = [k for c, k in zip(conf, ok) if c < t]
+        thr_rows.append([f"{t:g}", len(acc), sum(not k for k in acc), len(rej), sum(rej)])
+    thr_md = table(["accept when confidence ≥", "accepted", "accepted with JI < 0.95", "rejected",
+                    "rejected with JI ≥ 0.95"], thr_rows)
+    return bins_md, auc, len(neg), thr_md
+
+
+def timing(args, truths):
+    """Detection time per 12 MP photo on one core: docam-bench-detect (detect_page on the decoded
+    image, median of --detect-runs) and the OpenCV recipe on the same decoded pixels (PPM written
+    by docam-bench-detect, cv2.setNumThreads(1))."""
+    big = [t for t in truths if t["image"]["width"] * t["image"]["height"] >= 12_000_000]
+    big = big[: args.timing_count]
+    if not big:
+        return None, "no 12 MP scenes among the benchmark's scenes"
+    ppm = OUT / "ppm"
+    entries = docam_detect(args, big, "timing", repeat=args.detect_runs, ppm_dir=ppm)
+    cv2.setNumThreads(1)
+    docam_ms, cv_ms = [], []
+    for e, t in zip(entries, big):
+        img = cv2.imread(str(ppm / (Path(t["file"]["name"]).stem + ".ppm")), cv2.IMREAD_COLOR)
+        recipe.detect(img)  # warm-up
+        times = []
+        for _ in range(args.detect_runs):
+            t0 = time.perf_counter()
+            recipe.detect(img)
+            times.append(1000 * (time.perf_counter() - t0))
+        cv_ms.append(statistics.median(times))
+        docam_ms.append(statistics.median(e["times_ms"]))
+    ratio = [d / c for d, c in zip(docam_ms, cv_ms)]
+    rows = [["docam detect_page (RAYON_NUM_THREADS=1)", f"{pct(docam_ms, 50):.1f}", f"{pct(docam_ms, 90):.1f}",
+             f"{max(docam_ms):.1f}", f"{statistics.median(docam_ms) / statistics.median(cv_ms):.2f}"],
+            ["OpenCV recipe (cv2.setNumThreads(1))", f"{pct(cv_ms, 50):.1f}", f"{pct(cv_ms, 90):.1f}",
+             f"{max(cv_ms):.1f}", "1.00"]]
+    info = (f"{len(big)} photos of 12 MP (4000×3000, either way up) among the scenes, categories "
+            f"{', '.join(sorted({category(t) for t in big}))}; per photo the median of {args.detect_runs} "
+            f"timed runs after one untimed run, decoding excluded, both on the same decoded pixels; "
+            f"per-photo ratio docam / OpenCV: median {statistics.median(ratio):.2f}, max {max(ratio):.2f}; "
+            f"load average {os.getloadavg()[0]:.1f}")
+    md = table(["detector (one thread)", "ms per photo, median over photos", "p90", "max",
+                "median / OpenCV median"], rows)
+    return md, info
 
 
 def confidence_table(rs):
@@ -425,17 +589,117 @@ def end_to_end(args):
 # ---------------------------------------------------------------- main
 
 
+def detection_section(args, truths, raw):
+    """The detection tables: per category (docam vs OpenCV), the issue's targets, JI against
+    confidence, and the 12 MP timing."""
+    cv = score_opencv(truths)
+    det = score_detect(docam_detect(args, truths, "detect"), truths)
+    raw["detect"] = det
+    raw["opencv"] = cv
+    bins_md, auc, n_fail, thr_md = detect_confidence_table(det)
+    md = ["## Detection: generated scenes", "",
+          f"{len(truths)} scenes from `docam-scenes batch --count {args.count} --seed {args.seed} "
+          f"--category mixed` (the {len(CATEGORIES)} categories in turn, sizes drawn from 1600×1200 to "
+          "4000×3000, tilt 0–60°, 70 % JPEG). docam: `docam::detect::detect_page` with default "
+          "options on the photo decoded by `docam::io` (docam-bench-detect); OpenCV: `recipe.py` "
+          "on `cv2.imread`'s image. JI: ICDAR 2015 SmartDoc Jaccard index in the page's frame, a "
+          "miss counts 0.", "", detection_table(det, cv), "",
+          "### Against the issue's targets", "", targets_table(det), "",
+          "### JI against docam's confidence", "",
+          "A miss (no page reported) is listed under its best rejected candidate's confidence.", "",
+          bins_md, "",
+          f"How well the confidence ranks failures (JI < 0.95, misses included; {n_fail} of "
+          f"{len(det)} scenes): ROC AUC of the confidence for success vs failure = {auc} (1 = every "
+          "success above every failure, 0.5 = no better than chance).", "", thr_md, ""]
+    if not args.skip_timing:
+        tmd, tinfo = timing(args, truths)
+        md += ["## Detection time per 12 MP photo, one core", "", tinfo, ""]
+        if tmd:
+            md += [tmd, ""]
+    return md, cv
+
+
+def scan_section(args, truths, batches, cv, raw):
+    """The scanner's tables (docam scan: JI, corners, aspect, focal, orientation per K source) and
+    the --same-camera batches."""
+    rng = np.random.default_rng(12345)
+    noise = {t["file"]["name"]: rng.uniform(-0.5, 0.5, (4, 2)) for t in truths}
+
+    def true_corners(t, d):
+        c = np.asarray(t["corners"]) + noise[t["file"]["name"]]
+        return ["--corners", " ".join(f"{x:.4f},{y:.4f}" for x, y in c), "--camera", camera_file(t, d)]
+
+    def exact_corners(t, d):
+        c = np.asarray(t["corners"])
+        return ["--corners", " ".join(f"{x:.6f},{y:.6f}" for x, y in c), "--camera", camera_file(t, d)]
+
+    md = []
+    auto = score_docam(docam_batch(args, "auto", [t["path"] for t in truths]), truths)
+    has_exif = [bool(t["exif"].get("focal_length_35mm") or t["exif"].get("sensor")) for t in truths]
+    exif_truths = [t for t, e in zip(truths, has_exif) if e]
+    exif_k = score_docam(docam_each(args, "exif-focal", exif_truths,
+                                    lambda t, d: ["--focal", f"{exif_focal_px(t):.6f}"]), exif_truths)
+    true_k = score_docam(docam_each(args, "true-k", truths, lambda t, d: ["--camera", camera_file(t, d)]),
+                         truths)
+    nox = score_docam(docam_batch(args, "no-exif", no_exif_copies(truths)), truths)
+    corners = score_docam(docam_each(args, "true-corners", truths, true_corners), truths)
+    exact = score_docam(docam_each(args, "exact-corners", truths, exact_corners), truths)
+    results = [
+        ("docam, auto K (file as generated)", auto),
+        ("docam, auto K, scenes with EXIF focal", [r for r, e in zip(auto, has_exif) if e]),
+        ("docam, --focal = EXIF focal (docam's rule), scenes with it", exif_k),
+        ("docam, true K (--camera)", true_k),
+        ("docam, no EXIF (PNG of displayed pixels)", nox),
+        ("OpenCV tutorial recipe", cv),
+        ("docam, true corners ±0.5 px + true K", corners),
+        ("docam, true corners exact + true K", exact),
+    ]
+    raw["accuracy"] = {label: rs for label, rs in results}
+    md += ["## Accuracy: generated scenes", "",
+           f"{len(truths)} scenes from `docam-scenes batch --count {args.count} --seed {args.seed} "
+           "--category mixed` (sizes drawn from 1600×1200 to 4000×3000, tilt 0–60°, 70 % JPEG, "
+           "EXIF focal on some JPEGs); rows per basic category, then the basic and hard groups.", "",
+           accuracy_tables(results), "",
+           "### JI against docam's confidence (auto K run)", "", confidence_table(auto), "",
+           "### Given the true corners (uniform ±0.5 px noise per coordinate) and the true K", "",
+           tilt_table(corners), ""]
+    same_rows = []
+    for b, batch in enumerate(batches):
+        paths = [t["path"] for t in batch]
+        per = score_docam(docam_batch(args, f"cam{b}-per-page", paths), batch)
+        joint = score_docam(docam_batch(args, f"cam{b}-same-camera", paths, ["--same-camera"]), batch)
+        raw[f"cam{b}"] = {"per-page": per, "same-camera": joint}
+        size = f"{batch[0]['image']['width']}×{batch[0]['image']['height']}"
+        f = batch[0]["camera"]["fx"]
+        for label, rs in [("per page (auto K, no EXIF)", per), ("--same-camera", joint)]:
+            found = [r for r in rs if r["found"]]
+            same_rows.append([f"cam{b}: {size}, f {f:.0f} px", label, len(rs), len(found),
+                              fmt_pair([r["aspect_err"] for r in found], 100),
+                              f"{100 * max(r['aspect_err'] for r in found):.2f}" if found else "—",
+                              fmt_pair([r["focal_err"] for r in found], 100, 1)])
+    md += ["## `--same-camera` on batches from one camera", "",
+           "Generated by `docam-bench-scenes` (bench/scan/scenes.rs): PNG, no EXIF, one K per batch.", "",
+           table(["batch", "K", "pages", "found", "aspect err % (med / p90)", "max %",
+                  "focal err % (med / p90)"], same_rows), ""]
+    return md
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--docam", required=True)
     ap.add_argument("--docam-scenes", required=True)
     ap.add_argument("--bench-scenes", required=True)
-    ap.add_argument("--count", type=int, default=102)
+    ap.add_argument("--bench-detect", required=True)
+    ap.add_argument("--count", type=int, default=204)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--batches", type=int, default=3)
     ap.add_argument("--pages", type=int, default=10)
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--detect-runs", type=int, default=5, help="timed detections per 12 MP photo")
+    ap.add_argument("--timing-count", type=int, default=20, help="at most this many 12 MP photos timed")
     ap.add_argument("--skip-accuracy", action="store_true")
+    ap.add_argument("--skip-scan", action="store_true", help="detection tables only, no docam scan rows")
+    ap.add_argument("--skip-timing", action="store_true")
     ap.add_argument("--skip-e2e", action="store_true")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
@@ -446,65 +710,11 @@ def main():
     md.append("")
     raw = {}
     if not args.skip_accuracy:
-        truths, batches = generate(args)
-        rng = np.random.default_rng(12345)
-        noise = {t["file"]["name"]: rng.uniform(-0.5, 0.5, (4, 2)) for t in truths}
-
-        def true_corners(t, d):
-            c = np.asarray(t["corners"]) + noise[t["file"]["name"]]
-            return ["--corners", " ".join(f"{x:.4f},{y:.4f}" for x, y in c), "--camera", camera_file(t, d)]
-
-        def exact_corners(t, d):
-            c = np.asarray(t["corners"])
-            return ["--corners", " ".join(f"{x:.6f},{y:.6f}" for x, y in c), "--camera", camera_file(t, d)]
-
-        auto = score_docam(docam_batch(args, "auto", [t["path"] for t in truths]), truths)
-        has_exif = [bool(t["exif"].get("focal_length_35mm") or t["exif"].get("sensor")) for t in truths]
-        exif_truths = [t for t, e in zip(truths, has_exif) if e]
-        exif_k = score_docam(docam_each(args, "exif-focal", exif_truths,
-                                        lambda t, d: ["--focal", f"{exif_focal_px(t):.6f}"]), exif_truths)
-        true_k = score_docam(docam_each(args, "true-k", truths, lambda t, d: ["--camera", camera_file(t, d)]),
-                             truths)
-        nox = score_docam(docam_batch(args, "no-exif", no_exif_copies(truths)), truths)
-        corners = score_docam(docam_each(args, "true-corners", truths, true_corners), truths)
-        exact = score_docam(docam_each(args, "exact-corners", truths, exact_corners), truths)
-        cv = score_opencv(truths)
-        results = [
-            ("docam, auto K (file as generated)", auto),
-            ("docam, auto K, scenes with EXIF focal", [r for r, e in zip(auto, has_exif) if e]),
-            ("docam, --focal = EXIF focal (docam's rule), scenes with it", exif_k),
-            ("docam, true K (--camera)", true_k),
-            ("docam, no EXIF (PNG of displayed pixels)", nox),
-            ("OpenCV tutorial recipe", cv),
-            ("docam, true corners ±0.5 px + true K", corners),
-            ("docam, true corners exact + true K", exact),
-        ]
-        raw["accuracy"] = {label: rs for label, rs in results}
-        md += ["## Accuracy: generated scenes", "",
-               f"{len(truths)} scenes from `docam-scenes batch --count {args.count} --seed {args.seed} "
-               "--category mixed` (sizes drawn from 1600×1200 to 4000×3000, tilt 0–60°, 70 % JPEG, "
-               "EXIF focal on some JPEGs).", "", accuracy_tables(results), "",
-               "### JI against docam's confidence (auto K run)", "", confidence_table(auto), "",
-               "### Given the true corners (uniform ±0.5 px noise per coordinate) and the true K", "",
-               tilt_table(corners), ""]
-        same_rows = []
-        for b, batch in enumerate(batches):
-            paths = [t["path"] for t in batch]
-            per = score_docam(docam_batch(args, f"cam{b}-per-page", paths), batch)
-            joint = score_docam(docam_batch(args, f"cam{b}-same-camera", paths, ["--same-camera"]), batch)
-            raw[f"cam{b}"] = {"per-page": per, "same-camera": joint}
-            size = f"{batch[0]['image']['width']}×{batch[0]['image']['height']}"
-            f = batch[0]["camera"]["fx"]
-            for label, rs in [("per page (auto K, no EXIF)", per), ("--same-camera", joint)]:
-                found = [r for r in rs if r["found"]]
-                same_rows.append([f"cam{b}: {size}, f {f:.0f} px", label, len(rs), len(found),
-                                  fmt_pair([r["aspect_err"] for r in found], 100),
-                                  f"{100 * max(r['aspect_err'] for r in found):.2f}" if found else "—",
-                                  fmt_pair([r["focal_err"] for r in found], 100, 1)])
-        md += ["## `--same-camera` on batches from one camera", "",
-               "Generated by `docam-bench-scenes` (bench/scan/scenes.rs): PNG, no EXIF, one K per batch.", "",
-               table(["batch", "K", "pages", "found", "aspect err % (med / p90)", "max %",
-                      "focal err % (med / p90)"], same_rows), ""]
+        truths, batches = generate(args, with_batches=not args.skip_scan)
+        detection, cv = detection_section(args, truths, raw)
+        md += detection
+        if not args.skip_scan:
+            md += scan_section(args, truths, batches, cv, raw)
     if not args.skip_e2e:
         t, info = end_to_end(args)
         md += ["## End to end: 12 MP JPEG → one-page PDF", "", info, "", t, ""]

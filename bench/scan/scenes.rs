@@ -57,7 +57,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             if tried > 100 * cli.pages {
                 return Err(format!("batch {b}: too few scenes fit the shared camera"));
             }
-            let category = Category::ALL[(seed % Category::ALL.len() as u64) as usize];
+            let category = Category::BASIC[(seed % Category::BASIC.len() as u64) as usize];
             let mut spec = SceneSpec::generate(category, seed, &options).map_err(|e| e.to_string())?;
             seed += 1;
             spec.camera = camera;

@@ -3,7 +3,10 @@
 //! A scene is a page of known size and print (A4, Letter, Legal, A5, a receipt or an ID-1 card,
 //! with text in the project's own [`font`]) lying on a desk, photographed by a pinhole camera
 //! with known K at a random pose (tilt up to 60°, any in-plane rotation, the page filling
-//! 15–95% of the frame, every corner in view). [`SceneSpec::generate`] draws every parameter from a
+//! 15–95% of the frame, every corner in view). The hard [`Category`]s add what makes page
+//! detection hard ([`hard`]: light desks, wood, cloth, clutter and paper scraps, a shadow, glare,
+//! strong light gradients, blur, heavy JPEG, an occluded corner or one out of frame, small and
+//! large pages). [`SceneSpec::generate`] draws every parameter from a
 //! seed; [`SceneSpec::render`] makes the image (supersampled, so edges and print are
 //! antialiased; lit by a gradient, vignetted, blurred, with sensor noise); and
 //! [`SceneSpec::ground_truth`] gives the exact corners in displayed pixels, K, the page's aspect,

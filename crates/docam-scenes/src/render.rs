@@ -143,9 +143,10 @@ struct StripesRaster {
     seed: u64,
 }
 
-/// The length of a word cell on a scrap's text line (mm), and the share of a cell a word fills.
+/// The length of a word cell on a scrap's text line (mm), and the least and most share of a cell
+/// a word fills (drawn per cell).
 const WORD_CELL_MM: f64 = 7.0;
-const WORD_FILL: f64 = 0.8;
+const WORD_FILL: (f64, f64) = (0.35, 0.9);
 /// The share of word cells that hold a word.
 const WORD_CHANCE: f64 = 0.8;
 
@@ -188,11 +189,14 @@ impl PropRaster {
         let on_line = across - line * s.period < s.width;
         let (inked, mean) = if s.words {
             let cell = floor(along / WORD_CELL_MM);
-            let in_word = along - cell * WORD_CELL_MM < WORD_FILL * WORD_CELL_MM
+            let fill = WORD_FILL.0
+                + (WORD_FILL.1 - WORD_FILL.0) * hash(cell as i64, line as i64, s.seed ^ 0x5bd1);
+            let in_word = along - cell * WORD_CELL_MM < fill * WORD_CELL_MM
                 && hash(cell as i64, line as i64, s.seed) < WORD_CHANCE;
+            let mean_fill = (WORD_FILL.0 + WORD_FILL.1) / 2.0;
             (
                 on_line && in_word,
-                s.width / s.period * WORD_FILL * WORD_CHANCE,
+                s.width / s.period * mean_fill * WORD_CHANCE,
             )
         } else {
             (on_line, s.width / s.period)
