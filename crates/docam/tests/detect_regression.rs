@@ -9,12 +9,13 @@
 //! threshold is on accuracy, none on time. The figures per scene are printed
 //! (`cargo test -p docam --test detect_regression -- --nocapture`).
 //!
-//! Every category is held to the issue's bar: mean JI ≥ 0.98 and every scene ≥ 0.95. Where the
-//! detector did not yet meet it when the test was written (clutter, glare, an occluded corner, a
-//! corner out of frame, combined conditions: one seed of two each), the category's test over
-//! all seeds is `#[ignore]`d with the reason, and a second test holds the seeds it did meet, so
-//! they cannot regress. Run the ignored ones with `-- --ignored`; drop the `#[ignore]` (and the
-//! partial test) once they pass.
+//! Every category is held to the issue's bar: mean JI ≥ 0.98 and every scene ≥ 0.95, on two
+//! seeds of its own (28 scenes). Where the detector did not yet meet it when the test was written
+//! (light desks: one seed of two), the category's test over both seeds is `#[ignore]`d with the
+//! reason and a second test holds the seed it did meet, so it cannot regress. Five more scenes it
+//! failed (clutter, combined conditions, a corner out of frame, an occluded corner, glare) are
+//! ignored tests of their own. Run the ignored ones with `-- --ignored`; drop the `#[ignore]`
+//! (and the partial test) once they pass.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -23,8 +24,15 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 
 type V2 = Vector2<f64>;
 
-/// The seeds of every category's scenes.
-const SEEDS: [u64; 2] = [1, 2];
+/// The seeds of `category`'s scenes: two per category, distinct across categories (one seed
+/// draws the same page and pose in every category, so shared seeds would test one scene 14 ways).
+fn seeds(category: Category) -> [u64; 2] {
+    let k = Category::HARD
+        .iter()
+        .position(|&c| c == category)
+        .unwrap_or(Category::HARD.len()) as u64;
+    [100 * (k + 1) + 1, 100 * (k + 1) + 2]
+}
 
 /// The image size of the scenes (pixels, as stored).
 const SIZE: (u32, u32) = (1024, 768);
@@ -72,7 +80,7 @@ fn score(category: Category, seed: u64) -> (f64, Option<f64>) {
     }
 }
 
-/// Asserts the mean and the least JI over `seeds` for `category`.
+/// Asserts the mean and the least JI over `seeds` (of [`seeds`]) for `category`.
 fn check(category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
     let scores: Vec<(f64, Option<f64>)> = seeds.iter().map(|&s| score(category, s)).collect();
     for (seed, (ji, confidence)) in seeds.iter().zip(&scores) {
@@ -93,101 +101,120 @@ fn check(category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
 }
 
 #[test]
+fn pages_on_light_desks_are_found_on_the_seed_handled_today() {
+    check(
+        Category::LightDesk,
+        &[seeds(Category::LightDesk)[1]],
+        0.98,
+        0.95,
+    );
+}
+
+#[test]
+#[ignore = "issue 4: detector not yet robust to near-white desks (seed 101: no page found)"]
 fn pages_on_light_desks_are_found() {
-    check(Category::LightDesk, &SEEDS, 0.98, 0.95);
+    check(Category::LightDesk, &seeds(Category::LightDesk), 0.98, 0.95);
 }
 
 #[test]
 fn pages_on_wood_are_found() {
-    check(Category::Wood, &SEEDS, 0.98, 0.95);
+    check(Category::Wood, &seeds(Category::Wood), 0.98, 0.95);
 }
 
 #[test]
 fn pages_on_cloth_are_found() {
-    check(Category::Cloth, &SEEDS, 0.98, 0.95);
+    check(Category::Cloth, &seeds(Category::Cloth), 0.98, 0.95);
 }
 
 #[test]
-fn pages_among_clutter_and_paper_scraps_are_found_on_the_seeds_handled_today() {
-    check(Category::Clutter, &[1], 0.98, 0.95);
-}
-
-#[test]
-#[ignore = "issue 4: detector not yet robust to clutter and paper scraps (seed 2: no page found)"]
 fn pages_among_clutter_and_paper_scraps_are_found() {
-    check(Category::Clutter, &SEEDS, 0.98, 0.95);
+    check(Category::Clutter, &seeds(Category::Clutter), 0.98, 0.95);
 }
 
 #[test]
 fn pages_under_a_shadow_are_found() {
-    check(Category::Shadow, &SEEDS, 0.98, 0.95);
+    check(Category::Shadow, &seeds(Category::Shadow), 0.98, 0.95);
 }
 
 #[test]
 fn pages_under_a_strong_light_gradient_are_found() {
-    check(Category::Gradient, &SEEDS, 0.98, 0.95);
+    check(Category::Gradient, &seeds(Category::Gradient), 0.98, 0.95);
 }
 
 #[test]
-fn pages_with_glare_are_found_on_the_seeds_handled_today() {
-    check(Category::Glare, &[2], 0.98, 0.95);
-}
-
-#[test]
-#[ignore = "issue 4: detector not yet robust to glare (seed 1: no page found, best candidate 0.17)"]
 fn pages_with_glare_are_found() {
-    check(Category::Glare, &SEEDS, 0.98, 0.95);
+    check(Category::Glare, &seeds(Category::Glare), 0.98, 0.95);
 }
 
 #[test]
 fn blurred_pages_are_found() {
-    check(Category::Blur, &SEEDS, 0.98, 0.95);
+    check(Category::Blur, &seeds(Category::Blur), 0.98, 0.95);
 }
 
 #[test]
 fn pages_in_heavily_compressed_jpegs_are_found() {
-    check(Category::Jpeg, &SEEDS, 0.98, 0.95);
+    check(Category::Jpeg, &seeds(Category::Jpeg), 0.98, 0.95);
 }
 
 #[test]
-fn pages_with_an_occluded_corner_are_found_with_the_true_corner_on_the_seeds_handled_today() {
-    check(Category::Occluded, &[1], 0.98, 0.95);
-}
-
-#[test]
-#[ignore = "issue 4: detector not yet robust to an occluded corner (seed 2: no page found)"]
 fn pages_with_an_occluded_corner_are_found_with_the_true_corner() {
-    check(Category::Occluded, &SEEDS, 0.98, 0.95);
+    check(Category::Occluded, &seeds(Category::Occluded), 0.98, 0.95);
 }
 
 #[test]
-fn pages_with_a_corner_out_of_frame_are_found_with_the_true_corner_on_the_seeds_handled_today() {
-    check(Category::OutOfFrame, &[1], 0.98, 0.95);
-}
-
-#[test]
-#[ignore = "issue 4: detector not yet robust to a corner out of frame (seed 2: JI 0.79, confidence 0.27)"]
 fn pages_with_a_corner_out_of_frame_are_found_with_the_true_corner() {
-    check(Category::OutOfFrame, &SEEDS, 0.98, 0.95);
+    check(
+        Category::OutOfFrame,
+        &seeds(Category::OutOfFrame),
+        0.98,
+        0.95,
+    );
 }
 
 #[test]
 fn small_pages_are_found() {
-    check(Category::Small, &SEEDS, 0.98, 0.95);
+    check(Category::Small, &seeds(Category::Small), 0.98, 0.95);
 }
 
 #[test]
 fn large_pages_are_found() {
-    check(Category::Large, &SEEDS, 0.98, 0.95);
+    check(Category::Large, &seeds(Category::Large), 0.98, 0.95);
 }
 
 #[test]
-fn pages_under_combined_conditions_are_found_on_the_seeds_handled_today() {
-    check(Category::Combined, &[1], 0.98, 0.95);
-}
-
-#[test]
-#[ignore = "issue 4: detector not yet robust to combined conditions (seed 2: no page found)"]
 fn pages_under_combined_conditions_are_found() {
-    check(Category::Combined, &SEEDS, 0.98, 0.95);
+    check(Category::Combined, &seeds(Category::Combined), 0.98, 0.95);
+}
+
+// Scenes found hard when this test was written, beyond the seeds above: each is the issue's bar
+// for one condition, ignored until the detector meets it.
+
+#[test]
+#[ignore = "issue 4: detector not yet robust to clutter (seed 2, a card at 55° tilt: no page found)"]
+fn a_card_among_clutter_tilted_55_degrees_is_found() {
+    check(Category::Clutter, &[2], 0.98, 0.95);
+}
+
+#[test]
+#[ignore = "issue 4: detector not yet robust to combined conditions (seed 2, a small card: no page found)"]
+fn a_card_under_combined_conditions_is_found() {
+    check(Category::Combined, &[2], 0.98, 0.95);
+}
+
+#[test]
+#[ignore = "issue 4: detector not yet robust to a corner out of frame (seed 2, a card at 55° tilt: JI 0.79, confidence 0.27)"]
+fn a_card_with_a_corner_out_of_frame_tilted_55_degrees_is_found() {
+    check(Category::OutOfFrame, &[2], 0.98, 0.95);
+}
+
+#[test]
+#[ignore = "issue 4: detector not yet robust to an occluded corner (seed 2, a phone over a card's corner: no page found)"]
+fn a_card_with_its_corner_under_a_phone_is_found() {
+    check(Category::Occluded, &[2], 0.98, 0.95);
+}
+
+#[test]
+#[ignore = "issue 4: detector not yet robust to glare (seed 1, a saturating highlight over a corner: no page found)"]
+fn a_page_with_glare_over_a_corner_is_found() {
+    check(Category::Glare, &[1], 0.98, 0.95);
 }
