@@ -1,7 +1,7 @@
 //! The hard cases of page detection, as orthogonal conditions a scene may carry on top of its
 //! page, desk, pose and light: objects on the desk ([`Prop`]: clutter, paper scraps, a mug ring,
 //! an object over one corner), a soft shadow across the page ([`Shadow`]), specular highlights
-//! ([`Glare`]), and the drawing of each category's conditions ([`Recipe`]).
+//! ([`Glare`]), and the drawing of each category's conditions (a recipe per category).
 //!
 //! Everything here lies on the desk's plane and is given in the page's frame (mm, origin at the
 //! page's top-left corner, x along its top edge, y down its left edge), so it is foreshortened
