@@ -42,6 +42,15 @@ impl Shape {
     /// A signed distance to the outline at (x, y) (mm): negative inside. For a polygon it is the
     /// largest signed distance to its sides' lines (exact inside and along the sides, less than
     /// the Euclidean distance beyond a vertex); for a ring it is exact.
+    ///
+    /// ```
+    /// use docam_scenes::Shape;
+    /// let square = Shape::Polygon { points_mm: vec![[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]] };
+    /// assert_eq!(square.signed_distance(5.0, 5.0), -5.0);
+    /// assert_eq!(square.signed_distance(13.0, 5.0), 3.0);
+    /// let ring = Shape::Ring { centre_mm: [0.0, 0.0], radius_mm: 40.0, width_mm: 4.0 };
+    /// assert!(ring.signed_distance(0.0, 41.0) < 0.0 && ring.signed_distance(0.0, 0.0) > 0.0);
+    /// ```
     #[must_use]
     pub fn signed_distance(&self, x: f64, y: f64) -> f64 {
         match self {
