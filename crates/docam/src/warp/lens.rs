@@ -189,7 +189,7 @@ impl SourceMap for HomographyLensMap {
 
 /// K' for an undistorted image of `width × height` pixels made from a photo taken with `camera`
 /// (see [`NewCamera`]). For [`NewCamera::Alpha`], the photo's border (out to the outer edge of
-/// its border pixels, [`BORDER_SAMPLES`] points a side) is undistorted; the inner rectangle is the
+/// its border pixels, 64 points a side) is undistorted; the inner rectangle is the
 /// largest axis-aligned one inside it, the outer the smallest containing it, and the output's
 /// pixel edges −½ and width − ½ are put on them (α = 0, α = 1).
 ///
