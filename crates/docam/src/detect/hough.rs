@@ -29,16 +29,29 @@ pub(crate) struct FoundLine {
     pub line: Line,
     /// The number of edge points within [`FIT_DISTANCE`] and aligned with it.
     pub support: usize,
-    /// The sum of their gradient magnitudes (grey levels per pixel).
-    pub strength: f32,
+    /// The sum of the gradient magnitudes of the longest run of those points: consecutive along
+    /// the line with gaps of at most [`MAX_GAP`] (grey levels per pixel). Long straight edges
+    /// have long runs; a Hough line through a desk's texture gathers many short pieces.
+    pub run: f32,
 }
 
+/// Orientation sectors of the accumulator (10° each), each refitting at most its share of the
+/// peaks.
+const SECTORS: usize = 18;
+/// At most this many of the lines returned lie within 10° (cos 10° = [`SIMILAR_COS`]) of one
+/// another's orientation.
+const MAX_SIMILAR: usize = 8;
+const SIMILAR_COS: f64 = 0.984_807_7;
+
+/// The largest gap between consecutive points of a run (working pixels).
+const MAX_GAP: f64 = 3.0;
+
 /// At most this many accumulator peaks per line asked for are refitted.
-const PEAKS_PER_LINE: usize = 8;
+const PEAKS_PER_LINE: usize = 16;
 
 /// Up to `max_lines` distinct lines through the edge points of a `width × height` image, each
-/// supported by at least `min_votes` points, strongest (by the sum of their gradient
-/// magnitudes) first. Votes are weighted by the gradient magnitude, so a long high-contrast edge
+/// supported by at least `min_votes` points, strongest (by the gradient magnitudes summed over
+/// their longest run, [`FoundLine::run`]) first. Votes are weighted by the gradient magnitude, so a long high-contrast edge
 /// outweighs texture; accumulator cells below `min_strength` are not peaks.
 pub(crate) fn find_lines(
     points: &[EdgePoint],
@@ -121,7 +134,15 @@ pub(crate) fn find_lines(
         }
     }
     peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
-    peaks.truncate(PEAKS_PER_LINE * max_lines);
+    // The strongest peaks of each orientation sector: a desk's texture (wood grain, a weave)
+    // fills its own orientations with peaks and must not crowd out the page's other sides.
+    let quota = PEAKS_PER_LINE * max_lines / SECTORS;
+    let mut per_sector = [0usize; SECTORS];
+    peaks.retain(|&(_, t, _)| {
+        let s = t * SECTORS / THETA_BINS;
+        per_sector[s] += 1;
+        per_sector[s] <= quota
+    });
     let mut at = vec![u32::MAX; width * height];
     for (k, p) in points.iter().enumerate() {
         // Edge points sit on pixel centres of the image.
@@ -136,10 +157,8 @@ pub(crate) fn find_lines(
     let centre = Vector2::new(cx, cy);
     let mut lines: Vec<FoundLine> = Vec::new();
     let mut near = Vec::new();
+    let mut along = Vec::new();
     for &(_, t, i) in &peaks {
-        if lines.len() >= max_lines {
-            break;
-        }
         let theta = t as f64 * dtheta;
         let rho = i as f64 - r as f64;
         let n = Vector2::new(theta.cos(), theta.sin());
@@ -148,9 +167,10 @@ pub(crate) fn find_lines(
             n,
             c: rho + n.dot(&centre),
         };
-        let Some(found) = refit(&index, &coarse, &mut near) else {
+        let Some(mut found) = refit(&index, &coarse, &mut near) else {
             continue;
         };
+        found.run = longest_run(&index, &found.line, &near, &mut along);
         if (found.support as f32) < min_votes {
             continue;
         }
@@ -162,8 +182,51 @@ pub(crate) fn find_lines(
         }
         lines.push(found);
     }
-    lines.sort_by(|a, b| b.strength.total_cmp(&a.strength));
-    lines
+    lines.sort_by(|a, b| b.run.total_cmp(&a.run));
+    // At most MAX_SIMILAR lines within ±SIMILAR_COS of any orientation, longest runs first.
+    let mut kept: Vec<FoundLine> = Vec::with_capacity(max_lines);
+    for l in lines {
+        if kept.len() == max_lines {
+            break;
+        }
+        let similar = kept
+            .iter()
+            .filter(|k| k.line.n.dot(&l.line.n).abs() >= SIMILAR_COS)
+            .count();
+        if similar < MAX_SIMILAR {
+            kept.push(l);
+        }
+    }
+    kept
+}
+
+/// [`FoundLine::run`] of the points `near` of `line`; `along` is scratch.
+fn longest_run(
+    index: &PointIndex<'_>,
+    line: &Line,
+    near: &[usize],
+    along: &mut Vec<(f64, f32)>,
+) -> f32 {
+    along.clear();
+    along.extend(near.iter().map(|&k| {
+        let p = &index.points[k];
+        (
+            line.abscissa(&Vector2::new(f64::from(p.x), f64::from(p.y))),
+            p.mag,
+        )
+    }));
+    along.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (mut best, mut current) = (0f32, 0f32);
+    let mut last = f64::NEG_INFINITY;
+    for &(t, m) in along.iter() {
+        if t - last > MAX_GAP {
+            current = 0.0;
+        }
+        current += m;
+        last = t;
+        best = best.max(current);
+    }
+    best
 }
 
 /// Edge points and, per pixel, the index of the point on it (`u32::MAX` for none).
@@ -240,7 +303,7 @@ fn refit(index: &PointIndex<'_>, line: &Line, near: &mut Vec<usize>) -> Option<F
         found = Some(FoundLine {
             line,
             support: near.len(),
-            strength: near.iter().map(|&k| index.points[k].mag).sum(),
+            run: 0.0,
         });
     }
     found

@@ -11,9 +11,14 @@
 //!    the edge and hysteresis between [`DetectOptions::low_threshold`] and
 //!    [`DetectOptions::high_threshold`] (Canny).
 //! 3. **Lines.** A Hough transform in which every edge point votes, weighted by its gradient
-//!    magnitude, only within ±4° of its own normal direction; the peaks refitted by total least
-//!    squares to the aligned edge points within 1.5 px: up to [`DetectOptions::max_lines`]
-//!    distinct lines, strongest first.
+//!    magnitude, only within ±4° of its own normal direction; the strongest peaks of each 10°
+//!    sector of orientations (so a desk's grain, which fills its own orientations with peaks,
+//!    cannot crowd out the page's other sides) refitted by total least squares to the aligned
+//!    edge points within 1.5 px. Lines are ranked by the gradient summed over their longest
+//!    *run* of points (gaps of at most 3 px): a page's side is one long straight edge, while a
+//!    line through wood grain or a weave gathers many short pieces. Up to
+//!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
+//!    orientation.
 //! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
 //!    (an angle above 17°, at most 10% of the frame outside it — a corner slightly out of view is
 //!    still found, corners being line intersections), the corners form a convex quadrilateral
@@ -21,22 +26,29 @@
 //!    frame, and every side has edge support (the cycles of the graph of lines that meet at a
 //!    corner are walked, and a path is dropped at its first unsupported side). Each candidate's
 //!    [`Evidence`] is measured: edge support along its sides, the part of its outline inside the
-//!    frame, the contrast across its sides, and whether it can be the image of a rectangle seen
-//!    by a pinhole camera (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
+//!    frame, the contrast across its sides (per side the median over its samples, so an object
+//!    over a corner or a scrap against part of a side does not sink it), and whether it can be
+//!    the image of a rectangle seen by a pinhole camera (asked of [`crate::rectify`], see
+//!    [`Evidence::plausibility`]).
 //! 5. **Choice.** Candidates are ranked by edge support × c / (c + 20) × in-frame part ×
 //!    surround factor × (area fraction)^¼ × plausibility (c the contrast; near-duplicates
 //!    dropped), and the best four (those within half of the first's rank) are refined at full
-//!    resolution. The answer is the refined candidate of highest confidence × surround factor ×
-//!    (area fraction)^¼. Between equally convincing outlines the page is the larger one (a
+//!    resolution, with the best-ranked outline that *holds* the first (contains it and shares
+//!    two of its sides' lines). The answer is the refined candidate of highest confidence ×
+//!    surround factor × (area fraction)^¼ — or, when that one's surround is at least 30 grey
+//!    levels, a refined holder of it with a smaller surround and at least 0.4 of its confidence:
+//!    a card's coloured band (high contrast, but one side bordering the rest of the card) gives
+//!    way to the card. Between equally convincing outlines the page is the larger one (a
 //!    table or a text block on a page also has four straight sides); an outline that follows a
 //!    desk's texture along part of a side loses contrast and refinement inliers there; and the
 //!    surround factor 1 / (1 + (u / 60)²), with u = [`Evidence::surround`], prefers outlines
-//!    that lie on one background all round — the part of a card beside its coloured band
-//!    borders the band on one side and the desk on the others.
+//!    that lie on one background all round.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
-//!    logarithms of three samples, in a band about the side; a robust (Tukey) total-least-squares
+//!    logarithms of three samples, in a band about the side (the polarity taken locally from
+//!    the ends of each profile when they differ clearly, so a side along a band and along white
+//!    paper is followed along both); a robust (Tukey) total-least-squares
 //!    line through those points, twice with a narrowing band; the corners where neighbouring
 //!    lines meet.
 //!
@@ -50,7 +62,7 @@
 //! [`Evidence`] for the definitions):
 //! `edge · contrast · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
-//! `contrast = min(1, c / 60)` for the contrast c of the outline's weakest part in grey levels,
+//! `contrast = min(1, c / 25)` for the contrast c of the outline's weakest side in grey levels,
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
 //! refinement). A clean page on a contrasting desk scores above 0.95; below
 //! [`DetectOptions::min_confidence`] nothing is returned.
@@ -95,7 +107,7 @@ const SUPPORT_COS: f32 = 0.939_692_6;
 const TOP_CANDIDATES: usize = 64;
 /// Contrast of [`Evidence::contrast`] from which an outline counts as fully contrasted
 /// (grey levels).
-const CONTRAST_FULL: f64 = 60.0;
+const CONTRAST_FULL: f64 = 25.0;
 /// The contrast at which the ranking's contrast factor is ½ (grey levels).
 const RANK_CONTRAST_HALF: f64 = 20.0;
 /// The surround inconsistency (grey levels) at which the selection's factor for it is ½.
@@ -106,6 +118,14 @@ const SAME_OUTLINE_PX: f64 = 2.0;
 /// best, are refined at full resolution before the choice.
 const VERIFIED: usize = 4;
 const VERIFY_RATIO: f64 = 0.5;
+/// An outline that holds the best one and shares two of its lines is chosen instead when its
+/// confidence is at least this fraction of the best's.
+const CONTAINER_RATIO: f64 = 0.4;
+/// ... and when the best one's surround ([`Evidence::surround`]) is at least this (grey levels)
+/// and the holder's is smaller: a band's inner side borders the rest of the card, not the desk.
+const CONTAINED_SURROUND: f64 = 30.0;
+/// A corner counts as inside an outline up to this far outside it (working pixels).
+const HOLD_TOLERANCE: f64 = 1.5;
 /// A side's colour difference below this (grey levels) leaves its polarity unknown.
 const MIN_POLARITY_CONTRAST: f32 = 2.0;
 
@@ -207,10 +227,9 @@ pub struct Evidence {
     pub edge_support: [f64; 4],
     /// The fraction of the outline's length inside the frame (1 when all corners are in view).
     pub in_frame: f64,
-    /// The contrast of the weakest part of the outline (grey levels, 0–255 per channel): each
-    /// side is cut into quarters, and for each quarter the mean over 4 points of the distance
-    /// (Euclidean over R, G, B, or grey) between the colours 3 working pixels inside and outside
-    /// the side; the smallest over the quarters in the frame.
+    /// The contrast of the weakest side of the outline (grey levels, 0–255 per channel): per
+    /// side, the median over 16 points of the distance (Euclidean over R, G, B, or grey) between
+    /// the colours 3 working pixels inside and outside the side; the smallest over the sides.
     pub contrast: f64,
     /// Whether the coarse quadrilateral can be a rectangle seen by a pinhole camera, in [0, 1]:
     /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
@@ -221,8 +240,9 @@ pub struct Evidence {
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
     /// How far the background differs round the outline (grey levels): the largest distance of
-    /// a side's mean colour 3 working pixels outside from the channel-wise median of the four
-    /// sides' (see the module documentation, step 5; not part of the confidence).
+    /// a side's colour 3 working pixels outside (the channel-wise median over its samples) from
+    /// the channel-wise median of the four sides' (see the module documentation, step 5; not
+    /// part of the confidence).
     pub surround: f64,
     /// Per side, the fraction of the refinement's sample positions whose edge point lies within
     /// 1 pixel of the refined side (1 each without refinement).
@@ -307,6 +327,7 @@ struct Scored {
 }
 
 /// A candidate after refinement.
+#[derive(Clone)]
 struct Verified {
     index: usize,
     plausibility: f64,
@@ -386,9 +407,9 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             let contrast = contrast(&candidate, &planes);
             let support = edge_term(&candidate.support) * candidate.in_frame;
             Scored {
-                partial: support * contrast_term(contrast.weakest),
+                partial: support * contrast_term(contrast.typical),
                 rank: support
-                    * rank_contrast(contrast.weakest)
+                    * rank_contrast(contrast.typical)
                     * surround_term(contrast.surround)
                     * area_weight(candidate.area_fraction),
                 candidate,
@@ -427,16 +448,38 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     };
     // The leading candidates are refined at full resolution, and the refinement's inliers
     // decide between them (an outline that follows the desk's texture along part of a side
-    // loses them there).
-    let mut best: Option<Verified> = None;
-    for &(index, _, plaus) in plausible.iter().filter(|e| e.1 >= VERIFY_RATIO * top_score) {
+    // loses them there). So is the best outline that holds the leading one and shares two of
+    // its sides' lines: a card whose band outscores the card itself, a page whose printed
+    // frame outscores the page.
+    let mut to_verify: Vec<(usize, f64, bool)> = plausible
+        .iter()
+        .filter(|e| e.1 >= VERIFY_RATIO * top_score)
+        .map(|e| (e.0, e.2, false))
+        .collect();
+    let top = &scored[plausible[0].0].candidate;
+    let container = scored
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.rank > 0.0 && holds(&s.candidate, top))
+        .max_by(|a, b| a.1.rank.total_cmp(&b.1.rank));
+    if let Some((i, s)) = container
+        && to_verify.iter().all(|e| e.0 != i)
+    {
+        let full = s.candidate.corners.map(|p| to_full(&p));
+        let p = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
+        if p > 0.0 {
+            to_verify.push((i, p, true));
+        }
+    }
+    let mut verified: Vec<Verified> = Vec::with_capacity(to_verify.len());
+    for &(index, plaus, is_container) in &to_verify {
         let chosen = &scored[index];
         // Refinement can only lower the confidence: skip what cannot beat the best.
         let ceiling = chosen.partial
             * plaus
             * surround_term(chosen.contrast.surround)
             * area_weight(chosen.candidate.area_fraction);
-        if best.as_ref().is_some_and(|b| b.score >= ceiling) {
+        if !is_container && verified.iter().any(|b| b.score >= ceiling) {
             continue;
         }
         let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
@@ -453,8 +496,8 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         let score = confidence
             * surround_term(chosen.contrast.surround)
             * area_weight(chosen.candidate.area_fraction);
-        if confidence.is_finite() && best.as_ref().is_none_or(|b| score > b.score) {
-            best = Some(Verified {
+        if confidence.is_finite() {
+            verified.push(Verified {
                 index,
                 plausibility: plaus,
                 confidence,
@@ -467,6 +510,24 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             // Without refinement nothing new is learnt: the highest-scoring candidate it is.
             break;
         }
+    }
+    let mut best = verified
+        .iter()
+        .max_by(|a, b| a.score.total_cmp(&b.score))
+        .cloned();
+    if let Some(b) = &best
+        && let Some(outer) = verified
+            .iter()
+            .filter(|v| {
+                let (outer, inner) = (&scored[v.index], &scored[b.index]);
+                inner.contrast.surround >= CONTAINED_SURROUND
+                    && outer.contrast.surround < inner.contrast.surround
+                    && v.confidence >= CONTAINER_RATIO * b.confidence
+                    && holds(&outer.candidate, &inner.candidate)
+            })
+            .max_by(|a, b| a.score.total_cmp(&b.score))
+    {
+        best = Some(outer.clone());
     }
     let Some(Verified {
         index,
@@ -496,7 +557,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         evidence: Evidence {
             edge_support: side(cand.support),
             in_frame: cand.in_frame,
-            contrast: chosen.contrast.weakest,
+            contrast: chosen.contrast.typical,
             plausibility: plaus,
             area_fraction: cand.area_fraction,
             surround: chosen.contrast.surround,
@@ -528,7 +589,7 @@ fn edge_term(support: &[f64; 4]) -> f64 {
     support.iter().product::<f64>().max(0.0).sqrt()
 }
 
-/// min(1, c / 30) for c > 0, else 0.
+/// min(1, c / 25) for c > 0, else 0.
 fn contrast_term(c: f64) -> f64 {
     (c / CONTRAST_FULL).clamp(0.0, 1.0)
 }
@@ -556,6 +617,35 @@ fn same_outline(a: &[Vector2<f64>; 4], b: &[Vector2<f64>; 4]) -> bool {
         b.iter()
             .any(|q| (p - q).norm_squared() <= SAME_OUTLINE_PX * SAME_OUTLINE_PX)
     })
+}
+
+/// Whether `outer` is a different outline from `inner` that holds it (every corner of `inner`
+/// inside `outer`, within [`HOLD_TOLERANCE`]) and shares at least two of its sides' lines.
+fn holds(outer: &Candidate, inner: &Candidate) -> bool {
+    if same_outline(&outer.corners, &inner.corners) || outer.area_fraction <= inner.area_fraction {
+        return false;
+    }
+    let shared = inner
+        .lines
+        .iter()
+        .filter(|a| outer.lines.iter().any(|b| same_line(a, b)))
+        .count();
+    // Clockwise on the screen, the interior is where the side's cross product is positive.
+    let inside = |p: &Vector2<f64>| {
+        (0..4).all(|k| {
+            let (a, b) = (outer.corners[k], outer.corners[(k + 1) % 4]);
+            let d = b - a;
+            d.perp(&(p - a)) >= -HOLD_TOLERANCE * d.norm()
+        })
+    };
+    shared >= 2 && inner.corners.iter().all(inside)
+}
+
+/// Whether two lines of the working copy are the same (the same Hough line, either normal).
+fn same_line(a: &Line, b: &Line) -> bool {
+    let dot = a.n.dot(&b.n);
+    let c = if dot < 0.0 { -b.c } else { b.c };
+    dot.abs() > 0.999_99 && (a.c - c).abs() < 1e-6
 }
 
 /// The ranking's preference for larger outlines: (area fraction)^¼.

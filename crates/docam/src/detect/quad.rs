@@ -293,21 +293,21 @@ fn candidate(
 pub(crate) struct Contrast {
     /// Per side, mean inside − mean outside (grey levels per channel; unused channels 0).
     pub difference: [[f32; 3]; 4],
-    /// The largest distance of a side's mean outside colour from the channel-wise median of the
-    /// four (grey levels): small when the outline lies on one background all round, large when
-    /// one side borders something else (the rest of a page around a coloured band, say).
+    /// The largest distance of a side's outside colour (the channel-wise median of its samples)
+    /// from the channel-wise median of the four sides' (grey levels): small when the outline
+    /// lies on one background all round, large when one side borders something else (the rest
+    /// of a card around its coloured band, say).
     pub surround: f64,
-    /// The smallest, over the sides and over the quarters of each side, of the mean distance
+    /// The smallest over the sides of the median, over the side's samples, of the distance
     /// between the colours just inside and just outside (Euclidean over the channels, grey
-    /// levels). A page with a coloured band or a printed border keeps its contrast wherever it
-    /// differs from the desk; an outline that runs partly along a desk's texture loses it there.
-    pub weakest: f64,
+    /// levels). The median keeps it robust to a corner under an object, a scrap against part of
+    /// a side or a glare spot; an outline that runs along a desk's texture for most of a side
+    /// loses it.
+    pub typical: f64,
 }
 
-/// Samples per side for the contrast (in [`CONTRAST_PARTS`] parts), and their distance from the
-/// side (working pixels).
+/// Samples per side for the contrast, and their distance from the side (working pixels).
 const CONTRAST_SAMPLES: usize = 16;
-const CONTRAST_PARTS: usize = 4;
 const CONTRAST_OFFSET: f64 = 3.0;
 
 /// The contrast of a candidate's sides on the (unblurred) working planes. A side without a
@@ -316,15 +316,18 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut difference = [[0f32; 3]; 4];
     let mut outside: [Option<[f32; 3]>; 4] = [None; 4];
-    let mut weakest = f64::INFINITY;
+    let mut typical = f64::INFINITY;
+    let mut distances: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
+    let mut outs: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(CONTRAST_SAMPLES));
     for (k, diff) in difference.iter_mut().enumerate() {
         let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
         let mut normal = c.lines[k].n;
         if normal.dot(&(centroid - a)) < 0.0 {
             normal = -normal;
         }
-        let (mut sum, mut sum_out, mut count) = ([0f32; 3], [0f32; 3], 0u32);
-        let (mut part_distance, mut part_count) = ([0f32; CONTRAST_PARTS], [0u32; CONTRAST_PARTS]);
+        let mut sum = [0f32; 3];
+        distances.clear();
+        outs.iter_mut().for_each(Vec::clear);
         for j in 0..CONTRAST_SAMPLES {
             let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
             let p = a + (b - a) * t;
@@ -334,35 +337,33 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
                 for ch in 0..3 {
                     let d = vi[ch] - vo[ch];
                     sum[ch] += d;
-                    sum_out[ch] += vo[ch];
+                    outs[ch].push(vo[ch]);
                     d2 += d * d;
                 }
-                let part = j * CONTRAST_PARTS / CONTRAST_SAMPLES;
-                part_distance[part] += d2.sqrt();
-                part_count[part] += 1;
-                count += 1;
+                distances.push(d2.sqrt());
             }
         }
+        // Samples outside the frame do not count; a side with none in it has contrast 0.
+        let count = distances.len();
         if count > 0 {
             for (dc, s) in diff.iter_mut().zip(sum) {
                 *dc = s / count as f32;
             }
-            outside[k] = Some(sum_out.map(|s| s / count as f32));
+            outside[k] = Some([0, 1, 2].map(|ch| median(&mut outs[ch])));
         }
-        // Parts entirely outside the frame do not count; a side with none in it has contrast 0.
-        let side = part_distance
-            .iter()
-            .zip(&part_count)
-            .filter(|(_, n)| **n > 0)
-            .map(|(d, n)| f64::from(d / *n as f32))
-            .fold(None, |m: Option<f64>, v| Some(m.map_or(v, |m| m.min(v))));
-        weakest = weakest.min(side.unwrap_or(0.0));
+        typical = typical.min(f64::from(median(&mut distances)));
     }
     Contrast {
         difference,
-        weakest,
+        typical,
         surround: surround(&outside),
     }
+}
+
+/// The median (the upper one of an even count) of the values, reordered; 0 for none.
+fn median(v: &mut [f32]) -> f32 {
+    v.sort_by(f32::total_cmp);
+    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 /// The largest distance of a colour from the channel-wise median of the colours (the mean of

@@ -27,6 +27,9 @@ const END_SKIP: f64 = 0.04;
 const MIN_POINTS: usize = 8;
 /// A point counts as an inlier of the fitted line within this distance (pixels).
 const INLIER_DISTANCE: f64 = 1.0;
+/// The colour difference between the ends of a profile (per pixel averaged along the side, in
+/// the refinement's units) from which it gives the polarity at that position.
+const LOCAL_POLARITY: f32 = 8.0;
 /// Peaks weaker than this fraction of the side's median peak are dropped.
 const WEAK_PEAK: f32 = 0.05;
 
@@ -205,7 +208,21 @@ fn fit_side(
             continue;
         }
         positions_inside += 1;
-        // Central differences of the colour; the strongest change (of the side's polarity).
+        // Central differences of the colour; the strongest change of the polarity here (inside
+        // end − outside end of the profile, when clear; else the side's).
+        let ends: [f32; 3] = std::array::from_fn(|c| {
+            (profile[2 * band][c] - profile[0][c]) / (2 * spread + 1) as f32
+        });
+        let ends_norm = ends.iter().map(|v| v * v).sum::<f32>().sqrt();
+        let local = if ends_norm >= LOCAL_POLARITY {
+            Polarity {
+                direction: ends.map(|v| v / ends_norm),
+                known: true,
+            }
+        } else {
+            *polarity
+        };
+        let polarity = &local;
         strength[0] = 0.0;
         strength[2 * band] = 0.0;
         for i in 1..2 * band {
