@@ -8,8 +8,11 @@
 //!    Gaussian of [`DetectOptions::blur_sigma`].
 //! 2. **Edges.** The Scharr gradient of the three planes combined by Di Zenzo's structure tensor
 //!    (so an edge between colours of equal luma still counts), non-maximum suppression across
-//!    the edge and hysteresis between [`DetectOptions::low_threshold`] and
-//!    [`DetectOptions::high_threshold`] (Canny).
+//!    the edge and hysteresis between a low and a high threshold (Canny): those of
+//!    [`DetectOptions::low_threshold`] and [`DetectOptions::high_threshold`], lowered in their
+//!    ratio when the image's own gradient level g (the median magnitude: its noise and texture)
+//!    is low, so that high = max(0.6, min(high_threshold, 4 g)) — a white page on a white desk
+//!    still has edges well above the noise.
 //! 3. **Lines.** A Hough transform in which every edge point votes, weighted by its gradient
 //!    magnitude, only within ±4° of its own normal direction; the strongest peaks of each 10°
 //!    sector of orientations (so a desk's grain, which fills its own orientations with peaks,
@@ -62,7 +65,9 @@
 //! [`Evidence`] for the definitions):
 //! `edge · contrast · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
-//! `contrast = min(1, c / 25)` for the contrast c of the outline's weakest side in grey levels,
+//! `contrast = min(1, c / c_full)` for the contrast c of the outline's weakest side in grey
+//! levels, with c_full = 8 g between 6 and 25 grey levels (contrast relative to the image's
+//! noise and texture),
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
 //! refinement). A clean page on a contrasting desk scores above 0.95; below
 //! [`DetectOptions::min_confidence`] nothing is returned.
@@ -105,9 +110,18 @@ const MIN_LINE_VOTES: f32 = 15.0;
 const SUPPORT_COS: f32 = 0.939_692_6;
 /// Candidates kept after the cheap ranking (before contrast and plausibility).
 const TOP_CANDIDATES: usize = 64;
-/// Contrast of [`Evidence::contrast`] from which an outline counts as fully contrasted
-/// (grey levels).
+/// Contrast of [`Evidence::contrast`] from which an outline counts as fully contrasted (grey
+/// levels): [`CONTRAST_PER_LEVEL`] times the image's gradient level, between
+/// [`MIN_CONTRAST_FULL`] and this.
 const CONTRAST_FULL: f64 = 25.0;
+const CONTRAST_PER_LEVEL: f64 = 8.0;
+const MIN_CONTRAST_FULL: f64 = 6.0;
+/// The hysteresis thresholds are lowered, keeping their ratio, so that the high one is at most
+/// this many times the image's gradient level (the median magnitude: under pure noise, a
+/// magnitude above 4 times the median has a probability of about 10⁻⁵), and at least
+/// [`MIN_HIGH_THRESHOLD`] (grey levels per working pixel).
+const HIGH_PER_LEVEL: f32 = 4.0;
+const MIN_HIGH_THRESHOLD: f32 = 0.6;
 /// The contrast at which the ranking's contrast factor is ½ (grey levels).
 const RANK_CONTRAST_HALF: f64 = 20.0;
 /// The surround inconsistency (grey levels) at which the selection's factor for it is ½.
@@ -368,17 +382,26 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
     let grad = gradient(&refs, pw, ph);
 
-    let points = edge_points(&grad, o.low_threshold, o.high_threshold);
+    // Thresholds relative to the image's own gradient level where that is lower than the
+    // options' (a white page on a white desk), never higher.
+    let level = gradient_level(&grad.mag, pw, ph);
+    let high = (HIGH_PER_LEVEL * level)
+        .max(MIN_HIGH_THRESHOLD)
+        .min(o.high_threshold);
+    let low = o.low_threshold * high / o.high_threshold;
+    let points = edge_points(&grad, low, high);
     let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
-    let min_strength = min_votes * o.low_threshold;
+    let min_strength = min_votes * low;
     let lines: Vec<Line> = find_lines(&points, pw, ph, min_votes, min_strength, o.max_lines)
         .iter()
         .map(|f| f.line)
         .collect();
     let coverages: Vec<_> = lines
         .iter()
-        .map(|l| coverage(l, &grad, o.low_threshold, SUPPORT_COS))
+        .map(|l| coverage(l, &grad, low, SUPPORT_COS))
         .collect();
+    let contrast_full =
+        (CONTRAST_PER_LEVEL * f64::from(level)).clamp(MIN_CONTRAST_FULL, CONTRAST_FULL);
     let limits = QuadLimits {
         min_area_fraction: o.min_area_fraction,
         max_area_fraction: o.max_area_fraction,
@@ -407,7 +430,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             let contrast = contrast(&candidate, &planes);
             let support = edge_term(&candidate.support) * candidate.in_frame;
             Scored {
-                partial: support * contrast_term(contrast.typical),
+                partial: support * contrast_term(contrast.typical, contrast_full),
                 rank: support
                     * rank_contrast(contrast.typical)
                     * surround_term(contrast.surround)
@@ -589,9 +612,27 @@ fn edge_term(support: &[f64; 4]) -> f64 {
     support.iter().product::<f64>().max(0.0).sqrt()
 }
 
-/// min(1, c / 25) for c > 0, else 0.
-fn contrast_term(c: f64) -> f64 {
-    (c / CONTRAST_FULL).clamp(0.0, 1.0)
+/// min(1, c / full) for c > 0, else 0.
+fn contrast_term(c: f64, full: f64) -> f64 {
+    (c / full).clamp(0.0, 1.0)
+}
+
+/// The median gradient magnitude of the working copy's interior, over every other row and
+/// column (grey levels per working pixel): the level of its noise and texture.
+fn gradient_level(mag: &[f32], width: usize, height: usize) -> f32 {
+    let mut sample: Vec<f32> = (1..height.saturating_sub(1))
+        .step_by(2)
+        .flat_map(|y| {
+            let row = mag.get(y * width + 1..(y + 1) * width - 1).unwrap_or(&[]);
+            row.iter().step_by(2).copied()
+        })
+        .collect();
+    if sample.is_empty() {
+        return 0.0;
+    }
+    let mid = sample.len() / 2;
+    let (_, m, _) = sample.select_nth_unstable_by(mid, f32::total_cmp);
+    *m
 }
 
 /// c / (c + 20) for c > 0, else 0: the contrast factor of [`Scored::rank`].
