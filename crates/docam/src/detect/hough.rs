@@ -47,7 +47,10 @@ const SIMILAR_COS: f64 = 0.984_807_7;
 const MAX_GAP: f64 = 3.0;
 
 /// At most this many accumulator peaks per line asked for are refitted.
-const PEAKS_PER_LINE: usize = 16;
+const PEAKS_PER_LINE: usize = 8;
+/// Peaks are refitted until this many distinct lines per line asked for are found; the longest
+/// runs among them are kept.
+const FITTED_PER_LINE: usize = 2;
 
 /// Up to `max_lines` distinct lines through the edge points of a `width × height` image, each
 /// supported by at least `min_votes` points, strongest (by the gradient magnitudes summed over
@@ -159,6 +162,9 @@ pub(crate) fn find_lines(
     let mut near = Vec::new();
     let mut along = Vec::new();
     for &(_, t, i) in &peaks {
+        if lines.len() >= FITTED_PER_LINE * max_lines {
+            break;
+        }
         let theta = t as f64 * dtheta;
         let rho = i as f64 - r as f64;
         let n = Vector2::new(theta.cos(), theta.sin());

@@ -108,7 +108,7 @@ const MIN_CORNER_SINE: f64 = 0.3;
 /// Corners may lie outside the frame by this fraction of its width or height.
 const FRAME_MARGIN: f64 = 0.1;
 /// At least this fraction of each side's samples must lie inside the frame.
-const MIN_SIDE_IN_FRAME: f64 = 0.5;
+const MIN_SIDE_IN_FRAME: f64 = 0.25;
 /// Each side, at least this many samples inside the frame.
 const MIN_SIDE_SAMPLES: u32 = 12;
 /// A side whose support is below this cannot belong to the best candidate.
