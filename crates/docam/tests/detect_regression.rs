@@ -202,7 +202,6 @@ fn a_card_under_combined_conditions_is_found() {
 }
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to a corner out of frame (seed 2, a card at 55° tilt: JI 0.79, confidence 0.27)"]
 fn a_card_with_a_corner_out_of_frame_tilted_55_degrees_is_found() {
     check(Category::OutOfFrame, &[2], 0.98, 0.95);
 }
@@ -214,7 +213,6 @@ fn a_card_with_its_corner_under_a_phone_is_found() {
 }
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to glare (seed 1, a saturating highlight over a corner: no page found)"]
 fn a_page_with_glare_over_a_corner_is_found() {
     check(Category::Glare, &[1], 0.98, 0.95);
 }

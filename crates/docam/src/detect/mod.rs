@@ -1,5 +1,6 @@
-//! Page detection, first version: the four corners of a page in a clean photo (a page that
-//! contrasts with its background, little clutter), with a confidence.
+//! Page detection: the four corners of a page in a photo, with a confidence — on dark, light,
+//! wooden or woven desks, among clutter and paper scraps, under shadows, light gradients and
+//! glare, with a corner occluded or slightly out of view (corners are line intersections).
 //!
 //! The method ([`detect_page`]):
 //! 1. **Working copy.** An area-average downscale by the smallest integer factor k that brings
@@ -153,8 +154,9 @@ pub struct DetectOptions {
     /// 1.0, in (0, 8]).
     pub blur_sigma: f32,
     /// Hysteresis thresholds on the gradient magnitude of the working copy (grey levels per
-    /// working pixel; defaults 2 and 5; 0 < low ≤ high). `low` also decides which samples of a
-    /// side count as supported.
+    /// working pixel; defaults 2 and 5; 0 < low ≤ high): upper bounds, lowered in their ratio
+    /// on images whose gradient level is low (module documentation, step 2). The low one in use
+    /// also decides which samples of a side count as supported.
     pub low_threshold: f32,
     /// See [`DetectOptions::low_threshold`].
     pub high_threshold: f32,
@@ -236,7 +238,8 @@ impl DetectOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evidence {
     /// Per side, the fraction of its samples inside the frame (one per working pixel, its ends
-    /// left out) with a gradient of at least [`DetectOptions::low_threshold`] within 20° of the
+    /// left out) with a gradient of at least the low threshold in use (at most
+    /// [`DetectOptions::low_threshold`]) within 20° of the
     /// side's normal, within one working pixel of the side.
     pub edge_support: [f64; 4],
     /// The fraction of the outline's length inside the frame (1 when all corners are in view).
