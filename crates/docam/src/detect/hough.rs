@@ -63,6 +63,7 @@ pub(crate) fn find_lines(
     min_votes: f32,
     min_strength: f32,
     max_lines: usize,
+    run_cap: f32,
 ) -> Vec<FoundLine> {
     let cx = (width as f64 - 1.0) / 2.0;
     let cy = (height as f64 - 1.0) / 2.0;
@@ -176,7 +177,7 @@ pub(crate) fn find_lines(
         let Some(mut found) = refit(&index, &coarse, &mut near) else {
             continue;
         };
-        found.run = longest_run(&index, &found.line, &near, &mut along);
+        found.run = longest_run(&index, &found.line, &near, &mut along, run_cap);
         if (found.support as f32) < min_votes {
             continue;
         }
@@ -212,13 +213,14 @@ fn longest_run(
     line: &Line,
     near: &[usize],
     along: &mut Vec<(f64, f32)>,
+    cap: f32,
 ) -> f32 {
     along.clear();
     along.extend(near.iter().map(|&k| {
         let p = &index.points[k];
         (
             line.abscissa(&Vector2::new(f64::from(p.x), f64::from(p.y))),
-            p.mag,
+            p.mag.min(cap),
         )
     }));
     along.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -357,7 +359,7 @@ mod tests {
         pts.extend(segment((180.0, 10.0), (180.0, 120.0), 111));
         pts.extend(segment((180.0, 120.0), (20.0, 120.0), 161));
         pts.extend(segment((20.0, 120.0), (20.0, 10.0), 111));
-        let lines = find_lines(&pts, 200, 130, 40.0, 400.0, 10);
+        let lines = find_lines(&pts, 200, 130, 40.0, 400.0, 10, f32::INFINITY);
         assert_eq!(lines.len(), 4);
         for (n, c) in [
             ((0.0, 1.0), 10.0),
@@ -395,7 +397,7 @@ mod tests {
                 }
             })
             .collect();
-        let lines = find_lines(&pts, 200, 160, 40.0, 400.0, 10);
+        let lines = find_lines(&pts, 200, 160, 40.0, 400.0, 10, f32::INFINITY);
         assert_eq!(lines.len(), 1);
         let l = lines[0].line;
         assert!(l.n.dot(&Vector2::new(f64::from(nx), f64::from(ny))).abs() > 0.9999);

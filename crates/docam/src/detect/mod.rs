@@ -19,8 +19,9 @@
 //!    sector of orientations (so a desk's grain, which fills its own orientations with peaks,
 //!    cannot crowd out the page's other sides) refitted by total least squares to the aligned
 //!    edge points within 1.5 px. Lines are ranked by the gradient summed over their longest
-//!    *run* of points (gaps of at most 3 px): a page's side is one long straight edge, while a
-//!    line through wood grain or a weave gathers many short pieces. Up to
+//!    *run* of points (gaps of at most 3 px; each point's magnitude capped at 4 times the high
+//!    threshold, so a faint long side outranks short strong print): a page's side is one long
+//!    straight edge, while a line through wood grain or a weave gathers many short pieces. Up to
 //!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
 //!    orientation.
 //! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
@@ -123,6 +124,9 @@ const MIN_CONTRAST_FULL: f64 = 6.0;
 /// [`MIN_HIGH_THRESHOLD`] (grey levels per working pixel).
 const HIGH_PER_LEVEL: f32 = 4.0;
 const MIN_HIGH_THRESHOLD: f32 = 0.6;
+/// A point adds at most this many times the high threshold to its line's run
+/// ([`hough::FoundLine::run`]), so a faint but long side outranks short strong print.
+const RUN_CAP_PER_HIGH: f32 = 4.0;
 /// The contrast at which the ranking's contrast factor is ½ (grey levels).
 const RANK_CONTRAST_HALF: f64 = 20.0;
 /// The surround inconsistency (grey levels) at which the selection's factor for it is ½.
@@ -395,10 +399,18 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     let points = edge_points(&grad, low, high);
     let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
     let min_strength = min_votes * low;
-    let lines: Vec<Line> = find_lines(&points, pw, ph, min_votes, min_strength, o.max_lines)
-        .iter()
-        .map(|f| f.line)
-        .collect();
+    let lines: Vec<Line> = find_lines(
+        &points,
+        pw,
+        ph,
+        min_votes,
+        min_strength,
+        o.max_lines,
+        RUN_CAP_PER_HIGH * high,
+    )
+    .iter()
+    .map(|f| f.line)
+    .collect();
     let coverages: Vec<_> = lines
         .iter()
         .map(|l| coverage(l, &grad, low, SUPPORT_COS))
