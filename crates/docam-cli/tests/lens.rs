@@ -225,9 +225,15 @@ fn sample(image: &Image, x: f64, y: f64) -> Option<f64> {
 /// Writes the distorted photo of a framed page (dark 12 px frame, white inside) and returns
 /// its true corners as seen (observed pixels) as a `--corners` argument.
 fn write_page_photo(path: &Path, camera: &LensCamera) -> String {
+    write_photo_of(path, camera, 90)
+}
+
+/// [`write_page_photo`] with the page's 12 px frame printed at grey level `frame` (235: no frame,
+/// a plain page — the detector cannot mistake the frame's inner edge for the page's).
+fn write_photo_of(path: &Path, camera: &LensCamera, frame: u8) -> String {
     let page = Image::from_fn(PAGE_W, PAGE_H, PixelFormat::Gray, |x, y, p| {
-        let frame = x < 12 || y < 12 || x >= PAGE_W - 12 || y >= PAGE_H - 12;
-        p[0] = if frame { 90 } else { 235 };
+        let border = x < 12 || y < 12 || x >= PAGE_W - 12 || y >= PAGE_H - 12;
+        p[0] = if border { frame } else { 235 };
     })
     .unwrap();
     let aspect = f64::from(PAGE_H) / f64::from(PAGE_W);
@@ -326,13 +332,14 @@ fn scan_still_reads_the_minimal_json_camera_file() {
 fn scan_with_a_camera_detects_the_page_on_the_distorted_photo() {
     let dir = workdir("detect");
     let camera = page_lens();
-    write_page_photo(&dir.join("photo.png"), &camera);
+    write_photo_of(&dir.join("photo.png"), &camera, 235);
     io::write_camera_file(&dir.join("cam.yml"), &camera, CameraFileFormat::OpenCvYaml).unwrap();
     let out = docam(&dir, &["scan", "photo.png", "--camera", "cam.yml", "--paper", "none", "-o", "p.png", "--report", "r.json"]);
     assert!(out.status.success(), "{}", stderr_of(&out));
     let r = report(&dir);
     assert_eq!(r[0]["corners_source"], "detected");
     let error = (r[0]["measured_aspect"].as_f64().unwrap() / (f64::from(PAGE_H) / f64::from(PAGE_W)) - 1.0).abs();
-    // Measured 5.8e-3: the detector fits straight lines to the bowed edges of the photo.
-    assert!(error < 0.01, "aspect error {error:e} from detected corners");
+    // The page is found on the undistorted photo, where its sides are straight: measured 2.3e-5
+    // (1.8e-2 when it was found on the distorted photo, its bowed sides fitted by straight lines).
+    assert!(error < 1e-3, "aspect error {error:e} from detected corners");
 }

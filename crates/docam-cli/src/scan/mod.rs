@@ -14,7 +14,7 @@ use docam::image::Image;
 use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions, ReadOptions};
 use docam::rectify::{self, JointFocalOptions, PageCorners, Paper};
 use docam::scan::{self, FocalPolicy, PaperPolicy, ScanOptions};
-use docam::warp::Interpolation;
+use docam::warp::{self, Interpolation, UndistortOptions};
 use nalgebra::Vector2;
 
 use self::inputs::CornerTable;
@@ -319,15 +319,32 @@ fn find_corners(input: &Input, photo: &Image, plan: &Plan) -> Result<([Vector2<f
     detect_page(photo, plan)
 }
 
-/// The page detector: the four corners and a confidence, or why no page was found.
+/// The page detector: the four corners (pixels of the photo as seen) and a confidence, or why no
+/// page was found. With a camera file whose lens distorts, the page is found on the undistorted
+/// photo — where its sides are straight lines, as the detector assumes — and its corners are
+/// mapped back through the lens.
 fn detect_page(photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], CornersSource), String> {
-    let intrinsics = match &plan.camera {
-        Some(camera) => Some(camera.for_image(photo.width(), photo.height())?.intrinsics),
+    let lens = match &plan.camera {
+        Some(camera) => Some(camera.for_image(photo.width(), photo.height())?),
         None => None,
     };
-    let options = DetectOptions { intrinsics, ..DetectOptions::default() };
-    let found = detect::detect_page(photo, &options).map_err(|e| format!("{e} (give the corners with --corners)"))?;
-    Ok((found.corners, CornersSource::Detected(found.confidence)))
+    let options = DetectOptions { intrinsics: lens.map(|l| l.intrinsics), ..DetectOptions::default() };
+    let not_found = |e: detect::DetectError| format!("{e} (give the corners with --corners)");
+    match lens.filter(|l| !l.distortion.is_zero()) {
+        None => {
+            let found = detect::detect_page(photo, &options).map_err(not_found)?;
+            Ok((found.corners, CornersSource::Detected(found.confidence)))
+        }
+        Some(lens) => {
+            let straight = warp::undistort(photo, &lens, &UndistortOptions::default()).map_err(|e| e.to_string())?;
+            let found = detect::detect_page(&straight, &options).map_err(not_found)?;
+            let mut corners = found.corners;
+            for corner in &mut corners {
+                *corner = lens.distort_pixel(corner).ok_or("the camera file's K is singular")?;
+            }
+            Ok((corners, CornersSource::Detected(found.confidence)))
+        }
+    }
 }
 
 /// Decodes a photo and finds its corners.
