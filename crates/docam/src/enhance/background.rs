@@ -84,32 +84,46 @@ fn flatten_into<const C: usize, const P: usize>(page: &Image, out: &mut Image) {
     // Horizontal interpolation between block centres, the same for every row.
     let xmap: Vec<(usize, usize, f32)> = (0..w).map(|x| lerp_index(x, bg.block, bg.width)).collect();
     let src = page.data();
+    let row_len = bg.width * P;
     out.data_mut()
         .par_chunks_mut(stride)
         .zip(src.par_chunks(stride))
         .enumerate()
         .for_each_init(
-            || vec![0f32; bg.width * P],
-            |row_scale, (y, (dst, src))| {
+            || (vec![0f32; row_len], vec![0f32; w * P]),
+            |(block_row, gains), (y, (dst, src))| {
+                // The gains of this row: between two rows of blocks, then between block centres.
                 let (y0, y1, wy) = lerp_index(y, bg.block, bg.height);
-                let (r0, r1) = (&bg.scale[y0 * bg.width * P..][..bg.width * P], &bg.scale[y1 * bg.width * P..][..bg.width * P]);
-                for ((s, &a), &b) in row_scale.iter_mut().zip(r0).zip(r1) {
+                let (r0, r1) = (&bg.scale[y0 * row_len..][..row_len], &bg.scale[y1 * row_len..][..row_len]);
+                for ((s, &a), &b) in block_row.iter_mut().zip(r0).zip(r1) {
                     *s = a + wy * (b - a);
                 }
-                for ((d, s), &(j0, j1, wx)) in dst.chunks_exact_mut(C).zip(src.chunks_exact(C)).zip(&xmap) {
-                    let (a, b) = (&row_scale[j0 * P..][..P], &row_scale[j1 * P..][..P]);
+                for (g, &(j0, j1, wx)) in gains.chunks_exact_mut(P).zip(&xmap) {
+                    let (a, b) = (&block_row[j0 * P..][..P], &block_row[j1 * P..][..P]);
                     for c in 0..P {
-                        let gain = a[c] + wx * (b[c] - a[c]);
-                        let v = decode[usize::from(s[c])] * gain;
-                        let i = (v * (ENCODE_STEPS - 1) as f32 + 0.5) as usize;
-                        d[c] = encode[i.min(ENCODE_STEPS - 1)];
+                        g[c] = a[c] + wx * (b[c] - a[c]);
                     }
-                    if C > P {
+                }
+                if C == P {
+                    apply(dst, src, gains, &decode, &encode);
+                } else {
+                    for ((d, s), g) in dst.chunks_exact_mut(C).zip(src.chunks_exact(C)).zip(gains.chunks_exact(P)) {
+                        apply(&mut d[..P], &s[..P], g, &decode, &encode);
                         d[P..].copy_from_slice(&s[P..]);
                     }
                 }
             },
         );
+}
+
+/// dst = sRGB(linear(src) × gain), byte by byte.
+#[inline]
+fn apply(dst: &mut [u8], src: &[u8], gains: &[f32], decode: &[f32; 256], encode: &[u8; ENCODE_STEPS]) {
+    for ((d, &s), &g) in dst.iter_mut().zip(src).zip(gains) {
+        let v = decode[usize::from(s)] * g;
+        let i = ((v * (ENCODE_STEPS - 1) as f32 + 0.5) as usize).min(ENCODE_STEPS - 1);
+        *d = encode[i];
+    }
 }
 
 /// The block below and above pixel `x` for bilinear interpolation between block centres
@@ -326,11 +340,13 @@ fn decode_table() -> [f32; 256] {
 }
 
 /// Linear light in [0, 1] (steps of 1 / (ENCODE_STEPS − 1)) → sRGB code value, rounded.
-fn encode_table() -> Vec<u8> {
+fn encode_table() -> Box<[u8; ENCODE_STEPS]> {
     let scale = 1.0 / (ENCODE_STEPS - 1) as f64;
-    (0..ENCODE_STEPS)
-        .map(|i| (255.0 * linear_to_srgb(i as f64 * scale) + 0.5).min(255.0) as u8)
-        .collect()
+    let mut table = Box::new([0u8; ENCODE_STEPS]);
+    for (i, t) in table.iter_mut().enumerate() {
+        *t = (255.0 * linear_to_srgb(i as f64 * scale) + 0.5).min(255.0) as u8;
+    }
+    table
 }
 
 fn srgb_to_linear(v: f64) -> f64 {
