@@ -90,6 +90,26 @@ fn scan_recovers_the_flat_page_from_exact_corners_and_k() {
 }
 
 #[test]
+fn a_snapped_paper_size_keeps_the_output_corners_on_the_photo_corners() {
+    // A focal length 15 % off: the measured aspect is off too, yet snaps to A4; the output must
+    // still show the whole page edge to edge (stretched by the snap), not a crop or a border.
+    let (photo, corners, _) = shoot(0.6);
+    let options = ScanOptions {
+        focal: FocalPolicy::Given(FOCAL * 0.85),
+        paper: PaperPolicy::Fixed(Paper::A4),
+        dpi: 50.8,
+        mode: Mode::Photo,
+        ..ScanOptions::default()
+    };
+    let scan = scan_page(&photo, corners, None, &options).unwrap();
+    let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
+    assert!((scan.measured_aspect / truth - 1.0).abs() > 0.005, "{}", scan.measured_aspect);
+    assert_eq!((scan.page.width(), scan.page.height()), (PAGE_W, PAGE_H));
+    let quality = psnr(&scan.page, &flat_page());
+    assert!(quality > 24.0, "PSNR {quality:.1} dB");
+}
+
+#[test]
 fn scan_measures_the_true_aspect_and_snaps_to_a4() {
     for tilt in [0.0, 0.3, 0.6, 1.0] {
         let (photo, corners, _) = shoot(tilt);

@@ -9,10 +9,11 @@
 
 mod geometry;
 
-use nalgebra::{Matrix3, Vector2, Vector3};
+use nalgebra::{Vector2, Vector3};
 
 use crate::camera::{EulerZyz, Intrinsics, NormalizedFrame};
 use crate::enhance::{self, EnhanceError, EnhanceOptions, Mode};
+use crate::estimate::{self, EstimateError};
 use crate::image::Image;
 use crate::rectify::{
     self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
@@ -30,6 +31,9 @@ pub enum ScanError {
     /// The corners or K do not describe a page that a camera can see.
     #[error("{0}")]
     Rectify(#[from] RectifyError),
+    /// The corners admit no homography (degenerate; normally refused earlier as no rectangle).
+    #[error("{0}")]
+    Estimate(#[from] EstimateError),
     /// The warp failed (e.g. an output too large to address).
     #[error("warp: {0}")]
     Warp(#[from] WarpError),
@@ -204,17 +208,15 @@ pub fn scan_page(
     let physical_mm = paper.map(|p| (p.width_mm, p.height_mm));
     let (width, height) = output_size(&corners, aspect, physical_mm, options.dpi);
 
-    // Output pixel (u, v) → page frame ρ (ρ_x right, ρ_y down, corners (±a, ±b) on the unit
-    // circle) → photo μ = P_G[ρ]. Pixel edges −½ and width − ½ are the page's edges.
-    let a = 1.0 / aspect.hypot(1.0);
-    let b = aspect * a;
-    let (w, h) = (f64::from(width), f64::from(height));
-    let out_to_page = Matrix3::new(
-        2.0 * a / w, 0.0, -a + a / w,
-        0.0, 2.0 * b / h, -b + b / h,
-        0.0, 0.0, 1.0,
-    );
-    let out_to_photo = pose.homography.matrix() * out_to_page;
+    // Output pixel (u, v) → photo μ: the homography taking the output's pixel edges (−½ and
+    // width − ½ are the page's edges) to the page's corners in the photo; K and the pose set the
+    // output's aspect and size. With a K that fits the corners this is P_G[ρ] after output → ρ;
+    // with an inexact K (focal from EXIF or the page, 13 % off on a generated scene) the pose's G
+    // misses the corners by its residual and a snapped size adds the snap's difference, and the
+    // page would come out cropped or bordered.
+    let (w, h) = (f64::from(width) - 0.5, f64::from(height) - 0.5);
+    let edges = [Vector2::new(-0.5, -0.5), Vector2::new(w, -0.5), Vector2::new(w, h), Vector2::new(-0.5, h)];
+    let out_to_photo = estimate::dlt_normalized(&edges, &corners)?;
     let warp_options = WarpOptions {
         interpolation: options.interpolation,
         threads: options.threads,
