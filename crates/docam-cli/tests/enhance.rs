@@ -62,7 +62,7 @@ fn mode_bw_writes_a_grey_page_of_black_and_white_only() {
     let page = io::read_image(dir.join("out.png"), &ReadOptions::default()).unwrap().image;
     assert_eq!(page.format(), PixelFormat::Gray);
     assert!(page.data().iter().all(|&v| v == 0 || v == 255));
-    assert!(page.data().iter().any(|&v| v == 0) && page.data().iter().any(|&v| v == 255));
+    assert!(page.data().contains(&0) && page.data().contains(&255));
 }
 
 #[test]
