@@ -7,14 +7,16 @@
 //! docam-bench-ocr cer TRUTH.txt OCR.txt                      Levenshtein distance of the texts
 //! ```
 //!
-//! Scenes: clean-category pages (A4, Letter, Legal, A5) in 4000 × 3000 photos, the page filling
-//! 55–85 % of the frame, tilted up to 30°, so the body text's glyphs are 20–35 px tall in the
-//! photo and at 300 dpi. The light has the generator's gradient raised to 0.2–0.4 and vignetting
-//! 0.15, and a soft shadow (a half-plane at a seed-drawn angle and offset, taking 40–60 % of the
-//! light over an 80–200 px penumbra) is laid over the rendered photo in linear light, before the
-//! JPEG or PNG encoding: DIR/clean-SEED.{jpg,png} and .json (as docam-scenes writes them),
-//! DIR/clean-SEED.flat.png (the page as printed, white-balanced, at its paper size and 300 dpi,
-//! upright) and DIR/clean-SEED.txt (the printed text, one line per text row, left to right).
+//! Scenes: documents (A4, Letter, Legal, A5) in 4000 × 3000 photos, the page filling 55–85 % of
+//! the frame, tilted up to 30°, so the body text's glyphs are 20–35 px tall in the photo and at
+//! 300 dpi. The light has the generator's gradient raised to 0.2–0.4 and vignetting 0.15, and a
+//! shadow: for even seed offsets the generator's shadow category (a hand's, an arm's or a
+//! phone's), for odd ones a clean scene with a soft half-plane shadow (at a seed-drawn angle and
+//! offset, taking 40–60 % of the light over an 80–200 px penumbra) laid over the rendered photo in
+//! linear light before the JPEG or PNG encoding. Files: DIR/CATEGORY-SEED.{jpg,png} and .json (as
+//! docam-scenes writes them), DIR/CATEGORY-SEED.flat.png (the page as printed, white-balanced, at
+//! its paper size and 300 dpi, upright) and DIR/CATEGORY-SEED.txt (the printed text, one line per
+//! text row, left to right).
 #![deny(missing_docs)]
 
 use std::path::{Path, PathBuf};
@@ -25,7 +27,7 @@ use clap::{Parser, Subcommand};
 use docam::enhance::{EnhanceOptions, Mode, enhance};
 use docam::image::Image;
 use docam::io::{PngCompression, PngOptions, write_png};
-use docam_scenes::{Category, FlatOptions, GenerateOptions, Page, SceneSpec, render_flat, write_scene};
+use docam_scenes::{Category, FlatOptions, GenerateOptions, Page, PageKind, SceneSpec, render_flat, write_scene};
 
 /// Command line of `docam-bench-ocr`.
 #[derive(Parser)]
@@ -140,7 +142,17 @@ fn scenes(out: &Path, count: u64, first_seed: u64) -> Result<(), String> {
         ..GenerateOptions::default()
     };
     for seed in first_seed..first_seed + count {
-        let mut spec = SceneSpec::generate(Category::Clean, seed, &options).map_err(|e| format!("seed {seed}: {e}"))?;
+        // Even offsets: the generator's shadow category (a hand's, an arm's or a phone's shadow),
+        // on a document; odd: a clean scene with the bench's half-plane shadow.
+        let generator_shadow = (seed - first_seed) % 2 == 0;
+        let (category, page) = if generator_shadow {
+            let kinds = [PageKind::A4, PageKind::Letter, PageKind::A4, PageKind::A5];
+            (Category::Shadow, Some(kinds[(seed % 4) as usize]))
+        } else {
+            (Category::Clean, None)
+        };
+        let options = GenerateOptions { page, ..options.clone() };
+        let mut spec = SceneSpec::generate(category, seed, &options).map_err(|e| format!("seed {seed}: {e}"))?;
         let gradient = 0.2 + 0.2 * unit(seed, 1);
         spec.photometric.gradient = gradient;
         spec.photometric.exposure = 0.92 / (1.0 + gradient);
@@ -151,8 +163,10 @@ fn scenes(out: &Path, count: u64, first_seed: u64) -> Result<(), String> {
         let offset = (unit(seed, 3) - 0.5) * 0.5 * w.min(h);
         let depth = 0.4 + 0.2 * unit(seed, 4);
         let soft = 80.0 + 120.0 * unit(seed, 5);
-        relight(&mut photo, shadow(w / 2.0, h / 2.0, angle, offset, depth, soft));
-        let stem = format!("clean-{seed:06}");
+        if !generator_shadow {
+            relight(&mut photo, shadow(w / 2.0, h / 2.0, angle, offset, depth, soft));
+        }
+        let stem = format!("{}-{seed:06}", category.name());
         write_scene(&spec, &photo, out, &stem, PngCompression::Fast).map_err(|e| e.to_string())?;
 
         let (wmm, hmm) = spec.page.kind.size_mm();
@@ -160,12 +174,12 @@ fn scenes(out: &Path, count: u64, first_seed: u64) -> Result<(), String> {
         let flat = render_flat(&spec.page, fw, fh, &FlatOptions::default()).map_err(|e| e.to_string())?;
         write_png(out.join(format!("{stem}.flat.png")), &flat, &PngOptions::default()).map_err(|e| e.to_string())?;
         std::fs::write(out.join(format!("{stem}.txt")), page_text(&spec.page)).map_err(|e| e.to_string())?;
-        println!(
-            "{stem}: {} {}x{} mm, gradient {gradient:.2}, shadow depth {depth:.2} soft {soft:.0} px",
-            spec.page.kind.name(),
-            wmm,
-            hmm
-        );
+        let light = if generator_shadow {
+            "the generator's shadow".to_owned()
+        } else {
+            format!("half-plane shadow depth {depth:.2} soft {soft:.0} px")
+        };
+        println!("{stem}: {} {wmm}x{hmm} mm, gradient {gradient:.2}, {light}", spec.page.kind.name());
     }
     Ok(())
 }
@@ -188,7 +202,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn time(rounds: usize) -> Result<(), String> {
-    let options = GenerateOptions { page: Some(docam_scenes::PageKind::A4), ..GenerateOptions::default() };
+    let options = GenerateOptions { page: Some(PageKind::A4), ..GenerateOptions::default() };
     let spec = SceneSpec::generate(Category::Clean, 1, &options).map_err(|e| e.to_string())?;
     let mut page = render_flat(&spec.page, 2480, 3508, &FlatOptions::default()).map_err(|e| e.to_string())?;
     relight(&mut page, shadow(1240.0, 1754.0, 0.7, 200.0, 0.5, 150.0));
