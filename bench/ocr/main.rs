@@ -144,7 +144,7 @@ fn scenes(out: &Path, count: u64, first_seed: u64) -> Result<(), String> {
     for seed in first_seed..first_seed + count {
         // Even offsets: the generator's shadow category (a hand's, an arm's or a phone's shadow),
         // on a document; odd: a clean scene with the bench's half-plane shadow.
-        let generator_shadow = (seed - first_seed) % 2 == 0;
+        let generator_shadow = (seed - first_seed).is_multiple_of(2);
         let (category, page) = if generator_shadow {
             let kinds = [PageKind::A4, PageKind::Letter, PageKind::A4, PageKind::A5];
             (Category::Shadow, Some(kinds[(seed % 4) as usize]))
