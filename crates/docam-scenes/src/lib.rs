@@ -30,6 +30,7 @@
 mod background;
 mod color;
 mod content;
+pub mod board;
 pub mod exif;
 mod flat;
 pub mod font;
