@@ -1,4 +1,5 @@
-//! The enhancement on generated photos with shading and a shadow, against the clean flat page
+//! The enhancement on generated photos with shading and a shadow (the test's own half-plane
+//! shadow over clean scenes, and the generator's shadow category), against the clean flat page
 //! (docam_scenes::render_flat): each scene is scanned with its true corners and true K, so the
 //! page geometry is right and only the look is measured.
 //!
@@ -10,7 +11,7 @@
 use docam::enhance::{self, EnhanceOptions, IntegralImage, Mode};
 use docam::image::{Image, PixelFormat};
 use docam::scan::{FocalPolicy, PaperPolicy, ScanOptions, scan_page};
-use docam_scenes::{Category, FlatOptions, GenerateOptions, SceneSpec, render_flat};
+use docam_scenes::{Category, FlatOptions, GenerateOptions, PageKind, SceneSpec, render_flat};
 use nalgebra::Vector2;
 use proptest::prelude::*;
 
@@ -169,6 +170,59 @@ fn color_mode_is_far_closer_to_the_clean_page_than_the_photo_under_shading_and_s
 }
 
 #[test]
+fn color_mode_removes_the_scene_generators_own_shadows() {
+    // A4 documents: on cards, the colour band is wider than the background's window and is
+    // whitened with the shadow (a known limit of docam::enhance::flatten).
+    let options = GenerateOptions {
+        size: Some((1600, 1200)),
+        fill: (0.5, 0.8),
+        max_tilt_deg: 35.0,
+        page: Some(PageKind::A4),
+        ..GenerateOptions::default()
+    };
+    for seed in [1u64, 2, 3] {
+        let spec = SceneSpec::generate(Category::Shadow, seed, &options).unwrap();
+        let photo = spec.render().unwrap();
+        let (color, flat) = scan_and_reference(&spec, &photo, Mode::Color);
+        let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
+        let (p_color, p_raw) = (psnr(&color, &flat), psnr(&raw, &flat));
+        let (q_color, q_raw) = (paper_psnr(&color, &flat), paper_psnr(&raw, &flat));
+        eprintln!("shadow scene {seed}: color PSNR {p_color:.2} dB, on bare paper {q_color:.2} dB; photo {p_raw:.2} dB, on bare paper {q_raw:.2} dB");
+        // At 2 MP the small print's blur bounds both PSNRs; on bare paper the light alone counts.
+        assert!(p_color > p_raw + 3.0, "seed {seed}: color {p_color:.2} dB vs photo {p_raw:.2} dB");
+        assert!(q_color > q_raw + 10.0, "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB");
+    }
+}
+
+/// PSNR over the pixels whose clean page is bare white paper with no ink within 3 pixels (the
+/// light's error alone, not the print's blur), without the 2 % border.
+fn paper_psnr(a: &Image, flat: &Image) -> f64 {
+    let (a, f) = (inner(a), inner(&enhance::to_gray(flat).unwrap()));
+    let (w, h) = (f.width() as usize, f.height() as usize);
+    let (fd, c) = (f.data(), a.channels());
+    let mut near_ink = vec![false; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            if fd[y * w + x] < 255 {
+                for yy in y.saturating_sub(3)..(y + 4).min(h) {
+                    for xx in x.saturating_sub(3)..(x + 4).min(w) {
+                        near_ink[yy * w + xx] = true;
+                    }
+                }
+            }
+        }
+    }
+    let (mut se, mut n) = (0.0, 0usize);
+    for (i, px) in a.data().chunks_exact(c).enumerate() {
+        if !near_ink[i] {
+            se += px.iter().map(|&v| (255.0 - f64::from(v)).powi(2)).sum::<f64>();
+            n += c;
+        }
+    }
+    10.0 * (255.0f64.powi(2) / (se / n as f64).max(1e-12)).log10()
+}
+
+#[test]
 fn gray_mode_is_far_closer_to_the_clean_page_luma_than_the_photo_luma() {
     for (spec, photo) in shaded_photos().into_iter().take(2) {
         let (gray, flat) = scan_and_reference(&spec, &photo, Mode::Gray);
@@ -279,4 +333,6 @@ proptest! {
         prop_assert_eq!((got.count, u64::from(got.sum), got.sum_sq), (n, sum, sq));
     }
 }
+
+
 
