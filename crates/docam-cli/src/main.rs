@@ -6,6 +6,7 @@
 mod calibrate;
 mod camera;
 mod homography;
+mod interpolation;
 mod points;
 mod scan;
 mod undistort;

@@ -9,6 +9,7 @@ use docam::io::{self, CameraFileFormat, ImageFormat, JpegOptions, PngOptions, Re
 use docam::warp::{self, Interpolation, NewCamera, UndistortOptions, WarpOptions};
 
 use crate::Failure;
+use crate::interpolation::InterpolationArg;
 use crate::camera::CameraModel;
 
 /// Arguments of `docam undistort`.
@@ -49,15 +50,6 @@ pub struct Args {
     /// Worker threads (0 = all cores).
     #[arg(long, default_value_t = 0)]
     threads: usize,
-}
-
-/// The resampling.
-#[derive(Clone, Copy, ValueEnum)]
-enum InterpolationArg {
-    /// Bilinear (the default).
-    Bilinear,
-    /// Bicubic (Keys, a = -0.5): sharper.
-    Bicubic,
 }
 
 /// An output format.
@@ -111,10 +103,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     if let Some(dir) = &args.out_dir {
         std::fs::create_dir_all(dir).map_err(|e| usage(format!("--out-dir {}: {e}", dir.display())))?;
     }
-    let interpolation = match args.interpolation {
-        InterpolationArg::Bilinear => Interpolation::Bilinear,
-        InterpolationArg::Bicubic => Interpolation::Bicubic,
-    };
+    let interpolation = Interpolation::from(args.interpolation);
     let options = UndistortOptions {
         camera: new_camera,
         size: None,

@@ -20,6 +20,7 @@ use nalgebra::Vector2;
 use self::inputs::CornerTable;
 use self::report::{CornersSource, Entry, PageReport, Timing};
 use crate::Failure;
+use crate::interpolation::InterpolationArg;
 use crate::camera::CameraModel;
 use crate::points::parse_points;
 
@@ -110,15 +111,6 @@ impl ModeArg {
             ModeArg::Photo => Mode::Photo,
         }
     }
-}
-
-/// The warp's interpolation.
-#[derive(Clone, Copy, ValueEnum)]
-enum InterpolationArg {
-    /// Bilinear (the default).
-    Bilinear,
-    /// Bicubic (Keys, a = -0.5): sharper.
-    Bicubic,
 }
 
 /// An output format.
@@ -277,10 +269,7 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         Some(f) => FocalPolicy::Given(f),
         None => FocalPolicy::Auto,
     };
-    let interpolation = match args.interpolation {
-        InterpolationArg::Bilinear => Interpolation::Bilinear,
-        InterpolationArg::Bicubic => Interpolation::Bicubic,
-    };
+    let interpolation = Interpolation::from(args.interpolation);
     let options = ScanOptions { focal, paper, dpi: args.dpi, interpolation, threads: args.threads, mode: args.mode.mode(), ..ScanOptions::default() };
     Ok(Plan { format, options, camera, corners, table, quality: args.quality })
 }
