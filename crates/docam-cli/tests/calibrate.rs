@@ -1,6 +1,9 @@
 //! `docam calibrate` run as a user would: on Zhang's data (shared/data/zhang), on the real webcam
 //! chessboard set (shared/data/webcam-7x7), and with bad arguments.
 
+mod common;
+use common::{stderr_of};
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -28,12 +31,8 @@ fn zhang_args() -> Vec<String> {
     args
 }
 
-/// A fresh directory for one test.
 fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("docam-cli-calibrate-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::workdir("calibrate", name)
 }
 
 fn docam<S: AsRef<str>>(dir: &Path, args: &[S]) -> Output {
@@ -47,10 +46,6 @@ fn docam<S: AsRef<str>>(dir: &Path, args: &[S]) -> Output {
 
 fn stdout_of(out: &Output) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
-}
-
-fn stderr_of(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 fn report(dir: &Path) -> Value {

@@ -1,21 +1,15 @@
 //! `docam scan --mode`: the enhancement chosen on the command line, and named in the report.
 
+mod common;
+use common::{docam};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use docam::image::{Image, PixelFormat};
 use docam::io::{self, PngOptions, ReadOptions};
 
-/// A fresh directory for one test.
 fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("docam-cli-enhance-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn docam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_docam")).current_dir(dir).args(args).output().expect("the docam binary runs")
+    common::workdir("enhance", name)
 }
 
 /// A frontal photo: a 400 × 300 px page, lit from 120 on the left to 230 on the right, with dark

@@ -2,8 +2,10 @@
 //! through a known lens: an ideal image (analytic, or a page rendered by a homography warp) is
 //! distorted by remapping each photo pixel to its undistorted position with the lens model.
 
+mod common;
+use common::{docam, stderr_of};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use docam::camera::{Distortion, EulerZyz, Intrinsics, LensCamera};
 use docam::image::{Image, PixelFormat};
@@ -12,18 +14,7 @@ use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("docam-cli-lens-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn docam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_docam")).current_dir(dir).args(args).output().expect("the docam binary runs")
-}
-
-fn stderr_of(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    common::workdir("lens", name)
 }
 
 fn read(path: &Path) -> Image {

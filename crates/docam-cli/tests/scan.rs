@@ -1,7 +1,9 @@
 //! `docam scan` run as a user would, on photos rendered by the test from a known page and camera.
 
+mod common;
+use common::{docam, stderr_of};
+
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use docam::camera::{EulerZyz, Intrinsics};
 use docam::image::{Image, PixelFormat};
@@ -11,20 +13,8 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 
 const FOCAL: f64 = 1400.0;
 
-/// A fresh directory for one test.
 fn workdir(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("docam-cli-scan-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn docam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_docam")).current_dir(dir).args(args).output().expect("the docam binary runs")
-}
-
-fn stderr_of(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
+    common::workdir("scan", name)
 }
 
 /// Writes a 1600 × 1200 PNG photo of an A4 page (210 × 297 units) tilted by `tilt` and returns its
