@@ -171,8 +171,7 @@ fn color_mode_is_far_closer_to_the_clean_page_than_the_photo_under_shading_and_s
 
 #[test]
 fn color_mode_removes_the_scene_generators_own_shadows() {
-    // A4 documents: on cards, the colour band is wider than the background's window and is
-    // whitened with the shadow (a known limit of docam::enhance::flatten).
+    // A4 documents (cards have their own test below).
     let options = GenerateOptions {
         size: Some((1600, 1200)),
         fill: (0.5, 0.8),
@@ -191,6 +190,41 @@ fn color_mode_removes_the_scene_generators_own_shadows() {
         // At 2 MP the small print's blur bounds both PSNRs; on bare paper the light alone counts.
         assert!(p_color > p_raw + 3.0, "seed {seed}: color {p_color:.2} dB vs photo {p_raw:.2} dB");
         assert!(q_color > q_raw + 10.0, "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB");
+    }
+}
+
+#[test]
+fn color_mode_keeps_a_cards_colour_band_and_still_whitens_its_paper_under_a_shadow() {
+    // The band is wider than the background's closing window: without telling print from light
+    // it would be divided out and come out white.
+    let options = GenerateOptions {
+        size: Some((1600, 1200)),
+        fill: (0.5, 0.8),
+        max_tilt_deg: 35.0,
+        page: Some(PageKind::Card),
+        ..GenerateOptions::default()
+    };
+    for seed in [1u64, 2, 3] {
+        let spec = SceneSpec::generate(Category::Shadow, seed, &options).unwrap();
+        let photo = spec.render().unwrap();
+        let (color, flat) = scan_and_reference(&spec, &photo, Mode::Color);
+        let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
+        // The band: the clean page's strongly coloured pixels (away from the border).
+        let (a, f) = (inner(&color), inner(&flat));
+        let band: Vec<usize> = f
+            .data()
+            .chunks_exact(3)
+            .enumerate()
+            .filter(|(_, p)| p.iter().max().unwrap() - p.iter().min().unwrap() > 80)
+            .map(|(i, _)| i)
+            .collect();
+        assert!(band.len() * 10 > f.data().len() / 3, "seed {seed}: the card has no band to look at");
+        let mean = |img: &Image, c: usize| band.iter().map(|&i| f64::from(img.data()[3 * i + c])).sum::<f64>() / band.len() as f64;
+        let error = (0..3).map(|c| (mean(&a, c) - mean(&f, c)).abs()).fold(0.0, f64::max);
+        let (q_color, q_raw) = (paper_psnr(&color, &flat), paper_psnr(&raw, &flat));
+        eprintln!("card under a shadow {seed}: band colour off by {error:.1} levels at most; bare paper color {q_color:.2} dB, photo {q_raw:.2} dB");
+        assert!(error < 30.0, "seed {seed}: the band's mean colour is off by {error:.1} levels");
+        assert!(q_color > q_raw + 8.0, "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB");
     }
 }
 

@@ -8,6 +8,10 @@
 //!    28 mm on A4) removes every dark mark narrower than the window — text, rules, small logos —
 //!    while a closing keeps steps wider than the window where they are, so a shadow's edge stays
 //!    put. Max and min filters run in O(1) per sample (van Herk / Gil–Werman).
+//!    Large printed areas survive the closing (it cannot tell a card's colour band from a
+//!    coloured light): the samples whose chromaticity is off the paper's, or that are far darker
+//!    than any shadow, are taken for print and replaced by the paper around them, filled in from
+//!    the paper inwards — so such an area keeps its colour relative to the paper.
 //! 3. Two box blurs of radius r / 2 smooth the background (borders use the part of the window
 //!    inside the page). Its values are floored at 8 % of the brightest, so a large dark region
 //!    that the closing could not remove is not amplified into noise.
@@ -18,9 +22,9 @@
 //! 5. Every pixel: linear value × gain / background (bilinear between block centres), encoded
 //!    back to sRGB through tables.
 //!
-//! Known limits: a printed area wider than the window (a large logo, a card's colour band) is
-//! taken for background and comes out white; so does a dark mark touching the page's edge (a
-//! sliver of desk included, which is what a scanner user wants).
+//! Known limits: a large printed area of the paper's own hue and not very dark (a wide light-grey
+//! tint) is still taken for background and comes out white; a coloured light that changes hue
+//! across the page by more than the tolerance is taken for print where it does.
 
 use rayon::prelude::*;
 
@@ -33,6 +37,13 @@ const LOW_RES_SIDE: usize = 256;
 const CLOSING_FRACTION: f64 = 1.0 / 16.0;
 /// The background's floor as a fraction of its maximum.
 const FLOOR_FRACTION: f32 = 0.08;
+/// How far (in each channel's share of the sum) a background sample's chromaticity may be from
+/// the paper's and still be paper: shadows and light gradients change it far less, a coloured
+/// band or a large logo far more (a red band's red share is ≈ 0.9 against the paper's ≈ 0.33).
+const CHROMA_TOLERANCE: f32 = 0.06;
+/// Background samples darker than this fraction of the paper's level are printed areas, not
+/// shadow (the deepest shadows of the scene generator leave 40 % of the light).
+const DARK_FRACTION: f32 = 0.12;
 /// The white point as a fraction of the paper's level.
 const WHITE_FRACTION: f32 = 0.93;
 /// The percentile of block mean / background taken as the paper's level.
@@ -159,6 +170,10 @@ fn background<const C: usize, const P: usize>(page: &Image) -> Background {
     let mut scratch = Scratch::default();
     for plane in &mut planes {
         closing(plane, bw, bh, r, &mut scratch);
+    }
+    let mut printed = printed_areas(&planes);
+    fill_from_paper(&mut planes, &mut printed, bw, bh);
+    for plane in &mut planes {
         for _ in 0..2 {
             separable(plane, bw, bh, &mut scratch, |line, s| box_fit(line, blur, s));
         }
@@ -187,6 +202,84 @@ fn background<const C: usize, const P: usize>(page: &Image) -> Background {
         }
     }
     Background { width: bw, height: bh, block, scale }
+}
+
+/// Which samples of the closed background are printed areas rather than paper: those whose
+/// chromaticity (each channel's share of the sum, in linear light) is more than
+/// [`CHROMA_TOLERANCE`] from the paper's, or whose brightness (the channels' mean) is below
+/// [`DARK_FRACTION`] of the paper's. The paper is the brighter half of the samples: its level the
+/// 90th percentile of their brightness, its chromaticity their per-channel median. Light and
+/// shadow scale the channels alike, so they change brightness, not chromaticity.
+fn printed_areas(planes: &[Vec<f32>]) -> Vec<bool> {
+    let n = planes.first().map_or(0, Vec::len);
+    if n == 0 {
+        return Vec::new();
+    }
+    let brightness: Vec<f32> = (0..n).map(|i| planes.iter().map(|p| p[i]).sum::<f32>() / planes.len() as f32).collect();
+    let mut sorted = brightness.clone();
+    sorted.sort_unstable_by(f32::total_cmp);
+    let median = sorted[n / 2];
+    let level = sorted[((n - 1) as f64 * PAPER_PERCENTILE).round() as usize];
+    let chroma = |i: usize, c: usize| planes[c][i] / (brightness[i] * planes.len() as f32).max(1e-6);
+    let paper: Vec<usize> = (0..n).filter(|&i| brightness[i] >= median).collect();
+    let reference: Vec<f32> = (0..planes.len())
+        .map(|c| {
+            let mut shares: Vec<f32> = paper.iter().map(|&i| chroma(i, c)).collect();
+            let mid = shares.len() / 2;
+            *shares.select_nth_unstable_by(mid, f32::total_cmp).1
+        })
+        .collect();
+    (0..n)
+        .map(|i| {
+            brightness[i] < DARK_FRACTION * level
+                || (planes.len() > 1
+                    && reference.iter().enumerate().any(|(c, &r)| (chroma(i, c) - r).abs() > CHROMA_TOLERANCE))
+        })
+        .collect()
+}
+
+/// Replaces the background at the printed samples by the paper around them, layer by layer from
+/// the paper inwards (each sample the mean of its known 8-neighbours), so a large printed area
+/// keeps its colour relative to the paper instead of being taken for the light falling on it.
+/// Leaves everything as it is when no sample is paper.
+fn fill_from_paper(planes: &mut [Vec<f32>], printed: &mut [bool], w: usize, h: usize) {
+    if printed.iter().all(|&p| p) {
+        return;
+    }
+    let neighbours = move |i: usize| {
+        let (x, y) = ((i % w) as isize, (i / w) as isize);
+        (-1..=1isize)
+            .flat_map(move |dy| (-1..=1isize).map(move |dx| (x + dx, y + dy)))
+            .filter(move |&(nx, ny)| (nx, ny) != (x, y) && nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)
+            .map(move |(nx, ny)| ny as usize * w + nx as usize)
+    };
+    let mut frontier: Vec<usize> = (0..w * h).filter(|&i| printed[i] && neighbours(i).any(|j| !printed[j])).collect();
+    let mut queued = vec![false; w * h];
+    let mut values = Vec::new();
+    while !frontier.is_empty() {
+        values.clear();
+        for &i in &frontier {
+            let known: Vec<usize> = neighbours(i).filter(|&j| !printed[j]).collect();
+            values.extend(planes.iter().map(|p| known.iter().map(|&j| p[j]).sum::<f32>() / known.len() as f32));
+        }
+        let channels = planes.len();
+        for (k, &i) in frontier.iter().enumerate() {
+            for (c, plane) in planes.iter_mut().enumerate() {
+                plane[i] = values[k * channels + c];
+            }
+            printed[i] = false;
+        }
+        let mut next = Vec::new();
+        for &i in &frontier {
+            for j in neighbours(i) {
+                if printed[j] && !queued[j] {
+                    queued[j] = true;
+                    next.push(j);
+                }
+            }
+        }
+        frontier = next;
+    }
 }
 
 /// Per block of `block × block` pixels (`blocks_x` across; partial blocks at the right and bottom
