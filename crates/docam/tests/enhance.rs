@@ -169,21 +169,32 @@ fn color_mode_is_far_closer_to_the_clean_page_than_the_photo_under_shading_and_s
     }
 }
 
-#[test]
-fn color_mode_removes_the_scene_generators_own_shadows() {
-    // A4 documents (cards have their own test below).
+/// The scene generator's shadow scenes 1–3 of `page` at 1600 × 1200, scanned in color and photo
+/// modes, with the clean page: (seed, color, photo, clean).
+fn generated_shadow_scans(page: PageKind) -> Vec<(u64, Image, Image, Image)> {
     let options = GenerateOptions {
         size: Some((1600, 1200)),
         fill: (0.5, 0.8),
         max_tilt_deg: 35.0,
-        page: Some(PageKind::A4),
+        page: Some(page),
         ..GenerateOptions::default()
     };
-    for seed in [1u64, 2, 3] {
-        let spec = SceneSpec::generate(Category::Shadow, seed, &options).unwrap();
-        let photo = spec.render().unwrap();
-        let (color, flat) = scan_and_reference(&spec, &photo, Mode::Color);
-        let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
+    [1u64, 2, 3]
+        .into_iter()
+        .map(|seed| {
+            let spec = SceneSpec::generate(Category::Shadow, seed, &options).unwrap();
+            let photo = spec.render().unwrap();
+            let (color, flat) = scan_and_reference(&spec, &photo, Mode::Color);
+            let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
+            (seed, color, raw, flat)
+        })
+        .collect()
+}
+
+#[test]
+fn color_mode_removes_the_scene_generators_own_shadows() {
+    // A4 documents (cards have their own test below).
+    for (seed, color, raw, flat) in generated_shadow_scans(PageKind::A4) {
         let (p_color, p_raw) = (psnr(&color, &flat), psnr(&raw, &flat));
         let (q_color, q_raw) = (paper_psnr(&color, &flat), paper_psnr(&raw, &flat));
         eprintln!("shadow scene {seed}: color PSNR {p_color:.2} dB, on bare paper {q_color:.2} dB; photo {p_raw:.2} dB, on bare paper {q_raw:.2} dB");
@@ -197,18 +208,7 @@ fn color_mode_removes_the_scene_generators_own_shadows() {
 fn color_mode_keeps_a_cards_colour_band_and_still_whitens_its_paper_under_a_shadow() {
     // The band is wider than the background's closing window: without telling print from light
     // it would be divided out and come out white.
-    let options = GenerateOptions {
-        size: Some((1600, 1200)),
-        fill: (0.5, 0.8),
-        max_tilt_deg: 35.0,
-        page: Some(PageKind::Card),
-        ..GenerateOptions::default()
-    };
-    for seed in [1u64, 2, 3] {
-        let spec = SceneSpec::generate(Category::Shadow, seed, &options).unwrap();
-        let photo = spec.render().unwrap();
-        let (color, flat) = scan_and_reference(&spec, &photo, Mode::Color);
-        let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
+    for (seed, color, raw, flat) in generated_shadow_scans(PageKind::Card) {
         // The band: the clean page's strongly coloured pixels (away from the border).
         let (a, f) = (inner(&color), inner(&flat));
         let band: Vec<usize> = f
