@@ -10,12 +10,10 @@
 //! (`cargo test -p docam --test detect_regression -- --nocapture`).
 //!
 //! Every category is held to the issue's bar: mean JI ≥ 0.98 and every scene ≥ 0.95, on two
-//! seeds of its own (28 scenes). Where the detector did not yet meet it when the test was written
-//! (light desks: one seed of two), the category's test over both seeds is `#[ignore]`d with the
-//! reason and a second test holds the seed it did meet, so it cannot regress. Five more scenes it
-//! failed (clutter, combined conditions, a corner out of frame, an occluded corner, glare) are
-//! ignored tests of their own. Run the ignored ones with `-- --ignored`; drop the `#[ignore]`
-//! (and the partial test) once they pass.
+//! seeds of its own (28 scenes). Five more scenes the detector failed when the test was written
+//! (clutter, combined conditions, a corner out of frame, an occluded corner, glare) are tests of
+//! their own; those it still fails are `#[ignore]`d with the reason. Run the ignored ones with
+//! `-- --ignored`; drop the `#[ignore]` once they pass.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -101,17 +99,6 @@ fn check(category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
 }
 
 #[test]
-fn pages_on_light_desks_are_found_on_the_seed_handled_today() {
-    check(
-        Category::LightDesk,
-        &[seeds(Category::LightDesk)[1]],
-        0.98,
-        0.95,
-    );
-}
-
-#[test]
-#[ignore = "issue 4: detector not yet robust to near-white desks (seed 101: no page found)"]
 fn pages_on_light_desks_are_found() {
     check(Category::LightDesk, &seeds(Category::LightDesk), 0.98, 0.95);
 }

@@ -29,9 +29,10 @@ pub(crate) struct FoundLine {
     pub line: Line,
     /// The number of edge points within [`FIT_DISTANCE`] and aligned with it.
     pub support: usize,
-    /// The sum of the gradient magnitudes of the longest run of those points: consecutive along
-    /// the line with gaps of at most [`MAX_GAP`] (grey levels per pixel). Long straight edges
-    /// have long runs; a Hough line through a desk's texture gathers many short pieces.
+    /// The sum of the votes (weight × capped gradient magnitude, see [`find_lines`]) of the
+    /// longest run of those points: consecutive along the line with gaps of at most [`MAX_GAP`]
+    /// (grey levels per pixel). Long straight edges have long runs; a Hough line through a
+    /// desk's texture gathers many short pieces.
     pub run: f32,
 }
 
@@ -53,9 +54,12 @@ const PEAKS_PER_LINE: usize = 8;
 const FITTED_PER_LINE: usize = 2;
 
 /// Up to `max_lines` distinct lines through the edge points of a `width × height` image, each
-/// supported by at least `min_votes` points, strongest (by the gradient magnitudes summed over
-/// their longest run, [`FoundLine::run`]) first. Votes are weighted by the gradient magnitude, so a long high-contrast edge
-/// outweighs texture; accumulator cells below `min_strength` are not peaks.
+/// supported by at least `min_votes` points, strongest (by the votes summed over their longest
+/// run, [`FoundLine::run`]) first. A point's vote is its weight ([`EdgePoint::weight`]: less for
+/// a point with edges on both sides, as along a line of text) times its gradient magnitude
+/// capped at `cap` (so a faint but long side outweighs short strong print, and the edges of
+/// the many lines of text parallel to a side do not crowd it out of its orientation's peaks);
+/// accumulator cells below `min_strength` are not peaks.
 pub(crate) fn find_lines(
     points: &[EdgePoint],
     width: usize,
@@ -63,7 +67,7 @@ pub(crate) fn find_lines(
     min_votes: f32,
     min_strength: f32,
     max_lines: usize,
-    run_cap: f32,
+    cap: f32,
 ) -> Vec<FoundLine> {
     let cx = (width as f64 - 1.0) / 2.0;
     let cy = (height as f64 - 1.0) / 2.0;
@@ -87,6 +91,7 @@ pub(crate) fn find_lines(
         }
         // a ≥ 0, so truncation after adding ½ rounds (without a libm call).
         let centre = (a / dtheta as f32 + 0.5) as isize;
+        let vote = p.weight * p.mag.min(cap);
         for dt in -VOTE_SPREAD..=VOTE_SPREAD {
             let t = (centre + dt).rem_euclid(THETA_BINS as isize) as usize;
             let (c, s) = table[t];
@@ -95,8 +100,8 @@ pub(crate) fn find_lines(
             let i0 = rho as usize;
             let frac = rho - i0 as f32;
             if i0 + 1 < nrho {
-                acc[t * nrho + i0] += (1.0 - frac) * p.mag;
-                acc[t * nrho + i0 + 1] += frac * p.mag;
+                acc[t * nrho + i0] += (1.0 - frac) * vote;
+                acc[t * nrho + i0 + 1] += frac * vote;
             }
         }
     }
@@ -177,7 +182,7 @@ pub(crate) fn find_lines(
         let Some(mut found) = refit(&index, &coarse, &mut near) else {
             continue;
         };
-        found.run = longest_run(&index, &found.line, &near, &mut along, run_cap);
+        found.run = longest_run(&index, &found.line, &near, &mut along, cap);
         if (found.support as f32) < min_votes {
             continue;
         }
@@ -220,7 +225,7 @@ fn longest_run(
         let p = &index.points[k];
         (
             line.abscissa(&Vector2::new(f64::from(p.x), f64::from(p.y))),
-            p.mag.min(cap),
+            p.weight * p.mag.min(cap),
         )
     }));
     along.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -348,6 +353,7 @@ mod tests {
                     nx: -dy / len,
                     ny: dx / len,
                     mag: 10.0,
+                    weight: 1.0,
                 }
             })
             .collect()
@@ -381,6 +387,34 @@ mod tests {
     }
 
     #[test]
+    fn a_faint_lone_side_is_found_among_many_strong_lines_of_text_parallel_to_it() {
+        // A page's top side (magnitude 1.5, one-sided) above 30 text-band edges (magnitude 40,
+        // edges on both sides), all horizontal and shorter than the side.
+        let mut pts = segment((20.0, 10.0), (380.0, 10.0), 361)
+            .into_iter()
+            .map(|p| EdgePoint { mag: 1.5, ..p })
+            .collect::<Vec<_>>();
+        for k in 0..30 {
+            let y = 20.0 + 4.0 * k as f32;
+            pts.extend(segment((40.0, y), (340.0, y), 301).into_iter().map(|p| EdgePoint {
+                mag: 40.0,
+                weight: super::super::edges::TWO_SIDED_WEIGHT,
+                ..p
+            }));
+        }
+        let lines = find_lines(&pts, 400, 150, 40.0, 40.0, 30, 6.0);
+        let side = Line {
+            n: Vector2::new(0.0, 1.0),
+            c: 10.0,
+        };
+        let centre = Vector2::new(200.0, 75.0);
+        assert!(
+            lines.iter().any(|l| same_line(&l.line, &side, &centre, 210.0)),
+            "the side is missing from {lines:?}"
+        );
+    }
+
+    #[test]
     fn finds_an_oblique_line_across_the_angle_wrap() {
         // Normal at 179.5°: votes straddle θ = 0 / π.
         let a = 179.5f32.to_radians();
@@ -394,6 +428,7 @@ mod tests {
                     nx,
                     ny,
                     mag: 10.0,
+                    weight: 1.0,
                 }
             })
             .collect();

@@ -14,14 +14,20 @@
 //!    ratio when the image's own gradient level g (the median magnitude: its noise and texture)
 //!    is low, so that high = max(0.6, min(high_threshold, 4 g)) — a white page on a white desk
 //!    still has edges well above the noise.
-//! 3. **Lines.** A Hough transform in which every edge point votes, weighted by its gradient
-//!    magnitude, only within ±4° of its own normal direction; the strongest peaks of each 10°
+//! 3. **Lines.** A Hough transform in which every edge point votes only within ±4° of its own
+//!    normal direction, with its gradient magnitude capped at 4 times the high threshold (so a
+//!    faint long side outweighs short strong print) times its weight: 1, or ¼ when other edge
+//!    points lie 2–6 px from it on *both* sides along its normal. A page's side has the desk on
+//!    one side and mostly a blank margin on the other, while the edge of a line of text (at the
+//!    working resolution a grey band a few pixels high) has the band's other edge and the next
+//!    line on both sides, and so has a line through wood grain or a weave: without the weight
+//!    the dozens of text lines parallel to a faint side (a white page on a white desk) fill its
+//!    orientation's peaks and the side is never a candidate. The strongest peaks of each 10°
 //!    sector of orientations (so a desk's grain, which fills its own orientations with peaks,
-//!    cannot crowd out the page's other sides) refitted by total least squares to the aligned
-//!    edge points within 1.5 px. Lines are ranked by the gradient summed over their longest
-//!    *run* of points (gaps of at most 3 px; each point's magnitude capped at 4 times the high
-//!    threshold, so a faint long side outranks short strong print): a page's side is one long
-//!    straight edge, while a line through wood grain or a weave gathers many short pieces. Up to
+//!    cannot crowd out the page's other sides) are refitted by total least squares to the
+//!    aligned edge points within 1.5 px. Lines are ranked by the votes summed over their
+//!    longest *run* of points (gaps of at most 3 px): a page's side is one long straight edge,
+//!    while a line through wood grain or a weave gathers many short pieces. Up to
 //!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
 //!    orientation.
 //! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
@@ -378,40 +384,12 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     }
     let planes = downscale(view, factor);
     let (pw, ph) = (planes.width, planes.height);
-
-    // Edge channels: Y, Cb, Cr (BT.601) for colour, the grey plane otherwise; blurred.
-    let kernel = gaussian_kernel(o.blur_sigma);
-    let mut scratch = Vec::new();
-    let mut channels = edge_channels(&planes.planes);
-    for c in &mut channels {
-        blur(c, &mut scratch, pw, ph, &kernel);
-    }
-    drop(scratch);
-    let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
-    let grad = gradient(&refs, pw, ph);
-
-    // Thresholds relative to the image's own gradient level where that is lower than the
-    // options' (a white page on a white desk), never higher.
-    let level = gradient_level(&grad.mag, pw, ph);
-    let high = (HIGH_PER_LEVEL * level)
-        .max(MIN_HIGH_THRESHOLD)
-        .min(o.high_threshold);
-    let low = o.low_threshold * high / o.high_threshold;
-    let points = edge_points(&grad, low, high);
-    let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
-    let min_strength = min_votes * low;
-    let lines: Vec<Line> = find_lines(
-        &points,
-        pw,
-        ph,
-        min_votes,
-        min_strength,
-        o.max_lines,
-        RUN_CAP_PER_HIGH * high,
-    )
-    .iter()
-    .map(|f| f.line)
-    .collect();
+    let EdgeMap {
+        grad,
+        level,
+        low,
+        lines,
+    } = edge_map(&planes, o);
     let coverages: Vec<_> = lines
         .iter()
         .map(|l| coverage(l, &grad, low, SUPPORT_COS))
@@ -603,6 +581,64 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             refined_inliers: side(inliers),
         },
     })
+}
+
+/// The edge map of the working copy and the candidate lines through it (module
+/// documentation, steps 2 and 3).
+struct EdgeMap {
+    /// The multi-channel gradient of the blurred working copy.
+    grad: kernels::Gradient,
+    /// The image's gradient level (the median magnitude; grey levels per working pixel).
+    level: f32,
+    /// The low hysteresis threshold in use (grey levels per working pixel).
+    low: f32,
+    /// The candidate lines, strongest first (working pixels).
+    lines: Vec<Line>,
+}
+
+/// Steps 2 and 3 of the method on the working copy `planes`.
+fn edge_map(planes: &kernels::Planes, o: &DetectOptions) -> EdgeMap {
+    let (pw, ph) = (planes.width, planes.height);
+
+    // Edge channels: Y, Cb, Cr (BT.601) for colour, the grey plane otherwise; blurred.
+    let kernel = gaussian_kernel(o.blur_sigma);
+    let mut scratch = Vec::new();
+    let mut channels = edge_channels(&planes.planes);
+    for c in &mut channels {
+        blur(c, &mut scratch, pw, ph, &kernel);
+    }
+    drop(scratch);
+    let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
+    let grad = gradient(&refs, pw, ph);
+
+    // Thresholds relative to the image's own gradient level where that is lower than the
+    // options' (a white page on a white desk), never higher.
+    let level = gradient_level(&grad.mag, pw, ph);
+    let high = (HIGH_PER_LEVEL * level)
+        .max(MIN_HIGH_THRESHOLD)
+        .min(o.high_threshold);
+    let low = o.low_threshold * high / o.high_threshold;
+    let points = edge_points(&grad, low, high);
+    let min_votes = (MIN_LINE_FRACTION * pw.max(ph) as f32).max(MIN_LINE_VOTES);
+    let min_strength = min_votes * low;
+    let lines: Vec<Line> = find_lines(
+        &points,
+        pw,
+        ph,
+        min_votes,
+        min_strength,
+        o.max_lines,
+        RUN_CAP_PER_HIGH * high,
+    )
+    .iter()
+    .map(|f| f.line)
+    .collect();
+    EdgeMap {
+        grad,
+        level,
+        low,
+        lines,
+    }
 }
 
 /// The planes the edges are computed on: Y, Cb, Cr (BT.601) of RGB planes, or the grey plane.
