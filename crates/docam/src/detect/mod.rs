@@ -15,14 +15,16 @@
 //!    is low, so that high = max(0.6, min(high_threshold, 4 g)) — a white page on a white desk
 //!    still has edges well above the noise.
 //! 3. **Lines.** A Hough transform in which every edge point votes only within ±4° of its own
-//!    normal direction, with its gradient magnitude capped at 4 times the high threshold (so a
-//!    faint long side outweighs short strong print) times its weight: 1, or ¼ when other edge
-//!    points lie 2–6 px from it on *both* sides along its normal. A page's side has the desk on
-//!    one side and mostly a blank margin on the other, while the edge of a line of text (at the
-//!    working resolution a grey band a few pixels high) has the band's other edge and the next
-//!    line on both sides, and so has a line through wood grain or a weave: without the weight
-//!    the dozens of text lines parallel to a faint side (a white page on a white desk) fill its
-//!    orientation's peaks and the side is never a candidate. The strongest peaks of each 10°
+//!    normal direction, with its gradient magnitude capped at 4 times the high threshold times
+//!    its weight: 1, or ¼ when other edge points lie 2–6 px from it on *both* sides along its
+//!    normal. With uncapped votes the dozens of lines of text parallel to a faint side (a white
+//!    page on a white desk: a step of a few grey levels, against print's hundred) fill its
+//!    orientation's peaks and the side is never a candidate; capped, a point of the side votes
+//!    about as much as a point of print, and the side, longer than any line of text on it,
+//!    wins. The weight adds that a page's side has the desk on one side and mostly a blank
+//!    margin on the other, while the edge of a line of text (at the working resolution a grey
+//!    band a few pixels high) has the band's other edge and the next line on both sides, and so
+//!    has a line through wood grain or a weave. The strongest peaks of each 10°
 //!    sector of orientations (so a desk's grain, which fills its own orientations with peaks,
 //!    cannot crowd out the page's other sides) are refitted by total least squares to the
 //!    aligned edge points within 1.5 px. Lines are ranked by the votes summed over their
