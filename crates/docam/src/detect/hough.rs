@@ -396,11 +396,15 @@ mod tests {
             .collect::<Vec<_>>();
         for k in 0..30 {
             let y = 20.0 + 4.0 * k as f32;
-            pts.extend(segment((40.0, y), (340.0, y), 301).into_iter().map(|p| EdgePoint {
-                mag: 40.0,
-                weight: super::super::edges::TWO_SIDED_WEIGHT,
-                ..p
-            }));
+            pts.extend(
+                segment((40.0, y), (340.0, y), 301)
+                    .into_iter()
+                    .map(|p| EdgePoint {
+                        mag: 40.0,
+                        weight: super::super::edges::TWO_SIDED_WEIGHT,
+                        ..p
+                    }),
+            );
         }
         let lines = find_lines(&pts, 400, 150, 40.0, 40.0, 30, 6.0);
         let side = Line {
@@ -409,9 +413,64 @@ mod tests {
         };
         let centre = Vector2::new(200.0, 75.0);
         assert!(
-            lines.iter().any(|l| same_line(&l.line, &side, &centre, 210.0)),
+            lines
+                .iter()
+                .any(|l| same_line(&l.line, &side, &centre, 210.0)),
             "the side is missing from {lines:?}"
         );
+    }
+
+    /// Whether some line of `lines` is within 1° and, at the midpoint of the segment a–b, within
+    /// 2 px of that segment.
+    fn has_side(lines: &[Line], a: Vector2<f64>, b: Vector2<f64>) -> bool {
+        let Some(side) = Line::through(&a, &b) else {
+            return false;
+        };
+        let mid = (a + b) / 2.0;
+        lines.iter().any(|l| {
+            l.n.dot(&side.n).abs() >= 1f64.to_radians().cos() && l.distance(&mid).abs() <= 2.0
+        })
+    }
+
+    #[test]
+    fn every_side_of_a_page_on_a_light_desk_is_among_the_candidate_lines() {
+        use super::super::kernels::{View, downscale};
+        use super::super::{DetectOptions, edge_map};
+        use docam_scenes::{Category, GenerateOptions, SceneSpec};
+        // Seeds whose faint sides (white or light grey desks, lines of text parallel to them)
+        // were missing from the lines when votes were not capped.
+        let options = GenerateOptions {
+            size: Some((1600, 1200)),
+            ..GenerateOptions::default()
+        };
+        for seed in [21, 72, 140, 157, 191] {
+            let spec = SceneSpec::generate(Category::LightDesk, seed, &options).unwrap();
+            let corners = spec.ground_truth().unwrap().corners;
+            let image = spec.render().unwrap();
+            let view = View {
+                data: image.data(),
+                width: image.width() as usize,
+                height: image.height() as usize,
+                stride: image.stride(),
+                channels: image.channels(),
+            };
+            let o = DetectOptions::default();
+            let factor = view
+                .width
+                .max(view.height)
+                .div_ceil(o.working_size as usize);
+            let lines = edge_map(&downscale(&view, factor), &o).lines;
+            // Corners in working pixels (the downscale's block centres).
+            let f = factor as f64;
+            let working = corners.map(|[x, y]| Vector2::new(x, y).add_scalar(-(f - 1.0) / 2.0) / f);
+            for k in 0..4 {
+                assert!(
+                    has_side(&lines, working[k], working[(k + 1) % 4]),
+                    "seed {seed}: side {k} is not among the {} lines",
+                    lines.len()
+                );
+            }
+        }
     }
 
     #[test]
