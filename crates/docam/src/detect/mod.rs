@@ -95,7 +95,7 @@ use edges::edge_points;
 use geometry::{Line, report_order};
 use hough::find_lines;
 use kernels::{View, blur, downscale, gaussian_kernel, gradient};
-use quad::{Candidate, QuadLimits, candidates, contrast, coverage};
+use quad::{Candidate, QuadLimits, candidates, contrast, coverage, strip_difference};
 use refine::{Polarity, refine};
 
 /// The shorter side of the working copy must have at least this many pixels.
@@ -128,24 +128,26 @@ const MIN_HIGH_THRESHOLD: f32 = 0.6;
 /// A point adds at most this many times the high threshold to its line's run
 /// ([`hough::FoundLine::run`]), so a faint but long side outranks short strong print.
 const RUN_CAP_PER_HIGH: f32 = 4.0;
-/// The contrast at which the ranking's contrast factor is ½ (grey levels).
-const RANK_CONTRAST_HALF: f64 = 20.0;
-/// The surround inconsistency (grey levels) at which the selection's factor for it is ½.
-const SURROUND_SCALE: f64 = 60.0;
 /// Candidates whose corners are all this close to a better one's are dropped (working pixels).
 const SAME_OUTLINE_PX: f64 = 2.0;
-/// At most this many plausible candidates, those scoring at least [`VERIFY_RATIO`] times the
-/// best, are refined at full resolution before the choice.
-const VERIFIED: usize = 4;
-const VERIFY_RATIO: f64 = 0.5;
-/// An outline that holds the best one and shares two of its lines is chosen instead when its
-/// confidence is at least this fraction of the best's.
-const CONTAINER_RATIO: f64 = 0.4;
-/// ... and when the best one's surround ([`Evidence::surround`]) is at least this (grey levels)
-/// and the holder's is smaller: a band's inner side borders the rest of the card, not the desk.
+/// At most this many candidates are refined at full resolution in the search for the best
+/// score (the bound usually stops it after one or two).
+const MAX_REFINED: usize = 12;
+/// The choice's outline gives way to one that holds it (contains it and shares two of its
+/// sides' lines) only when its surround ([`Evidence::surround`]) is at least this (grey levels),
+/// ...
 const CONTAINED_SURROUND: f64 = 30.0;
+/// ... the holder's is at most this fraction of it, ...
+const HOLDER_SURROUND: f64 = 0.5;
+/// ... the strip between them differs from the desk beyond by at least this
+/// ([`quad::strip_difference`], grey levels), ...
+const MIN_STRIP_DIFFERENCE: f64 = 20.0;
+/// ... and the holder's confidence is at least this fraction of the outline's. At most
+/// [`MAX_HOLDERS`] holders are refined.
+const HOLDER_CONFIDENCE: f64 = 0.5;
+const MAX_HOLDERS: usize = 2;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
-const HOLD_TOLERANCE: f64 = 1.5;
+const HOLD_TOLERANCE: f64 = 3.0;
 /// A side's colour difference below this (grey levels) leaves its polarity unknown.
 const MIN_POLARITY_CONTRAST: f32 = 2.0;
 
@@ -341,11 +343,11 @@ struct Scored {
     contrast: quad::Contrast,
     /// edge · contrast · in_frame: the confidence before plausibility and refinement.
     partial: f64,
-    /// edge · c / (c + 20) · in_frame · surround factor · (area fraction)^¼: the order in which
-    /// candidates are considered for refinement. Its contrast factor keeps growing where the
-    /// confidence's has saturated, so an outline along the page's edge comes before one that
-    /// follows a desk's texture along part of a side.
-    rank: f64,
+    /// Whether the coarse outline can be a rectangle seen by the camera ([`Evidence::plausibility`]).
+    plausibility: f64,
+    /// partial · plausibility · (area fraction)^¼: an upper bound on the choice's score
+    /// (refinement's factor is at most 1), the order in which candidates are refined.
+    bound: f64,
 }
 
 /// A candidate after refinement.
@@ -354,7 +356,7 @@ struct Verified {
     index: usize,
     plausibility: f64,
     confidence: f64,
-    /// confidence · surround factor · (area fraction)^¼.
+    /// The choice's score: confidence · (area fraction)^¼.
     score: f64,
     corners: [Vector2<f64>; 4],
     inliers: [f64; 4],
@@ -440,87 +442,35 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             kept.push(c);
         }
     }
-    let mut scored: Vec<Scored> = kept
-        .into_iter()
-        .map(|candidate| {
-            let contrast = contrast(&candidate, &planes);
-            let support = edge_term(&candidate.support) * candidate.in_frame;
-            Scored {
-                partial: support * contrast_term(contrast.typical, contrast_full),
-                rank: support
-                    * rank_contrast(contrast.typical)
-                    * surround_term(contrast.surround)
-                    * area_weight(candidate.area_fraction),
-                candidate,
-                contrast,
-            }
-        })
-        .collect();
-    // Plausibility ≤ 1, so `rank` bounds a candidate's ranking score rank · plausibility.
-    let bound = |s: &Scored| s.rank;
-    scored.sort_by(|a, b| bound(b).total_cmp(&bound(a)));
-
-    // Candidates are visited by their bound and the search stops once the best VERIFIED
-    // ranking scores found are above every later bound.
     let to_full =
         |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
-    let mut plausible: Vec<(usize, f64, f64)> = Vec::new(); // (index, score, plausibility)
-    for (i, s) in scored.iter().enumerate() {
-        let b = bound(s);
-        if b <= 0.0 || plausible.len() == VERIFIED && plausible[VERIFIED - 1].1 >= b {
-            break;
-        }
-        let full = s.candidate.corners.map(|p| to_full(&p));
-        let p = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
-        if p > 0.0 {
-            let score = b * p;
-            let at = plausible.partition_point(|e| e.1 >= score);
-            plausible.insert(at, (i, score, p));
-            plausible.truncate(VERIFIED);
-        }
-    }
-    // Every candidate has confidence 0: no contrast, or no rectangle a camera could see.
-    let Some(&(_, top_score, _)) = plausible.first() else {
-        return Err(DetectError::NoPageFound {
-            best_confidence: Some(0.0),
-        });
+    let scored: Vec<Scored> = {
+        let mut v: Vec<Scored> = kept
+            .into_iter()
+            .map(|candidate| {
+                let contrast = contrast(&candidate, &planes);
+                let partial = edge_term(&candidate.support)
+                    * candidate.in_frame
+                    * contrast_term(contrast.typical, contrast_full);
+                let full = candidate.corners.map(|p| to_full(&p));
+                let plausibility =
+                    plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
+                Scored {
+                    bound: partial * plausibility * area_weight(candidate.area_fraction),
+                    partial,
+                    plausibility,
+                    candidate,
+                    contrast,
+                }
+            })
+            .collect();
+        v.sort_by(|a, b| b.bound.total_cmp(&a.bound));
+        v
     };
-    // The leading candidates are refined at full resolution, and the refinement's inliers
-    // decide between them (an outline that follows the desk's texture along part of a side
-    // loses them there). So is the best outline that holds the leading one and shares two of
-    // its sides' lines: a card whose band outscores the card itself, a page whose printed
-    // frame outscores the page.
-    let mut to_verify: Vec<(usize, f64, bool)> = plausible
-        .iter()
-        .filter(|e| e.1 >= VERIFY_RATIO * top_score)
-        .map(|e| (e.0, e.2, false))
-        .collect();
-    let top = &scored[plausible[0].0].candidate;
-    let container = scored
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.rank > 0.0 && holds(&s.candidate, top))
-        .max_by(|a, b| a.1.rank.total_cmp(&b.1.rank));
-    if let Some((i, s)) = container
-        && to_verify.iter().all(|e| e.0 != i)
-    {
-        let full = s.candidate.corners.map(|p| to_full(&p));
-        let p = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
-        if p > 0.0 {
-            to_verify.push((i, p, true));
-        }
-    }
-    let mut verified: Vec<Verified> = Vec::with_capacity(to_verify.len());
-    for &(index, plaus, is_container) in &to_verify {
+    // Refinement at full resolution; the confidence and the choice's score follow.
+    let verify = |index: usize| -> Option<Verified> {
         let chosen = &scored[index];
-        // Refinement can only lower the confidence: skip what cannot beat the best.
-        let ceiling = chosen.partial
-            * plaus
-            * surround_term(chosen.contrast.surround)
-            * area_weight(chosen.candidate.area_fraction);
-        if !is_container && verified.iter().any(|b| b.score >= ceiling) {
-            continue;
-        }
+        let plaus = chosen.plausibility;
         let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
         let (corners, inliers) = if o.refine {
             let polarities =
@@ -532,41 +482,63 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         };
         let refined_term = inliers.iter().product::<f64>().powf(0.25);
         let confidence = (chosen.partial * plaus * refined_term).clamp(0.0, 1.0);
-        let score = confidence
-            * surround_term(chosen.contrast.surround)
-            * area_weight(chosen.candidate.area_fraction);
-        if confidence.is_finite() {
-            verified.push(Verified {
-                index,
-                plausibility: plaus,
-                confidence,
-                score,
-                corners,
-                inliers,
-            });
-        }
-        if !o.refine {
-            // Without refinement nothing new is learnt: the highest-scoring candidate it is.
+        confidence.is_finite().then(|| Verified {
+            index,
+            plausibility: plaus,
+            confidence,
+            score: confidence * area_weight(chosen.candidate.area_fraction),
+            corners,
+            inliers,
+        })
+    };
+
+    // The outline of highest score, confidence × (area fraction)^¼, by branch and bound: the
+    // score is at most `bound` (refinement's factor is at most 1), so candidates are refined in
+    // the order of their bounds until the best score found reaches the next bound.
+    let mut best: Option<Verified> = None;
+    for (i, s) in scored.iter().enumerate().take(MAX_REFINED) {
+        if s.bound <= 0.0 || best.as_ref().is_some_and(|v| v.score >= s.bound) {
             break;
         }
+        if let Some(v) = verify(i)
+            && best.as_ref().is_none_or(|b| v.score > b.score)
+        {
+            best = Some(v);
+        }
     }
-    let mut best = verified
-        .iter()
-        .max_by(|a, b| a.score.total_cmp(&b.score))
-        .cloned();
+    // A card's colour band, or a card without its band: one side borders the rest of the card,
+    // not the desk, so the outline's surround is uneven. An outline that holds it with a more
+    // even surround, across a strip unlike the desk beyond, is the card.
     if let Some(b) = &best
-        && let Some(outer) = verified
-            .iter()
-            .filter(|v| {
-                let (outer, inner) = (&scored[v.index], &scored[b.index]);
-                inner.contrast.surround >= CONTAINED_SURROUND
-                    && outer.contrast.surround < inner.contrast.surround
-                    && v.confidence >= CONTAINER_RATIO * b.confidence
-                    && holds(&outer.candidate, &inner.candidate)
-            })
-            .max_by(|a, b| a.score.total_cmp(&b.score))
+        && scored[b.index].contrast.surround >= CONTAINED_SURROUND
     {
-        best = Some(outer.clone());
+        let inner = &scored[b.index];
+        let mut holder: Option<Verified> = None;
+        let mut tried = 0;
+        for (i, s) in scored.iter().enumerate() {
+            if tried == MAX_HOLDERS {
+                break;
+            }
+            let wanted = HOLDER_CONFIDENCE * b.confidence;
+            if s.partial * s.plausibility < wanted
+                || s.contrast.surround > HOLDER_SURROUND * inner.contrast.surround
+                || !holds(&s.candidate, &inner.candidate)
+                || strip_difference(&s.candidate, &inner.candidate, &planes)
+                    .is_none_or(|d| d < MIN_STRIP_DIFFERENCE)
+            {
+                continue;
+            }
+            tried += 1;
+            if let Some(v) = verify(i)
+                && v.confidence >= wanted
+                && holder.as_ref().is_none_or(|h| v.score > h.score)
+            {
+                holder = Some(v);
+            }
+        }
+        if holder.is_some() {
+            best = holder;
+        }
     }
     let Some(Verified {
         index,
@@ -651,22 +623,6 @@ fn gradient_level(mag: &[f32], width: usize, height: usize) -> f32 {
     *m
 }
 
-/// c / (c + 20) for c > 0, else 0: the contrast factor of [`Scored::rank`].
-fn rank_contrast(c: f64) -> f64 {
-    if c > 0.0 {
-        c / (c + RANK_CONTRAST_HALF)
-    } else {
-        0.0
-    }
-}
-
-/// 1 / (1 + (u / 60)²) for the surround inconsistency u (grey levels): the selection's
-/// preference for outlines that lie on one background all round.
-fn surround_term(u: f64) -> f64 {
-    let r = u.max(0.0) / SURROUND_SCALE;
-    1.0 / (1.0 + r * r)
-}
-
 /// Whether two outlines (working pixels) have every corner within [`SAME_OUTLINE_PX`] of one of
 /// the other's.
 fn same_outline(a: &[Vector2<f64>; 4], b: &[Vector2<f64>; 4]) -> bool {
@@ -685,7 +641,7 @@ fn holds(outer: &Candidate, inner: &Candidate) -> bool {
     let shared = inner
         .lines
         .iter()
-        .filter(|a| outer.lines.iter().any(|b| same_line(a, b)))
+        .filter(|a| outer.lines.iter().any(|b| a.same_as(b)))
         .count();
     // Clockwise on the screen, the interior is where the side's cross product is positive.
     let inside = |p: &Vector2<f64>| {
@@ -698,14 +654,7 @@ fn holds(outer: &Candidate, inner: &Candidate) -> bool {
     shared >= 2 && inner.corners.iter().all(inside)
 }
 
-/// Whether two lines of the working copy are the same (the same Hough line, either normal).
-fn same_line(a: &Line, b: &Line) -> bool {
-    let dot = a.n.dot(&b.n);
-    let c = if dot < 0.0 { -b.c } else { b.c };
-    dot.abs() > 0.999_99 && (a.c - c).abs() < 1e-6
-}
-
-/// The ranking's preference for larger outlines: (area fraction)^¼.
+/// The choice's preference for larger outlines: (area fraction)^¼.
 fn area_weight(area_fraction: f64) -> f64 {
     area_fraction.max(0.0).powf(0.25)
 }

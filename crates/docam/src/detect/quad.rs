@@ -360,6 +360,67 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     }
 }
 
+/// A side of a holder is measured by [`strip_difference`] only with at least this many sample
+/// pairs (in the frame, the inner one outside the held outline).
+const MIN_STRIP_SAMPLES: usize = 4;
+
+/// How unlike the desk beyond it is the strip by which `holder` extends `held` (an outline it
+/// holds, sharing some of its lines): over each side of `holder` whose line is not one of
+/// `held`'s, the distance (grey levels, Euclidean over the channels) between the mean colour
+/// [`CONTRAST_OFFSET`] inside the side — at the points that lie outside `held`, in the strip —
+/// and the mean colour as far outside it; the smallest over those sides. Means, not per-sample
+/// distances, so a side along a checkered or grained desk, whose strip is more of the same
+/// desk, measures near 0 however strong its edges; a card's coloured band or the margin of a
+/// page measures its difference from the desk. `None` when no such side has
+/// [`MIN_STRIP_SAMPLES`] sample pairs.
+pub(crate) fn strip_difference(holder: &Candidate, held: &Candidate, planes: &Planes) -> Option<f64> {
+    let centroid = holder.corners.iter().sum::<Vector2<f64>>() / 4.0;
+    // Clockwise on the screen, a point is inside where every side's cross product is positive.
+    let inside_held = |p: &Vector2<f64>| {
+        (0..4).all(|k| {
+            let (a, b) = (held.corners[k], held.corners[(k + 1) % 4]);
+            (b - a).perp(&(p - a)) > 0.0
+        })
+    };
+    let mut least: Option<f64> = None;
+    for k in 0..4 {
+        if held.lines.iter().any(|l| l.same_as(&holder.lines[k])) {
+            continue;
+        }
+        let (a, b) = (holder.corners[k], holder.corners[(k + 1) % 4]);
+        let mut normal = holder.lines[k].n;
+        if normal.dot(&(centroid - a)) < 0.0 {
+            normal = -normal;
+        }
+        let (mut strip, mut desk) = ([0f64; 3], [0f64; 3]);
+        let mut count = 0usize;
+        for j in 0..CONTRAST_SAMPLES {
+            let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
+            let p = a + (b - a) * t;
+            let (pi, po) = (p + normal * CONTRAST_OFFSET, p - normal * CONTRAST_OFFSET);
+            if inside_held(&pi) {
+                continue;
+            }
+            if let (Some(vi), Some(vo)) = (bilinear(planes, pi), bilinear(planes, po)) {
+                for ch in 0..3 {
+                    strip[ch] += f64::from(vi[ch]);
+                    desk[ch] += f64::from(vo[ch]);
+                }
+                count += 1;
+            }
+        }
+        if count >= MIN_STRIP_SAMPLES {
+            let d = (0..3)
+                .map(|ch| (strip[ch] - desk[ch]) / count as f64)
+                .map(|v| v * v)
+                .sum::<f64>()
+                .sqrt();
+            least = Some(least.map_or(d, |l| l.min(d)));
+        }
+    }
+    least
+}
+
 /// The median (the upper one of an even count) of the values, reordered; 0 for none.
 fn median(v: &mut [f32]) -> f32 {
     v.sort_by(f32::total_cmp);
