@@ -35,19 +35,24 @@
 //!    over a corner or a scrap against part of a side does not sink it), and whether it can be
 //!    the image of a rectangle seen by a pinhole camera (asked of [`crate::rectify`], see
 //!    [`Evidence::plausibility`]).
-//! 5. **Choice.** Candidates are ranked by edge support × c / (c + 20) × in-frame part ×
-//!    surround factor × (area fraction)^¼ × plausibility (c the contrast; near-duplicates
-//!    dropped), and the best four (those within half of the first's rank) are refined at full
-//!    resolution, with the best-ranked outline that *holds* the first (contains it and shares
-//!    two of its sides' lines). The answer is the refined candidate of highest confidence ×
-//!    surround factor × (area fraction)^¼ — or, when that one's surround is at least 30 grey
-//!    levels, a refined holder of it with a smaller surround and at least 0.4 of its confidence:
-//!    a card's coloured band (high contrast, but one side bordering the rest of the card) gives
-//!    way to the card. Between equally convincing outlines the page is the larger one (a
-//!    table or a text block on a page also has four straight sides); an outline that follows a
-//!    desk's texture along part of a side loses contrast and refinement inliers there; and the
-//!    surround factor 1 / (1 + (u / 60)²), with u = [`Evidence::surround`], prefers outlines
-//!    that lie on one background all round.
+//! 5. **Choice.** Each of the best 64 candidates by edge support (near-duplicates dropped) has
+//!    a bound: edge · contrast · in_frame · plausibility (the confidence before refinement, see
+//!    below) × (area fraction)^¼. The answer is the candidate of highest score, its confidence
+//!    after refinement (step 6) × (area fraction)^¼, found by branch and bound: candidates are
+//!    refined in the order of their bounds until the best score reaches the next bound
+//!    (refinement can only lower the confidence; usually one or two are refined, at most 12).
+//!    Between equally convincing outlines the page is the larger one (a table or a text block
+//!    on a page also has four straight sides); an outline that follows a desk's texture along
+//!    part of a side loses contrast and refinement inliers there. The background round the
+//!    outline plays no part in this score — among clutter a page borders many things — except
+//!    for one case: a card's coloured band, or a card without its band, has one side that
+//!    borders the rest of the card, so its surround ([`Evidence::surround`]) is uneven. When the
+//!    answer's surround is at least 30 grey levels, an outline that *holds* it (contains it and
+//!    shares two of its sides' lines) with at most half its surround and at least half its
+//!    confidence replaces it — if the strip between the two differs from the desk beyond the
+//!    holder's new sides by at least 20 grey levels in mean colour (`quad::strip_difference`):
+//!    a card's band does, while a strip of checkered cloth or wood grain, whose edges can make
+//!    a convincing outline, is more of the desk.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
@@ -133,18 +138,17 @@ const SAME_OUTLINE_PX: f64 = 2.0;
 /// At most this many candidates are refined at full resolution in the search for the best
 /// score (the bound usually stops it after one or two).
 const MAX_REFINED: usize = 12;
-/// The choice's outline gives way to one that holds it (contains it and shares two of its
-/// sides' lines) only when its surround ([`Evidence::surround`]) is at least this (grey levels),
-/// ...
+/// The choice gives way to an outline that holds it (module documentation, step 5) only when
+/// the choice's surround ([`Evidence::surround`]) is at least this (grey levels).
 const CONTAINED_SURROUND: f64 = 30.0;
-/// ... the holder's is at most this fraction of it, ...
+/// The holder's surround must be at most this fraction of the choice's.
 const HOLDER_SURROUND: f64 = 0.5;
-/// ... the strip between them differs from the desk beyond by at least this
-/// ([`quad::strip_difference`], grey levels), ...
+/// The strip between the holder and the choice must differ from the desk beyond the holder by
+/// at least this ([`quad::strip_difference`], grey levels).
 const MIN_STRIP_DIFFERENCE: f64 = 20.0;
-/// ... and the holder's confidence is at least this fraction of the outline's. At most
-/// [`MAX_HOLDERS`] holders are refined.
+/// The holder's confidence must be at least this fraction of the choice's.
 const HOLDER_CONFIDENCE: f64 = 0.5;
+/// At most this many holders are refined.
 const MAX_HOLDERS: usize = 2;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
 const HOLD_TOLERANCE: f64 = 3.0;
@@ -265,8 +269,8 @@ pub struct Evidence {
     pub area_fraction: f64,
     /// How far the background differs round the outline (grey levels): the largest distance of
     /// a side's colour 3 working pixels outside (the channel-wise median over its samples) from
-    /// the channel-wise median of the four sides' (see the module documentation, step 5; not
-    /// part of the confidence).
+    /// the channel-wise median of the four sides' (it decides between a card and its band, see
+    /// the module documentation, step 5; not part of the confidence).
     pub surround: f64,
     /// Per side, the fraction of the refinement's sample positions whose edge point lies within
     /// 1 pixel of the refined side (1 each without refinement).
@@ -453,8 +457,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
                     * candidate.in_frame
                     * contrast_term(contrast.typical, contrast_full);
                 let full = candidate.corners.map(|p| to_full(&p));
-                let plausibility =
-                    plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
+                let plausibility = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
                 Scored {
                     bound: partial * plausibility * area_weight(candidate.area_fraction),
                     partial,

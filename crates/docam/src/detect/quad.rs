@@ -373,7 +373,11 @@ const MIN_STRIP_SAMPLES: usize = 4;
 /// desk, measures near 0 however strong its edges; a card's coloured band or the margin of a
 /// page measures its difference from the desk. `None` when no such side has
 /// [`MIN_STRIP_SAMPLES`] sample pairs.
-pub(crate) fn strip_difference(holder: &Candidate, held: &Candidate, planes: &Planes) -> Option<f64> {
+pub(crate) fn strip_difference(
+    holder: &Candidate,
+    held: &Candidate,
+    planes: &Planes,
+) -> Option<f64> {
     let centroid = holder.corners.iter().sum::<Vector2<f64>>() / 4.0;
     // Clockwise on the screen, a point is inside where every side's cross product is positive.
     let inside_held = |p: &Vector2<f64>| {
@@ -488,6 +492,76 @@ mod tests {
         let band = Some([60.0, 50.0 + 30.0, 40.0 + 40.0]);
         assert!((surround(&[desk, band, desk, desk]) - 50.0).abs() < 1e-4);
         assert_eq!(surround(&[desk, None, None, None]), 0.0);
+    }
+
+    /// A rectangle with corners (x0, y0), (x1, y0), (x1, y1), (x0, y1), clockwise on the screen.
+    fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Candidate {
+        let corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| Vector2::new(x, y));
+        let lines = [0, 1, 2, 3]
+            .map(|k| Line::through(&corners[k], &corners[(k + 1) % 4]).expect("distinct corners"));
+        Candidate {
+            corners,
+            lines,
+            support: [1.0; 4],
+            in_frame: 1.0,
+            area_fraction: (x1 - x0) * (y1 - y0) / 1e4,
+        }
+    }
+
+    /// A 100 × 100 RGB desk of vertical stripes (3 px dark, 3 px light) with a light card on
+    /// [30, 70]², its top 10 rows a red band.
+    fn card_on_stripes() -> Planes {
+        let colour = |x: usize, y: usize| -> [f32; 3] {
+            if (30..=70).contains(&x) && (30..=70).contains(&y) {
+                if y < 40 {
+                    [200.0, 30.0, 40.0]
+                } else {
+                    [225.0, 223.0, 220.0]
+                }
+            } else if x % 6 < 3 {
+                [40.0, 40.0, 40.0]
+            } else {
+                [180.0, 170.0, 150.0]
+            }
+        };
+        let planes = (0..3)
+            .map(|ch| {
+                (0..100 * 100)
+                    .map(|i| colour(i % 100, i / 100)[ch])
+                    .collect()
+            })
+            .collect();
+        Planes {
+            width: 100,
+            height: 100,
+            planes,
+        }
+    }
+
+    #[test]
+    fn a_card_differs_from_the_desk_beyond_its_band() {
+        let planes = card_on_stripes();
+        let (band, card) = (
+            rectangle(30.0, 30.0, 70.0, 40.0),
+            rectangle(30.0, 30.0, 70.0, 70.0),
+        );
+        // The strip below the band is the card's light rest, the desk beyond it striped.
+        let d = strip_difference(&card, &band, &planes).expect("the card's new side is in view");
+        assert!(d > 50.0, "strip difference {d}");
+    }
+
+    #[test]
+    fn an_outline_extended_into_the_desk_measures_no_strip_difference() {
+        let planes = card_on_stripes();
+        let (card, extended) = (
+            rectangle(30.0, 30.0, 70.0, 70.0),
+            rectangle(30.0, 30.0, 70.0, 85.0),
+        );
+        // The strip is desk, as is what lies beyond: stripes across the side, alike on both.
+        let d = strip_difference(&extended, &card, &planes).expect("the new side is in view");
+        assert!(d < 1.0, "strip difference {d}");
+        // Nothing new: the same outline has no side of its own.
+        assert_eq!(strip_difference(&card, &card, &planes), None);
     }
 
     #[test]
