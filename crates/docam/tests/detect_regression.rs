@@ -15,7 +15,9 @@
 //! reason and a second test holds the seed it did meet, so it cannot regress. Five more scenes it
 //! failed (clutter, combined conditions, a corner out of frame, an occluded corner, glare) are
 //! ignored tests of their own. Run the ignored ones with `-- --ignored`; drop the `#[ignore]`
-//! (and the partial test) once they pass.
+//! (and the partial test) once they pass. Four more scenes (clutter, combined conditions, a
+//! light gradient) hold the choice between candidates: the detector once picked a wrong outline
+//! there although the page's was among its candidates.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -215,4 +217,23 @@ fn a_card_with_its_corner_under_a_phone_is_found() {
 #[test]
 fn a_page_with_glare_over_a_corner_is_found() {
     check(Category::Glare, &[1], 0.98, 0.95);
+}
+
+// Scenes the detector once lost in the choice between candidates (the true outline was among
+// them): a ranking that penalised an uneven surround sank pages among clutter, whose outline
+// borders many things.
+
+#[test]
+fn pages_among_clutter_are_chosen_over_the_objects_beside_them() {
+    check(Category::Clutter, &[143, 7017], 0.98, 0.95);
+}
+
+#[test]
+fn a_page_among_clutter_on_cloth_with_a_corner_out_of_frame_is_chosen() {
+    check(Category::Combined, &[7041], 0.98, 0.95);
+}
+
+#[test]
+fn a_page_on_wood_under_a_strong_light_gradient_is_chosen() {
+    check(Category::Gradient, &[7075], 0.98, 0.95);
 }
