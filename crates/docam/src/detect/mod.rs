@@ -347,11 +347,9 @@ struct Scored {
     contrast: quad::Contrast,
     /// edge · contrast · in_frame: the confidence before plausibility and refinement.
     partial: f64,
-    /// Whether the coarse outline can be a rectangle seen by the camera ([`Evidence::plausibility`]).
-    plausibility: f64,
-    /// partial · plausibility · (area fraction)^¼: an upper bound on the choice's score
-    /// (refinement's factor is at most 1), the order in which candidates are refined.
-    bound: f64,
+    /// partial · (area fraction)^¼: an upper bound on the choice's score, which is this ×
+    /// plausibility × refinement's factor.
+    reach: f64,
 }
 
 /// A candidate after refinement.
@@ -456,24 +454,24 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
                 let partial = edge_term(&candidate.support)
                     * candidate.in_frame
                     * contrast_term(contrast.typical, contrast_full);
-                let full = candidate.corners.map(|p| to_full(&p));
-                let plausibility = plausibility::plausibility(&full, w, h, o.intrinsics.as_ref());
                 Scored {
-                    bound: partial * plausibility * area_weight(candidate.area_fraction),
+                    reach: partial * area_weight(candidate.area_fraction),
                     partial,
-                    plausibility,
                     candidate,
                     contrast,
                 }
             })
             .collect();
-        v.sort_by(|a, b| b.bound.total_cmp(&a.bound));
+        v.sort_by(|a, b| b.reach.total_cmp(&a.reach));
         v
     };
+    let plausibility_of = |s: &Scored| {
+        let full = s.candidate.corners.map(|p| to_full(&p));
+        plausibility::plausibility(&full, w, h, o.intrinsics.as_ref())
+    };
     // Refinement at full resolution; the confidence and the choice's score follow.
-    let verify = |index: usize| -> Option<Verified> {
+    let verify = |index: usize, plaus: f64| -> Option<Verified> {
         let chosen = &scored[index];
-        let plaus = chosen.plausibility;
         let coarse_full = chosen.candidate.corners.map(|p| to_full(&p));
         let (corners, inliers) = if o.refine {
             let polarities =
@@ -496,14 +494,42 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
     };
 
     // The outline of highest score, confidence × (area fraction)^¼, by branch and bound: the
-    // score is at most `bound` (refinement's factor is at most 1), so candidates are refined in
-    // the order of their bounds until the best score found reaches the next bound.
+    // score is at most its bound, reach × plausibility (refinement's factor is at most 1), so
+    // candidates are refined in the order of their bounds until the best score found reaches
+    // the next bound. Plausibility is asked only of candidates whose reach (≥ bound) could
+    // still beat the bounds known.
+    let mut plausibilities: Vec<Option<f64>> = vec![None; scored.len()];
+    let mut pending: Vec<(usize, f64)> = Vec::new(); // (index, bound), not yet refined
+    let mut next = 0;
+    let mut refined = 0;
     let mut best: Option<Verified> = None;
-    for (i, s) in scored.iter().enumerate().take(MAX_REFINED) {
-        if s.bound <= 0.0 || best.as_ref().is_some_and(|v| v.score >= s.bound) {
+    while refined < MAX_REFINED {
+        while let Some(s) = scored.get(next)
+            && pending.iter().all(|e| e.1 < s.reach)
+        {
+            let p = plausibility_of(s);
+            plausibilities[next] = Some(p);
+            pending.push((next, s.reach * p));
+            next += 1;
+        }
+        // The highest bound, the earliest candidate on a tie.
+        let Some(at) = (0..pending.len()).reduce(|a, b| {
+            if pending[b].1 > pending[a].1
+                || pending[b].1 == pending[a].1 && pending[b].0 < pending[a].0
+            {
+                b
+            } else {
+                a
+            }
+        }) else {
+            break;
+        };
+        let (i, bound) = pending.swap_remove(at);
+        if bound <= 0.0 || best.as_ref().is_some_and(|v| v.score >= bound) {
             break;
         }
-        if let Some(v) = verify(i)
+        refined += 1;
+        if let Some(v) = verify(i, plausibilities[i].unwrap_or(0.0))
             && best.as_ref().is_none_or(|b| v.score > b.score)
         {
             best = Some(v);
@@ -523,7 +549,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
                 break;
             }
             let wanted = HOLDER_CONFIDENCE * b.confidence;
-            if s.partial * s.plausibility < wanted
+            if s.partial < wanted
                 || s.contrast.surround > HOLDER_SURROUND * inner.contrast.surround
                 || !holds(&s.candidate, &inner.candidate)
                 || strip_difference(&s.candidate, &inner.candidate, &planes)
@@ -531,8 +557,12 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             {
                 continue;
             }
+            let p = plausibilities[i].unwrap_or_else(|| plausibility_of(s));
+            if s.partial * p < wanted {
+                continue;
+            }
             tried += 1;
-            if let Some(v) = verify(i)
+            if let Some(v) = verify(i, p)
                 && v.confidence >= wanted
                 && holder.as_ref().is_none_or(|h| v.score > h.score)
             {
