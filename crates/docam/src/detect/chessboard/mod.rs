@@ -5,9 +5,10 @@
 //!
 //! 1. **Working copy.** Luma (BT.601), area-averaged down by the smallest integer factor that
 //!    brings the long side to at most [`ChessboardOptions::working_size`] pixels.
-//! 2. **Saddle response.** R = σ² √max(0, −det ∇²L_σ) on the working copy blurred at σ = 1.2 and
-//!    2.4 px, the larger of the two: the scale-normalized Hessian determinant, negative at a
-//!    saddle. At an ideal x-corner of contrast C it is C / π grey levels at any scale, at an
+//! 2. **Saddle response.** R = σ² √max(0, −det ∇²L_σ) on the working copy blurred at σ = 1.2 px
+//!    — and, only when steps 3–4 find no board on that, again with the larger of the responses
+//!    at σ = 1.2 and 2.4 px (for corners too blurred for the fine scale): the scale-normalized
+//!    Hessian determinant, negative at a saddle. At an ideal x-corner of contrast C it is C / π grey levels at any scale, at an
 //!    L-corner about half of that, on a straight edge 0. Candidates are its local maxima
 //!    (5 × 5 suppression) of at least [`ChessboardOptions::min_response`], the
 //!    [`ChessboardOptions::max_candidates`] strongest.
@@ -28,8 +29,8 @@
 //!    smaller one is not (see [`ChessboardError::NotFound`]).
 //! 5. **Order** (below), then **subpixel refinement** at full resolution ([`SubpixelWindow`]).
 //!
-//! Work is bounded per image: one pass of filters over the working copy, then at most
-//! `max_seeds` seeds, each with at most 40 trial steps of nine searches and a growth of at most
+//! Work is bounded per image: at most two passes of filters over the working copy, each followed
+//! by at most `max_seeds` seeds, each with at most 40 trial steps of nine searches and a growth of at most
 //! (max(columns, rows) + 2)² corner searches, each in a disc of 0.3 step. A blank or dark image
 //! has no candidates and returns at once.
 //!
@@ -77,6 +78,7 @@ mod response;
 mod squares;
 mod subpix;
 
+use std::borrow::Cow;
 use std::fmt;
 use std::str::FromStr;
 
@@ -292,46 +294,99 @@ pub fn find_chessboard(
     let full = Plane::luma(image);
     let long = full.width.max(full.height);
     let factor = long.div_ceil(options.working_size as usize).max(1);
-    let working = full.downscale(factor);
+    let working = if factor > 1 {
+        Cow::Owned(full.downscale(factor))
+    } else {
+        Cow::Borrowed(&full)
+    };
     if working.width.min(working.height) < 16 {
         return Err(ChessboardError::ImageTooSmall {
             width: image.width(),
             height: image.height(),
         });
     }
-    let (response, colours) = Response::of(&working, &[subpix::REFINE_BLUR, 2.4]);
-    let candidates = response.candidates(options.min_response, options.max_candidates);
-    if candidates.is_empty() {
-        return Err(ChessboardError::NoCorners);
-    }
-    let finder = Finder {
-        plane: &colours,
-        response: &response,
-        min_contrast: options.min_contrast,
-        min_response: options.min_response,
+    let mut scratch = Vec::new();
+    let colours = working.blur_with(subpix::REFINE_BLUR, &mut scratch);
+    let mut response = Response::saddle(&colours, subpix::REFINE_BLUR);
+    let search_in = |response: &Response| {
+        let finder = Finder {
+            plane: &colours,
+            response,
+            min_contrast: options.min_contrast,
+            min_response: options.min_response,
+        };
+        let candidates = response.candidates(options.min_response, options.max_candidates);
+        search(&finder, &candidates, size, options.max_seeds)
     };
+    let finish_grid = |grid: &Grid| {
+        let same = (factor == 1).then_some(&colours);
+        finish(&full, same, grid, size, factor, options.subpixel)
+    };
+    // The fine scale alone first; the coarse one only when that finds no board.
+    if let Search::Found(grid) = search_in(&response) {
+        return Ok(finish_grid(&grid));
+    }
+    let extra = (COARSE_SCALE * COARSE_SCALE - subpix::REFINE_BLUR * subpix::REFINE_BLUR).sqrt();
+    response.raise(&colours.blur_with(extra, &mut scratch), COARSE_SCALE);
+    match search_in(&response) {
+        Search::Found(grid) => Ok(finish_grid(&grid)),
+        Search::NoCandidates => Err(ChessboardError::NoCorners),
+        Search::Largest(largest) => Err(ChessboardError::NotFound {
+            wanted: size,
+            largest: largest.map(|g| BoardSize {
+                columns: g.cols as u32,
+                rows: g.rows as u32,
+            }),
+        }),
+    }
+}
+
+/// The coarse scale of the saddle response (pixels), used when the fine one,
+/// [`subpix::REFINE_BLUR`], finds no board.
+const COARSE_SCALE: f32 = 2.4;
+
+/// What a search of the candidates of one response map gave.
+enum Search {
+    /// A grid of the requested size.
+    Found(Grid),
+    /// No candidates at all.
+    NoCandidates,
+    /// No grid of the requested size; the largest grown, if any.
+    Largest(Option<Grid>),
+}
+
+/// Seeds (at most `max_seeds`, strongest candidate first, skipping those already in a grown
+/// grid) and grows grids until one has the requested size.
+fn search(
+    finder: &Finder<'_>,
+    candidates: &[(Vector2<f64>, f32)],
+    size: BoardSize,
+    max_seeds: usize,
+) -> Search {
+    if candidates.is_empty() {
+        return Search::NoCandidates;
+    }
     let cap = size.columns.max(size.rows) as usize + 1;
     let mut used = vec![false; candidates.len()];
     let mut largest: Option<Grid> = None;
     let mut seeds = 0;
     for k in 0..candidates.len() {
-        if seeds == options.max_seeds {
+        if seeds == max_seeds {
             break;
         }
         if used[k] {
             continue;
         }
         seeds += 1;
-        let Some(seed) = finder.seed(candidates[k], &candidates) else {
+        let Some(seed) = finder.seed(candidates[k], candidates) else {
             continue;
         };
         let grid = finder.grow(seed, cap);
         let fits = |r: usize, c: usize| r == size.rows as usize && c == size.columns as usize;
         if fits(grid.rows, grid.cols) || fits(grid.cols, grid.rows) {
-            let same = (factor == 1).then_some(&colours);
-            return Ok(finish(&full, same, &grid, size, factor, options.subpixel));
+            return Search::Found(grid);
         }
-        for (u, (p, _)) in used.iter_mut().zip(&candidates) {
+        for (u, (p, _)) in used.iter_mut().zip(candidates) {
             if !*u && grid.pts.iter().any(|q| (p - q).norm_squared() < 4.0) {
                 *u = true;
             }
@@ -343,13 +398,7 @@ pub fn find_chessboard(
             largest = Some(grid);
         }
     }
-    Err(ChessboardError::NotFound {
-        wanted: size,
-        largest: largest.map(|g| BoardSize {
-            columns: g.cols as u32,
-            rows: g.rows as u32,
-        }),
-    })
+    Search::Largest(largest)
 }
 
 /// Orders the grid (see the module documentation), maps it to full resolution and refines it.
@@ -385,8 +434,8 @@ fn finish(
     // The full-resolution image blurred by REFINE_BLUR (given when it is the working copy's).
     let smooth = match (subpixel, smoothed) {
         (SubpixelWindow::Off, _) => None,
-        (_, Some(p)) => Some(std::borrow::Cow::Borrowed(p)),
-        _ => Some(std::borrow::Cow::Owned(full.blur(subpix::REFINE_BLUR))),
+        (_, Some(p)) => Some(Cow::Borrowed(p)),
+        _ => Some(Cow::Owned(full.blur(subpix::REFINE_BLUR))),
     };
     let corners = coarse
         .iter()

@@ -16,18 +16,16 @@ impl Plane {
     /// Luma (BT.601) of grey, RGB or RGBA pixels, in grey levels 0–255.
     pub fn luma(image: &Image) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
-        let c = image.channels();
-        let data = image
-            .data()
-            .chunks_exact(c)
-            .map(|p| match p {
-                [g] => f32::from(*g),
-                [r, g, b, ..] => {
-                    0.299 * f32::from(*r) + 0.587 * f32::from(*g) + 0.114 * f32::from(*b)
-                }
-                _ => 0.0,
-            })
-            .collect();
+        let pixels = image.data();
+        // One loop per layout (a slice pattern matched per pixel does not vectorize).
+        let data = match image.channels() {
+            1 => pixels.iter().map(|&g| f32::from(g)).collect(),
+            c @ (3 | 4) => pixels
+                .chunks_exact(c)
+                .map(|p| 0.299 * f32::from(p[0]) + 0.587 * f32::from(p[1]) + 0.114 * f32::from(p[2]))
+                .collect(),
+            _ => vec![0.0; width * height],
+        };
         Self {
             width,
             height,
@@ -88,43 +86,33 @@ impl Plane {
 
     /// A separable Gaussian blur of standard deviation `sigma` (pixels), edges clamped.
     pub fn blur(&self, sigma: f32) -> Self {
+        self.blur_with(sigma, &mut Vec::new())
+    }
+
+    /// [`Plane::blur`] with the horizontal pass in `scratch` (resized as needed), so that
+    /// successive blurs of one image reuse one buffer. Each output value is written once, the
+    /// taps symmetric about it summed in pairs.
+    pub fn blur_with(&self, sigma: f32, scratch: &mut Vec<f32>) -> Self {
         let kernel = gaussian_kernel(sigma);
         let r = kernel.len() / 2;
         let (w, h) = (self.width, self.height);
-        let mut tmp = vec![0f32; w * h];
-        for (line, out) in self.data.chunks_exact(w).zip(tmp.chunks_exact_mut(w)) {
-            let clamped = |x: usize| {
-                kernel
-                    .iter()
-                    .enumerate()
-                    .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
-                    .sum::<f32>()
-            };
-            if w > 2 * r {
-                for x in (0..r).chain(w - r..w) {
-                    out[x] = clamped(x);
-                }
-                // Tap by tap over the whole row (vectorizes, unlike a dot product per pixel).
-                let inner = &mut out[r..w - r];
-                inner.fill(0.0);
-                for (k, kv) in kernel.iter().enumerate() {
-                    for (o, v) in inner.iter_mut().zip(&line[k..k + w - 2 * r]) {
-                        *o += kv * v;
-                    }
-                }
-            } else {
-                for (x, o) in out.iter_mut().enumerate() {
-                    *o = clamped(x);
-                }
-            }
+        scratch.resize(w * h, 0.0);
+        for (line, out) in self.data.chunks_exact(w).zip(scratch.chunks_exact_mut(w)) {
+            blur_line(line, &kernel, out);
         }
+        let tmp = &scratch[..w * h];
         let mut data = vec![0f32; w * h];
-        for y in 0..h {
-            for (k, kv) in kernel.iter().enumerate() {
-                let yy = (y + k).saturating_sub(r).min(h - 1);
-                let src = &tmp[yy * w..(yy + 1) * w];
-                for (d, s) in data[y * w..(y + 1) * w].iter_mut().zip(src) {
-                    *d += kv * s;
+        let row = |y: usize| &tmp[y * w..(y + 1) * w];
+        for (y, out) in data.chunks_exact_mut(w).enumerate() {
+            let kc = kernel[r];
+            for (o, v) in out.iter_mut().zip(row(y)) {
+                *o = kc * v;
+            }
+            for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+                let d = j + 1;
+                let (above, below) = (row(y.saturating_sub(d)), row((y + d).min(h - 1)));
+                for ((o, a), b) in out.iter_mut().zip(above).zip(below) {
+                    *o += kj * (a + b);
                 }
             }
         }
@@ -132,6 +120,42 @@ impl Plane {
             width: w,
             height: h,
             data,
+        }
+    }
+}
+
+/// One row blurred by a symmetric `kernel` (odd length), edges clamped, into `out`.
+fn blur_line(line: &[f32], kernel: &[f32], out: &mut [f32]) {
+    let w = line.len();
+    let r = kernel.len() / 2;
+    let clamped = |x: usize| {
+        kernel
+            .iter()
+            .enumerate()
+            .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
+            .sum::<f32>()
+    };
+    if w <= 2 * r {
+        for (x, o) in out.iter_mut().enumerate() {
+            *o = clamped(x);
+        }
+        return;
+    }
+    for x in (0..r).chain(w - r..w) {
+        out[x] = clamped(x);
+    }
+    // Tap pair by tap pair over the whole row (vectorizes, unlike a dot product per pixel).
+    let n = w - 2 * r;
+    let inner = &mut out[r..w - r];
+    let kc = kernel[r];
+    for (o, v) in inner.iter_mut().zip(&line[r..r + n]) {
+        *o = kc * v;
+    }
+    for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+        let d = j + 1;
+        let (left, right) = (&line[r - d..r - d + n], &line[r + d..r + d + n]);
+        for ((o, a), b) in inner.iter_mut().zip(left).zip(right) {
+            *o += kj * (a + b);
         }
     }
 }

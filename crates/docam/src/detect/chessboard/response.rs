@@ -15,49 +15,40 @@ pub(crate) struct Response {
 }
 
 impl Response {
-    /// The larger of the saddle responses of `plane` blurred at each of `sigmas` (pixels, in
-    /// increasing order: each blur starts from the previous one), and the plane blurred at the
-    /// first of them (the plane itself when `sigmas` is empty).
-    pub fn of(plane: &Plane, sigmas: &[f32]) -> (Self, Plane) {
-        let (w, h) = (plane.width, plane.height);
-        let mut data = vec![0f32; w * h];
-        let mut l = plane.clone();
-        let mut first = None;
-        let mut done = 0f32;
-        for &sigma in sigmas {
-            let extra = (sigma * sigma - done * done).max(0.0).sqrt();
-            if extra > 0.0 {
-                l = l.blur(extra);
-            }
-            done = sigma.max(done);
-            if first.is_none() {
-                first = Some(l.clone());
-            }
-            let s2 = sigma * sigma;
-            if w < 3 || h < 3 {
-                continue;
-            }
-            for y in 1..h - 1 {
-                let up = &l.data[(y - 1) * w..y * w];
-                let mid = &l.data[y * w..(y + 1) * w];
-                let down = &l.data[(y + 1) * w..(y + 2) * w];
-                let out = &mut data[y * w + 1..(y + 1) * w - 1];
-                let rows = up.windows(3).zip(mid.windows(3)).zip(down.windows(3));
-                for (((u, m), d), o) in rows.zip(out.iter_mut()) {
-                    let ixx = m[2] - 2.0 * m[1] + m[0];
-                    let iyy = d[1] - 2.0 * m[1] + u[1];
-                    let ixy = 0.25 * (d[2] - u[2] - d[0] + u[0]);
-                    let neg_det = (ixy * ixy - ixx * iyy).max(0.0);
-                    *o = o.max(s2 * neg_det.sqrt());
-                }
+    /// The saddle response of `blurred`, a plane blurred at `sigma` (pixels); 0 on the border.
+    pub fn saddle(blurred: &Plane, sigma: f32) -> Self {
+        let mut response = Self {
+            width: blurred.width,
+            height: blurred.height,
+            data: vec![0f32; blurred.width * blurred.height],
+        };
+        response.raise(blurred, sigma);
+        response
+    }
+
+    /// Raises the response to that of `blurred` (the same size, blurred at `sigma` pixels)
+    /// wherever that is larger.
+    pub fn raise(&mut self, blurred: &Plane, sigma: f32) {
+        let (w, h) = (self.width, self.height);
+        if w < 3 || h < 3 || blurred.width != w || blurred.height != h {
+            return;
+        }
+        let s2 = sigma * sigma;
+        let l = &blurred.data;
+        for y in 1..h - 1 {
+            let up = &l[(y - 1) * w..y * w];
+            let mid = &l[y * w..(y + 1) * w];
+            let down = &l[(y + 1) * w..(y + 2) * w];
+            let out = &mut self.data[y * w + 1..(y + 1) * w - 1];
+            let rows = up.windows(3).zip(mid.windows(3)).zip(down.windows(3));
+            for (((u, m), d), o) in rows.zip(out.iter_mut()) {
+                let ixx = m[2] - 2.0 * m[1] + m[0];
+                let iyy = d[1] - 2.0 * m[1] + u[1];
+                let ixy = 0.25 * (d[2] - u[2] - d[0] + u[0]);
+                let neg_det = (ixy * ixy - ixx * iyy).max(0.0);
+                *o = o.max(s2 * neg_det.sqrt());
             }
         }
-        let response = Self {
-            width: w,
-            height: h,
-            data,
-        };
-        (response, first.unwrap_or(l))
     }
 
     /// The value at (x, y), 0 outside.
@@ -109,20 +100,36 @@ impl Response {
     /// Local maxima of at least `min` with a 5 × 5 suppression, strongest first, at most `cap`:
     /// (position, response).
     pub fn candidates(&self, min: f32, cap: usize) -> Vec<(Vector2<f64>, f32)> {
+        let (w, h) = (self.width, self.height);
         let mut out = Vec::new();
-        for y in 2..self.height.saturating_sub(2) as isize {
-            for x in 2..self.width.saturating_sub(2) as isize {
-                let v = self.at(x, y);
-                if v < min || !self.is_local_max(x, y) {
+        if w < 5 || h < 5 {
+            return out;
+        }
+        let d = &self.data;
+        for y in 2..h - 2 {
+            for x in 2..w - 2 {
+                let i = y * w + x;
+                let v = d[i];
+                if v < min {
                     continue;
                 }
-                let dominated = (-2..=2).any(|dy: isize| {
-                    (-2..=2).any(|dx: isize| {
-                        (dx.abs() == 2 || dy.abs() == 2) && self.at(x + dx, y + dy) > v
-                    })
-                });
+                // The 3 × 3 maximum (ties to the earlier pixel, as `is_local_max`), then no
+                // larger value on the ring of the 5 × 5; all inside the map here.
+                let (above, row, below) = (&d[i - w - 1..i - w + 2], &d[i - 1..i + 2], &d[i + w - 1..i + w + 2]);
+                let earlier_ok = above.iter().chain(&row[..1]).all(|&n| n < v);
+                let later_ok = below.iter().chain(&row[2..]).all(|&n| n <= v);
+                if !(earlier_ok && later_ok) {
+                    continue;
+                }
+                let ring_row = |yy: usize| d[yy * w + x - 2..yy * w + x + 3].iter().any(|&n| n > v);
+                let ring_side = |yy: usize| d[yy * w + x - 2] > v || d[yy * w + x + 2] > v;
+                let dominated = ring_row(y - 2)
+                    || ring_row(y + 2)
+                    || ring_side(y - 1)
+                    || ring_side(y)
+                    || ring_side(y + 1);
                 if !dominated {
-                    out.push((self.peak(x, y), v));
+                    out.push((self.peak(x as isize, y as isize), v));
                 }
             }
         }
@@ -175,7 +182,7 @@ mod tests {
 
     #[test]
     fn an_x_corner_responds_with_about_its_contrast_over_pi_at_its_centre() {
-        let (r, _) = Response::of(&x_corner(), &[1.5]);
+        let r = Response::saddle(&x_corner().blur(1.5), 1.5);
         let c = r.candidates(5.0, 10);
         assert!(!c.is_empty());
         let (p, v) = c[0];
@@ -191,11 +198,8 @@ mod tests {
             height: 30,
             data: vec![90.0; 900],
         };
-        assert!(
-            Response::of(&p, &[1.0, 2.0])
-                .0
-                .candidates(1.0, 10)
-                .is_empty()
-        );
+        let mut r = Response::saddle(&p.blur(1.0), 1.0);
+        r.raise(&p.blur(2.0), 2.0);
+        assert!(r.candidates(1.0, 10).is_empty());
     }
 }

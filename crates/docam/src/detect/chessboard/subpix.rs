@@ -48,36 +48,48 @@ pub(crate) fn refine(
         return None;
     }
     let side = (2 * r + 1) as usize;
-    let mut grads = Vec::with_capacity(side * side);
+    // Per pixel the products gx², gx gy, gy² of the gradient: all an iteration needs.
+    let mut products = Vec::with_capacity(side * side);
     for y in py - r..=py + r {
         for x in px - r..=px + r {
-            grads.push(gradient(plane, x as usize, y as usize));
+            let g = gradient(plane, x as usize, y as usize);
+            products.push([g.x * g.x, g.x * g.y, g.y * g.y]);
         }
     }
+    // |A⁻¹ d|² = dᵀ Q d.
+    let q = inv.transpose() * inv;
+    let (q00, q01, q11) = (q[(0, 0)], q[(0, 1)], q[(1, 1)]);
     let mut c = p;
     for _ in 0..MAX_ITERATIONS {
         let (cx, cy) = (c.x.round() as isize, c.y.round() as isize);
         if (cx - px).abs() > margin || (cy - py).abs() > margin {
             return None;
         }
-        let mut a = Matrix2::<f64>::zeros();
-        let mut b = Vector2::<f64>::zeros();
-        for y in cy - reach..=cy + reach {
-            let row = ((y - py + r) as usize) * side;
-            for x in cx - reach..=cx + reach {
-                let d = Vector2::new(x as f64 - c.x, y as f64 - c.y);
-                let t = (inv * d).norm_squared();
+        // Σ w g gᵀ and Σ w g gᵀ (q − (cx, cy)), the offsets from the window's centre pixel.
+        let (mut sxx, mut sxy, mut syy, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        for oy in -reach..=reach {
+            let dy = (cy + oy) as f64 - c.y;
+            let ey = oy as f64;
+            let row = ((cy + oy - py + r) as usize) * side;
+            for ox in -reach..=reach {
+                let dx = (cx + ox) as f64 - c.x;
+                let t = q00 * dx * dx + 2.0 * q01 * dx * dy + q11 * dy * dy;
                 if t >= 1.0 {
                     continue;
                 }
                 let wgt = (1.0 - t) * (1.0 - t);
-                let g = grads[row + (x - px + r) as usize];
-                let gg = g * g.transpose() * wgt;
-                a += gg;
-                b += gg * Vector2::new(x as f64, y as f64);
+                let [gxx, gxy, gyy] = products[row + (cx + ox - px + r) as usize];
+                let (a, b, d) = (wgt * gxx, wgt * gxy, wgt * gyy);
+                let ex = ox as f64;
+                sxx += a;
+                sxy += b;
+                syy += d;
+                bx += a * ex + b * ey;
+                by += b * ex + d * ey;
             }
         }
-        let next = a.try_inverse()? * b;
+        let step = Matrix2::new(sxx, sxy, sxy, syy).try_inverse()? * Vector2::new(bx, by);
+        let next = Vector2::new(cx as f64, cy as f64) + step;
         if !next.x.is_finite() || !next.y.is_finite() || (inv * (next - p)).norm() > 1.0 {
             return None;
         }
