@@ -291,22 +291,23 @@ pub fn find_chessboard(
 ) -> Result<Chessboard, ChessboardError> {
     let size = size.validate()?;
     options.validate()?;
-    let full = Plane::luma(image);
-    let long = full.width.max(full.height);
-    let factor = long.div_ceil(options.working_size as usize).max(1);
-    let working = if factor > 1 {
-        Cow::Owned(full.downscale(factor))
-    } else {
-        Cow::Borrowed(&full)
-    };
-    if working.width.min(working.height) < 16 {
+    let (width, height) = (image.width() as usize, image.height() as usize);
+    let factor = width.max(height).div_ceil(options.working_size as usize).max(1);
+    if (width / factor).min(height / factor) < 16 {
         return Err(ChessboardError::ImageTooSmall {
             width: image.width(),
             height: image.height(),
         });
     }
     let mut scratch = Vec::new();
-    let colours = working.blur_with(subpix::REFINE_BLUR, &mut scratch);
+    // The full-resolution luma apart from the working copy only when that is smaller.
+    let full = (factor > 1).then(|| Plane::luma(image));
+    let colours = match &full {
+        Some(full) => full
+            .downscale(factor)
+            .blur_with(subpix::REFINE_BLUR, &mut scratch),
+        None => Plane::luma_blurred(image, subpix::REFINE_BLUR, &mut scratch),
+    };
     let mut response = Response::saddle(&colours, subpix::REFINE_BLUR);
     let search_in = |response: &Response| {
         let finder = Finder {
@@ -319,8 +320,13 @@ pub fn find_chessboard(
         search(&finder, &candidates, size, options.max_seeds)
     };
     let finish_grid = |grid: &Grid| {
-        let same = (factor == 1).then_some(&colours);
-        finish(&full, same, grid, size, factor, options.subpixel)
+        // The full-resolution image blurred by REFINE_BLUR: the working copy's when it is that.
+        let smooth = match (&full, options.subpixel) {
+            (_, SubpixelWindow::Off) => None,
+            (None, _) => Some(Cow::Borrowed(&colours)),
+            (Some(full), _) => Some(Cow::Owned(full.blur(subpix::REFINE_BLUR))),
+        };
+        finish(smooth.as_deref(), grid, size, factor, options.subpixel)
     };
     // The fine scale alone first; the coarse one only when that finds no board.
     if let Search::Found(grid) = search_in(&response) {
@@ -401,10 +407,11 @@ fn search(
     Search::Largest(largest)
 }
 
-/// Orders the grid (see the module documentation), maps it to full resolution and refines it.
+/// Orders the grid (see the module documentation), maps it to full resolution and refines it
+/// on `smooth`, the full-resolution image blurred by [`subpix::REFINE_BLUR`] (`None` with
+/// [`SubpixelWindow::Off`]).
 fn finish(
-    full: &Plane,
-    smoothed: Option<&Plane>,
+    smooth: Option<&Plane>,
     grid: &Grid,
     size: BoardSize,
     factor: usize,
@@ -431,17 +438,11 @@ fn finish(
         };
         (along, down)
     };
-    // The full-resolution image blurred by REFINE_BLUR (given when it is the working copy's).
-    let smooth = match (subpixel, smoothed) {
-        (SubpixelWindow::Off, _) => None,
-        (_, Some(p)) => Some(Cow::Borrowed(p)),
-        _ => Some(Cow::Owned(full.blur(subpix::REFINE_BLUR))),
-    };
     let corners = coarse
         .iter()
         .enumerate()
         .map(|(k, &p)| {
-            let Some(smooth) = &smooth else {
+            let Some(smooth) = smooth else {
                 return p;
             };
             let window = match subpixel {

@@ -16,21 +16,24 @@ impl Plane {
     /// Luma (BT.601) of grey, RGB or RGBA pixels, in grey levels 0–255.
     pub fn luma(image: &Image) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
-        let pixels = image.data();
-        // One loop per layout (a slice pattern matched per pixel does not vectorize).
-        let data = match image.channels() {
-            1 => pixels.iter().map(|&g| f32::from(g)).collect(),
-            c @ (3 | 4) => pixels
-                .chunks_exact(c)
-                .map(|p| 0.299 * f32::from(p[0]) + 0.587 * f32::from(p[1]) + 0.114 * f32::from(p[2]))
-                .collect(),
-            _ => vec![0.0; width * height],
-        };
+        let mut data = vec![0f32; width * height];
+        if width > 0 {
+            for (y, row) in data.chunks_exact_mut(width).enumerate() {
+                luma_row(image, y, row);
+            }
+        }
         Self {
             width,
             height,
             data,
         }
+    }
+
+    /// The luma of `image` ([`Plane::luma`]) blurred ([`Plane::blur_with`]), converted a row at
+    /// a time.
+    pub fn luma_blurred(image: &Image, sigma: f32, scratch: &mut Vec<f32>) -> Self {
+        let (width, height) = (image.width() as usize, image.height() as usize);
+        blur_rows(width, height, sigma, scratch, |y, row| luma_row(image, y, row))
     }
 
     /// The value at integer pixel (x, y), 0 outside.
@@ -89,38 +92,91 @@ impl Plane {
         self.blur_with(sigma, &mut Vec::new())
     }
 
-    /// [`Plane::blur`] with the horizontal pass in `scratch` (resized as needed), so that
-    /// successive blurs of one image reuse one buffer. Each output value is written once, the
-    /// taps symmetric about it summed in pairs.
+    /// [`Plane::blur`] with its working rows in `scratch` (resized as needed), so that
+    /// successive blurs of one image reuse one buffer.
     pub fn blur_with(&self, sigma: f32, scratch: &mut Vec<f32>) -> Self {
-        let kernel = gaussian_kernel(sigma);
-        let r = kernel.len() / 2;
-        let (w, h) = (self.width, self.height);
-        scratch.resize(w * h, 0.0);
-        for (line, out) in self.data.chunks_exact(w).zip(scratch.chunks_exact_mut(w)) {
-            blur_line(line, &kernel, out);
-        }
-        let tmp = &scratch[..w * h];
-        let mut data = vec![0f32; w * h];
-        let row = |y: usize| &tmp[y * w..(y + 1) * w];
-        for (y, out) in data.chunks_exact_mut(w).enumerate() {
-            let kc = kernel[r];
-            for (o, v) in out.iter_mut().zip(row(y)) {
-                *o = kc * v;
+        let w = self.width;
+        blur_rows(w, self.height, sigma, scratch, |y, row| {
+            row.copy_from_slice(&self.data[y * w..(y + 1) * w]);
+        })
+    }
+}
+
+/// Row `y` of the luma (BT.601) of `image` into `out` (its width long; 0 for a layout without
+/// one). One loop per layout: a slice pattern matched per pixel does not vectorize.
+fn luma_row(image: &Image, y: usize, out: &mut [f32]) {
+    let c = image.channels();
+    let w = out.len();
+    let Some(line) = image.data().get(y * w * c..(y + 1) * w * c) else {
+        out.fill(0.0);
+        return;
+    };
+    match c {
+        1 => {
+            for (o, &g) in out.iter_mut().zip(line) {
+                *o = f32::from(g);
             }
-            for (j, &kj) in kernel[r + 1..].iter().enumerate() {
-                let d = j + 1;
-                let (above, below) = (row(y.saturating_sub(d)), row((y + d).min(h - 1)));
-                for ((o, a), b) in out.iter_mut().zip(above).zip(below) {
-                    *o += kj * (a + b);
-                }
+        }
+        3 | 4 => {
+            for (o, p) in out.iter_mut().zip(line.chunks_exact(c)) {
+                *o = 0.299 * f32::from(p[0]) + 0.587 * f32::from(p[1]) + 0.114 * f32::from(p[2]);
             }
         }
-        Self {
-            width: w,
-            height: h,
+        _ => out.fill(0.0),
+    }
+}
+
+/// The separable Gaussian blur (standard deviation `sigma`, pixels, edges clamped) of the
+/// `width` × `height` plane whose row y `fill(y, row)` writes. The horizontal pass goes to a
+/// ring of 2 r + 1 rows in `scratch` (r the kernel's radius), each output row made as soon as
+/// the rows it needs are there, so the intermediate plane is never stored whole. Each output
+/// value is written once, the taps symmetric about it summed in pairs.
+fn blur_rows(
+    width: usize,
+    height: usize,
+    sigma: f32,
+    scratch: &mut Vec<f32>,
+    mut fill: impl FnMut(usize, &mut [f32]),
+) -> Plane {
+    let (w, h) = (width, height);
+    let mut data = vec![0f32; w * h];
+    if w == 0 || h == 0 {
+        return Plane {
+            width,
+            height,
             data,
+        };
+    }
+    let kernel = gaussian_kernel(sigma);
+    let r = kernel.len() / 2;
+    let span = 2 * r + 1;
+    scratch.resize((span + 1) * w, 0.0);
+    let (ring, line) = scratch.split_at_mut(span * w);
+    let kc = kernel[r];
+    let mut next = 0;
+    for (y, out) in data.chunks_exact_mut(w).enumerate() {
+        // Rows max(y − r, 0) ..= min(y + r, h − 1) are needed; the ring holds the last `span`.
+        while next <= (y + r).min(h - 1) {
+            fill(next, line);
+            blur_line(line, &kernel, &mut ring[(next % span) * w..(next % span + 1) * w]);
+            next += 1;
         }
+        let row = |yy: usize| &ring[(yy % span) * w..(yy % span + 1) * w];
+        for (o, v) in out.iter_mut().zip(row(y)) {
+            *o = kc * v;
+        }
+        for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+            let d = j + 1;
+            let (above, below) = (row(y.saturating_sub(d)), row((y + d).min(h - 1)));
+            for ((o, a), b) in out.iter_mut().zip(above).zip(below) {
+                *o += kj * (a + b);
+            }
+        }
+    }
+    Plane {
+        width,
+        height,
+        data,
     }
 }
 
@@ -185,6 +241,51 @@ mod tests {
         assert_eq!(p.sample(&Vector2::new(0.5, 0.5)), Some(15.0));
         assert_eq!(p.sample(&Vector2::new(1.0, 1.0)), Some(30.0));
         assert_eq!(p.sample(&Vector2::new(1.01, 0.0)), None);
+    }
+
+    #[test]
+    fn blur_equals_the_clamped_two_dimensional_convolution() {
+        // Taller and shorter than the kernel (σ = 1.5: 11 taps), so that the ring of rows
+        // wraps and the clamped edges overlap.
+        for (w, h) in [(13usize, 40usize), (9, 7), (3, 2)] {
+            let p = Plane {
+                width: w,
+                height: h,
+                data: (0..w * h).map(|i| ((i * 37 + i / w * 11) % 23) as f32).collect(),
+            };
+            let k = gaussian_kernel(1.5);
+            let r = (k.len() / 2) as isize;
+            let clamp = |v: isize, n: usize| v.clamp(0, n as isize - 1) as usize;
+            let blurred = p.blur(1.5);
+            for y in 0..h {
+                for x in 0..w {
+                    let mut want = 0.0;
+                    for (i, ky) in k.iter().enumerate() {
+                        for (j, kx) in k.iter().enumerate() {
+                            let yy = clamp(y as isize + i as isize - r, h);
+                            let xx = clamp(x as isize + j as isize - r, w);
+                            want += ky * kx * p.data[yy * w + xx];
+                        }
+                    }
+                    let got = blurred.data[y * w + x];
+                    assert!((got - want).abs() < 1e-4, "{w}×{h} at ({x}, {y}): {got} vs {want}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn luma_of_rgb_is_the_bt601_weighting_and_its_blur_the_blur_of_the_luma() {
+        use crate::image::PixelFormat;
+        let image = Image::from_fn(11, 6, PixelFormat::Rgb, |x, y, p| {
+            p.copy_from_slice(&[(x * 20) as u8, (y * 40) as u8, ((x + y) * 9) as u8]);
+        })
+        .unwrap();
+        let luma = Plane::luma(&image);
+        let want = 0.299 * 60.0 + 0.587 * 80.0 + 0.114 * 45.0;
+        assert!((luma.data[2 * 11 + 3] - want).abs() < 1e-4);
+        let direct = Plane::luma_blurred(&image, 1.2, &mut Vec::new());
+        assert_eq!(direct.data, luma.blur(1.2).data);
     }
 
     #[test]

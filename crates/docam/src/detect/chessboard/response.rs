@@ -35,18 +35,21 @@ impl Response {
         }
         let s2 = sigma * sigma;
         let l = &blurred.data;
+        let n = w - 2;
         for y in 1..h - 1 {
-            let up = &l[(y - 1) * w..y * w];
-            let mid = &l[y * w..(y + 1) * w];
-            let down = &l[(y + 1) * w..(y + 2) * w];
-            let out = &mut self.data[y * w + 1..(y + 1) * w - 1];
-            let rows = up.windows(3).zip(mid.windows(3)).zip(down.windows(3));
-            for (((u, m), d), o) in rows.zip(out.iter_mut()) {
-                let ixx = m[2] - 2.0 * m[1] + m[0];
-                let iyy = d[1] - 2.0 * m[1] + u[1];
-                let ixy = 0.25 * (d[2] - u[2] - d[0] + u[0]);
+            // Rows above, at and below y from x − 1, x and x + 1 (x = 1 .. w − 2), as slices
+            // of one length so that the loop vectorizes.
+            let at = |row: usize, dx: usize| &l[row * w + dx..row * w + dx + n];
+            let (u0, u1, u2) = (at(y - 1, 0), at(y - 1, 1), at(y - 1, 2));
+            let (m0, m1, m2) = (at(y, 0), at(y, 1), at(y, 2));
+            let (d0, d1, d2) = (at(y + 1, 0), at(y + 1, 1), at(y + 1, 2));
+            let out = &mut self.data[y * w + 1..y * w + 1 + n];
+            for x in 0..n {
+                let ixx = m2[x] - 2.0 * m1[x] + m0[x];
+                let iyy = d1[x] - 2.0 * m1[x] + u1[x];
+                let ixy = 0.25 * (d2[x] - u2[x] - d0[x] + u0[x]);
                 let neg_det = (ixy * ixy - ixx * iyy).max(0.0);
-                *o = o.max(s2 * neg_det.sqrt());
+                out[x] = out[x].max(s2 * neg_det.sqrt());
             }
         }
     }

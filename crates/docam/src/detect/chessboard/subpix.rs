@@ -48,14 +48,9 @@ pub(crate) fn refine(
         return None;
     }
     let side = (2 * r + 1) as usize;
-    // Per pixel the products gx², gx gy, gy² of the gradient: all an iteration needs.
-    let mut products = Vec::with_capacity(side * side);
-    for y in py - r..=py + r {
-        for x in px - r..=px + r {
-            let g = gradient(plane, x as usize, y as usize);
-            products.push([g.x * g.x, g.x * g.y, g.y * g.y]);
-        }
-    }
+    // Per pixel the products gx², gx gy, gy² of the gradient — all an iteration needs —
+    // computed when a window first reaches the pixel.
+    let mut products: Vec<Option<[f64; 3]>> = vec![None; side * side];
     // |A⁻¹ d|² = dᵀ Q d.
     let q = inv.transpose() * inv;
     let (q00, q01, q11) = (q[(0, 0)], q[(0, 1)], q[(1, 1)]);
@@ -69,16 +64,32 @@ pub(crate) fn refine(
         let (mut sxx, mut sxy, mut syy, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0, 0.0);
         for oy in -reach..=reach {
             let dy = (cy + oy) as f64 - c.y;
+            // The row's pixels inside the window: q00 dx² + 2 q01 dy dx + q11 dy² < 1 between
+            // the roots in dx (widened by a pixel; the test below decides).
+            let disc = (q01 * dy).powi(2) - q00 * (q11 * dy * dy - 1.0);
+            if !(disc > 0.0) {
+                continue;
+            }
+            let (lo, hi) = ((-q01 * dy - disc.sqrt()) / q00, (-q01 * dy + disc.sqrt()) / q00);
+            let shift = c.x - cx as f64;
+            let first = ((lo + shift).floor() as isize - 1).max(-reach);
+            let last = ((hi + shift).ceil() as isize + 1).min(reach);
             let ey = oy as f64;
-            let row = ((cy + oy - py + r) as usize) * side;
-            for ox in -reach..=reach {
-                let dx = (cx + ox) as f64 - c.x;
+            let y = cy + oy;
+            let row = ((y - py + r) as usize) * side;
+            for ox in first..=last {
+                let x = cx + ox;
+                let dx = x as f64 - c.x;
                 let t = q00 * dx * dx + 2.0 * q01 * dx * dy + q11 * dy * dy;
                 if t >= 1.0 {
                     continue;
                 }
                 let wgt = (1.0 - t) * (1.0 - t);
-                let [gxx, gxy, gyy] = products[row + (cx + ox - px + r) as usize];
+                let slot = &mut products[row + (x - px + r) as usize];
+                let [gxx, gxy, gyy] = *slot.get_or_insert_with(|| {
+                    let g = gradient(plane, x as usize, y as usize);
+                    [g.x * g.x, g.x * g.y, g.y * g.y]
+                });
                 let (a, b, d) = (wgt * gxx, wgt * gxy, wgt * gyy);
                 let ex = ox as f64;
                 sxx += a;
