@@ -73,6 +73,7 @@
 
 mod error;
 mod grow;
+mod lanes;
 mod plane;
 mod response;
 mod squares;

@@ -1,6 +1,7 @@
 //! The grey planes the detector works on: luma in f32, an area-average downscale, a separable
 //! Gaussian blur and bilinear sampling (pixel centres at integer coordinates, DESIGN.md).
 
+use super::lanes;
 use crate::image::Image;
 use nalgebra::Vector2;
 
@@ -119,11 +120,28 @@ fn luma_row(image: &Image, y: usize, out: &mut [f32]) {
         }
         3 | 4 => {
             for (o, p) in out.iter_mut().zip(line.chunks_exact(c)) {
-                *o = 0.299 * f32::from(p[0]) + 0.587 * f32::from(p[1]) + 0.114 * f32::from(p[2]);
+                let (r, g, b) = (usize::from(p[0]), usize::from(p[1]), usize::from(p[2]));
+                *o = LUMA_R[r] + LUMA_G[g] + LUMA_B[b];
             }
         }
         _ => out.fill(0.0),
     }
+}
+
+/// The BT.601 luma weights times each 8-bit value, made at compile time: the products a pixel
+/// would compute, without its three integer-to-float conversions.
+static LUMA_R: [f32; 256] = weighted(0.299);
+static LUMA_G: [f32; 256] = weighted(0.587);
+static LUMA_B: [f32; 256] = weighted(0.114);
+
+const fn weighted(k: f32) -> [f32; 256] {
+    let mut t = [0.0; 256];
+    let mut v = 0;
+    while v < 256 {
+        t[v] = k * v as f32;
+        v += 1;
+    }
+    t
 }
 
 /// The separable Gaussian blur (standard deviation `sigma`, pixels, edges clamped) of the
@@ -162,15 +180,10 @@ fn blur_rows(
             next += 1;
         }
         let row = |yy: usize| &ring[(yy % span) * w..(yy % span + 1) * w];
-        for (o, v) in out.iter_mut().zip(row(y)) {
-            *o = kc * v;
-        }
+        lanes::scale(out, row(y), kc);
         for (j, &kj) in kernel[r + 1..].iter().enumerate() {
             let d = j + 1;
-            let (above, below) = (row(y.saturating_sub(d)), row((y + d).min(h - 1)));
-            for ((o, a), b) in out.iter_mut().zip(above).zip(below) {
-                *o += kj * (a + b);
-            }
+            lanes::add_pair(out, row(y.saturating_sub(d)), row((y + d).min(h - 1)), kj);
         }
     }
     Plane {
@@ -203,16 +216,10 @@ fn blur_line(line: &[f32], kernel: &[f32], out: &mut [f32]) {
     // Tap pair by tap pair over the whole row (vectorizes, unlike a dot product per pixel).
     let n = w - 2 * r;
     let inner = &mut out[r..w - r];
-    let kc = kernel[r];
-    for (o, v) in inner.iter_mut().zip(&line[r..r + n]) {
-        *o = kc * v;
-    }
+    lanes::scale(inner, &line[r..r + n], kernel[r]);
     for (j, &kj) in kernel[r + 1..].iter().enumerate() {
         let d = j + 1;
-        let (left, right) = (&line[r - d..r - d + n], &line[r + d..r + d + n]);
-        for ((o, a), b) in inner.iter_mut().zip(left).zip(right) {
-            *o += kj * (a + b);
-        }
+        lanes::add_pair(inner, &line[r - d..r - d + n], &line[r + d..r + d + n], kj);
     }
 }
 

@@ -3,6 +3,7 @@
 //! (black C below white) R = C / π whatever σ, so the response is in grey levels; at an L-corner
 //! (one dark quadrant) it is about half that, on an edge or in a flat area 0.
 
+use super::lanes;
 use super::plane::Plane;
 use nalgebra::Vector2;
 
@@ -35,22 +36,10 @@ impl Response {
         }
         let s2 = sigma * sigma;
         let l = &blurred.data;
-        let n = w - 2;
         for y in 1..h - 1 {
-            // Rows above, at and below y from x − 1, x and x + 1 (x = 1 .. w − 2), as slices
-            // of one length so that the loop vectorizes.
-            let at = |row: usize, dx: usize| &l[row * w + dx..row * w + dx + n];
-            let (u0, u1, u2) = (at(y - 1, 0), at(y - 1, 1), at(y - 1, 2));
-            let (m0, m1, m2) = (at(y, 0), at(y, 1), at(y, 2));
-            let (d0, d1, d2) = (at(y + 1, 0), at(y + 1, 1), at(y + 1, 2));
-            let out = &mut self.data[y * w + 1..y * w + 1 + n];
-            for x in 0..n {
-                let ixx = m2[x] - 2.0 * m1[x] + m0[x];
-                let iyy = d1[x] - 2.0 * m1[x] + u1[x];
-                let ixy = 0.25 * (d2[x] - u2[x] - d0[x] + u0[x]);
-                let neg_det = (ixy * ixy - ixx * iyy).max(0.0);
-                out[x] = out[x].max(s2 * neg_det.sqrt());
-            }
+            let row = |r: usize| &l[r * w..(r + 1) * w];
+            let out = &mut self.data[y * w + 1..(y + 1) * w - 1];
+            lanes::saddle_row(out, row(y - 1), row(y), row(y + 1), s2);
         }
     }
 
@@ -109,21 +98,18 @@ impl Response {
             return out;
         }
         let d = &self.data;
+        let n = w - 4;
+        let mut marks = vec![false; n];
         for y in 2..h - 2 {
-            for x in 2..w - 2 {
-                let i = y * w + x;
-                let v = d[i];
-                if v < min {
-                    continue;
-                }
-                // The 3 × 3 maximum (ties to the earlier pixel, as `is_local_max`), then no
-                // larger value on the ring of the 5 × 5; all inside the map here.
-                let (above, row, below) = (&d[i - w - 1..i - w + 2], &d[i - 1..i + 2], &d[i + w - 1..i + w + 2]);
-                let earlier_ok = above.iter().chain(&row[..1]).all(|&n| n < v);
-                let later_ok = below.iter().chain(&row[2..]).all(|&n| n <= v);
-                if !(earlier_ok && later_ok) {
-                    continue;
-                }
+            // x = 2 .. w − 3: at least `min` and the 3 × 3 maximum, ties to the earlier pixel
+            // as `is_local_max` (earlier neighbours strictly smaller, later ones not larger):
+            // one pass over equal-length slices (it vectorizes), then the rare marked pixels.
+            let row = |r: usize| &d[r * w + 1..(r + 1) * w - 1];
+            lanes::max_marks(&mut marks, row(y - 1), row(y), row(y + 1), min);
+            for (k, _) in marks.iter().enumerate().filter(|(_, m)| **m) {
+                let x = k + 2;
+                let v = d[y * w + x];
+                // No larger value on the ring of the 5 × 5.
                 let ring_row = |yy: usize| d[yy * w + x - 2..yy * w + x + 3].iter().any(|&n| n > v);
                 let ring_side = |yy: usize| d[yy * w + x - 2] > v || d[yy * w + x + 2] > v;
                 let dominated = ring_row(y - 2)
@@ -145,14 +131,24 @@ impl Response {
     pub fn best_near(&self, centre: &Vector2<f64>, radius: f64) -> Option<(Vector2<f64>, f32)> {
         let r = radius.ceil() as isize;
         let (cx, cy) = (centre.x.round() as isize, centre.y.round() as isize);
+        let (w, h) = (self.width as isize, self.height as isize);
         let mut best: Option<(isize, isize, f32)> = None;
-        for y in cy - r..=cy + r {
-            for x in cx - r..=cx + r {
-                let (dx, dy) = (x as f64 - centre.x, y as f64 - centre.y);
+        // Row by row, over the disc's span inside the map (widened by a pixel; the test below
+        // decides), in the order of a scan of the whole square: ties go to the first.
+        for y in (cy - r).max(0)..=(cy + r).min(h - 1) {
+            let dy = y as f64 - centre.y;
+            let half = (radius * radius - dy * dy).max(0.0).sqrt();
+            let first = (cx - r).max((centre.x - half).floor() as isize - 1).max(0);
+            let last = (cx + r).min((centre.x + half).ceil() as isize + 1).min(w - 1);
+            if first > last {
+                continue;
+            }
+            let row = &self.data[(y * w) as usize..((y + 1) * w) as usize];
+            for (x, &v) in (first..=last).zip(&row[first as usize..=last as usize]) {
+                let dx = x as f64 - centre.x;
                 if dx * dx + dy * dy > radius * radius {
                     continue;
                 }
-                let v = self.at(x, y);
                 if v > 0.0 && best.is_none_or(|b| v > b.2) {
                     best = Some((x, y, v));
                 }
