@@ -50,7 +50,10 @@ pub(crate) fn refine(
     let side = (2 * r + 1) as usize;
     // Per pixel the products gx², gx gy, gy² of the gradient — all an iteration needs —
     // computed when a window first reaches the pixel.
-    let mut products: Vec<Option<[f64; 3]>> = vec![None; side * side];
+    let mut products = vec![[0.0; 3]; side * side];
+    // Rows of the plane (all within the bounds checked above, as are x ± 1).
+    let rows = |y: isize| &plane.data[y as usize * plane.width..(y as usize + 1) * plane.width];
+    let mut done = vec![false; side * side];
     // |A⁻¹ d|² = dᵀ Q d.
     let q = inv.transpose() * inv;
     let (q00, q01, q11) = (q[(0, 0)], q[(0, 1)], q[(1, 1)]);
@@ -65,7 +68,7 @@ pub(crate) fn refine(
         for oy in -reach..=reach {
             let dy = (cy + oy) as f64 - c.y;
             // The row's pixels inside the window: q00 dx² + 2 q01 dy dx + q11 dy² < 1 between
-            // the roots in dx (widened by a pixel; the test below decides).
+            // the roots in dx (widened by a pixel; the weight below is 0 outside).
             let disc = (q01 * dy).powi(2) - q00 * (q11 * dy * dy - 1.0);
             if !(disc > 0.0) {
                 continue;
@@ -74,22 +77,29 @@ pub(crate) fn refine(
             let shift = c.x - cx as f64;
             let first = ((lo + shift).floor() as isize - 1).max(-reach);
             let last = ((hi + shift).ceil() as isize + 1).min(reach);
-            let ey = oy as f64;
+            if first > last {
+                continue;
+            }
             let y = cy + oy;
-            let row = ((y - py + r) as usize) * side;
-            for ox in first..=last {
-                let x = cx + ox;
-                let dx = x as f64 - c.x;
-                let t = q00 * dx * dx + 2.0 * q01 * dx * dy + q11 * dy * dy;
-                if t >= 1.0 {
-                    continue;
+            let start = ((y - py + r) as usize) * side + (cx + first - px + r) as usize;
+            let len = (last - first + 1) as usize;
+            let span = start..start + len;
+            let (up, mid, down) = (rows(y - 1), rows(y), rows(y + 1));
+            for ((x, g), ok) in (cx + first..).zip(&mut products[span.clone()]).zip(&mut done[span.clone()]) {
+                if !*ok {
+                    let x = x as usize;
+                    let (gx, gy) = sobel(up, mid, down, x);
+                    *g = [gx * gx, gx * gy, gy * gy];
+                    *ok = true;
                 }
-                let wgt = (1.0 - t) * (1.0 - t);
-                let slot = &mut products[row + (x - px + r) as usize];
-                let [gxx, gxy, gyy] = *slot.get_or_insert_with(|| {
-                    let g = gradient(plane, x as usize, y as usize);
-                    [g.x * g.x, g.x * g.y, g.y * g.y]
-                });
+            }
+            // Branch-free: outside the window the weight is 0 and adds nothing.
+            let ey = oy as f64;
+            let (ty, t1) = (q11 * dy * dy, 2.0 * q01 * dy);
+            for (ox, &[gxx, gxy, gyy]) in (first..).zip(&products[span]) {
+                let dx = (cx + ox) as f64 - c.x;
+                let t = q00 * dx * dx + t1 * dx + ty;
+                let wgt = if t < 1.0 { (1.0 - t) * (1.0 - t) } else { 0.0 };
                 let (a, b, d) = (wgt * gxx, wgt * gxy, wgt * gyy);
                 let ex = ox as f64;
                 sxx += a;
@@ -113,14 +123,22 @@ pub(crate) fn refine(
     Some(c)
 }
 
-/// The Sobel gradient at an interior pixel (grey levels per pixel).
-fn gradient(p: &Plane, x: usize, y: usize) -> Vector2<f64> {
-    let v = |dx: isize, dy: isize| {
-        f64::from(p.at((x as isize + dx) as usize, (y as isize + dy) as usize))
-    };
-    let gx = (v(1, -1) + 2.0 * v(1, 0) + v(1, 1) - v(-1, -1) - 2.0 * v(-1, 0) - v(-1, 1)) / 8.0;
-    let gy = (v(-1, 1) + 2.0 * v(0, 1) + v(1, 1) - v(-1, -1) - 2.0 * v(0, -1) - v(1, -1)) / 8.0;
-    Vector2::new(gx, gy)
+/// The Sobel gradient (grey levels per pixel) at pixel x of row `mid`, between rows `up` and
+/// `down`; x − 1 and x + 1 within the rows.
+#[inline]
+fn sobel(up: &[f32], mid: &[f32], down: &[f32], x: usize) -> (f64, f64) {
+    let v = |row: &[f32], x: usize| f64::from(row[x]);
+    let gx = (v(up, x + 1) + 2.0 * v(mid, x + 1) + v(down, x + 1)
+        - v(up, x - 1)
+        - 2.0 * v(mid, x - 1)
+        - v(down, x - 1))
+        / 8.0;
+    let gy = (v(down, x - 1) + 2.0 * v(down, x) + v(down, x + 1)
+        - v(up, x - 1)
+        - 2.0 * v(up, x)
+        - v(up, x + 1))
+        / 8.0;
+    (gx, gy)
 }
 
 #[cfg(test)]
