@@ -6,6 +6,7 @@ bench/calibrate/README.md."""
 
 import argparse
 import json
+import os
 import statistics
 import subprocess
 import sys
@@ -27,8 +28,13 @@ SUBPIX_CRITERIA = (cv2.TERM_CRITERIA_EPS + cv2.TERM_CRITERIA_MAX_ITER, 30, 0.001
 FIND_FLAGS = cv2.CALIB_CB_ADAPTIVE_THRESH | cv2.CALIB_CB_NORMALIZE_IMAGE  # OpenCV's default
 
 
+# docam's one use of threads here is jpeg-decoder's rayon pool; one thread, as OpenCV is given
+# (cv2.setNumThreads(1)), so that neither is timed on both cores.
+ONE_THREAD = {**os.environ, "RAYON_NUM_THREADS": "1"}
+
+
 def run(cmd):
-    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
+    return subprocess.run([str(c) for c in cmd], capture_output=True, text=True, env=ONE_THREAD)
 
 
 def interleaved_times(cases, runs):

@@ -70,7 +70,7 @@ pub(crate) fn refine(
             // The row's pixels inside the window: q00 dx² + 2 q01 dy dx + q11 dy² < 1 between
             // the roots in dx (widened by a pixel; the weight below is 0 outside).
             let disc = (q01 * dy).powi(2) - q00 * (q11 * dy * dy - 1.0);
-            if !(disc > 0.0) {
+            if disc.is_nan() || disc <= 0.0 {
                 continue;
             }
             let (lo, hi) = ((-q01 * dy - disc.sqrt()) / q00, (-q01 * dy + disc.sqrt()) / q00);
