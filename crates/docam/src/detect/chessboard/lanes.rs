@@ -122,7 +122,8 @@ mod tests {
         max_marks(&mut marks, &up, &mid, &down, 2.0);
         assert_eq!(marks, [true, false, true]);
         // 37 pixels (the eight-lane loop and its remainder) against the formulas written out.
-        let row = |seed: usize| -> Vec<f32> { (0..39).map(|i| ((i * seed + 7) % 17) as f32).collect() };
+        let row =
+            |seed: usize| -> Vec<f32> { (0..39).map(|i| ((i * seed + 7) % 17) as f32).collect() };
         let (up, mid, down) = (row(5), row(11), row(3));
         let mut out = vec![1.5f32; 37];
         saddle_row(&mut out, &up, &mid, &down, 2.0);
@@ -139,7 +140,8 @@ mod tests {
             let v = mid[x + 1];
             let earlier = [up[x], up[x + 1], up[x + 2], mid[x]];
             let later = [mid[x + 2], down[x], down[x + 1], down[x + 2]];
-            let is_max = v >= 3.0 && earlier.iter().all(|&n| n < v) && later.iter().all(|&n| n <= v);
+            let is_max =
+                v >= 3.0 && earlier.iter().all(|&n| n < v) && later.iter().all(|&n| n <= v);
             assert_eq!(marks[x], is_max, "mark at {x}");
         }
         assert!(saddles > 0 && marks.iter().any(|&m| m));

@@ -27,7 +27,9 @@
 //!    step beyond them (a square meets the white margin there), so the grid stops at the inner
 //!    corners. A grid of the requested size (in either orientation) is the answer; a larger or
 //!    smaller one is not (see [`ChessboardError::NotFound`]).
-//! 5. **Order** (below), then **subpixel refinement** at full resolution ([`SubpixelWindow`]).
+//! 5. **Order** (below), then **subpixel refinement** at full resolution ([`SubpixelWindow`]),
+//!    from the corners' peaks in the map of both scales (computed round each corner when the
+//!    fine scale alone found the board), so the result is the same whichever pass found it.
 //!
 //! Work is bounded per image: at most two passes of filters over the working copy, each followed
 //! by at most `max_seeds` seeds, each with at most 40 trial steps of nine searches and a growth of at most
@@ -293,7 +295,10 @@ pub fn find_chessboard(
     let size = size.validate()?;
     options.validate()?;
     let (width, height) = (image.width() as usize, image.height() as usize);
-    let factor = width.max(height).div_ceil(options.working_size as usize).max(1);
+    let factor = width
+        .max(height)
+        .div_ceil(options.working_size as usize)
+        .max(1);
     if (width / factor).min(height / factor) < 16 {
         return Err(ChessboardError::ImageTooSmall {
             width: image.width(),
@@ -330,10 +335,17 @@ pub fn find_chessboard(
         finish(smooth.as_deref(), grid, size, factor, options.subpixel)
     };
     // The fine scale alone first; the coarse one only when that finds no board.
-    if let Search::Found(grid) = search_in(&response) {
+    let extra = (COARSE_SCALE * COARSE_SCALE - subpix::REFINE_BLUR * subpix::REFINE_BLUR).sqrt();
+    if let Search::Found(mut grid) = search_in(&response) {
+        // The corners where the map of both scales has them (a few hundredths of a pixel from
+        // the fine scale's peaks), so that the refinement starts where it always did.
+        for p in &mut grid.pts {
+            if let Some(q) = response.two_scale_peak(&colours, extra, COARSE_SCALE, p) {
+                *p = q;
+            }
+        }
         return Ok(finish_grid(&grid));
     }
-    let extra = (COARSE_SCALE * COARSE_SCALE - subpix::REFINE_BLUR * subpix::REFINE_BLUR).sqrt();
     response.raise(&colours.blur_with(extra, &mut scratch), COARSE_SCALE);
     match search_in(&response) {
         Search::Found(grid) => Ok(finish_grid(&grid)),

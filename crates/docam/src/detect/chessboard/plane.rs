@@ -34,7 +34,9 @@ impl Plane {
     /// a time.
     pub fn luma_blurred(image: &Image, sigma: f32, scratch: &mut Vec<f32>) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
-        blur_rows(width, height, sigma, scratch, |y, row| luma_row(image, y, row))
+        blur_rows(width, height, sigma, scratch, |y, row| {
+            luma_row(image, y, row)
+        })
     }
 
     /// The value at integer pixel (x, y), 0 outside.
@@ -100,6 +102,64 @@ impl Plane {
         blur_rows(w, self.height, sigma, scratch, |y, row| {
             row.copy_from_slice(&self.data[y * w..(y + 1) * w]);
         })
+    }
+}
+
+impl Plane {
+    /// The values of [`Plane::blur`]`(sigma)` at the pixels x0 ..= x1, y0 ..= y1 (inside the
+    /// plane), row-major, computed from the neighbourhood only, with the same operations in the
+    /// same order as the whole-plane blur (so the same values).
+    pub fn blur_patch(
+        &self,
+        sigma: f32,
+        (x0, x1): (usize, usize),
+        (y0, y1): (usize, usize),
+    ) -> Vec<f32> {
+        let (w, h) = (self.width, self.height);
+        let kernel = gaussian_kernel(sigma);
+        let r = kernel.len() / 2;
+        let (x1, y1) = (x1.min(w.saturating_sub(1)), y1.min(h.saturating_sub(1)));
+        if w == 0 || h == 0 || x0 > x1 || y0 > y1 {
+            return Vec::new();
+        }
+        // The horizontal pass at columns x0 ..= x1 of rows y0 − r ..= y1 + r (clamped).
+        let horizontal = |yy: usize, x: usize| {
+            let line = &self.data[yy * w..(yy + 1) * w];
+            if w > 2 * r && (r..w - r).contains(&x) {
+                let mut o = kernel[r] * line[x];
+                for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+                    let d = j + 1;
+                    o += kj * (line[x - d] + line[x + d]);
+                }
+                o
+            } else {
+                kernel
+                    .iter()
+                    .enumerate()
+                    .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
+                    .sum::<f32>()
+            }
+        };
+        let top = y0.saturating_sub(r);
+        let bottom = (y1 + r).min(h - 1);
+        let cols = x1 - x0 + 1;
+        let rows: Vec<f32> = (top..=bottom)
+            .flat_map(|yy| (x0..=x1).map(move |x| (yy, x)))
+            .map(|(yy, x)| horizontal(yy, x))
+            .collect();
+        let row = |yy: usize| &rows[(yy - top) * cols..(yy - top + 1) * cols];
+        let mut out = Vec::with_capacity(cols * (y1 - y0 + 1));
+        for y in y0..=y1 {
+            for c in 0..cols {
+                let mut o = kernel[r] * row(y)[c];
+                for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+                    let d = j + 1;
+                    o += kj * (row(y.saturating_sub(d))[c] + row((y + d).min(h - 1))[c]);
+                }
+                out.push(o);
+            }
+        }
+        out
     }
 }
 
@@ -176,7 +236,11 @@ fn blur_rows(
         // Rows max(y − r, 0) ..= min(y + r, h − 1) are needed; the ring holds the last `span`.
         while next <= (y + r).min(h - 1) {
             fill(next, line);
-            blur_line(line, &kernel, &mut ring[(next % span) * w..(next % span + 1) * w]);
+            blur_line(
+                line,
+                &kernel,
+                &mut ring[(next % span) * w..(next % span + 1) * w],
+            );
             next += 1;
         }
         let row = |yy: usize| &ring[(yy % span) * w..(yy % span + 1) * w];
@@ -258,7 +322,9 @@ mod tests {
             let p = Plane {
                 width: w,
                 height: h,
-                data: (0..w * h).map(|i| ((i * 37 + i / w * 11) % 23) as f32).collect(),
+                data: (0..w * h)
+                    .map(|i| ((i * 37 + i / w * 11) % 23) as f32)
+                    .collect(),
             };
             let k = gaussian_kernel(1.5);
             let r = (k.len() / 2) as isize;
@@ -275,9 +341,34 @@ mod tests {
                         }
                     }
                     let got = blurred.data[y * w + x];
-                    assert!((got - want).abs() < 1e-4, "{w}×{h} at ({x}, {y}): {got} vs {want}");
+                    assert!(
+                        (got - want).abs() < 1e-4,
+                        "{w}×{h} at ({x}, {y}): {got} vs {want}"
+                    );
                 }
             }
+        }
+    }
+
+    #[test]
+    fn a_blurred_patch_has_the_values_of_the_whole_blur() {
+        let (w, h) = (23usize, 19usize);
+        let p = Plane {
+            width: w,
+            height: h,
+            data: (0..w * h)
+                .map(|i| ((i * 53 + i / w * 7) % 31) as f32)
+                .collect(),
+        };
+        let whole = p.blur(2.08);
+        // Inside, and over the clamped edges (radius 7).
+        for ((x0, x1), (y0, y1)) in [((5, 12), (6, 11)), ((0, 3), (0, 4)), ((19, 22), (14, 18))] {
+            let patch = p.blur_patch(2.08, (x0, x1), (y0, y1));
+            let want: Vec<f32> = (y0..=y1)
+                .flat_map(|y| (x0..=x1).map(move |x| (x, y)))
+                .map(|(x, y)| whole.data[y * w + x])
+                .collect();
+            assert_eq!(patch, want);
         }
     }
 

@@ -43,6 +43,86 @@ impl Response {
         }
     }
 
+    /// Where a search on the two-scale map — this one (the fine scale) raised by the response
+    /// of `plane` blurred further by `extra` at scale `coarse` ([`Response::raise`]) — would
+    /// have placed the corner that this map has at `p`: the local maximum of the two-scale map
+    /// reached from p's pixel by steepest ascent (at most two steps), located by parabolas as
+    /// candidates are. Computed on a patch round p only, with the whole-map operations (so the
+    /// same values); `None` when the ascent does not settle or p is too near the border.
+    pub fn two_scale_peak(
+        &self,
+        plane: &Plane,
+        extra: f32,
+        coarse: f32,
+        p: &Vector2<f64>,
+    ) -> Option<Vector2<f64>> {
+        // The two-scale map on (2 HALF + 1)² pixels round p's pixel needs the blur one further.
+        const HALF: isize = 4;
+        let (w, h) = (self.width as isize, self.height as isize);
+        let (px, py) = (p.x.round() as isize, p.y.round() as isize);
+        if px - HALF < 1 || py - HALF < 1 || px + HALF >= w - 1 || py + HALF >= h - 1 {
+            return None;
+        }
+        let (x0, y0) = ((px - HALF - 1) as usize, (py - HALF - 1) as usize);
+        let side = (2 * HALF + 3) as usize;
+        let l = plane.blur_patch(extra, (x0, x0 + side - 1), (y0, y0 + side - 1));
+        if l.len() != side * side {
+            return None;
+        }
+        let s2 = coarse * coarse;
+        // The two-scale map at image pixel (x, y) of the patch's inner (2 HALF + 1)².
+        let map = |x: isize, y: isize| -> f32 {
+            let (i, j) = ((x - x0 as isize) as usize, (y - y0 as isize) as usize);
+            let at = |di: usize, dj: usize| l[(j + dj - 1) * side + i + di - 1];
+            let (u0, u1, u2) = (at(0, 0), at(1, 0), at(2, 0));
+            let (m0, m1, m2) = (at(0, 1), at(1, 1), at(2, 1));
+            let (d0, d1, d2) = (at(0, 2), at(1, 2), at(2, 2));
+            let ixx = m2 - 2.0 * m1 + m0;
+            let iyy = d1 - 2.0 * m1 + u1;
+            let ixy = 0.25 * (d2 - u2 - d0 + u0);
+            let neg_det = (ixy * ixy - ixx * iyy).max(0.0);
+            self.at(x, y).max(s2 * neg_det.sqrt())
+        };
+        let inside = |x: isize, y: isize| (x - px).abs() <= HALF && (y - py).abs() <= HALF;
+        let (mut x, mut y) = (px, py);
+        for _ in 0..=2 {
+            // The largest neighbour, ties to the earlier pixel (as `is_local_max`).
+            let v = map(x, y);
+            let mut best = (0, 0, v);
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    if (dx, dy) == (0, 0) || !inside(x + dx, y + dy) {
+                        continue;
+                    }
+                    let n = map(x + dx, y + dy);
+                    let earlier = (dy, dx) < (0, 0);
+                    if n > best.2 || (earlier && n == v && best.2 == v) {
+                        best = (dx, dy, n);
+                    }
+                }
+            }
+            if (best.0, best.1) == (0, 0) {
+                if !(inside(x - 1, y) && inside(x + 1, y) && inside(x, y - 1) && inside(x, y + 1)) {
+                    return None;
+                }
+                let offset = |a: f32, b: f32, c: f32| {
+                    let d = a - 2.0 * b + c;
+                    if d < 0.0 {
+                        f64::from((0.5 * (a - c) / d).clamp(-0.5, 0.5))
+                    } else {
+                        0.0
+                    }
+                };
+                return Some(Vector2::new(
+                    x as f64 + offset(map(x - 1, y), v, map(x + 1, y)),
+                    y as f64 + offset(map(x, y - 1), v, map(x, y + 1)),
+                ));
+            }
+            (x, y) = (x + best.0, y + best.1);
+        }
+        None
+    }
+
     /// The value at (x, y), 0 outside.
     #[inline]
     pub fn at(&self, x: isize, y: isize) -> f32 {
@@ -139,7 +219,9 @@ impl Response {
             let dy = y as f64 - centre.y;
             let half = (radius * radius - dy * dy).max(0.0).sqrt();
             let first = (cx - r).max((centre.x - half).floor() as isize - 1).max(0);
-            let last = (cx + r).min((centre.x + half).ceil() as isize + 1).min(w - 1);
+            let last = (cx + r)
+                .min((centre.x + half).ceil() as isize + 1)
+                .min(w - 1);
             if first > last {
                 continue;
             }
@@ -188,6 +270,37 @@ mod tests {
         assert!((p - Vector2::new(20.5, 20.5)).norm() < 0.6, "{p}");
         // C / π ≈ 31.8 for the continuous corner; the pixel grid changes it a little.
         assert!(v > 20.0 && v < 45.0, "{v}");
+    }
+
+    #[test]
+    fn the_two_scale_peak_of_a_fine_scale_peak_is_the_two_scale_maps_candidate() {
+        // A sheared, unevenly lit x-corner: the two scales peak at different places.
+        let (w, h) = (41usize, 41usize);
+        let data = (0..w * h)
+            .map(|i| {
+                let (x, y) = ((i % w) as f32 - 20.3, (i / w) as f32 - 19.6);
+                let dark = (x + 0.4 * y > 0.0) == (y - 0.2 * x > 0.0);
+                (if dark { 40.0 } else { 190.0 }) + 1.5 * x
+            })
+            .collect();
+        let plane = Plane {
+            width: w,
+            height: h,
+            data,
+        }
+        .blur(1.2);
+        let fine = Response::saddle(&plane, 1.2);
+        let extra = (2.4f32 * 2.4 - 1.2 * 1.2).sqrt();
+        let mut both = fine.clone();
+        both.raise(&plane.blur(extra), 2.4);
+        let (p, _) = fine.candidates(5.0, 1)[0];
+        let (want, _) = both.candidates(5.0, 1)[0];
+        assert_ne!(p, want, "the scales agree: no test");
+        assert_eq!(fine.two_scale_peak(&plane, extra, 2.4, &p), Some(want));
+        assert!(
+            fine.two_scale_peak(&plane, extra, 2.4, &Vector2::new(2.0, 20.0))
+                .is_none()
+        );
     }
 
     #[test]

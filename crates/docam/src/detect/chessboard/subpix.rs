@@ -73,7 +73,10 @@ pub(crate) fn refine(
             if disc.is_nan() || disc <= 0.0 {
                 continue;
             }
-            let (lo, hi) = ((-q01 * dy - disc.sqrt()) / q00, (-q01 * dy + disc.sqrt()) / q00);
+            let (lo, hi) = (
+                (-q01 * dy - disc.sqrt()) / q00,
+                (-q01 * dy + disc.sqrt()) / q00,
+            );
             let shift = c.x - cx as f64;
             let first = ((lo + shift).floor() as isize - 1).max(-reach);
             let last = ((hi + shift).ceil() as isize + 1).min(reach);
@@ -85,7 +88,10 @@ pub(crate) fn refine(
             let len = (last - first + 1) as usize;
             let span = start..start + len;
             let (up, mid, down) = (rows(y - 1), rows(y), rows(y + 1));
-            for ((x, g), ok) in (cx + first..).zip(&mut products[span.clone()]).zip(&mut done[span.clone()]) {
+            for ((x, g), ok) in (cx + first..)
+                .zip(&mut products[span.clone()])
+                .zip(&mut done[span.clone()])
+            {
                 if !*ok {
                     let x = x as usize;
                     let (gx, gy) = sobel(up, mid, down, x);
