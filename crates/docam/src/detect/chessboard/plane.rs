@@ -1,6 +1,7 @@
 //! The grey planes the detector works on: luma in f32, an area-average downscale, a separable
 //! Gaussian blur and bilinear sampling (pixel centres at integer coordinates, DESIGN.md).
 
+use super::lanes;
 use crate::image::Image;
 use nalgebra::Vector2;
 
@@ -16,23 +17,26 @@ impl Plane {
     /// Luma (BT.601) of grey, RGB or RGBA pixels, in grey levels 0–255.
     pub fn luma(image: &Image) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
-        let c = image.channels();
-        let data = image
-            .data()
-            .chunks_exact(c)
-            .map(|p| match p {
-                [g] => f32::from(*g),
-                [r, g, b, ..] => {
-                    0.299 * f32::from(*r) + 0.587 * f32::from(*g) + 0.114 * f32::from(*b)
-                }
-                _ => 0.0,
-            })
-            .collect();
+        let mut data = vec![0f32; width * height];
+        if width > 0 {
+            for (y, row) in data.chunks_exact_mut(width).enumerate() {
+                luma_row(image, y, row);
+            }
+        }
         Self {
             width,
             height,
             data,
         }
+    }
+
+    /// The luma of `image` ([`Plane::luma`]) blurred ([`Plane::blur_with`]), converted a row at
+    /// a time.
+    pub fn luma_blurred(image: &Image, sigma: f32, scratch: &mut Vec<f32>) -> Self {
+        let (width, height) = (image.width() as usize, image.height() as usize);
+        blur_rows(width, height, sigma, scratch, |y, row| {
+            luma_row(image, y, row)
+        })
     }
 
     /// The value at integer pixel (x, y), 0 outside.
@@ -88,51 +92,198 @@ impl Plane {
 
     /// A separable Gaussian blur of standard deviation `sigma` (pixels), edges clamped.
     pub fn blur(&self, sigma: f32) -> Self {
+        self.blur_with(sigma, &mut Vec::new())
+    }
+
+    /// [`Plane::blur`] with its working rows in `scratch` (resized as needed), so that
+    /// successive blurs of one image reuse one buffer.
+    pub fn blur_with(&self, sigma: f32, scratch: &mut Vec<f32>) -> Self {
+        let w = self.width;
+        blur_rows(w, self.height, sigma, scratch, |y, row| {
+            row.copy_from_slice(&self.data[y * w..(y + 1) * w]);
+        })
+    }
+}
+
+impl Plane {
+    /// The values of [`Plane::blur`]`(sigma)` at the pixels x0 ..= x1, y0 ..= y1 (inside the
+    /// plane), row-major, computed from the neighbourhood only, with the same operations in the
+    /// same order as the whole-plane blur (so the same values).
+    pub fn blur_patch(
+        &self,
+        sigma: f32,
+        (x0, x1): (usize, usize),
+        (y0, y1): (usize, usize),
+    ) -> Vec<f32> {
+        let (w, h) = (self.width, self.height);
         let kernel = gaussian_kernel(sigma);
         let r = kernel.len() / 2;
-        let (w, h) = (self.width, self.height);
-        let mut tmp = vec![0f32; w * h];
-        for (line, out) in self.data.chunks_exact(w).zip(tmp.chunks_exact_mut(w)) {
-            let clamped = |x: usize| {
+        let (x1, y1) = (x1.min(w.saturating_sub(1)), y1.min(h.saturating_sub(1)));
+        if w == 0 || h == 0 || x0 > x1 || y0 > y1 {
+            return Vec::new();
+        }
+        // The horizontal pass at columns x0 ..= x1 of rows y0 − r ..= y1 + r (clamped).
+        let horizontal = |yy: usize, x: usize| {
+            let line = &self.data[yy * w..(yy + 1) * w];
+            if w > 2 * r && (r..w - r).contains(&x) {
+                let mut o = kernel[r] * line[x];
+                for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+                    let d = j + 1;
+                    o += kj * (line[x - d] + line[x + d]);
+                }
+                o
+            } else {
                 kernel
                     .iter()
                     .enumerate()
                     .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
                     .sum::<f32>()
-            };
-            if w > 2 * r {
-                for x in (0..r).chain(w - r..w) {
-                    out[x] = clamped(x);
+            }
+        };
+        let top = y0.saturating_sub(r);
+        let bottom = (y1 + r).min(h - 1);
+        let cols = x1 - x0 + 1;
+        let rows: Vec<f32> = (top..=bottom)
+            .flat_map(|yy| (x0..=x1).map(move |x| (yy, x)))
+            .map(|(yy, x)| horizontal(yy, x))
+            .collect();
+        let row = |yy: usize| &rows[(yy - top) * cols..(yy - top + 1) * cols];
+        let mut out = Vec::with_capacity(cols * (y1 - y0 + 1));
+        for y in y0..=y1 {
+            for c in 0..cols {
+                let mut o = kernel[r] * row(y)[c];
+                for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+                    let d = j + 1;
+                    o += kj * (row(y.saturating_sub(d))[c] + row((y + d).min(h - 1))[c]);
                 }
-                // Tap by tap over the whole row (vectorizes, unlike a dot product per pixel).
-                let inner = &mut out[r..w - r];
-                inner.fill(0.0);
-                for (k, kv) in kernel.iter().enumerate() {
-                    for (o, v) in inner.iter_mut().zip(&line[k..k + w - 2 * r]) {
-                        *o += kv * v;
-                    }
-                }
-            } else {
-                for (x, o) in out.iter_mut().enumerate() {
-                    *o = clamped(x);
-                }
+                out.push(o);
             }
         }
-        let mut data = vec![0f32; w * h];
-        for y in 0..h {
-            for (k, kv) in kernel.iter().enumerate() {
-                let yy = (y + k).saturating_sub(r).min(h - 1);
-                let src = &tmp[yy * w..(yy + 1) * w];
-                for (d, s) in data[y * w..(y + 1) * w].iter_mut().zip(src) {
-                    *d += kv * s;
-                }
+        out
+    }
+}
+
+/// Row `y` of the luma (BT.601) of `image` into `out` (its width long; 0 for a layout without
+/// one). One loop per layout: a slice pattern matched per pixel does not vectorize.
+fn luma_row(image: &Image, y: usize, out: &mut [f32]) {
+    let c = image.channels();
+    let w = out.len();
+    let Some(line) = image.data().get(y * w * c..(y + 1) * w * c) else {
+        out.fill(0.0);
+        return;
+    };
+    match c {
+        1 => {
+            for (o, &g) in out.iter_mut().zip(line) {
+                *o = f32::from(g);
             }
         }
-        Self {
-            width: w,
-            height: h,
+        3 | 4 => {
+            for (o, p) in out.iter_mut().zip(line.chunks_exact(c)) {
+                let (r, g, b) = (usize::from(p[0]), usize::from(p[1]), usize::from(p[2]));
+                *o = LUMA_R[r] + LUMA_G[g] + LUMA_B[b];
+            }
+        }
+        _ => out.fill(0.0),
+    }
+}
+
+/// The BT.601 luma weights times each 8-bit value, made at compile time: the products a pixel
+/// would compute, without its three integer-to-float conversions.
+static LUMA_R: [f32; 256] = weighted(0.299);
+static LUMA_G: [f32; 256] = weighted(0.587);
+static LUMA_B: [f32; 256] = weighted(0.114);
+
+const fn weighted(k: f32) -> [f32; 256] {
+    let mut t = [0.0; 256];
+    let mut v = 0;
+    while v < 256 {
+        t[v] = k * v as f32;
+        v += 1;
+    }
+    t
+}
+
+/// The separable Gaussian blur (standard deviation `sigma`, pixels, edges clamped) of the
+/// `width` × `height` plane whose row y `fill(y, row)` writes. The horizontal pass goes to a
+/// ring of 2 r + 1 rows in `scratch` (r the kernel's radius), each output row made as soon as
+/// the rows it needs are there, so the intermediate plane is never stored whole. Each output
+/// value is written once, the taps symmetric about it summed in pairs.
+fn blur_rows(
+    width: usize,
+    height: usize,
+    sigma: f32,
+    scratch: &mut Vec<f32>,
+    mut fill: impl FnMut(usize, &mut [f32]),
+) -> Plane {
+    let (w, h) = (width, height);
+    let mut data = vec![0f32; w * h];
+    if w == 0 || h == 0 {
+        return Plane {
+            width,
+            height,
             data,
+        };
+    }
+    let kernel = gaussian_kernel(sigma);
+    let r = kernel.len() / 2;
+    let span = 2 * r + 1;
+    scratch.resize((span + 1) * w, 0.0);
+    let (ring, line) = scratch.split_at_mut(span * w);
+    let kc = kernel[r];
+    let mut next = 0;
+    for (y, out) in data.chunks_exact_mut(w).enumerate() {
+        // Rows max(y − r, 0) ..= min(y + r, h − 1) are needed; the ring holds the last `span`.
+        while next <= (y + r).min(h - 1) {
+            fill(next, line);
+            blur_line(
+                line,
+                &kernel,
+                &mut ring[(next % span) * w..(next % span + 1) * w],
+            );
+            next += 1;
         }
+        let row = |yy: usize| &ring[(yy % span) * w..(yy % span + 1) * w];
+        lanes::scale(out, row(y), kc);
+        for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+            let d = j + 1;
+            lanes::add_pair(out, row(y.saturating_sub(d)), row((y + d).min(h - 1)), kj);
+        }
+    }
+    Plane {
+        width,
+        height,
+        data,
+    }
+}
+
+/// One row blurred by a symmetric `kernel` (odd length), edges clamped, into `out`.
+fn blur_line(line: &[f32], kernel: &[f32], out: &mut [f32]) {
+    let w = line.len();
+    let r = kernel.len() / 2;
+    let clamped = |x: usize| {
+        kernel
+            .iter()
+            .enumerate()
+            .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
+            .sum::<f32>()
+    };
+    if w <= 2 * r {
+        for (x, o) in out.iter_mut().enumerate() {
+            *o = clamped(x);
+        }
+        return;
+    }
+    for x in (0..r).chain(w - r..w) {
+        out[x] = clamped(x);
+    }
+    // Tap pair by tap pair over the whole row (vectorizes, unlike a dot product per pixel).
+    let n = w - 2 * r;
+    let inner = &mut out[r..w - r];
+    lanes::scale(inner, &line[r..r + n], kernel[r]);
+    for (j, &kj) in kernel[r + 1..].iter().enumerate() {
+        let d = j + 1;
+        lanes::add_pair(inner, &line[r - d..r - d + n], &line[r + d..r + d + n], kj);
     }
 }
 
@@ -161,6 +312,78 @@ mod tests {
         assert_eq!(p.sample(&Vector2::new(0.5, 0.5)), Some(15.0));
         assert_eq!(p.sample(&Vector2::new(1.0, 1.0)), Some(30.0));
         assert_eq!(p.sample(&Vector2::new(1.01, 0.0)), None);
+    }
+
+    #[test]
+    fn blur_equals_the_clamped_two_dimensional_convolution() {
+        // Taller and shorter than the kernel (σ = 1.5: 11 taps), so that the ring of rows
+        // wraps and the clamped edges overlap.
+        for (w, h) in [(13usize, 40usize), (9, 7), (3, 2)] {
+            let p = Plane {
+                width: w,
+                height: h,
+                data: (0..w * h)
+                    .map(|i| ((i * 37 + i / w * 11) % 23) as f32)
+                    .collect(),
+            };
+            let k = gaussian_kernel(1.5);
+            let r = (k.len() / 2) as isize;
+            let clamp = |v: isize, n: usize| v.clamp(0, n as isize - 1) as usize;
+            let blurred = p.blur(1.5);
+            for y in 0..h {
+                for x in 0..w {
+                    let mut want = 0.0;
+                    for (i, ky) in k.iter().enumerate() {
+                        for (j, kx) in k.iter().enumerate() {
+                            let yy = clamp(y as isize + i as isize - r, h);
+                            let xx = clamp(x as isize + j as isize - r, w);
+                            want += ky * kx * p.data[yy * w + xx];
+                        }
+                    }
+                    let got = blurred.data[y * w + x];
+                    assert!(
+                        (got - want).abs() < 1e-4,
+                        "{w}×{h} at ({x}, {y}): {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_blurred_patch_has_the_values_of_the_whole_blur() {
+        let (w, h) = (23usize, 19usize);
+        let p = Plane {
+            width: w,
+            height: h,
+            data: (0..w * h)
+                .map(|i| ((i * 53 + i / w * 7) % 31) as f32)
+                .collect(),
+        };
+        let whole = p.blur(2.08);
+        // Inside, and over the clamped edges (radius 7).
+        for ((x0, x1), (y0, y1)) in [((5, 12), (6, 11)), ((0, 3), (0, 4)), ((19, 22), (14, 18))] {
+            let patch = p.blur_patch(2.08, (x0, x1), (y0, y1));
+            let want: Vec<f32> = (y0..=y1)
+                .flat_map(|y| (x0..=x1).map(move |x| (x, y)))
+                .map(|(x, y)| whole.data[y * w + x])
+                .collect();
+            assert_eq!(patch, want);
+        }
+    }
+
+    #[test]
+    fn luma_of_rgb_is_the_bt601_weighting_and_its_blur_the_blur_of_the_luma() {
+        use crate::image::PixelFormat;
+        let image = Image::from_fn(11, 6, PixelFormat::Rgb, |x, y, p| {
+            p.copy_from_slice(&[(x * 20) as u8, (y * 40) as u8, ((x + y) * 9) as u8]);
+        })
+        .unwrap();
+        let luma = Plane::luma(&image);
+        let want = 0.299 * 60.0 + 0.587 * 80.0 + 0.114 * 45.0;
+        assert!((luma.data[2 * 11 + 3] - want).abs() < 1e-4);
+        let direct = Plane::luma_blurred(&image, 1.2, &mut Vec::new());
+        assert_eq!(direct.data, luma.blur(1.2).data);
     }
 
     #[test]
