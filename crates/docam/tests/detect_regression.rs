@@ -15,9 +15,9 @@
 //! reason and a second test holds the seed it did meet, so it cannot regress. Five more scenes it
 //! failed (clutter, combined conditions, a corner out of frame, an occluded corner, glare) are
 //! ignored tests of their own. Run the ignored ones with `-- --ignored`; drop the `#[ignore]`
-//! (and the partial test) once they pass. Four more scenes (clutter, combined conditions, a
-//! light gradient) hold the choice between candidates: the detector once picked a wrong outline
-//! there although the page's was among its candidates.
+//! (and the partial test) once they pass. Five more scenes (clutter, combined conditions, a
+//! light gradient, a card's band under glare) hold the choice between candidates: a wrong
+//! outline can win there although the page's is among the candidates.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -236,4 +236,9 @@ fn a_page_among_clutter_on_cloth_with_a_corner_out_of_frame_is_chosen() {
 #[test]
 fn a_page_on_wood_under_a_strong_light_gradient_is_chosen() {
     check(Category::Gradient, &[7075], 0.98, 0.95);
+}
+
+#[test]
+fn a_card_whose_band_is_under_glare_is_found_with_its_band() {
+    check(Category::Glare, &[7118], 0.98, 0.95);
 }

@@ -149,7 +149,7 @@ const MIN_STRIP_DIFFERENCE: f64 = 20.0;
 /// The holder's confidence must be at least this fraction of the choice's.
 const HOLDER_CONFIDENCE: f64 = 0.5;
 /// At most this many holders are refined.
-const MAX_HOLDERS: usize = 2;
+const MAX_HOLDERS: usize = 4;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
 const HOLD_TOLERANCE: f64 = 3.0;
 /// A side's colour difference below this (grey levels) leaves its polarity unknown.
