@@ -50,6 +50,50 @@ dispatch! {
     fn max_marks / max_marks_avx2(marks: &mut [bool], up: &[f32], mid: &[f32], down: &[f32], min: f32) = max_marks_body
 }
 
+dispatch! {
+    /// Adds to `sums` (Σ a, Σ b, Σ d, Σ a ex + b ey, Σ b ex + d ey) the weighted gradient
+    /// products of one row of a subpixel window ([`super::subpix`]): pixel k of `products` (gx²,
+    /// gx gy, gy²) at dx = dx0 + k from the window's centre and ex = ex0 + k from its centre
+    /// pixel, weight w = (1 − t)² for t = q00 dx² + t1 dx + ty below 1 (else 0), so
+    /// (a, b, d) = w (gx², gx gy, gy²); `coef` is (q00, t1, ty, ey). Four partial sums per
+    /// total, so the order of the additions differs from a plain loop by rounding only.
+    fn window_row / window_row_avx2(products: &[[f64; 3]], dx0: f64, ex0: f64, coef: [f64; 4], sums: &mut [f64; 5]) = window_row_body
+}
+
+#[inline(always)]
+fn window_row_body(products: &[[f64; 3]], dx0: f64, ex0: f64, coef: [f64; 4], sums: &mut [f64; 5]) {
+    let [q00, t1, ty, ey] = coef;
+    let mut acc = [[0.0f64; 4]; 5];
+    let term = |k: f64, [gxx, gxy, gyy]: [f64; 3]| {
+        let (dx, ex) = (dx0 + k, ex0 + k);
+        let t = q00 * dx * dx + t1 * dx + ty;
+        let wgt = if t < 1.0 { (1.0 - t) * (1.0 - t) } else { 0.0 };
+        let (a, b, d) = (wgt * gxx, wgt * gxy, wgt * gyy);
+        [a, b, d, a * ex + b * ey, b * ex + d * ey]
+    };
+    let chunks = products.chunks_exact(4);
+    let rest = chunks.remainder();
+    let mut k0 = 0.0;
+    for chunk in chunks {
+        for (l, &g) in chunk.iter().enumerate() {
+            let v = term(k0 + l as f64, g);
+            for (a, v) in acc.iter_mut().zip(v) {
+                a[l] += v;
+            }
+        }
+        k0 += 4.0;
+    }
+    for (l, &g) in rest.iter().enumerate() {
+        let v = term(k0 + l as f64, g);
+        for (a, v) in acc.iter_mut().zip(v) {
+            a[l] += v;
+        }
+    }
+    for (s, a) in sums.iter_mut().zip(acc) {
+        *s += (a[0] + a[1]) + (a[2] + a[3]);
+    }
+}
+
 #[inline(always)]
 fn scale_body(out: &mut [f32], centre: &[f32], k: f32) {
     for (o, v) in out.iter_mut().zip(centre) {
@@ -145,6 +189,38 @@ mod tests {
             assert_eq!(marks[x], is_max, "mark at {x}");
         }
         assert!(saddles > 0 && marks.iter().any(|&m| m));
+        // A window row of 11 pixels (two blocks of four and a remainder), some outside (t ≥ 1).
+        let products: Vec<[f64; 3]> = (0..11)
+            .map(|k| {
+                let k = f64::from(k);
+                [k * k + 1.0, 3.0 - k, 0.5 * k + 2.0]
+            })
+            .collect();
+        let (dx0, ex0, coef) = (-5.3, -5.0, [0.04, 0.01, 0.2, 1.0]);
+        let mut sums = [1.0; 5];
+        window_row(&products, dx0, ex0, coef, &mut sums);
+        let mut want = [1.0; 5];
+        let mut outside = 0;
+        for (k, &[gxx, gxy, gyy]) in products.iter().enumerate() {
+            let (dx, ex) = (dx0 + k as f64, ex0 + k as f64);
+            let t = coef[0] * dx * dx + coef[1] * dx + coef[2];
+            if t >= 1.0 {
+                outside += 1;
+                continue;
+            }
+            let w = (1.0 - t) * (1.0 - t);
+            let (a, b, d) = (w * gxx, w * gxy, w * gyy);
+            for (s, v) in want
+                .iter_mut()
+                .zip([a, b, d, a * ex + b * coef[3], b * ex + d * coef[3]])
+            {
+                *s += v;
+            }
+        }
+        assert!(outside > 0 && outside < 11);
+        for (s, w) in sums.iter().zip(want) {
+            assert!((s - w).abs() <= 1e-12 * w.abs().max(1.0), "{s} vs {w}");
+        }
         let mut row = [0.0; 3];
         scale(&mut row, &[1.0, 2.0, 3.0], 2.0);
         add_pair(&mut row, &[1.0, 1.0, 1.0], &[0.0, 1.0, 2.0], 0.5);

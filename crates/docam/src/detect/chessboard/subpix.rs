@@ -13,6 +13,7 @@
 //! gradient odd, so the fixed point is exactly p for a window centred on p: the blur does not
 //! bias it.
 
+use super::lanes;
 use super::plane::Plane;
 use nalgebra::{Matrix2, Vector2};
 
@@ -64,7 +65,7 @@ pub(crate) fn refine(
             return None;
         }
         // Σ w g gᵀ and Σ w g gᵀ (q − (cx, cy)), the offsets from the window's centre pixel.
-        let (mut sxx, mut sxy, mut syy, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut sums = [0.0; 5];
         for oy in -reach..=reach {
             let dy = (cy + oy) as f64 - c.y;
             // The row's pixels inside the window: q00 dx² + 2 q01 dy dx + q11 dy² < 1 between
@@ -99,22 +100,12 @@ pub(crate) fn refine(
                     *ok = true;
                 }
             }
-            // Branch-free: outside the window the weight is 0 and adds nothing.
-            let ey = oy as f64;
-            let (ty, t1) = (q11 * dy * dy, 2.0 * q01 * dy);
-            for (ox, &[gxx, gxy, gyy]) in (first..).zip(&products[span]) {
-                let dx = (cx + ox) as f64 - c.x;
-                let t = q00 * dx * dx + t1 * dx + ty;
-                let wgt = if t < 1.0 { (1.0 - t) * (1.0 - t) } else { 0.0 };
-                let (a, b, d) = (wgt * gxx, wgt * gxy, wgt * gyy);
-                let ex = ox as f64;
-                sxx += a;
-                sxy += b;
-                syy += d;
-                bx += a * ex + b * ey;
-                by += b * ex + d * ey;
-            }
+            // Outside the window the weight is 0 and adds nothing.
+            let (dx0, ex0) = ((cx + first) as f64 - c.x, first as f64);
+            let coef = [q00, 2.0 * q01 * dy, q11 * dy * dy, oy as f64];
+            lanes::window_row(&products[span], dx0, ex0, coef, &mut sums);
         }
+        let [sxx, sxy, syy, bx, by] = sums;
         let step = Matrix2::new(sxx, sxy, sxy, syy).try_inverse()? * Vector2::new(bx, by);
         let next = Vector2::new(cx as f64, cy as f64) + step;
         if !next.x.is_finite() || !next.y.is_finite() || (inv * (next - p)).norm() > 1.0 {
