@@ -16,7 +16,7 @@ use std::time::Instant;
 
 use clap::ValueEnum;
 use docam::calib::{self, CalibrationOptions, DistortionModel, PlanarView};
-use docam::detect::chessboard::{self, BoardSize, ChessboardOptions};
+use docam::detect::chessboard::{self, BoardSize, ChessboardBuffers, ChessboardOptions};
 use docam::io::camera_file::{self, CameraFileFormat, CameraMetadata};
 use docam::io::{self, ReadOptions};
 use nalgebra::Vector2;
@@ -223,6 +223,8 @@ fn gather_images(args: &Args) -> Result<Gathered, Failure> {
     }
     let board_points = chessboard::board_points(size, args.square);
     let options = ChessboardOptions::default();
+    // The detector's planes, reused from one photo to the next.
+    let mut buffers = ChessboardBuffers::default();
     let progress = Progress::new(args.inputs.len());
     let mut timing = Timing::default();
     let mut image_size = args.image_size;
@@ -256,7 +258,7 @@ fn gather_images(args: &Args) -> Result<Gathered, Failure> {
             None => image_size = Some(this),
         }
         let start = Instant::now();
-        let found = chessboard::find_chessboard(&photo, size, &options);
+        let found = chessboard::find_chessboard_with(&photo, size, &options, &mut buffers);
         timing.detect += ms_since(start);
         match found {
             Ok(board) => {

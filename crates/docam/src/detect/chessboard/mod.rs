@@ -292,6 +292,51 @@ pub fn find_chessboard(
     size: BoardSize,
     options: &ChessboardOptions,
 ) -> Result<Chessboard, ChessboardError> {
+    find_chessboard_with(image, size, options, &mut ChessboardBuffers::default())
+}
+
+/// The working memory of [`find_chessboard_with`]: kept from one call to the next, it saves
+/// allocating (and the system mapping) the detector's planes again for every image of a set.
+#[derive(Debug, Default)]
+pub struct ChessboardBuffers {
+    colours: Vec<f32>,
+    response: Vec<f32>,
+    scratch: Vec<f32>,
+}
+
+/// [`find_chessboard`] with its planes in `buffers` (reused from a previous call, and left
+/// there for the next): the same result.
+///
+/// ```
+/// use docam::detect::chessboard::{
+///     BoardSize, ChessboardBuffers, ChessboardOptions, find_chessboard, find_chessboard_with,
+/// };
+/// use docam::image::{Image, PixelFormat};
+/// // 6 × 5 squares of 30 px (5x4 inner corners) on white, and a blank image of another size.
+/// let photo = Image::from_fn(260, 210, PixelFormat::Gray, |x, y, p| {
+///     let (i, j) = ((f64::from(x) + 0.5 - 40.0) / 30.0, (f64::from(y) + 0.5 - 30.0) / 30.0);
+///     let on = (0.0..6.0).contains(&i) && (0.0..5.0).contains(&j);
+///     p[0] = if on && (i.floor() + j.floor()) as i64 % 2 == 0 { 30 } else { 220 };
+/// })?;
+/// let blank = Image::filled(300, 190, PixelFormat::Gray, &[128])?;
+/// let (size, options) = (BoardSize { columns: 5, rows: 4 }, ChessboardOptions::default());
+/// let mut buffers = ChessboardBuffers::default();
+/// let first = find_chessboard_with(&photo, size, &options, &mut buffers)?;
+/// assert!(find_chessboard_with(&blank, size, &options, &mut buffers).is_err());
+/// let again = find_chessboard_with(&photo, size, &options, &mut buffers)?;
+/// assert_eq!(first, again);
+/// assert_eq!(first, find_chessboard(&photo, size, &options)?);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// As [`find_chessboard`].
+pub fn find_chessboard_with(
+    image: &Image,
+    size: BoardSize,
+    options: &ChessboardOptions,
+    buffers: &mut ChessboardBuffers,
+) -> Result<Chessboard, ChessboardError> {
     let size = size.validate()?;
     options.validate()?;
     let (width, height) = (image.width() as usize, image.height() as usize);
@@ -305,19 +350,53 @@ pub fn find_chessboard(
             height: image.height(),
         });
     }
-    let mut scratch = Vec::new();
     // The full-resolution luma apart from the working copy only when that is smaller.
     let full = (factor > 1).then(|| Plane::luma(image));
+    let scratch = &mut buffers.scratch;
     let colours = match &full {
         Some(full) => full
             .downscale(factor)
-            .blur_with(subpix::REFINE_BLUR, &mut scratch),
-        None => Plane::luma_blurred(image, subpix::REFINE_BLUR, &mut scratch),
+            .blur_with(subpix::REFINE_BLUR, scratch),
+        None => Plane::luma_blurred(
+            image,
+            subpix::REFINE_BLUR,
+            scratch,
+            std::mem::take(&mut buffers.colours),
+        ),
     };
-    let mut response = Response::saddle(&colours, subpix::REFINE_BLUR);
+    let mut response = Response::saddle(
+        &colours,
+        subpix::REFINE_BLUR,
+        std::mem::take(&mut buffers.response),
+    );
+    let found = search_and_finish(
+        &colours,
+        &mut response,
+        full.as_ref(),
+        size,
+        factor,
+        options,
+        scratch,
+    );
+    buffers.colours = colours.data;
+    buffers.response = response.data;
+    found
+}
+
+/// Steps 3–5 on the working copy blurred at the fine scale (`colours`) and its response: the
+/// search at the fine scale, then, if that finds no board, at both.
+fn search_and_finish(
+    colours: &Plane,
+    response: &mut Response,
+    full: Option<&Plane>,
+    size: BoardSize,
+    factor: usize,
+    options: &ChessboardOptions,
+    scratch: &mut Vec<f32>,
+) -> Result<Chessboard, ChessboardError> {
     let search_in = |response: &Response| {
         let finder = Finder {
-            plane: &colours,
+            plane: colours,
             response,
             min_contrast: options.min_contrast,
             min_response: options.min_response,
@@ -327,27 +406,27 @@ pub fn find_chessboard(
     };
     let finish_grid = |grid: &Grid| {
         // The full-resolution image blurred by REFINE_BLUR: the working copy's when it is that.
-        let smooth = match (&full, options.subpixel) {
+        let smooth = match (full, options.subpixel) {
             (_, SubpixelWindow::Off) => None,
-            (None, _) => Some(Cow::Borrowed(&colours)),
+            (None, _) => Some(Cow::Borrowed(colours)),
             (Some(full), _) => Some(Cow::Owned(full.blur(subpix::REFINE_BLUR))),
         };
         finish(smooth.as_deref(), grid, size, factor, options.subpixel)
     };
     // The fine scale alone first; the coarse one only when that finds no board.
     let extra = (COARSE_SCALE * COARSE_SCALE - subpix::REFINE_BLUR * subpix::REFINE_BLUR).sqrt();
-    if let Search::Found(mut grid) = search_in(&response) {
+    if let Search::Found(mut grid) = search_in(response) {
         // The corners where the map of both scales has them (a few hundredths of a pixel from
         // the fine scale's peaks), so that the refinement starts where it always did.
         for p in &mut grid.pts {
-            if let Some(q) = response.two_scale_peak(&colours, extra, COARSE_SCALE, p) {
+            if let Some(q) = response.two_scale_peak(colours, extra, COARSE_SCALE, p) {
                 *p = q;
             }
         }
         return Ok(finish_grid(&grid));
     }
-    response.raise(&colours.blur_with(extra, &mut scratch), COARSE_SCALE);
-    match search_in(&response) {
+    response.raise(&colours.blur_with(extra, scratch), COARSE_SCALE);
+    match search_in(response) {
         Search::Found(grid) => Ok(finish_grid(&grid)),
         Search::NoCandidates => Err(ChessboardError::NoCorners),
         Search::Largest(largest) => Err(ChessboardError::NotFound {

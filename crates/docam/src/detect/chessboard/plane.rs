@@ -31,10 +31,10 @@ impl Plane {
     }
 
     /// The luma of `image` ([`Plane::luma`]) blurred ([`Plane::blur_with`]), converted a row at
-    /// a time.
-    pub fn luma_blurred(image: &Image, sigma: f32, scratch: &mut Vec<f32>) -> Self {
+    /// a time, in the buffer `into` (its contents replaced).
+    pub fn luma_blurred(image: &Image, sigma: f32, scratch: &mut Vec<f32>, into: Vec<f32>) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
-        blur_rows(width, height, sigma, scratch, |y, row| {
+        blur_rows(width, height, sigma, scratch, into, |y, row| {
             luma_row(image, y, row)
         })
     }
@@ -99,7 +99,7 @@ impl Plane {
     /// successive blurs of one image reuse one buffer.
     pub fn blur_with(&self, sigma: f32, scratch: &mut Vec<f32>) -> Self {
         let w = self.width;
-        blur_rows(w, self.height, sigma, scratch, |y, row| {
+        blur_rows(w, self.height, sigma, scratch, Vec::new(), |y, row| {
             row.copy_from_slice(&self.data[y * w..(y + 1) * w]);
         })
     }
@@ -205,7 +205,8 @@ const fn weighted(k: f32) -> [f32; 256] {
 }
 
 /// The separable Gaussian blur (standard deviation `sigma`, pixels, edges clamped) of the
-/// `width` × `height` plane whose row y `fill(y, row)` writes. The horizontal pass goes to a
+/// `width` × `height` plane whose row y `fill(y, row)` writes, in the buffer `into` (its
+/// contents replaced). The horizontal pass goes to a
 /// ring of 2 r + 1 rows in `scratch` (r the kernel's radius), each output row made as soon as
 /// the rows it needs are there, so the intermediate plane is never stored whole. Each output
 /// value is written once, the taps symmetric about it summed in pairs.
@@ -214,10 +215,13 @@ fn blur_rows(
     height: usize,
     sigma: f32,
     scratch: &mut Vec<f32>,
+    into: Vec<f32>,
     mut fill: impl FnMut(usize, &mut [f32]),
 ) -> Plane {
     let (w, h) = (width, height);
-    let mut data = vec![0f32; w * h];
+    let mut data = into;
+    data.clear();
+    data.resize(w * h, 0.0);
     if w == 0 || h == 0 {
         return Plane {
             width,
@@ -382,7 +386,7 @@ mod tests {
         let luma = Plane::luma(&image);
         let want = 0.299 * 60.0 + 0.587 * 80.0 + 0.114 * 45.0;
         assert!((luma.data[2 * 11 + 3] - want).abs() < 1e-4);
-        let direct = Plane::luma_blurred(&image, 1.2, &mut Vec::new());
+        let direct = Plane::luma_blurred(&image, 1.2, &mut Vec::new(), vec![7.0; 3]);
         assert_eq!(direct.data, luma.blur(1.2).data);
     }
 

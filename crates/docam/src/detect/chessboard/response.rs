@@ -16,12 +16,16 @@ pub(crate) struct Response {
 }
 
 impl Response {
-    /// The saddle response of `blurred`, a plane blurred at `sigma` (pixels); 0 on the border.
-    pub fn saddle(blurred: &Plane, sigma: f32) -> Self {
+    /// The saddle response of `blurred`, a plane blurred at `sigma` (pixels); 0 on the border;
+    /// in the buffer `into` (its contents replaced).
+    pub fn saddle(blurred: &Plane, sigma: f32, into: Vec<f32>) -> Self {
+        let mut data = into;
+        data.clear();
+        data.resize(blurred.width * blurred.height, 0.0);
         let mut response = Self {
             width: blurred.width,
             height: blurred.height,
-            data: vec![0f32; blurred.width * blurred.height],
+            data,
         };
         response.raise(blurred, sigma);
         response
@@ -263,7 +267,7 @@ mod tests {
 
     #[test]
     fn an_x_corner_responds_with_about_its_contrast_over_pi_at_its_centre() {
-        let r = Response::saddle(&x_corner().blur(1.5), 1.5);
+        let r = Response::saddle(&x_corner().blur(1.5), 1.5, Vec::new());
         let c = r.candidates(5.0, 10);
         assert!(!c.is_empty());
         let (p, v) = c[0];
@@ -289,7 +293,7 @@ mod tests {
             data,
         }
         .blur(1.2);
-        let fine = Response::saddle(&plane, 1.2);
+        let fine = Response::saddle(&plane, 1.2, Vec::new());
         let extra = (2.4f32 * 2.4 - 1.2 * 1.2).sqrt();
         let mut both = fine.clone();
         both.raise(&plane.blur(extra), 2.4);
@@ -310,7 +314,7 @@ mod tests {
             height: 30,
             data: vec![90.0; 900],
         };
-        let mut r = Response::saddle(&p.blur(1.0), 1.0);
+        let mut r = Response::saddle(&p.blur(1.0), 1.0, Vec::new());
         r.raise(&p.blur(2.0), 2.0);
         assert!(r.candidates(1.0, 10).is_empty());
     }
