@@ -166,7 +166,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     } else if let Some(points) = &args.points {
         gather_points(args, points)?
     } else {
-        gather_images(args)?
+        // On a worker of rayon's pool: the JPEG decoder's tasks (its only use of rayon here) then
+        // run on this thread when the pool has no other (RAYON_NUM_THREADS=1), instead of waking
+        // a worker and waiting for it, image after image.
+        rayon::scope(|_| gather_images(args))?
     };
 
     let options = CalibrationOptions {
