@@ -34,15 +34,19 @@ pub(crate) struct FoundLine {
     /// (grey levels per pixel). Long straight edges have long runs; a Hough line through a
     /// desk's texture gathers many short pieces.
     pub run: f32,
+    /// The ends of that run: the feet on the line of its first and last points (pixels).
+    pub ends: [Vector2<f64>; 2],
 }
 
 /// Orientation sectors of the accumulator (10° each), each refitting at most its share of the
 /// peaks.
 const SECTORS: usize = 18;
-/// At most this many of the lines returned lie within 10° (cos 10° = [`SIMILAR_COS`]) of one
-/// another's orientation.
+/// At most this many of the lines returned are similar to any one of them: within 10° (cos 10°
+/// = [`SIMILAR_COS`]) of its orientation, with runs ([`FoundLine::run`]) side by side over at
+/// least [`SIMILAR_OVERLAP`] of the shorter one's length.
 const MAX_SIMILAR: usize = 8;
 const SIMILAR_COS: f64 = 0.984_807_7;
+const SIMILAR_OVERLAP: f64 = 0.5;
 
 /// The largest gap between consecutive points of a run (working pixels).
 const MAX_GAP: f64 = 3.0;
@@ -182,7 +186,7 @@ pub(crate) fn find_lines(
         let Some(mut found) = refit(&index, &coarse, &mut near) else {
             continue;
         };
-        found.run = longest_run(&index, &found.line, &near, &mut along, cap);
+        (found.run, found.ends) = longest_run(&index, &found.line, &near, &mut along, cap);
         if (found.support as f32) < min_votes {
             continue;
         }
@@ -195,31 +199,29 @@ pub(crate) fn find_lines(
         lines.push(found);
     }
     lines.sort_by(|a, b| b.run.total_cmp(&a.run));
-    // At most MAX_SIMILAR lines within ±SIMILAR_COS of any orientation, longest runs first.
+    // At most MAX_SIMILAR lines similar to any one (of orientation and extent), longest runs
+    // first.
     let mut kept: Vec<FoundLine> = Vec::with_capacity(max_lines);
     for l in lines {
         if kept.len() == max_lines {
             break;
         }
-        let similar = kept
-            .iter()
-            .filter(|k| k.line.n.dot(&l.line.n).abs() >= SIMILAR_COS)
-            .count();
-        if similar < MAX_SIMILAR {
+        if kept.iter().filter(|k| similar(k, &l)).count() < MAX_SIMILAR {
             kept.push(l);
         }
     }
     kept
 }
 
-/// [`FoundLine::run`] of the points `near` of `line`; `along` is scratch.
+/// [`FoundLine::run`] and [`FoundLine::ends`] of the points `near` of `line`; `along` is
+/// scratch.
 fn longest_run(
     index: &PointIndex<'_>,
     line: &Line,
     near: &[usize],
     along: &mut Vec<(f64, f32)>,
     cap: f32,
-) -> f32 {
+) -> (f32, [Vector2<f64>; 2]) {
     along.clear();
     along.extend(near.iter().map(|&k| {
         let p = &index.points[k];
@@ -230,16 +232,39 @@ fn longest_run(
     }));
     along.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (mut best, mut current) = (0f32, 0f32);
+    let (mut start, mut span) = (0.0, (0.0, 0.0));
     let mut last = f64::NEG_INFINITY;
     for &(t, m) in along.iter() {
         if t - last > MAX_GAP {
             current = 0.0;
+            start = t;
         }
         current += m;
         last = t;
-        best = best.max(current);
+        if current > best {
+            best = current;
+            span = (start, t);
+        }
     }
-    best
+    (best, [line.point_at(span.0), line.point_at(span.1)])
+}
+
+/// Whether two lines compete for one orientation's share of the lines: normals within 10°
+/// ([`SIMILAR_COS`]) and runs side by side over at least half the shorter one's length. Parallel
+/// lines that lie end to end (a receipt's short side beyond the ruled lines of a notebook under
+/// it, the sides of two pages in a row) do not.
+fn similar(a: &FoundLine, b: &FoundLine) -> bool {
+    if a.line.n.dot(&b.line.n).abs() < SIMILAR_COS {
+        return false;
+    }
+    let interval = |ends: &[Vector2<f64>; 2]| {
+        let (s, t) = (a.line.abscissa(&ends[0]), a.line.abscissa(&ends[1]));
+        (s.min(t), s.max(t))
+    };
+    let (a0, a1) = interval(&a.ends);
+    let (b0, b1) = interval(&b.ends);
+    let overlap = a1.min(b1) - a0.max(b0);
+    overlap >= SIMILAR_OVERLAP * (a1 - a0).min(b1 - b0)
 }
 
 /// Edge points and, per pixel, the index of the point on it (`u32::MAX` for none).
@@ -317,6 +342,7 @@ fn refit(index: &PointIndex<'_>, line: &Line, near: &mut Vec<usize>) -> Option<F
             line,
             support: near.len(),
             run: 0.0,
+            ends: [Vector2::zeros(); 2],
         });
     }
     found
@@ -471,6 +497,32 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn parallel_lines_end_to_end_do_not_compete_for_one_orientations_share() {
+        // Ten ruled lines side by side (more than MAX_SIMILAR), and beyond their ends a shorter
+        // parallel line: a receipt's short side next to a notebook.
+        let mut pts = Vec::new();
+        for k in 0..10 {
+            let y = 10.0 + 5.0 * k as f32;
+            pts.extend(segment((20.0, y), (200.0, y), 181));
+        }
+        pts.extend(segment((250.0, 100.0), (330.0, 100.0), 81));
+        let lines = find_lines(&pts, 400, 130, 40.0, 400.0, 30, f32::INFINITY);
+        let centre = Vector2::new(200.0, 65.0);
+        let want = |c: f64| Line {
+            n: Vector2::new(0.0, 1.0),
+            c,
+        };
+        let has = |c: f64| {
+            lines
+                .iter()
+                .any(|l| same_line(&l.line, &want(c), &centre, 210.0))
+        };
+        assert!(has(100.0), "the line beyond the others' ends is missing");
+        let side_by_side = (0..10).filter(|&k| has(10.0 + 5.0 * k as f64)).count();
+        assert_eq!(side_by_side, MAX_SIMILAR);
     }
 
     #[test]

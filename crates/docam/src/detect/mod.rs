@@ -30,8 +30,10 @@
 //!    aligned edge points within 1.5 px. Lines are ranked by the votes summed over their
 //!    longest *run* of points (gaps of at most 3 px): a page's side is one long straight edge,
 //!    while a line through wood grain or a weave gathers many short pieces. Up to
-//!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
-//!    orientation.
+//!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them similar to any one:
+//!    within 10° of its orientation, with runs side by side over at least half the shorter one
+//!    (parallel lines that lie end to end, such as a receipt's short side beyond the ruled lines
+//!    of a notebook under it, do not compete).
 //! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
 //!    (an angle above 17°, at most 10% of the frame outside it — a corner slightly out of view is
 //!    still found, corners being line intersections), the corners form a convex quadrilateral
