@@ -41,12 +41,16 @@ pub(crate) struct FoundLine {
 /// Orientation sectors of the accumulator (10° each), each refitting at most its share of the
 /// peaks.
 const SECTORS: usize = 18;
-/// At most this many of the lines returned are similar to any one of them: within 10° (cos 10°
-/// = [`SIMILAR_COS`]) of its orientation, with runs ([`FoundLine::run`]) side by side over at
-/// least [`SIMILAR_OVERLAP`] of the shorter one's length.
+/// At most this many of the first `max_lines` lines returned lie within 10° (cos 10° =
+/// [`SIMILAR_COS`]) of one another's orientation; lines beyond them ([`MAX_END_TO_END`]) must not
+/// be [`similar`] to this many: side by side over at least [`SIMILAR_OVERLAP`] of the shorter
+/// one's run ([`FoundLine::run`]).
 const MAX_SIMILAR: usize = 8;
 const SIMILAR_COS: f64 = 0.984_807_7;
 const SIMILAR_OVERLAP: f64 = 0.5;
+/// At most this many lines beyond `max_lines`: those turned away by the orientation bound
+/// alone although they lie end to end with the lines of their orientation (see [`similar`]).
+const MAX_END_TO_END: usize = 4;
 
 /// The largest gap between consecutive points of a run (working pixels).
 const MAX_GAP: f64 = 3.0;
@@ -59,7 +63,8 @@ const FITTED_PER_LINE: usize = 2;
 
 /// Up to `max_lines` distinct lines through the edge points of a `width × height` image, each
 /// supported by at least `min_votes` points, strongest (by the votes summed over their longest
-/// run, [`FoundLine::run`]) first. A point's vote is its weight ([`EdgePoint::weight`]: less for
+/// run, [`FoundLine::run`]) first, then up to [`MAX_END_TO_END`] more that lie end to end with
+/// lines of their orientation. A point's vote is its weight ([`EdgePoint::weight`]: less for
 /// a point with edges on both sides, as along a line of text) times its gradient magnitude
 /// capped at `cap` (so a faint but long side outweighs short strong print, and the edges of
 /// the many lines of text parallel to a side do not crowd it out of its orientation's peaks);
@@ -199,17 +204,25 @@ pub(crate) fn find_lines(
         lines.push(found);
     }
     lines.sort_by(|a, b| b.run.total_cmp(&a.run));
-    // At most MAX_SIMILAR lines similar to any one (of orientation and extent), longest runs
-    // first.
-    let mut kept: Vec<FoundLine> = Vec::with_capacity(max_lines);
+    // At most MAX_SIMILAR lines within 10° of any orientation, longest runs first; and up to
+    // MAX_END_TO_END more that this bound alone turned away, when they do not lie side by side
+    // with MAX_SIMILAR of those kept.
+    let mut kept: Vec<FoundLine> = Vec::with_capacity(max_lines + MAX_END_TO_END);
+    let mut end_to_end: Vec<FoundLine> = Vec::new();
     for l in lines {
         if kept.len() == max_lines {
             break;
         }
-        if kept.iter().filter(|k| similar(k, &l)).count() < MAX_SIMILAR {
+        let oriented = |k: &&FoundLine| k.line.n.dot(&l.line.n).abs() >= SIMILAR_COS;
+        if kept.iter().filter(oriented).count() < MAX_SIMILAR {
             kept.push(l);
+        } else if end_to_end.len() < MAX_END_TO_END
+            && kept.iter().filter(|k| similar(k, &l)).count() < MAX_SIMILAR
+        {
+            end_to_end.push(l);
         }
     }
+    kept.extend(end_to_end);
     kept
 }
 
@@ -249,10 +262,10 @@ fn longest_run(
     (best, [line.point_at(span.0), line.point_at(span.1)])
 }
 
-/// Whether two lines compete for one orientation's share of the lines: normals within 10°
-/// ([`SIMILAR_COS`]) and runs side by side over at least half the shorter one's length. Parallel
-/// lines that lie end to end (a receipt's short side beyond the ruled lines of a notebook under
-/// it, the sides of two pages in a row) do not.
+/// Whether two lines lie side by side: normals within 10° ([`SIMILAR_COS`]) and runs
+/// overlapping over at least [`SIMILAR_OVERLAP`] of the shorter one's length. Parallel lines
+/// that lie end to end (a receipt's short side beyond the ruled lines of a notebook under it, the
+/// sides of two pages in a row) do not.
 fn similar(a: &FoundLine, b: &FoundLine) -> bool {
     if a.line.n.dot(&b.line.n).abs() < SIMILAR_COS {
         return false;

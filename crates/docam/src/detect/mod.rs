@@ -30,10 +30,11 @@
 //!    aligned edge points within 1.5 px. Lines are ranked by the votes summed over their
 //!    longest *run* of points (gaps of at most 3 px): a page's side is one long straight edge,
 //!    while a line through wood grain or a weave gathers many short pieces. Up to
-//!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them similar to any one:
-//!    within 10° of its orientation, with runs side by side over at least half the shorter one
-//!    (parallel lines that lie end to end, such as a receipt's short side beyond the ruled lines
-//!    of a notebook under it, do not compete).
+//!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
+//!    orientation, and up to 4 more that this bound alone turned away although they lie end to
+//!    end with those kept (their runs side by side with fewer than 8 of them over half the
+//!    shorter one's length): a receipt's short side beyond the ruled lines of a notebook under
+//!    it.
 //! 4. **Quadrilaterals.** Four lines make a candidate when consecutive ones meet at a corner
 //!    (an angle above 17°, at most 10% of the frame outside it — a corner slightly out of view is
 //!    still found, corners being line intersections), the corners form a convex quadrilateral
@@ -176,7 +177,8 @@ pub struct DetectOptions {
     /// See [`DetectOptions::low_threshold`].
     pub high_threshold: f32,
     /// The number of strongest lines from which quadrilaterals are formed (default 30, 4 to
-    /// 60; the work grows with the number of 4-cycles among them).
+    /// 60; the work grows with the number of 4-cycles among them), and up to 4 more that lie
+    /// end to end with lines of their orientation (module documentation, step 3).
     pub max_lines: usize,
     /// The smallest and largest page area as a fraction of the frame (defaults 0.15 and 0.95;
     /// 0 ≤ min < max ≤ 1).
