@@ -13,7 +13,18 @@ pub(crate) struct View<'a> {
     pub channels: usize,
 }
 
-impl View<'_> {
+impl<'a> View<'a> {
+    /// The pixels of `image`.
+    pub fn of(image: &'a crate::image::Image) -> Self {
+        View {
+            data: image.data(),
+            width: image.width() as usize,
+            height: image.height() as usize,
+            stride: image.stride(),
+            channels: image.channels(),
+        }
+    }
+
     /// Whether the buffer holds `height` rows of `width` pixels of `channels` (1 to 4) bytes.
     pub fn is_consistent(&self) -> bool {
         (1..=4).contains(&self.channels)

@@ -336,13 +336,7 @@ pub struct PageDetection {
 /// [`DetectError::InvalidOption`] for an option outside its range.
 pub fn detect_page(image: &Image, options: &DetectOptions) -> Result<PageDetection, DetectError> {
     options.validate()?;
-    let view = View {
-        data: image.data(),
-        width: image.width() as usize,
-        height: image.height() as usize,
-        stride: image.stride(),
-        channels: image.channels(),
-    };
+    let view = View::of(image);
     if !view.is_consistent() {
         // An `Image` always is; this guards the kernels' slicing all the same.
         return Err(DetectError::ImageTooSmall {

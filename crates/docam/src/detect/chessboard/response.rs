@@ -109,17 +109,9 @@ impl Response {
                 if !(inside(x - 1, y) && inside(x + 1, y) && inside(x, y - 1) && inside(x, y + 1)) {
                     return None;
                 }
-                let offset = |a: f32, b: f32, c: f32| {
-                    let d = a - 2.0 * b + c;
-                    if d < 0.0 {
-                        f64::from((0.5 * (a - c) / d).clamp(-0.5, 0.5))
-                    } else {
-                        0.0
-                    }
-                };
                 return Some(Vector2::new(
-                    x as f64 + offset(map(x - 1, y), v, map(x + 1, y)),
-                    y as f64 + offset(map(x, y - 1), v, map(x, y + 1)),
+                    x as f64 + parabola_offset(map(x - 1, y), v, map(x + 1, y)),
+                    y as f64 + parabola_offset(map(x, y - 1), v, map(x, y + 1)),
                 ));
             }
             (x, y) = (x + best.0, y + best.1);
@@ -158,18 +150,10 @@ impl Response {
     /// The peak at integer (x, y) located to a fraction of a pixel by a parabola through the
     /// three values along each axis.
     fn peak(&self, x: isize, y: isize) -> Vector2<f64> {
-        let offset = |a: f32, b: f32, c: f32| {
-            let d = a - 2.0 * b + c;
-            if d < 0.0 {
-                f64::from((0.5 * (a - c) / d).clamp(-0.5, 0.5))
-            } else {
-                0.0
-            }
-        };
         let v = self.at(x, y);
         Vector2::new(
-            x as f64 + offset(self.at(x - 1, y), v, self.at(x + 1, y)),
-            y as f64 + offset(self.at(x, y - 1), v, self.at(x, y + 1)),
+            x as f64 + parabola_offset(self.at(x - 1, y), v, self.at(x + 1, y)),
+            y as f64 + parabola_offset(self.at(x, y - 1), v, self.at(x, y + 1)),
         )
     }
 
@@ -242,6 +226,17 @@ impl Response {
         }
         let (x, y, v) = best?;
         self.is_local_max(x, y).then(|| (self.peak(x, y), v))
+    }
+}
+
+/// The offset in [−0.5, 0.5] of the vertex of the parabola through (−1, a), (0, b), (1, c) —
+/// 0 unless it opens downward (b is then a peak to a fraction of a sample).
+fn parabola_offset(a: f32, b: f32, c: f32) -> f64 {
+    let d = a - 2.0 * b + c;
+    if d < 0.0 {
+        f64::from((0.5 * (a - c) / d).clamp(-0.5, 0.5))
+    } else {
+        0.0
     }
 }
 
