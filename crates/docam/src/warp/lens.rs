@@ -25,7 +25,6 @@
 //! ([`WarpOptions::simd`] is not used: the source points of a row are not affine in the column).
 
 use nalgebra::Matrix3;
-use rayon::prelude::*;
 
 use super::geometry::{Bounds, Map};
 use super::scalar::{Source, bicubic_at, bilinear_at, fill_pixels};
@@ -413,17 +412,7 @@ fn run<M: SourceMap, const C: usize, const BICUBIC: bool>(
         let renderer = Renderer { source, map, bounds, options, width };
         renderer.band::<C, BICUBIC>(b * BAND_ROWS, chunk, stride);
     };
-    let data = dst.data_mut();
-    match options.threads {
-        1 => data.chunks_mut(band_bytes).enumerate().for_each(band),
-        0 => data.par_chunks_mut(band_bytes).enumerate().for_each(band),
-        threads => rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|source| WarpError::Threads { threads, source })?
-            .install(|| data.par_chunks_mut(band_bytes).enumerate().for_each(band)),
-    }
-    Ok(())
+    super::for_each_band(dst.data_mut(), band_bytes, options.threads, band)
 }
 
 /// What one band needs.

@@ -300,18 +300,8 @@ impl Job<'_> {
     fn run<const C: usize>(&self, dst: &mut Image) -> Result<(), WarpError> {
         let stride = dst.stride();
         let band_bytes = BAND_ROWS * stride;
-        let data = dst.data_mut();
         let band = |(b, chunk): (usize, &mut [u8])| self.band::<C>(b * BAND_ROWS, chunk, stride);
-        match self.options.threads {
-            1 => data.chunks_mut(band_bytes).enumerate().for_each(band),
-            0 => data.par_chunks_mut(band_bytes).enumerate().for_each(band),
-            threads => rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|source| WarpError::Threads { threads, source })?
-                .install(|| data.par_chunks_mut(band_bytes).enumerate().for_each(band)),
-        }
-        Ok(())
+        for_each_band(dst.data_mut(), band_bytes, self.options.threads, band)
     }
 
     /// The rows [v0, v0 + chunk.len() / stride) of the output.
@@ -458,4 +448,24 @@ struct Scratch {
     samples: Vec<u8>,
     /// Per output pixel and channel, the sum of its samples so far.
     sums: Vec<u32>,
+}
+
+/// Runs `band` on every (index, chunk) of `data` cut into chunks of `band_bytes`: in order on
+/// this thread when `threads` is 1, on rayon's global pool when 0, else on a pool of `threads`.
+pub(crate) fn for_each_band(
+    data: &mut [u8],
+    band_bytes: usize,
+    threads: usize,
+    band: impl Fn((usize, &mut [u8])) + Sync + Send,
+) -> Result<(), WarpError> {
+    match threads {
+        1 => data.chunks_mut(band_bytes).enumerate().for_each(band),
+        0 => data.par_chunks_mut(band_bytes).enumerate().for_each(band),
+        threads => rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|source| WarpError::Threads { threads, source })?
+            .install(|| data.par_chunks_mut(band_bytes).enumerate().for_each(band)),
+    }
+    Ok(())
 }
