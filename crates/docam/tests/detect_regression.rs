@@ -14,7 +14,8 @@
 //! (clutter, combined conditions, a corner out of frame, an occluded corner, glare) are tests of
 //! their own; those it still fails are `#[ignore]`d with the reason. Run the ignored ones with
 //! `-- --ignored`; drop the `#[ignore]` once they pass.
-//! Five more scenes (clutter, combined conditions, a light gradient, a card's band under glare)
+//! Nine more scenes (clutter, combined conditions, a light gradient, cards and their coloured
+//! bands on wood, on a light desk, among clutter and under glare, a page among pencils on wood)
 //! hold the choice between candidates: a wrong outline can win there although the page's is among
 //! the candidates.
 
@@ -180,7 +181,6 @@ fn pages_under_combined_conditions_are_found() {
 // for one condition, ignored until the detector meets it.
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to clutter (seed 2, a card at 55° tilt: no page found)"]
 fn a_card_among_clutter_tilted_55_degrees_is_found() {
     check(Category::Clutter, &[2], 0.98, 0.95);
 }
@@ -229,4 +229,23 @@ fn a_page_on_wood_under_a_strong_light_gradient_is_chosen() {
 #[test]
 fn a_card_whose_band_is_under_glare_is_found_with_its_band() {
     check(Category::Glare, &[7118], 0.98, 0.95);
+}
+
+// The card and its coloured band (the band, or the card without it, is a convincing outline of
+// its own), and a page whose outline extended into a strip of desk is no card.
+
+#[test]
+fn cards_are_found_with_their_bands_among_clutter_and_on_a_light_desk() {
+    check(Category::Clutter, &[52042], 0.98, 0.95);
+    check(Category::Combined, &[60035], 0.98, 0.95);
+}
+
+#[test]
+fn a_card_on_wood_is_found_with_its_band() {
+    check(Category::Combined, &[60025], 0.98, 0.95);
+}
+
+#[test]
+fn a_page_on_wood_among_pencils_is_not_extended_into_the_desk() {
+    check(Category::Clutter, &[60068], 0.98, 0.95);
 }

@@ -57,13 +57,13 @@
 //!    part of a side loses contrast and refinement inliers there. The background round the
 //!    outline plays no part in this score — among clutter a page borders many things — except
 //!    for one case: a card's coloured band, or a card without its band, has one side that
-//!    borders the rest of the card, so its surround ([`Evidence::surround`]) is uneven. When the
-//!    answer's surround is at least 30 grey levels, an outline that *holds* it (contains it and
-//!    shares two of its sides' lines) with at most half its surround and at least half its
-//!    confidence replaces it — if the strip between the two differs from the desk beyond the
-//!    holder's new sides by at least 20 grey levels in mean colour (`quad::strip_difference`):
-//!    a card's band does, while a strip of checkered cloth or wood grain, whose edges can make
-//!    a convincing outline, is more of the desk.
+//!    borders the rest of the card, not the desk. An outline that *holds* the answer (contains
+//!    it and shares two of its sides' lines), at least 1.15 times its area, with at least 0.45
+//!    of its score, replaces it when the strip between the two is unlike the desk: the
+//!    interquartile mean colour of the strip and of the desk just outside the answer's shared
+//!    sides differ by at least 40 grey levels (`quad::strip_difference`). The rest of a card
+//!    round its band does; a strip of desk that a grain line, a weave or a page's shadow bounds,
+//!    or the desk between a page and a scrap, does not.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
@@ -149,16 +149,14 @@ const SAME_OUTLINE_PX: f64 = 2.0;
 /// At most this many candidates are refined at full resolution in the search for the best
 /// score (the bound usually stops it after one or two).
 const MAX_REFINED: usize = 12;
-/// The choice gives way to an outline that holds it (module documentation, step 5) only when
-/// the choice's surround ([`Evidence::surround`]) is at least this (grey levels).
-const CONTAINED_SURROUND: f64 = 30.0;
-/// The holder's surround must be at most this fraction of the choice's.
-const HOLDER_SURROUND: f64 = 0.5;
-/// The strip between the holder and the choice must differ from the desk beyond the holder by
-/// at least this ([`quad::strip_difference`], grey levels).
-const MIN_STRIP_DIFFERENCE: f64 = 20.0;
-/// The holder's confidence must be at least this fraction of the choice's.
-const HOLDER_CONFIDENCE: f64 = 0.5;
+/// The choice gives way to an outline that holds it (module documentation, step 5) when the
+/// holder's score is at least this fraction of the choice's, its area at least
+/// [`HOLDER_AREA`] times the choice's, and the strip between them differs from the desk by at
+/// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels). A card's band is
+/// 15–30 % of the card; a thinner strip is the desk or the page's shadow along a side.
+const HOLDER_SCORE: f64 = 0.45;
+const HOLDER_AREA: f64 = 1.15;
+const MIN_STRIP_DIFFERENCE: f64 = 40.0;
 /// At most this many holders are refined.
 const MAX_HOLDERS: usize = 4;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
@@ -279,11 +277,6 @@ pub struct Evidence {
     pub plausibility: f64,
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
-    /// How far the background differs round the outline (grey levels): the largest distance of
-    /// a side's colour 3 working pixels outside (the channel-wise median over its samples) from
-    /// the channel-wise median of the four sides' (it decides between a card and its band, see
-    /// the module documentation, step 5; not part of the confidence).
-    pub surround: f64,
     /// Per side, the fraction of the refinement's sample positions whose edge point lies within
     /// 1 pixel of the refined side (1 each without refinement).
     pub refined_inliers: [f64; 4],
@@ -514,34 +507,31 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         }
     }
     // A card's colour band, or a card without its band: one side borders the rest of the card,
-    // not the desk, so the outline's surround is uneven. An outline that holds it with a more
-    // even surround, across a strip unlike the desk beyond, is the card.
-    if let Some(b) = &best
-        && scored[b.index].contrast.surround >= CONTAINED_SURROUND
-    {
-        let inner = &scored[b.index];
+    // not the desk. An outline that holds it, across a strip unlike the desk, is the card.
+    if let Some(b) = &best {
+        let inner = &scored[b.index].candidate;
+        let wanted = HOLDER_SCORE * b.score;
         let mut holder: Option<Verified> = None;
         let mut tried = 0;
         for (i, s) in scored.iter().enumerate() {
-            if tried == MAX_HOLDERS {
+            if tried == MAX_HOLDERS || s.reach < wanted {
                 break;
             }
-            let wanted = HOLDER_CONFIDENCE * b.confidence;
-            if s.partial < wanted
-                || s.contrast.surround > HOLDER_SURROUND * inner.contrast.surround
-                || !holds(&s.candidate, &inner.candidate)
-                || strip_difference(&s.candidate, &inner.candidate, &planes)
+            if s.candidate.area_fraction < HOLDER_AREA * inner.area_fraction
+                || !holds(&s.candidate, inner)
+                || strip_difference(&s.candidate, inner, &planes)
                     .is_none_or(|d| d < MIN_STRIP_DIFFERENCE)
             {
                 continue;
             }
             let p = plausibilities[i].unwrap_or_else(|| plausibility_of(s));
-            if s.partial * p < wanted {
+            if s.reach * p < wanted {
                 continue;
             }
             tried += 1;
             if let Some(v) = verify(i, p)
-                && v.confidence >= wanted
+                && v.score >= wanted
+                && v.confidence >= o.min_confidence
                 && holder.as_ref().is_none_or(|h| v.score > h.score)
             {
                 holder = Some(v);
@@ -582,7 +572,6 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             contrast: chosen.contrast.typical,
             plausibility: plaus,
             area_fraction: cand.area_fraction,
-            surround: chosen.contrast.surround,
             refined_inliers: side(inliers),
         },
     })

@@ -293,11 +293,6 @@ fn candidate(
 pub(crate) struct Contrast {
     /// Per side, mean inside − mean outside (grey levels per channel; unused channels 0).
     pub difference: [[f32; 3]; 4],
-    /// The largest distance of a side's outside colour (the channel-wise median of its samples)
-    /// from the channel-wise median of the four sides' (grey levels): small when the outline
-    /// lies on one background all round, large when one side borders something else (the rest
-    /// of a card around its coloured band, say).
-    pub surround: f64,
     /// The smallest over the sides of the median, over the side's samples, of the distance
     /// between the colours just inside and just outside (Euclidean over the channels, grey
     /// levels). The median keeps it robust to a corner under an object, a scrap against part of
@@ -315,10 +310,8 @@ const CONTRAST_OFFSET: f64 = 3.0;
 pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut difference = [[0f32; 3]; 4];
-    let mut outside: [Option<[f32; 3]>; 4] = [None; 4];
     let mut typical = f64::INFINITY;
     let mut distances: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
-    let mut outs: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::with_capacity(CONTRAST_SAMPLES));
     for (k, diff) in difference.iter_mut().enumerate() {
         let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
         let mut normal = c.lines[k].n;
@@ -327,7 +320,6 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
         }
         let mut sum = [0f32; 3];
         distances.clear();
-        outs.iter_mut().for_each(Vec::clear);
         for j in 0..CONTRAST_SAMPLES {
             let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
             let p = a + (b - a) * t;
@@ -337,7 +329,6 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
                 for ch in 0..3 {
                     let d = vi[ch] - vo[ch];
                     sum[ch] += d;
-                    outs[ch].push(vo[ch]);
                     d2 += d * d;
                 }
                 distances.push(d2.sqrt());
@@ -349,80 +340,102 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
             for (dc, s) in diff.iter_mut().zip(sum) {
                 *dc = s / count as f32;
             }
-            outside[k] = Some([0, 1, 2].map(|ch| median(&mut outs[ch])));
         }
         typical = typical.min(f64::from(median(&mut distances)));
     }
     Contrast {
         difference,
         typical,
-        surround: surround(&outside),
     }
 }
 
-/// A side of a holder is measured by [`strip_difference`] only with at least this many sample
-/// pairs (in the frame, the inner one outside the held outline).
-const MIN_STRIP_SAMPLES: usize = 4;
+/// The strip by which a holder extends the outline it holds is sampled on this grid over the
+/// holder (in its corners' bilinear parameters), at points at least [`STRIP_MARGIN`] working
+/// pixels from both outlines.
+const STRIP_GRID: usize = 14;
+const STRIP_MARGIN: f64 = 2.0;
+/// The desk round the held outline is sampled at every working pixel from this near to this
+/// far outside its sides (a band across a few periods of a grain or a weave that runs along
+/// the side).
+const DESK_NEAR: usize = 3;
+const DESK_FAR: usize = 10;
+/// Both the strip and the desk need at least this many samples in the frame.
+const MIN_STRIP_SAMPLES: usize = 8;
 
-/// How unlike the desk beyond it is the strip by which `holder` extends `held` (an outline it
-/// holds, sharing some of its lines): over each side of `holder` whose line is not one of
-/// `held`'s, the distance (grey levels, Euclidean over the channels) between the mean colour
-/// [`CONTRAST_OFFSET`] inside the side — at the points that lie outside `held`, in the strip —
-/// and the mean colour as far outside it; the smallest over those sides. Means, not per-sample
-/// distances, so a side along a checkered or grained desk, whose strip is more of the same
-/// desk, measures near 0 however strong its edges; a card's coloured band or the margin of a
-/// page measures its difference from the desk. `None` when no such side has
-/// [`MIN_STRIP_SAMPLES`] sample pairs.
+/// How unlike the desk is the strip by which `holder` extends `held` (an outline it holds,
+/// sharing some of its lines): the distance (grey levels, Euclidean over the channels) between
+/// the channel-wise interquartile mean colour of the strip — the part of `holder` outside
+/// `held` — and that of the desk just outside `held` along its sides that lie on `holder`'s
+/// lines. Robust means of areas (a pencil across the strip does not count; the two colours
+/// of a grain or a weave average out), so a strip of wood grain or checkered cloth, however strong the edge that bounds
+/// it, measures near 0 against the same desk beside the page, while the rest of a card round
+/// its coloured band, or the band beside the rest, measures its difference from the desk; the
+/// desk is taken where `held` borders it for sure, not beyond the holder, which among clutter
+/// may be another object. `None` without [`MIN_STRIP_SAMPLES`] samples of each in the frame.
 pub(crate) fn strip_difference(
     holder: &Candidate,
     held: &Candidate,
     planes: &Planes,
 ) -> Option<f64> {
-    let centroid = holder.corners.iter().sum::<Vector2<f64>>() / 4.0;
-    // Clockwise on the screen, a point is inside where every side's cross product is positive.
-    let inside_held = |p: &Vector2<f64>| {
-        (0..4).all(|k| {
-            let (a, b) = (held.corners[k], held.corners[(k + 1) % 4]);
-            (b - a).perp(&(p - a)) > 0.0
-        })
-    };
-    let mut least: Option<f64> = None;
+    let mut strip: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::new());
+    for i in 0..STRIP_GRID {
+        for j in 0..STRIP_GRID {
+            let (u, v) = (
+                (i as f64 + 0.5) / STRIP_GRID as f64,
+                (j as f64 + 0.5) / STRIP_GRID as f64,
+            );
+            let [a, b, c, d] = holder.corners;
+            let p = a * ((1.0 - u) * (1.0 - v)) + b * (u * (1.0 - v)) + c * (u * v) + d * ((1.0 - u) * v);
+            if depth(&holder.corners, &p) < STRIP_MARGIN || depth(&held.corners, &p) > -STRIP_MARGIN {
+                continue;
+            }
+            if let Some(colour) = bilinear(planes, p) {
+                strip.iter_mut().zip(colour).for_each(|(s, v)| s.push(v));
+            }
+        }
+    }
+    let centroid = held.corners.iter().sum::<Vector2<f64>>() / 4.0;
+    let mut desk: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::new());
     for k in 0..4 {
-        if held.lines.iter().any(|l| l.same_as(&holder.lines[k])) {
+        if !holder.lines.iter().any(|l| l.same_as(&held.lines[k])) {
             continue;
         }
-        let (a, b) = (holder.corners[k], holder.corners[(k + 1) % 4]);
-        let mut normal = holder.lines[k].n;
+        let (a, b) = (held.corners[k], held.corners[(k + 1) % 4]);
+        let mut normal = held.lines[k].n;
         if normal.dot(&(centroid - a)) < 0.0 {
             normal = -normal;
         }
-        let (mut strip, mut desk) = ([0f64; 3], [0f64; 3]);
-        let mut count = 0usize;
         for j in 0..CONTRAST_SAMPLES {
             let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
-            let p = a + (b - a) * t;
-            let (pi, po) = (p + normal * CONTRAST_OFFSET, p - normal * CONTRAST_OFFSET);
-            if inside_held(&pi) {
-                continue;
-            }
-            if let (Some(vi), Some(vo)) = (bilinear(planes, pi), bilinear(planes, po)) {
-                for ch in 0..3 {
-                    strip[ch] += f64::from(vi[ch]);
-                    desk[ch] += f64::from(vo[ch]);
+            for offset in DESK_NEAR..=DESK_FAR {
+                if let Some(colour) = bilinear(planes, a + (b - a) * t - normal * offset as f64) {
+                    desk.iter_mut().zip(colour).for_each(|(s, v)| s.push(v));
                 }
-                count += 1;
             }
-        }
-        if count >= MIN_STRIP_SAMPLES {
-            let d = (0..3)
-                .map(|ch| (strip[ch] - desk[ch]) / count as f64)
-                .map(|v| v * v)
-                .sum::<f64>()
-                .sqrt();
-            least = Some(least.map_or(d, |l| l.min(d)));
         }
     }
-    least
+    if strip[0].len() < MIN_STRIP_SAMPLES || desk[0].len() < MIN_STRIP_SAMPLES {
+        return None;
+    }
+    let d2: f32 = strip
+        .iter_mut()
+        .zip(desk.iter_mut())
+        .map(|(s, d)| interquartile_mean(s) - interquartile_mean(d))
+        .map(|v| v * v)
+        .sum();
+    Some(f64::from(d2.sqrt()))
+}
+
+/// How deep p lies inside the convex outline (corners clockwise on the screen): the smallest
+/// signed distance to its sides' lines, negative outside (working pixels).
+fn depth(corners: &[Vector2<f64>; 4], p: &Vector2<f64>) -> f64 {
+    (0..4)
+        .map(|k| {
+            let (a, b) = (corners[k], corners[(k + 1) % 4]);
+            let d = b - a;
+            d.perp(&(p - a)) / d.norm()
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// The median (the upper one of an even count) of the values, reordered; 0 for none.
@@ -431,30 +444,16 @@ fn median(v: &mut [f32]) -> f32 {
     v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
-/// The largest distance of a colour from the channel-wise median of the colours (the mean of
-/// the middle two of four); 0 for fewer than two colours.
-fn surround(colours: &[Option<[f32; 3]>; 4]) -> f64 {
-    let known: Vec<[f32; 3]> = colours.iter().flatten().copied().collect();
-    if known.len() < 2 {
-        return 0.0;
+/// The mean of the middle half of the values (reordered); 0 for none.
+fn interquartile_mean(v: &mut [f32]) -> f32 {
+    v.sort_by(f32::total_cmp);
+    let (lo, hi) = (v.len() / 4, v.len() - v.len() / 4);
+    let middle = v.get(lo..hi).unwrap_or(&[]);
+    if middle.is_empty() {
+        0.0
+    } else {
+        middle.iter().sum::<f32>() / middle.len() as f32
     }
-    let median: [f32; 3] = std::array::from_fn(|ch| {
-        let mut v: Vec<f32> = known.iter().map(|c| c[ch]).collect();
-        v.sort_by(f32::total_cmp);
-        let n = v.len();
-        if n.is_multiple_of(2) {
-            0.5 * (v[n / 2 - 1] + v[n / 2])
-        } else {
-            v[n / 2]
-        }
-    });
-    known
-        .iter()
-        .map(|c| {
-            let d2: f32 = c.iter().zip(&median).map(|(a, b)| (a - b) * (a - b)).sum();
-            f64::from(d2.sqrt())
-        })
-        .fold(0.0, f64::max)
 }
 
 /// Bilinear sample of every plane at p; `None` outside [0, w − 1] × [0, h − 1].
@@ -483,16 +482,6 @@ fn bilinear(planes: &Planes, p: Vector2<f64>) -> Option<[f32; 3]> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn surround_is_the_odd_side_out() {
-        let desk = Some([60.0, 50.0, 40.0]);
-        assert_eq!(surround(&[desk, desk, desk, desk]), 0.0);
-        // One side borders a band of another colour: the median stays the desk's.
-        let band = Some([60.0, 50.0 + 30.0, 40.0 + 40.0]);
-        assert!((surround(&[desk, band, desk, desk]) - 50.0).abs() < 1e-4);
-        assert_eq!(surround(&[desk, None, None, None]), 0.0);
-    }
 
     /// A rectangle with corners (x0, y0), (x1, y0), (x1, y1), (x0, y1), clockwise on the screen.
     fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Candidate {
@@ -551,16 +540,18 @@ mod tests {
     }
 
     #[test]
-    fn an_outline_extended_into_the_desk_measures_no_strip_difference() {
+    fn an_outline_extended_into_the_desk_measures_the_strip_like_the_desk() {
         let planes = card_on_stripes();
         let (card, extended) = (
             rectangle(30.0, 30.0, 70.0, 70.0),
             rectangle(30.0, 30.0, 70.0, 85.0),
         );
-        // The strip is desk, as is what lies beyond: stripes across the side, alike on both.
+        // The strip is desk, as is what lies beside the card. Stripes 3 px wide along two of
+        // the card's sides are the worst case (a few columns of one colour more than of the
+        // other in a sample): the difference stays well below the 40 at which a holder wins.
         let d = strip_difference(&extended, &card, &planes).expect("the new side is in view");
-        assert!(d < 1.0, "strip difference {d}");
-        // Nothing new: the same outline has no side of its own.
+        assert!(d < 30.0, "strip difference {d}");
+        // Nothing new: the same outline has no strip.
         assert_eq!(strip_difference(&card, &card, &planes), None);
     }
 
