@@ -189,7 +189,7 @@ pub struct DetectOptions {
     pub min_area_fraction: f64,
     /// See [`DetectOptions::min_area_fraction`].
     pub max_area_fraction: f64,
-    /// Below this confidence the result is [`DetectError::NoPageFound`] (default 0.25, in
+    /// Below this confidence the result is [`DetectError::NoPageFound`] (default 0.15, in
     /// [0, 1]).
     pub min_confidence: f64,
     /// The camera's intrinsics in pixels of this image, when known: the plausibility check then
@@ -214,7 +214,7 @@ impl Default for DetectOptions {
             max_lines: 30,
             min_area_fraction: 0.15,
             max_area_fraction: 0.95,
-            min_confidence: 0.25,
+            min_confidence: 0.15,
             intrinsics: None,
             refine: true,
             srgb: true,
