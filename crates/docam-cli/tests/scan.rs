@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 use docam::camera::{EulerZyz, Intrinsics};
 use docam::image::{Image, PixelFormat};
 use docam::io::{self, PngOptions, ReadOptions};
+use docam::orient::{OrientOptions, Rotation, detect_orientation};
 use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -161,4 +162,38 @@ fn scan_with_no_input_scans_the_built_in_sample_and_says_where() {
         .fold(f64::INFINITY, f64::min);
     assert!(worst < 1.0, "corner error {worst:.2} px");
     assert_eq!(report[0]["paper"]["name"], "a4");
+
+    // The page lies sideways in the photo (its printed top to the right); --orient auto (the
+    // default) writes it upright: portrait, the printed top-left corner at the output's top left.
+    assert_eq!(image_size(&dir.join("sample-page-scan.png")), (2480, 3508));
+    assert_eq!(report[0]["orientation"]["policy"], "auto");
+    assert_eq!(report[0]["orientation"]["found"], true);
+    assert!(report[0]["orientation"]["confidence"].as_f64().unwrap() > 0.3, "{}", report[0]["orientation"]);
+    assert_eq!((report[0]["output"]["width"].as_u64(), report[0]["output"]["height"].as_u64()), (Some(2480), Some(3508)));
+    assert_eq!((report[0]["paper"]["width_mm"].as_f64(), report[0]["paper"]["height_mm"].as_f64()), (Some(210.0), Some(297.0)));
+    let top_left = report[0]["output"]["top_left_corner"].as_u64().unwrap() as usize;
+    assert!((found[top_left] - expected[0]).norm() < 1.0, "the output's top-left corner is the printed top-left");
+    let rotation = report[0]["orientation"]["rotation"].as_u64().unwrap() as usize;
+    assert_eq!(top_left, (4 - rotation / 90) % 4);
+    // A second pass over the output finds it upright.
+    let page = io::read_image(dir.join("sample-page-scan.png"), &ReadOptions::default()).unwrap().image;
+    let again = detect_orientation(&page, &OrientOptions::default());
+    assert_eq!(again.rotation, Some(Rotation::None), "{again:?}");
+}
+
+#[test]
+fn orient_none_keeps_the_sample_as_it_lay_in_the_photo() {
+    let dir = workdir("sample-none");
+    let out = docam(&dir, &["scan", "--orient", "none", "--mode", "gray", "--report", "r.json"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert_eq!(image_size(&dir.join("sample-page-scan.png")), (3508, 2480), "sideways, as in the photo");
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    assert_eq!(report[0]["orientation"]["policy"], "none");
+    assert_eq!(report[0]["orientation"]["rotation"], 0);
+    assert!(report[0]["orientation"]["confidence"].is_null());
+    assert_eq!(report[0]["output"]["top_left_corner"], 0);
+    assert_eq!((report[0]["paper"]["width_mm"].as_f64(), report[0]["paper"]["height_mm"].as_f64()), (Some(297.0), Some(210.0)));
+    let page = io::read_image(dir.join("sample-page-scan.png"), &ReadOptions::default()).unwrap().image;
+    let found = detect_orientation(&page, &OrientOptions::default());
+    assert_eq!(found.rotation, Some(Rotation::Cw270), "its printed top at the right, the text running down: {found:?}");
 }

@@ -12,6 +12,7 @@ pub mod enhance;
 pub mod estimate;
 pub mod image;
 pub mod io;
+pub mod orient;
 pub mod paper;
 pub mod rectify;
 pub mod scan;

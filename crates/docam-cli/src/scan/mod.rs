@@ -13,7 +13,7 @@ use docam::enhance::Mode;
 use docam::image::Image;
 use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions, ReadOptions};
 use docam::rectify::{self, JointFocalOptions, PageCorners, Paper};
-use docam::scan::{self, FocalPolicy, PaperPolicy, ScanOptions};
+use docam::scan::{self, FocalPolicy, OrientPolicy, PaperPolicy, ScanOptions};
 use docam::warp::{self, Interpolation, UndistortOptions};
 use nalgebra::Vector2;
 
@@ -87,6 +87,29 @@ pub struct Args {
     /// (black and white), photo (geometry only).
     #[arg(long, value_enum, default_value_t = ModeArg::Color)]
     mode: ModeArg,
+    /// Turn the page so that its text is upright (auto), or keep it as it lay in the photo, its
+    /// top the side nearest the top of the photo (none). A page without enough text to tell is
+    /// kept as it lay.
+    #[arg(long, value_enum, default_value_t = OrientArg::Auto)]
+    orient: OrientArg,
+}
+
+/// The page's orientation (docam::scan::OrientPolicy).
+#[derive(Clone, Copy, ValueEnum)]
+enum OrientArg {
+    /// Turn the page by a quarter turn so that its text is upright (the default).
+    Auto,
+    /// Keep the page as it lay in the photo.
+    None,
+}
+
+impl OrientArg {
+    fn policy(self) -> OrientPolicy {
+        match self {
+            OrientArg::Auto => OrientPolicy::Auto,
+            OrientArg::None => OrientPolicy::None,
+        }
+    }
 }
 
 /// The enhancement (docam::enhance::Mode).
@@ -270,7 +293,16 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         None => FocalPolicy::Auto,
     };
     let interpolation = Interpolation::from(args.interpolation);
-    let options = ScanOptions { focal, paper, dpi: args.dpi, interpolation, threads: args.threads, mode: args.mode.mode(), ..ScanOptions::default() };
+    let options = ScanOptions {
+        focal,
+        paper,
+        dpi: args.dpi,
+        interpolation,
+        threads: args.threads,
+        mode: args.mode.mode(),
+        orient: args.orient.policy(),
+        ..ScanOptions::default()
+    };
     Ok(Plan { format, options, camera, corners, table, quality: args.quality })
 }
 
@@ -409,8 +441,13 @@ fn scan_one(
     if written {
         let paper = scan.paper.map_or_else(|| "no standard size".to_owned(), |p| p.paper.name().to_owned());
         let lens = if scan.undistorted_corners.is_some() && plan.camera.is_some() { ", lens distortion corrected" } else { "" };
+        let turned = match scan.orientation {
+            Some(found) if found.rotation.is_some() => format!(", turned {}° upright", scan.rotation.degrees()),
+            Some(_) => ", orientation unknown (kept as in the photo)".to_owned(),
+            None => String::new(),
+        };
         println!(
-            "wrote {} ({}×{} px, {paper}, aspect {:.4}; focal {:.0} px from {}{lens})",
+            "wrote {} ({}×{} px, {paper}, aspect {:.4}; focal {:.0} px from {}{lens}{turned})",
             target.display(),
             scan.page.width(),
             scan.page.height(),
@@ -420,7 +457,7 @@ fn scan_one(
         );
     }
     let camera = plan.camera.as_ref().map(|c| (c.path(), options.focal));
-    Ok(PageReport::new(&input.name, (width, height), &scan, plan.options.mode, &prepared.source, camera, &target.to_string_lossy(), prepared.timing))
+    Ok(PageReport::new(&input.name, (width, height), &scan, (plan.options.mode, plan.options.orient), &prepared.source, camera, &target.to_string_lossy(), prepared.timing))
 }
 
 fn ms_since(start: Instant) -> f64 {

@@ -1,8 +1,14 @@
 //! The JSON report of `docam scan --report FILE.json`: an array with one object per input, in
 //! input order, with the fields of DESIGN.md; an input that failed has `input` and `error` only.
+//!
+//! `corners` are always in the photo, TL, TR, BR, BL of the page as it lay there (its top the side
+//! nearest the top of the photo); `orientation.rotation` is the clockwise turn applied to that
+//! page to make its text upright, so the output's top-left corner is
+//! `corners[output.top_left_corner]` and its corners follow clockwise from it. `aspect`,
+//! `measured_aspect`, `paper` and `output` describe the output as written (turned).
 
 use docam::enhance::Mode;
-use docam::scan::{FocalPolicy, PageScan};
+use docam::scan::{FocalPolicy, OrientPolicy, PageScan};
 use serde::Serialize;
 
 /// One input's entry.
@@ -34,6 +40,7 @@ pub struct PageReport {
     measured_aspect: f64,
     paper: Option<Paper>,
     plane: Plane,
+    orientation: OrientationReport,
     output: Output,
     mode: &'static str,
     timing_ms: Timing,
@@ -82,12 +89,27 @@ struct Plane {
     gamma: f64,
 }
 
+/// `--orient`: the policy, the turn applied (clockwise degrees) and what the detector found
+/// (`confidence` and the evidence are null with `--orient none`; `found` is false when the page had
+/// not enough text to tell, and nothing was turned).
+#[derive(Serialize)]
+struct OrientationReport {
+    policy: &'static str,
+    rotation: u32,
+    found: bool,
+    confidence: Option<f64>,
+    line_ratio: Option<f64>,
+    upright_score: Option<f64>,
+    text_lines: Option<usize>,
+}
+
 #[derive(Serialize)]
 struct Output {
     path: String,
     width: u32,
     height: u32,
     dpi: Option<f64>,
+    top_left_corner: usize,
 }
 
 /// Milliseconds spent per stage.
@@ -113,14 +135,14 @@ pub enum CornersSource {
 
 impl PageReport {
     /// The report of `scan` of the input `input` (a photo of `width × height` displayed pixels),
-    /// enhanced by `mode`, written to `output`; `camera` is the camera file's path and the policy
-    /// made of it.
+    /// enhanced by `mode`, turned by `orient`, written to `output`; `camera` is the camera file's
+    /// path and the policy made of it.
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         input: &str,
         (width, height): (u32, u32),
         scan: &PageScan,
-        mode: Mode,
+        (mode, orient): (Mode, OrientPolicy),
         source: &CornersSource,
         camera: Option<(&str, FocalPolicy)>,
         output: &str,
@@ -161,7 +183,25 @@ impl PageReport {
                 theta: scan.plane.angles.theta,
                 gamma: scan.plane.angles.gamma,
             },
-            output: Output { path: output.to_owned(), width: scan.page.width(), height: scan.page.height(), dpi: scan.dpi },
+            orientation: OrientationReport {
+                policy: match orient {
+                    OrientPolicy::Auto => "auto",
+                    OrientPolicy::None => "none",
+                },
+                rotation: scan.rotation.degrees(),
+                found: scan.orientation.is_some_and(|o| o.rotation.is_some()),
+                confidence: scan.orientation.map(|o| o.confidence),
+                line_ratio: scan.orientation.map(|o| o.line_ratio),
+                upright_score: scan.orientation.map(|o| o.upright_score),
+                text_lines: scan.orientation.map(|o| o.text_lines),
+            },
+            output: Output {
+                path: output.to_owned(),
+                width: scan.page.width(),
+                height: scan.page.height(),
+                dpi: scan.dpi,
+                top_left_corner: scan.rotation.top_left_corner(),
+            },
             mode: mode.name(),
             timing_ms: timing,
         }

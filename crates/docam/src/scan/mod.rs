@@ -7,6 +7,12 @@
 //! output — [`order_corners`] puts four points in that order, the top being the side nearest the
 //! top of the photo.
 //!
+//! With [`OrientPolicy::Auto`] the enhanced page is then turned by a quarter turn so that its
+//! text is upright ([`crate::orient`]); the corners stay those of the page as it lay in the photo,
+//! and the turned page's top-left corner is `corners[rotation.top_left_corner()]`
+//! ([`Rotation::top_left_corner`]). A turn of 90° or 270° swaps the output's width and height
+//! and the paper's: an A4 page photographed sideways comes out portrait, 2480 × 3508 at 300 dpi.
+//!
 //! With a calibrated lens ([`FocalPolicy::Lens`]) the corners, found on the distorted photo, are
 //! undistorted ([`LensCamera::undistort_pixel`]) before the geometry of Sec. 6, which holds for
 //! the ideal pinhole image only; the warp then maps each output pixel through the page homography
@@ -20,7 +26,8 @@ use nalgebra::{Vector2, Vector3};
 use crate::camera::{EulerZyz, Intrinsics, LensCamera, NormalizedFrame};
 use crate::enhance::{self, EnhanceError, EnhanceOptions, Mode};
 use crate::estimate::{self, EstimateError};
-use crate::image::Image;
+use crate::image::{Image, ImageError};
+use crate::orient::{self, OrientOptions, PageOrientation, Rotation};
 use crate::rectify::{
     self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
 };
@@ -64,6 +71,9 @@ pub enum ScanError {
     /// The enhancement failed.
     #[error("enhance: {0}")]
     Enhance(#[from] EnhanceError),
+    /// The page could not be turned upright (its pixels could not be copied).
+    #[error("turning the page upright: {0}")]
+    Rotate(ImageError),
     /// An option has a value that cannot work.
     #[error("{name} must be {expected}, got {value}")]
     InvalidOption {
@@ -108,6 +118,18 @@ pub enum PaperPolicy {
     None,
 }
 
+/// Whether the page is turned so that its text is upright.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum OrientPolicy {
+    /// Keep the page as it lay in the photo: its top is the side nearest the top of the photo
+    /// ([`order_corners`]).
+    #[default]
+    None,
+    /// Turn the enhanced page by the quarter turn [`orient::detect_orientation`] finds (with
+    /// [`OrientOptions::default`]); a page without enough text to tell is kept as it lay.
+    Auto,
+}
+
 /// The settings of [`scan_page`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanOptions {
@@ -126,6 +148,9 @@ pub struct ScanOptions {
     /// The enhancement of the warped page ([`enhance::enhance`]). Default: [`Mode::Color`], a flat
     /// white page.
     pub mode: Mode,
+    /// Turning the page upright. Default: [`OrientPolicy::None`], the page as it lay in the photo
+    /// (`docam scan` defaults to [`OrientPolicy::Auto`]).
+    pub orient: OrientPolicy,
 }
 
 impl Default for ScanOptions {
@@ -138,6 +163,7 @@ impl Default for ScanOptions {
             interpolation: Interpolation::Bilinear,
             threads: 0,
             mode: Mode::Color,
+            orient: OrientPolicy::None,
         }
     }
 }
@@ -168,27 +194,36 @@ pub struct PlaneReport {
 pub struct PageScan {
     /// The flat page.
     pub page: Image,
-    /// The corners used, TL, TR, BR, BL (pixels of the displayed photo).
+    /// The corners used, TL, TR, BR, BL of the page as it lay in the photo (pixels of the
+    /// displayed photo), before any turn: the output's top-left corner is
+    /// `corners[rotation.top_left_corner()]`.
     pub corners: [Vector2<f64>; 4],
     /// With [`FocalPolicy::Lens`], the corners undistorted (pixels of the ideal pinhole image
     /// with the same K) on which the geometry was computed; `None` otherwise.
     pub undistorted_corners: Option<[Vector2<f64>; 4]>,
     /// K's focal length and its source.
     pub focal: FocalReport,
-    /// The page's aspect ratio (height / width) as measured.
+    /// The page's aspect ratio (height / width of the output, after any turn) as measured.
     pub measured_aspect: f64,
-    /// The paper size snapped to, if any (its aspect is the output's).
+    /// The paper size snapped to, if any (its aspect and its width and height in mm are the
+    /// output's, after any turn).
     pub paper: Option<PaperFit>,
     /// The pose of the page.
     pub plane: PlaneReport,
     /// The output resolution (dpi) when the physical size is known.
     pub dpi: Option<f64>,
+    /// What [`orient::detect_orientation`] found ([`OrientPolicy::Auto`]); `None` with
+    /// [`OrientPolicy::None`].
+    pub orientation: Option<PageOrientation>,
+    /// The clockwise turn applied to the page as it lay in the photo ([`Rotation::None`] when the
+    /// orientation was not sought or not found).
+    pub rotation: Rotation,
 }
 
 /// Rectifies one page: K by `options.focal` (`exif_focal_px` is the photo's EXIF focal length in
 /// pixels, if any), the page's pose by Sec. 6 refined on the corners ([`rectify::refine_pose`]),
-/// the aspect snapped by `options.paper`, the output size by [`output_size`], the warp, and the
-/// enhancement by `options.mode`.
+/// the aspect snapped by `options.paper`, the output size by [`output_size`], the warp, the
+/// enhancement by `options.mode`, and the turn upright by `options.orient`.
 ///
 /// `corners` are four points in any order ([`order_corners`] orders them).
 ///
@@ -215,7 +250,8 @@ pub struct PageScan {
 /// [`ScanError::Rectify`] when the corners cannot be a rectangle's (collinear, not convex, seen
 /// edge-on); [`ScanError::InvalidOption`] for a non-positive dpi, focal length or tolerance;
 /// [`ScanError::Warp`] when the output cannot be made; [`ScanError::Enhance`] when the
-/// enhancement fails (its thread pool cannot start).
+/// enhancement fails (its thread pool cannot start); [`ScanError::Rotate`] when the page cannot
+/// be turned (not for a valid page).
 pub fn scan_page(
     photo: &Image,
     corners: [Vector2<f64>; 4],
@@ -270,16 +306,40 @@ pub fn scan_page(
         Mode::Photo => page,
         mode => enhance::enhance(&page, &EnhanceOptions { mode, threads: options.threads, ..EnhanceOptions::default() })?,
     };
+    let orientation = match options.orient {
+        OrientPolicy::None => None,
+        OrientPolicy::Auto => Some(orient::detect_orientation(&page, &OrientOptions::default())),
+    };
+    let rotation = orientation.and_then(|o| o.rotation).unwrap_or_default();
+    let page = rotation.apply(page).map_err(ScanError::Rotate)?;
+    let (measured_aspect, paper) = if rotation.swaps_axes() {
+        (1.0 / pose.aspect, paper.map(turned_quarter))
+    } else {
+        (pose.aspect, paper)
+    };
     Ok(PageScan {
         page,
         corners,
         undistorted_corners,
         focal,
-        measured_aspect: pose.aspect,
+        measured_aspect,
         paper,
         plane: PlaneReport { normal: pose.normal, s: pose.translation, angles: pose.angles },
         dpi: paper.map(|_| options.dpi),
+        orientation,
+        rotation,
     })
+}
+
+/// The paper fit of a page turned by a quarter: width and height swapped, the aspects inverted.
+fn turned_quarter(fit: PaperFit) -> PaperFit {
+    PaperFit {
+        paper: fit.paper,
+        measured_aspect: 1.0 / fit.measured_aspect,
+        aspect: 1.0 / fit.aspect,
+        width_mm: fit.height_mm,
+        height_mm: fit.width_mm,
+    }
 }
 
 /// K for the photo by `policy` (see [`FocalPolicy`]): pixel units of the displayed image.

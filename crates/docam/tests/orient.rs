@@ -1,0 +1,85 @@
+//! `docam::orient` on pages printed by the scene generator (its own 5×7 font, the text known),
+//! and `scan_page` turning a page photographed sideways upright.
+
+use docam::enhance::Mode;
+use docam::image::{Image, PixelFormat};
+use docam::orient::{OrientOptions, Rotation, detect_orientation};
+use docam::rectify::Paper;
+use docam::scan::{FocalPolicy, OrientPolicy, PaperPolicy, ScanOptions, scan_page};
+use docam_scenes::{Category, FlatOptions, GenerateOptions, SceneSpec, render_flat};
+use nalgebra::Vector2;
+
+/// The page of the scene of `category` and `seed`, printed flat and upright at `dpi`.
+fn printed(category: Category, seed: u64, dpi: f64) -> Image {
+    let options = GenerateOptions { size: Some((640, 480)), ..GenerateOptions::default() };
+    let spec = SceneSpec::generate(category, seed, &options).unwrap();
+    let (w, h) = spec.page.kind.size_mm();
+    let px = |mm: f64| (mm / 25.4 * dpi).round() as u32;
+    render_flat(&spec.page, px(w), px(h), &FlatOptions { samples: 2, ..FlatOptions::default() }).unwrap()
+}
+
+#[test]
+fn a_printed_document_turned_each_quarter_comes_back_upright() {
+    for seed in [11, 12, 13] {
+        let page = printed(Category::Clean, seed, 150.0);
+        for turn in Rotation::ALL {
+            let found = detect_orientation(&turn.apply(page.clone()).unwrap(), &OrientOptions::default());
+            assert_eq!(found.rotation, Some(turn.inverse()), "seed {seed}, turned {turn:?}: {found:?}");
+            assert!(found.confidence > 0.3 && found.text_lines >= 20, "{found:?}");
+        }
+    }
+}
+
+#[test]
+fn a_document_at_300_dpi_reads_its_direction_from_the_reduced_page() {
+    let page = printed(Category::Clean, 21, 300.0);
+    assert_eq!((page.width(), page.height()), (2480, 3508), "an A4 page");
+    let found = detect_orientation(&Rotation::Cw270.apply(page).unwrap(), &OrientOptions::default());
+    assert_eq!(found.rotation, Some(Rotation::Cw90), "{found:?}");
+}
+
+#[test]
+fn a_blank_sheet_is_unknown_and_so_is_an_all_ink_one() {
+    for value in [250u8, 12] {
+        let sheet = Image::filled(1240, 1754, PixelFormat::Rgb, &[value, value, value]).unwrap();
+        let found = detect_orientation(&sheet, &OrientOptions::default());
+        assert_eq!(found.rotation, None, "{value}: {found:?}");
+        assert_eq!(found.confidence, 0.0);
+    }
+}
+
+#[test]
+fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
+    // A photo that is the printed page seen head-on, lying a quarter turn counter-clockwise.
+    let upright = printed(Category::Clean, 31, 150.0);
+    let photo = Rotation::Cw270.apply(upright).unwrap();
+    let (w, h) = (f64::from(photo.width()) - 0.5, f64::from(photo.height()) - 0.5);
+    let v = Vector2::new;
+    let corners = [v(-0.5, -0.5), v(w, -0.5), v(w, h), v(-0.5, h)];
+    let options = ScanOptions {
+        focal: FocalPolicy::Given(2000.0),
+        paper: PaperPolicy::Fixed(Paper::A4),
+        dpi: 150.0,
+        mode: Mode::Photo,
+        orient: OrientPolicy::Auto,
+        ..ScanOptions::default()
+    };
+    let scan = scan_page(&photo, corners, None, &options).unwrap();
+    assert_eq!(scan.rotation, Rotation::Cw90);
+    assert_eq!((scan.page.width(), scan.page.height()), (1240, 1754), "portrait A4 at 150 dpi");
+    let paper = scan.paper.unwrap();
+    assert_eq!((paper.width_mm, paper.height_mm), (210.0, 297.0));
+    let kept = scan_page(&photo, corners, None, &ScanOptions { orient: OrientPolicy::None, ..options }).unwrap();
+    // The aspect is the output's: measured on the landscape page, reported for the portrait one.
+    assert!((scan.measured_aspect * kept.measured_aspect - 1.0).abs() < 1e-12);
+    assert!(kept.measured_aspect < 1.0 && kept.paper.unwrap().width_mm == 297.0);
+    assert_eq!(scan.dpi, Some(150.0));
+    // The corners stay the photo's; the output's top-left is the photo's bottom-left corner.
+    assert_eq!(scan.corners[scan.rotation.top_left_corner()], v(-0.5, h));
+    // A second pass over the output finds it upright.
+    let again = detect_orientation(&scan.page, &OrientOptions::default());
+    assert_eq!(again.rotation, Some(Rotation::None), "{again:?}");
+
+    assert_eq!((kept.page.width(), kept.page.height()), (1754, 1240), "as it lay: landscape");
+    assert_eq!((kept.rotation, kept.orientation), (Rotation::None, None));
+}
