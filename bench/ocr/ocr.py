@@ -113,6 +113,7 @@ def main():
         diag = np.hypot(truth["image"]["width"], truth["image"]["height"])
         flat = cv2.imread(os.path.join(work, stem + ".flat.png"), cv2.IMREAD_COLOR)
         outputs = {"clean": (flat, True)}
+        upright = {}
 
         for name, mode in (("docam", "color"), ("docam-bw", "bw")):
             out_png = os.path.join(work, f"{stem}.{name}.png")
@@ -121,9 +122,12 @@ def main():
                 run([a.docam, "scan", photo, "-o", out_png, "--mode", mode, "--report", report])
                 with open(report) as f:
                     rep = json.load(f)[0]
-                k, dist = nearest_corner(rep["corners"][0], corners)
+                # The output's top-left corner (the page may have been turned upright: --orient).
+                top_left = rep["corners"][rep["output"].get("top_left_corner", 0)]
+                k, dist = nearest_corner(top_left, corners)
                 img = cv2.imread(out_png, cv2.IMREAD_UNCHANGED)
                 outputs[name] = (rot_to_upright(img, k), dist < 0.02 * diag)
+                upright[name] = k == 0
             except subprocess.CalledProcessError as e:
                 print(f"{stem}: docam --mode {mode} failed: {e.stderr.strip()}", flush=True)
                 outputs[name] = (None, False)
@@ -150,6 +154,8 @@ def main():
         for name, _ in VARIANTS:
             img, ok = outputs[name]
             entry = {"found": bool(ok and img is not None)}
+            if name in upright:
+                entry["upright_as_written"] = upright[name]
             if img is not None:
                 path = os.path.join(work, f"{stem}.{name}.upright.png")
                 cv2.imwrite(path, img)
@@ -185,7 +191,10 @@ def main():
     lines += ["", f"CER: Levenshtein distance / ground-truth length, whitespace runs made one space; a page not"
               " produced counts 1. PSNR over all channels (luma for bw outputs), SSIM on the luma, both"
               " against the clean page without a 2 % border; only pages whose detected corners lie within"
-              f" 2 % of the image diagonal of the truth. {time.time() - t0:.0f} s."]
+              f" 2 % of the image diagonal of the truth. docam's outputs already upright as written (--orient"
+              f" auto): {sum(r['docam'].get('upright_as_written', False) for r in rows)}/{len(rows)} (color),"
+              f" {sum(r['docam-bw'].get('upright_as_written', False) for r in rows)}/{len(rows)} (bw)."
+              f" {time.time() - t0:.0f} s."]
     table = "\n".join(lines)
     print()
     print(table)
