@@ -75,6 +75,7 @@ struct Case {
     confidence: f64,
     line_ratio: f64,
     upright_score: f64,
+    stem_score: f64,
     text_lines: usize,
     ms: f64,
 }
@@ -138,6 +139,7 @@ fn run(cli: &Cli) -> Result<(), String> {
                     confidence: found.confidence,
                     line_ratio: found.line_ratio,
                     upright_score: found.upright_score,
+                    stem_score: found.stem_score,
                     text_lines: found.text_lines,
                     ms,
                 });

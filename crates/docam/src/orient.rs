@@ -8,12 +8,16 @@
 //!    side, so a 300 dpi page is read at 150 dpi), and a pixel is ink when it is darker than
 //!    [`INK_FRACTION`] of the local paper level (the brightest value around it, from 16 px blocks
 //!    widened to 48 px), so shading and a grey page do not matter.
-//! 2. **Line direction.** The page is cut into strips about 128 px wide: vertical strips give a
-//!    row profile each (ink per row), horizontal strips a column profile. Lines of text across a
-//!    strip are separated by blank rows, so a strip's row profile breaks into one run per text line,
-//!    while its column profile, summed over several lines whose letters do not line up, hardly
-//!    breaks at all. The runs of all row profiles against those of all column profiles (the
-//!    `line_ratio`) decide horizontal (0 / 180°) from vertical (90 / 270°) text.
+//! 2. **Line direction.** The page is cut into strips at least 128 px wide (a fourteenth of the
+//!    long side): vertical strips give a row profile each (ink per row), horizontal strips a
+//!    column profile. Lines of text across a strip are separated by blank rows, so a strip's row
+//!    profile breaks into one run per text line, while its column profile, summed over several
+//!    lines, hardly breaks at all (the profiles are first widened by half a stroke either side,
+//!    which closes the gaps between glyphs, lined up from line to line in fixed-pitch print). The
+//!    line-sized runs of all row profiles against those of all column profiles (the
+//!    `line_ratio`) decide horizontal (0 / 180°) from vertical (90 / 270°) text. On a blurred
+//!    page, whose lines touch, the runs do not decide; then the line-scale energy of the profiles
+//!    (squared differences from a local mean over a quarter strip) does, rows against columns.
 //! 3. **Up or down.** Each run along the text's direction is one text line: its profile across the
 //!    line has a dense core, the x-height band (the rows with at least half the line's peak ink),
 //!    with the ascenders and capitals above it and the descenders below. Latin text puts more ink
@@ -21,11 +25,17 @@
 //!    g j p q y and the comma go below the baseline), so the ink above against the ink below,
 //!    summed over all lines (the `upright_score`, (above − below) / (above + below)), tells up from
 //!    down. A line of capitals and digits only has no band edge to tell by and votes nothing.
+//! 4. **Stems.** Where most lines have no band (capitals and digits: receipts, cards), the glyphs
+//!    decide: a line's ink summed across it breaks into one run per glyph, and Latin capitals lean
+//!    left — B D E F K L P R (and b h k) have their stem at the left, few a stem at the right — so
+//!    the ink-weighted offset of each glyph's ink from its middle, in glyph widths (the
+//!    `stem_score`), is negative along the reading direction on an upright page (the score is
+//!    reported with its sign turned, positive when upright). The lean is small (−0.04 of a glyph
+//!    for the capitals of the project's font) but consistent, so it needs many glyphs.
 //!
-//! Pages without enough text — a photo, a blank page, a card or receipt in capitals only — give
-//! `rotation: None` (unknown), and [`crate::scan`] then keeps the page as it lay.
-//! The reduced copy is read once; the cost is the reduction's (a few ms on a 2480 × 3508 page,
-//! bench/orient).
+//! Pages without enough text — a photo, a blank page — give `rotation: None` (unknown), and
+//! [`crate::scan`] then keeps the page as it lay. The reduced copy is read once; the cost is the
+//! reduction's (tens of ms on a 2480 × 3508 page, bench/orient).
 //!
 //! ```
 //! use docam::image::{Image, PixelFormat};
@@ -188,18 +198,27 @@ impl Rotation {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OrientOptions {
     /// The least ratio of line runs along the text's direction to those across it (≥ 1) that
-    /// decides the direction. Default: 2.
+    /// decides the direction. Default: 1.5.
     pub min_line_ratio: f64,
+    /// The least ratio of the profiles' line-scale energy along the text's direction to that
+    /// across it that decides the direction when the runs do not (a blurred page, whose lines
+    /// touch). Default: 2.
+    pub min_energy_ratio: f64,
     /// The least |upright_score| (ink above the x-height band against ink below, in [0, 1]) that
     /// decides up from down. Default: 0.1.
     pub min_asymmetry: f64,
-    /// The fewest text lines (line runs with an x-height band, summed over strips). Default: 6.
+    /// The least |stem_score| that decides up from down when the x-height band does not. Default:
+    /// 0.005.
+    pub min_stem_asymmetry: f64,
+    /// The fewest text lines with an x-height band (line runs, summed over strips). Default: 6.
     pub min_lines: usize,
+    /// The fewest glyphs for the stem score. Default: 30.
+    pub min_glyphs: usize,
 }
 
 impl Default for OrientOptions {
     fn default() -> Self {
-        Self { min_line_ratio: 2.0, min_asymmetry: 0.1, min_lines: 6 }
+        Self { min_line_ratio: 1.5, min_energy_ratio: 2.0, min_asymmetry: 0.1, min_stem_asymmetry: 0.005, min_lines: 6, min_glyphs: 30 }
     }
 }
 
@@ -212,12 +231,19 @@ pub struct PageOrientation {
     /// In [0, 1]: (1 − 1 / line_ratio) · min(1, |upright_score| / 0.3), 0 when unknown. A
     /// monotone score, not a probability (bench/orient gives the accuracy per confidence).
     pub confidence: f64,
-    /// Line runs along the text's direction over those across it (≥ 1; 1 without any ink).
+    /// The evidence of the direction (≥ 1; 1 without any ink, or when the two measures disagree):
+    /// the line runs along the text's direction over those across it, or, when those do not
+    /// decide, the ratio of the profiles' energies (module docs).
     pub line_ratio: f64,
     /// (ink above the x-height band − ink below) / (the sum), over the text lines read in the
     /// found direction with the text's top first; in [−1, 1], 0 without lines.
     pub upright_score: f64,
-    /// The text lines the score is summed over (one per line run per strip).
+    /// The lean of the glyphs along the reading direction, read in the found direction with the
+    /// text's top first: positive when their ink lies left of their middles, as upright Latin
+    /// capitals' does (mean offset of a glyph's ink from its middle, in glyph widths, weighted by
+    /// ink); 0 without glyphs. Decides up from down when the x-height band cannot (capitals only).
+    pub stem_score: f64,
+    /// The text lines the deciding score is summed over (one per line run per strip).
     pub text_lines: usize,
 }
 
@@ -249,37 +275,65 @@ pub struct PageOrientation {
 pub fn detect_orientation(page: &Image, options: &OrientOptions) -> PageOrientation {
     let ink = InkMap::of(page);
     let profiles = Profiles::of(&ink);
-    let (along_rows, along_cols) = (profiles.energy(&profiles.rows), profiles.energy(&profiles.cols));
-    let unknown = |line_ratio: f64, upright_score: f64, text_lines: usize| PageOrientation {
-        rotation: None,
-        confidence: 0.0,
-        line_ratio,
-        upright_score,
-        text_lines,
+    let reach = stroke_width(&ink).div_ceil(2);
+    let (run_rows, run_cols) = (profiles.runs(&profiles.rows, reach), profiles.runs(&profiles.cols, reach));
+    let (energy_rows, energy_cols) = (profiles.energy(&profiles.rows), profiles.energy(&profiles.cols));
+    let ratio = |a: f64, b: f64| if a >= b { (a + 1.0) / (b + 1.0) } else { (b + 1.0) / (a + 1.0) };
+    let by_runs = (run_rows >= run_cols, ratio(run_rows as f64, run_cols as f64));
+    let by_energy = (energy_rows >= energy_cols, ratio(energy_rows, energy_cols));
+    let runs_decide = by_runs.1 >= options.min_line_ratio;
+    let energy_decides = by_energy.1 >= options.min_energy_ratio;
+    let direction = match (runs_decide, energy_decides) {
+        (true, true) if by_runs.0 != by_energy.0 => Err(1.0), // they disagree
+        (true, _) => Ok(by_runs),
+        (false, true) => Ok(by_energy),
+        (false, false) => Err(by_runs.1.max(by_energy.1)),
     };
-    let horizontal = along_rows >= along_cols;
-    let (more, fewer) = if horizontal { (along_rows, along_cols) } else { (along_cols, along_rows) };
-    let line_ratio = if more > 0.0 { more / fewer.max(1.0) } else { 1.0 };
-    if !(line_ratio >= options.min_line_ratio) {
-        return unknown(line_ratio, 0.0, 0);
-    }
+    let (horizontal, line_ratio) = match direction {
+        Ok(found) => found,
+        Err(line_ratio) => {
+            let (upright_score, stem_score, text_lines) = (0.0, 0.0, 0);
+            return PageOrientation { rotation: None, confidence: 0.0, line_ratio, upright_score, stem_score, text_lines };
+        }
+    };
     // Horizontal text: a row profile's low index is the text's top when upright. Vertical text:
     // a column profile's low index (the left) is the text's top when the page lies turned 90°
     // counter-clockwise, which a clockwise quarter turn undoes.
-    let lines = profiles.line_ink(if horizontal { &profiles.rows } else { &profiles.cols });
+    let lines = profiles.line_ink(&ink, horizontal);
     let total = lines.above + lines.below;
     let upright_score = if total > 0.0 { (lines.above - lines.below) / total } else { 0.0 };
-    if lines.count < options.min_lines || upright_score.abs() < options.min_asymmetry {
-        return unknown(line_ratio, upright_score, lines.count);
-    }
-    let rotation = match (horizontal, upright_score > 0.0) {
+    // A glyph's ink lies left of its middle (B D E F K L P R b h k: the stem at the left): along
+    // the reading direction, which is +x for horizontal text and, for vertical text read with its
+    // top at the left, −y.
+    let lean = if lines.glyph_ink > 0.0 { lines.glyph_lean / lines.glyph_ink } else { 0.0 };
+    let stem_score = if horizontal { -lean } else { lean };
+    // The band decides only where most lines have one (mixed case); in capitals and digits the
+    // few lines with a band edge are noise.
+    let banded = lines.count >= options.min_lines && 10 * lines.count >= 3 * lines.glyph_lines;
+    let by_band = banded && upright_score.abs() >= options.min_asymmetry;
+    let by_stems = lines.glyphs >= options.min_glyphs && stem_score.abs() >= options.min_stem_asymmetry;
+    let result = |rotation, confidence, text_lines| PageOrientation {
+        rotation,
+        confidence,
+        line_ratio,
+        upright_score,
+        stem_score,
+        text_lines,
+    };
+    let (up, strength, text_lines) = if by_band {
+        (upright_score > 0.0, (upright_score.abs() / 0.3).min(1.0), lines.count)
+    } else if by_stems {
+        (stem_score > 0.0, (stem_score.abs() / 0.06).min(1.0) / 2.0, lines.glyph_lines)
+    } else {
+        return result(None, 0.0, lines.count);
+    };
+    let rotation = match (horizontal, up) {
         (true, true) => Rotation::None,
         (true, false) => Rotation::Cw180,
         (false, true) => Rotation::Cw90,
         (false, false) => Rotation::Cw270,
     };
-    let confidence = (1.0 - 1.0 / line_ratio) * (upright_score.abs() / 0.3).min(1.0);
-    PageOrientation { rotation: Some(rotation), confidence, line_ratio, upright_score, text_lines: lines.count }
+    result(Some(rotation), (1.0 - 1.0 / line_ratio) * strength, text_lines)
 }
 
 /// The ink of the reduced page: 1 ink, 0 paper, row-major.
@@ -373,6 +427,52 @@ fn paper_level(luma: &[u16], width: usize, height: usize) -> Vec<u16> {
     level
 }
 
+/// The commonest length of the horizontal runs of ink (reduced pixels, 1 to 32; 1 without ink):
+/// the width of a stroke of the print.
+fn stroke_width(map: &InkMap) -> usize {
+    let mut counts = [0usize; 33];
+    for row in map.ink.chunks_exact(map.width.max(1)) {
+        let mut run = 0;
+        for &v in row.iter().chain(std::iter::once(&0)) {
+            if v != 0 {
+                run += 1;
+            } else if run > 0 {
+                counts[run.min(32)] += 1;
+                run = 0;
+            }
+        }
+    }
+    (1..=32).max_by_key(|&k| (counts[k], usize::MAX - k)).unwrap_or(1)
+}
+
+/// The lean of the glyphs of a line's profile along it (`across`: ink per entry): Σ over runs of
+/// inked entries from 2 to `max_len` long of ink · (centroid − middle) / length, Σ ink, and the
+/// number of runs.
+fn glyph_lean(across: &[u32], max_len: usize) -> (f64, f64, usize) {
+    let (mut lean, mut mass, mut glyphs) = (0.0, 0.0, 0);
+    let mut i = 0;
+    while i < across.len() {
+        while i < across.len() && across[i] == 0 {
+            i += 1;
+        }
+        let start = i;
+        let (mut m, mut moment) = (0u64, 0u64);
+        while i < across.len() && across[i] != 0 {
+            m += u64::from(across[i]);
+            moment += u64::from(across[i]) * (i - start) as u64;
+            i += 1;
+        }
+        let len = i - start;
+        if (2..=max_len).contains(&len) {
+            let (m, centre) = (m as f64, (len - 1) as f64 / 2.0);
+            lean += (moment as f64 - m * centre) / len as f64;
+            mass += m;
+            glyphs += 1;
+        }
+    }
+    (lean, mass, glyphs)
+}
+
 /// The ink profiles of the strips: for each vertical strip its ink per row, for each horizontal
 /// strip its ink per column.
 struct Profiles {
@@ -380,15 +480,29 @@ struct Profiles {
     rows: Vec<Vec<u32>>,
     /// One column profile per horizontal strip (each `width` long).
     cols: Vec<Vec<u32>>,
+    /// The columns [start, end) of each vertical strip.
+    row_strips: Vec<(usize, usize)>,
+    /// The rows [start, end) of each horizontal strip.
+    col_strips: Vec<(usize, usize)>,
     /// The strips' width (reduced pixels).
     strip: usize,
 }
 
-/// The ink of the text lines of a set of profiles: above and below their x-height bands.
+/// The ink of the text lines of a set of profiles: above and below their x-height bands, and the
+/// lean of their glyphs.
 struct LineInk {
     above: f64,
     below: f64,
+    /// Lines with ink above or below their band.
     count: usize,
+    /// Σ over glyphs of ink · (centroid − middle) / width, along increasing x or y.
+    glyph_lean: f64,
+    /// Σ over glyphs of ink.
+    glyph_ink: f64,
+    /// Lines with glyphs.
+    glyph_lines: usize,
+    /// Glyphs.
+    glyphs: usize,
 }
 
 impl Profiles {
@@ -411,12 +525,16 @@ impl Profiles {
                 }
             }
         }
-        Self { rows, cols, strip }
+        let extents = |len: usize, n: usize| -> Vec<(usize, usize)> {
+            (0..n).map(|k| ((k * len).div_ceil(n), ((k + 1) * len).div_ceil(n))).collect()
+        };
+        Self { rows, cols, row_strips: extents(map.width, nv), col_strips: extents(map.height, nh), strip }
     }
 
     /// The structure of `profiles` at the scale of text lines: the sum of the squared differences
     /// of each entry from the mean of the entries within a quarter strip of it (a high pass that
-    /// drops the page's layout: margins, paragraphs, columns).
+    /// drops the page's layout: margins, paragraphs, columns). Unlike the runs it needs no blank
+    /// gap between lines, so it still sees the lines of a blurred page.
     fn energy(&self, profiles: &[Vec<u32>]) -> f64 {
         let half = (self.strip / 4).max(1);
         let mut energy = 0.0;
@@ -436,6 +554,25 @@ impl Profiles {
             }
         }
         energy
+    }
+
+    /// The number of runs of inked entries over all `profiles` that are as long as a text line can
+    /// be ([`Profiles::line_runs`]), each profile first widened by a maximum over `reach` entries
+    /// either side: that closes the gaps between the glyphs of a line (a stroke wide, and lined up
+    /// from line to line in a fixed-pitch print such as a receipt's), so that a strip across one
+    /// line of text does not count its glyphs as runs, and leaves the wider gaps between lines.
+    fn runs(&self, profiles: &[Vec<u32>], reach: usize) -> usize {
+        let mut widened = Vec::new();
+        profiles
+            .iter()
+            .map(|raw| {
+                widened.clear();
+                widened.extend((0..raw.len()).map(|i| {
+                    raw[i.saturating_sub(reach)..(i + reach + 1).min(raw.len())].iter().copied().max().unwrap_or(0)
+                }));
+                self.line_runs(&widened).count()
+            })
+            .sum()
     }
 
     /// The runs [start, end) of inked entries of `profile` no longer than a text line.
@@ -463,10 +600,31 @@ impl Profiles {
     /// The ink above (lower indices) and below (higher indices) the x-height band of each text
     /// line of `profiles`: runs of at least [`MIN_LINE`] entries whose band (entries with at least
     /// half the run's peak) does not fill the run.
-    fn line_ink(&self, profiles: &[Vec<u32>]) -> LineInk {
-        let mut ink = LineInk { above: 0.0, below: 0.0, count: 0 };
-        for profile in profiles {
+    ///
+    /// The glyphs of a line are the runs of its ink summed across the line (`horizontal`: a run
+    /// of rows of a vertical strip, summed per column), no longer than the line is tall.
+    fn line_ink(&self, map: &InkMap, horizontal: bool) -> LineInk {
+        let mut ink = LineInk { above: 0.0, below: 0.0, count: 0, glyph_lean: 0.0, glyph_ink: 0.0, glyph_lines: 0, glyphs: 0 };
+        let (profiles, extents) = if horizontal { (&self.rows, &self.row_strips) } else { (&self.cols, &self.col_strips) };
+        let mut across = Vec::new();
+        for (profile, &(from, to)) in profiles.iter().zip(extents) {
             for (start, end) in self.line_runs(profile).filter(|&(s, e)| e - s >= MIN_LINE) {
+                across.clear();
+                across.extend((from..to).map(|j| -> u32 {
+                    (start..end)
+                        .map(|i| {
+                            let (x, y) = if horizontal { (j, i) } else { (i, j) };
+                            u32::from(map.ink[y * map.width + x])
+                        })
+                        .sum()
+                }));
+                let (lean, mass, glyphs) = glyph_lean(&across, end - start);
+                if glyphs > 0 {
+                    ink.glyph_lean += lean;
+                    ink.glyph_ink += mass;
+                    ink.glyph_lines += 1;
+                    ink.glyphs += glyphs;
+                }
                 let run = &profile[start..end];
                 let peak = run.iter().copied().max().unwrap_or(0);
                 let in_band = |v: &u32| 2 * *v >= peak;
@@ -539,6 +697,23 @@ mod tests {
         .unwrap();
         let found = detect_orientation(&board, &OrientOptions::default());
         assert_eq!(found.rotation, None, "{found:?}");
+    }
+
+    #[test]
+    fn a_photo_without_text_is_unknown() {
+        // Smooth shapes of light and dark, as a photograph has: no lines, no glyphs.
+        let photo = Image::from_fn(1200, 900, PixelFormat::Rgb, |x, y, p| {
+            let (x, y) = (f64::from(x), f64::from(y));
+            let v = 128.0 + 60.0 * (0.031 * x + 0.017 * y).sin() + 50.0 * (0.023 * x - 0.041 * y).sin()
+                + 15.0 * (0.11 * x + 0.07 * y).sin();
+            let v = v.clamp(0.0, 255.0) as u8;
+            p.copy_from_slice(&[v, v / 2 + 60, 255 - v]);
+        })
+        .unwrap();
+        for turn in Rotation::ALL {
+            let found = detect_orientation(&turn.apply(photo.clone()).unwrap(), &OrientOptions::default());
+            assert_eq!(found.rotation, None, "{turn:?}: {found:?}");
+        }
     }
 
     #[test]

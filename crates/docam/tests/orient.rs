@@ -83,3 +83,22 @@ fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
     assert_eq!((kept.page.width(), kept.page.height()), (1754, 1240), "as it lay: landscape");
     assert_eq!((kept.rotation, kept.orientation), (Rotation::None, None));
 }
+
+#[test]
+fn receipts_and_cards_in_capitals_are_read_by_their_stems_and_never_turned_wrong() {
+    for category in [Category::Receipt, Category::Card] {
+        let mut answered = 0;
+        for seed in 40..46 {
+            let page = printed(category, seed, 300.0);
+            for turn in Rotation::ALL {
+                let found = detect_orientation(&turn.apply(page.clone()).unwrap(), &OrientOptions::default());
+                if let Some(rotation) = found.rotation {
+                    assert_eq!(rotation, turn.inverse(), "{category:?} seed {seed}, turned {turn:?}: {found:?}");
+                    answered += 1;
+                }
+            }
+        }
+        // bench/orient: 91 % of receipts and 82 % of cards answered (100 pages each).
+        assert!(answered >= 12, "{category:?}: {answered} of 24 answered");
+    }
+}
