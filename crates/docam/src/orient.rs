@@ -355,10 +355,14 @@ impl InkMap {
         let gw = width.div_ceil(BLOCK);
         let mut ink = vec![0u8; luma.len()];
         for (y, (out, row)) in ink.chunks_exact_mut(width.max(1)).zip(luma.chunks_exact(width.max(1))).enumerate() {
-            let levels = &paper[(y / BLOCK) * gw..][..gw];
-            for (x, (o, &v)) in out.iter_mut().zip(row).enumerate() {
-                let level = levels[x / BLOCK];
-                *o = u8::from(level >= MIN_PAPER && f64::from(v) < INK_FRACTION * f64::from(level));
+            // Ink below the block's threshold; none where the paper is too dark to hold print.
+            let thresholds = paper[(y / BLOCK) * gw..][..gw]
+                .iter()
+                .map(|&level| if level >= MIN_PAPER { (INK_FRACTION * f64::from(level)).ceil() as u16 } else { 0 });
+            for ((marks, values), threshold) in out.chunks_mut(BLOCK).zip(row.chunks(BLOCK)).zip(thresholds) {
+                for (o, &v) in marks.iter_mut().zip(values) {
+                    *o = u8::from(v < threshold);
+                }
             }
         }
         Self { width, height, ink }
@@ -610,14 +614,19 @@ impl Profiles {
         for (profile, &(from, to)) in profiles.iter().zip(extents) {
             for (start, end) in self.line_runs(profile).filter(|&(s, e)| e - s >= MIN_LINE) {
                 across.clear();
-                across.extend((from..to).map(|j| -> u32 {
-                    (start..end)
-                        .map(|i| {
-                            let (x, y) = if horizontal { (j, i) } else { (i, j) };
-                            u32::from(map.ink[y * map.width + x])
-                        })
-                        .sum()
-                }));
+                if horizontal {
+                    // Rows start..end of the strip's columns, summed per column.
+                    across.resize(to - from, 0);
+                    for row in map.ink.chunks_exact(map.width).skip(start).take(end - start) {
+                        for (a, &v) in across.iter_mut().zip(&row[from..to]) {
+                            *a += u32::from(v);
+                        }
+                    }
+                } else {
+                    // Columns start..end of the strip's rows, summed per row.
+                    let rows = map.ink.chunks_exact(map.width).skip(from).take(to - from);
+                    across.extend(rows.map(|row| row[start..end].iter().map(|&v| u32::from(v)).sum::<u32>()));
+                }
                 let (lean, mass, glyphs) = glyph_lean(&across, end - start);
                 if glyphs > 0 {
                     ink.glyph_lean += lean;
