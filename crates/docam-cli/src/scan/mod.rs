@@ -442,7 +442,7 @@ fn scan_one(
         let paper = scan.paper.map_or_else(|| "no standard size".to_owned(), |p| p.paper.name().to_owned());
         let lens = if scan.undistorted_corners.is_some() && plan.camera.is_some() { ", lens distortion corrected" } else { "" };
         let turned = match scan.orientation {
-            Some(found) if found.rotation.is_some() => format!(", turned {}° upright", scan.rotation.degrees()),
+            Some(found) if found.rotation.is_some() => format!(", turned {}° clockwise to upright", scan.rotation.degrees()),
             Some(_) => ", orientation unknown (kept as in the photo)".to_owned(),
             None => String::new(),
         };

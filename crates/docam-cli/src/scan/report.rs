@@ -100,6 +100,7 @@ struct OrientationReport {
     confidence: Option<f64>,
     line_ratio: Option<f64>,
     upright_score: Option<f64>,
+    stem_score: Option<f64>,
     text_lines: Option<usize>,
 }
 
@@ -193,6 +194,7 @@ impl PageReport {
                 confidence: scan.orientation.map(|o| o.confidence),
                 line_ratio: scan.orientation.map(|o| o.line_ratio),
                 upright_score: scan.orientation.map(|o| o.upright_score),
+                stem_score: scan.orientation.map(|o| o.stem_score),
                 text_lines: scan.orientation.map(|o| o.text_lines),
             },
             output: Output {
