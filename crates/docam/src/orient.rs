@@ -226,10 +226,13 @@ impl Default for OrientOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PageOrientation {
     /// The clockwise turn that makes the text upright, or `None` when the page has not enough text
-    /// to tell (a photo, a blank page, capitals only): then nothing is to be turned.
+    /// to tell (a photo, a blank page, a few short lines of capitals): then nothing is to be
+    /// turned.
     pub rotation: Option<Rotation>,
-    /// In [0, 1]: (1 − 1 / line_ratio) · min(1, |upright_score| / 0.3), 0 when unknown. A
-    /// monotone score, not a probability (bench/orient gives the accuracy per confidence).
+    /// In [0, 1], 0 when unknown: (1 − 1 / line_ratio) · min(1, |upright_score| / 0.3) when the
+    /// x-height band decided, (1 − 1 / line_ratio) · min(1, |stem_score| / 0.06) / 2 (at most ½)
+    /// when the stems did. A monotone score, not a probability (bench/orient: band-decided
+    /// generated pages 0.67–1, all right; stem-decided 0.02–0.15, all right).
     pub confidence: f64,
     /// The evidence of the direction (≥ 1; 1 without any ink, or when the two measures disagree):
     /// the line runs along the text's direction over those across it, or, when those do not
@@ -243,7 +246,8 @@ pub struct PageOrientation {
     /// capitals' does (mean offset of a glyph's ink from its middle, in glyph widths, weighted by
     /// ink); 0 without glyphs. Decides up from down when the x-height band cannot (capitals only).
     pub stem_score: f64,
-    /// The text lines the deciding score is summed over (one per line run per strip).
+    /// The text lines the deciding score is summed over (one per line run per strip; the lines with
+    /// an x-height band when unknown).
     pub text_lines: usize,
 }
 
