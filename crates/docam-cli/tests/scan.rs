@@ -197,3 +197,18 @@ fn orient_none_keeps_the_sample_as_it_lay_in_the_photo() {
     let found = detect_orientation(&page, &OrientOptions::default());
     assert_eq!(found.rotation, Some(Rotation::Cw270), "its printed top at the right, the text running down: {found:?}");
 }
+
+#[test]
+fn the_sample_as_pdf_is_a_portrait_a4_page_holding_the_upright_image() {
+    let dir = workdir("sample-pdf");
+    let out = docam(&dir, &["scan", "--format", "pdf", "-o", "page.pdf", "--mode", "gray"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let pdf = std::fs::read(dir.join("page.pdf")).unwrap();
+    let text = String::from_utf8_lossy(&pdf);
+    let start = text.find("/MediaBox [").unwrap() + "/MediaBox [".len();
+    let inner = &text[start..start + text[start..].find(']').unwrap()];
+    let v: Vec<f64> = inner.split_whitespace().map(|t| t.parse().unwrap()).collect();
+    // A4 portrait in points: 210 × 297 mm.
+    assert!((v[2] - 210.0 / 25.4 * 72.0).abs() < 0.01 && (v[3] - 297.0 / 25.4 * 72.0).abs() < 0.01, "{v:?}");
+    assert!(text.contains("/Width 2480") && text.contains("/Height 3508"), "the image is the upright page");
+}
