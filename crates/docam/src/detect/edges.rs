@@ -140,7 +140,7 @@ mod tests {
             .collect();
         let mut smooth = step.clone();
         blur(&mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
-        let g = gradient(&[&smooth], w, h);
+        let g = gradient(&[&smooth], w, h, &[]);
         let pts = edge_points(&g, 2.0, 5.0);
         assert_eq!(pts.len(), h - 2);
         assert!(
@@ -164,7 +164,7 @@ mod tests {
             .collect();
         let mut smooth = image.clone();
         blur(&mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
-        let g = gradient(&[&smooth], w, h);
+        let g = gradient(&[&smooth], w, h, &[]);
         let pts = edge_points(&g, 2.0, 5.0);
         let interior = |p: &&EdgePoint| (3.0..17.0).contains(&p.y);
         let lone: Vec<_> = pts.iter().filter(interior).filter(|p| p.x < 20.0).collect();

@@ -471,20 +471,20 @@ mod tests {
         })
     }
 
-    #[test]
-    fn every_side_of_a_page_on_a_light_desk_is_among_the_candidate_lines() {
+    /// Asserts that every side of the scenes `seeds` of `category` (rendered at 1600 × 1200) is
+    /// among the lines.
+    fn assert_sides_among_lines(category: docam_scenes::Category, seeds: &[u64]) {
         use super::super::kernels::{View, downscale};
         use super::super::{DetectOptions, edge_map};
-        use docam_scenes::{Category, GenerateOptions, SceneSpec};
-        // Seeds whose faint sides (white or light grey desks, lines of text parallel to them)
-        // were missing from the lines when votes were not capped.
+        use docam_scenes::{GenerateOptions, SceneSpec};
         let options = GenerateOptions {
             size: Some((1600, 1200)),
             ..GenerateOptions::default()
         };
-        for seed in [21, 72, 140, 157, 191] {
-            let spec = SceneSpec::generate(Category::LightDesk, seed, &options).unwrap();
+        for &seed in seeds {
+            let spec = SceneSpec::generate(category, seed, &options).unwrap();
             let corners = spec.ground_truth().unwrap().corners;
+            // docam-scenes' image type is that of the docam it depends on, not this crate's.
             let image = spec.render().unwrap();
             let view = View {
                 data: image.data(),
@@ -505,11 +505,27 @@ mod tests {
             for k in 0..4 {
                 assert!(
                     has_side(&lines, working[k], working[(k + 1) % 4]),
-                    "seed {seed}: side {k} is not among the {} lines",
+                    "{} seed {seed}: side {k} is not among the {} lines",
+                    category.name(),
                     lines.len()
                 );
             }
         }
+    }
+
+    #[test]
+    fn every_side_of_a_page_on_a_light_desk_is_among_the_candidate_lines() {
+        // Seeds whose faint sides (white or light grey desks, lines of text parallel to them)
+        // were missing from the lines when votes were not capped.
+        assert_sides_among_lines(docam_scenes::Category::LightDesk, &[21, 72, 140, 157, 191]);
+    }
+
+    #[test]
+    fn every_side_of_a_faint_page_under_a_light_gradient_is_among_the_candidate_lines() {
+        // Light desks under strong light gradients (a page on a mottled desk, a receipt on a
+        // plain one): two opposite sides were missing while the light's slope turned their
+        // normals by 5-10 degrees.
+        assert_sides_among_lines(docam_scenes::Category::Combined, &[7111, 60037]);
     }
 
     #[test]

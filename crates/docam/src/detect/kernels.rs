@@ -209,13 +209,60 @@ fn scharr_row(up: &[f32], mid: &[f32], dn: &[f32], dx: &mut [f32], dy: &mut [f32
     }
 }
 
+/// Every this many rows and columns a pixel's derivatives enter [`trend`].
+const TREND_STEP: usize = 4;
+
+/// The typical Scharr derivatives (∂/∂x, ∂/∂y) of a `width × height` plane (width, height ≥
+/// 3; grey levels per pixel): their medians over the interior pixels of every
+/// [`TREND_STEP`]-th row and column. Edges and texture cover a small part of a photo, so this is
+/// the slope of its light: a light gradient across the desk, which [`gradient`] can subtract.
+/// On a white page on a white desk under such a gradient (a few grey levels per working pixel
+/// across the page's side, against a slope of a grey level per pixel) the slope turns each
+/// side's normal by 5–10°, as far as a point's vote reaches in the Hough transform, and in
+/// opposite senses on opposite sides.
+pub(crate) fn trend(plane: &[f32], width: usize, height: usize) -> [f32; 2] {
+    let (mut sx, mut sy) = (Vec::new(), Vec::new());
+    for y in (1..height.saturating_sub(1)).step_by(TREND_STEP) {
+        let (up, mid, dn) = ((y - 1) * width, y * width, (y + 1) * width);
+        for x in (1..width.saturating_sub(1)).step_by(TREND_STEP) {
+            let at = |i: usize| plane.get(i).copied().unwrap_or(0.0);
+            let dx = (3.0 * (at(up + x + 1) - at(up + x - 1))
+                + 10.0 * (at(mid + x + 1) - at(mid + x - 1))
+                + 3.0 * (at(dn + x + 1) - at(dn + x - 1)))
+                / 32.0;
+            let dy = (3.0 * (at(dn + x - 1) - at(up + x - 1))
+                + 10.0 * (at(dn + x) - at(up + x))
+                + 3.0 * (at(dn + x + 1) - at(up + x + 1)))
+                / 32.0;
+            sx.push(dx);
+            sy.push(dy);
+        }
+    }
+    [median(&mut sx), median(&mut sy)]
+}
+
+/// The median of `v` (the upper one of an even count; 0 when empty).
+fn median(v: &mut [f32]) -> f32 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    let mid = v.len() / 2;
+    *v.select_nth_unstable_by(mid, f32::total_cmp).1
+}
+
 /// The multi-channel gradient of Di Zenzo ("A note on the gradient of a multi-image", CVGIP
-/// 33, 1986): the structure tensor J = Σ_c ∇I_c ∇I_cᵀ over the planes, its largest
+/// 33, 1986) after subtracting `trend[c]` (when given) from plane c's derivatives: the
+/// structure tensor J = Σ_c ∇I_c ∇I_cᵀ over the planes, its largest
 /// eigenvalue λ_max (magnitude √λ_max) and eigenvector (the orientation, defined up to sign; the
 /// sign is chosen to agree with the first plane's gradient). For one plane this is the ordinary
 /// Scharr gradient. All planes are `width × height` with width, height ≥ 3; the one-pixel
 /// border gets magnitude 0. Row by row, with row buffers allocated once.
-pub(crate) fn gradient(planes: &[&[f32]], width: usize, height: usize) -> Gradient {
+pub(crate) fn gradient(
+    planes: &[&[f32]],
+    width: usize,
+    height: usize,
+    trend: &[[f32; 2]],
+) -> Gradient {
     let (w, n) = (width, width * height);
     let m = w - 2;
     let mut gx = vec![0f32; n];
@@ -231,8 +278,11 @@ pub(crate) fn gradient(planes: &[&[f32]], width: usize, height: usize) -> Gradie
         let (a, b, c) = ((y - 1) * w, y * w, (y + 1) * w);
         if let [p] = planes {
             scharr_row(&p[a..a + w], &p[b..b + w], &p[c..c + w], ox, oy);
-            for ((m, &x), &y) in om.iter_mut().zip(ox.iter()).zip(oy.iter()) {
-                *m = (x * x + y * y).sqrt();
+            let [tx, ty] = trend.first().copied().unwrap_or([0.0; 2]);
+            for ((m, x), y) in om.iter_mut().zip(ox.iter_mut()).zip(oy.iter_mut()) {
+                *x -= tx;
+                *y -= ty;
+                *m = (*x * *x + *y * *y).sqrt();
             }
             continue;
         }
@@ -241,6 +291,10 @@ pub(crate) fn gradient(planes: &[&[f32]], width: usize, height: usize) -> Gradie
         jyy.fill(0.0);
         for (k, p) in planes.iter().enumerate() {
             scharr_row(&p[a..a + w], &p[b..b + w], &p[c..c + w], &mut dx, &mut dy);
+            if let Some(&[tx, ty]) = trend.get(k) {
+                dx.iter_mut().for_each(|v| *v -= tx);
+                dy.iter_mut().for_each(|v| *v -= ty);
+            }
             if k == 0 {
                 fx.copy_from_slice(&dx);
                 fy.copy_from_slice(&dy);
@@ -344,14 +398,35 @@ mod tests {
     }
 
     #[test]
+    fn the_trend_of_a_lit_step_is_the_light_s_slope_and_removing_it_restores_the_step_s_normal() {
+        // A faint vertical step (3 grey levels at x = 40) under a light slope of (0.4, 0.3) grey
+        // levels per pixel: the slope turns the step's gradient by about 6°.
+        let (w, h) = (80, 60);
+        let lit: Vec<f32> = (0..w * h)
+            .map(|i| {
+                let (x, y) = ((i % w) as f32, (i / w) as f32);
+                100.0 + 0.4 * x + 0.3 * y + if x >= 40.0 { 3.0 } else { 0.0 }
+            })
+            .collect();
+        let [tx, ty] = trend(&lit, w, h);
+        assert!((tx - 0.4).abs() < 1e-4 && (ty - 0.3).abs() < 1e-4, "{tx} {ty}");
+        let i = 30 * w + 40;
+        let raw = gradient(&[&lit], w, h, &[]);
+        assert!((raw.gy[i] / raw.gx[i]).atan().to_degrees() > 5.0);
+        let level = gradient(&[&lit, &lit, &lit], w, h, &[[tx, ty]; 3]);
+        assert!(level.gy[i].abs() < 1e-4 * level.gx[i].abs(), "{}", level.gy[i]);
+        assert!(level.mag[30 * w + 10] < 1e-4);
+    }
+
+    #[test]
     fn gradient_of_a_ramp_is_its_slope_in_every_channel_combination() {
         let (w, h) = (8, 6);
         let ramp: Vec<f32> = (0..w * h)
             .map(|i| 2.0 * (i % w) as f32 + 0.5 * (i / w) as f32)
             .collect();
         let flat = vec![3f32; w * h];
-        let one = gradient(&[&ramp], w, h);
-        let three = gradient(&[&ramp, &flat, &flat], w, h);
+        let one = gradient(&[&ramp], w, h, &[]);
+        let three = gradient(&[&ramp, &flat, &flat], w, h, &[]);
         for g in [&one, &three] {
             let i = 3 * w + 4;
             assert!((g.gx[i] - 2.0).abs() < 1e-5 && (g.gy[i] - 0.5).abs() < 1e-5);

@@ -8,7 +8,10 @@
 //!    RGB becomes luma and two chroma planes (BT.601 Y, Cb, Cr), each blurred by a separable
 //!    Gaussian of [`DetectOptions::blur_sigma`].
 //! 2. **Edges.** The Scharr gradient of the three planes combined by Di Zenzo's structure tensor
-//!    (so an edge between colours of equal luma still counts), non-maximum suppression across
+//!    (so an edge between colours of equal luma still counts), each plane's derivatives less
+//!    their medians over the photo (the slope of a light gradient across the desk, which would
+//!    otherwise turn the normals of a faint side by 5–10° — beyond the reach of a point's vote in
+//!    step 3 — and in opposite senses on opposite sides), non-maximum suppression across
 //!    the edge and hysteresis between a low and a high threshold (Canny): those of
 //!    [`DetectOptions::low_threshold`] and [`DetectOptions::high_threshold`], lowered in their
 //!    ratio when the image's own gradient level g (the median magnitude: its noise and texture)
@@ -110,7 +113,7 @@ use crate::image::Image;
 use edges::edge_points;
 use geometry::{Line, report_order};
 use hough::find_lines;
-use kernels::{View, blur, downscale, gaussian_kernel, gradient};
+use kernels::{View, blur, downscale, gaussian_kernel, gradient, trend};
 use quad::{Candidate, QuadLimits, candidates, contrast, coverage, strip_difference};
 use refine::{Polarity, refine};
 
@@ -614,7 +617,9 @@ fn edge_map(planes: &kernels::Planes, o: &DetectOptions) -> EdgeMap {
     }
     drop(scratch);
     let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
-    let grad = gradient(&refs, pw, ph);
+    // The slope of the light across the photo, taken out of every channel's derivatives.
+    let trends: Vec<[f32; 2]> = refs.iter().map(|c| trend(c, pw, ph)).collect();
+    let grad = gradient(&refs, pw, ph, &trends);
 
     // Thresholds relative to the image's own gradient level where that is lower than the
     // options' (a white page on a white desk), never higher.
