@@ -180,7 +180,6 @@ fn pages_under_combined_conditions_are_found() {
 // for one condition, ignored until the detector meets it.
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to clutter (seed 2, a card at 55° tilt: no page found)"]
 fn a_card_among_clutter_tilted_55_degrees_is_found() {
     check(Category::Clutter, &[2], 0.98, 0.95);
 }

@@ -185,7 +185,7 @@ pub struct DetectOptions {
     pub low_threshold: f32,
     /// See [`DetectOptions::low_threshold`].
     pub high_threshold: f32,
-    /// The number of strongest lines from which quadrilaterals are formed (default 30, 4 to
+    /// The number of strongest lines from which quadrilaterals are formed (default 40, 4 to
     /// 60; the work grows with the number of 4-cycles among them), and up to 4 more that lie
     /// end to end with lines of their orientation (module documentation, step 3).
     pub max_lines: usize,
@@ -216,7 +216,7 @@ impl Default for DetectOptions {
             blur_sigma: 1.0,
             low_threshold: 2.0,
             high_threshold: 5.0,
-            max_lines: 30,
+            max_lines: 40,
             min_area_fraction: 0.15,
             max_area_fraction: 0.95,
             min_confidence: 0.25,
