@@ -60,13 +60,6 @@ impl Line {
         }
     }
 
-    /// Whether `other` is the same line (the same Hough line, with either normal).
-    pub fn same_as(&self, other: &Line) -> bool {
-        let dot = self.n.dot(&other.n);
-        let c = if dot < 0.0 { -other.c } else { other.c };
-        dot.abs() > 0.999_99 && (self.c - c).abs() < 1e-6
-    }
-
     /// Where two lines meet; `None` when the sine of the angle between them is below 1e-9
     /// (parallel, or numerically so).
     pub fn meet(&self, other: &Line) -> Option<Vector2<f64>> {

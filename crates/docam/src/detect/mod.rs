@@ -696,16 +696,13 @@ fn same_outline(a: &[Vector2<f64>; 4], b: &[Vector2<f64>; 4]) -> bool {
 }
 
 /// Whether `outer` is a different outline from `inner` that holds it (every corner of `inner`
-/// inside `outer`, within [`HOLD_TOLERANCE`]) and shares at least two of its sides' lines.
+/// inside `outer`, within [`HOLD_TOLERANCE`]) and carries at least two of its sides on its
+/// lines.
 fn holds(outer: &Candidate, inner: &Candidate) -> bool {
     if same_outline(&outer.corners, &inner.corners) || outer.area_fraction <= inner.area_fraction {
         return false;
     }
-    let shared = inner
-        .lines
-        .iter()
-        .filter(|a| outer.lines.iter().any(|b| a.same_as(b)))
-        .count();
+    let shared = (0..4).filter(|&k| outer.carries_side_of(inner, k)).count();
     // Clockwise on the screen, the interior is where the side's cross product is positive.
     let inside = |p: &Vector2<f64>| {
         (0..4).all(|k| {

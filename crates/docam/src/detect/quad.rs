@@ -132,6 +132,21 @@ pub(crate) struct Candidate {
     pub area_fraction: f64,
 }
 
+/// A side of one outline counts as lying on a line of another when both its ends are this close
+/// to it (working pixels): near-duplicate lines of one edge make outlines that share it.
+const SHARED_SIDE_PX: f64 = 2.0;
+
+impl Candidate {
+    /// Whether side k of `other` lies on one of this outline's lines (within
+    /// [`SHARED_SIDE_PX`] at both ends).
+    pub fn carries_side_of(&self, other: &Candidate, k: usize) -> bool {
+        let (a, b) = (other.corners[k % 4], other.corners[(k + 1) % 4]);
+        self.lines
+            .iter()
+            .any(|l| l.distance(&a).abs() <= SHARED_SIDE_PX && l.distance(&b).abs() <= SHARED_SIDE_PX)
+    }
+}
+
 /// Every convex quadrilateral of four of `lines` that passes the geometric limits, with its
 /// edge support. Quadrilaterals are 4-cycles of lines in which consecutive lines meet at a
 /// valid corner (an angle whose sine is at least [`MIN_CORNER_SINE`], in or near the frame);
@@ -397,7 +412,7 @@ pub(crate) fn strip_difference(
     let centroid = held.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut desk: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::new());
     for k in 0..4 {
-        if !holder.lines.iter().any(|l| l.same_as(&held.lines[k])) {
+        if !holder.carries_side_of(held, k) {
             continue;
         }
         let (a, b) = (held.corners[k], held.corners[(k + 1) % 4]);
