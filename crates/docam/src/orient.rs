@@ -406,7 +406,7 @@ fn add_blocks<const C: usize>(sums: &mut [u32], row: &[u8], factor: usize, luma:
 
 /// The luma of an sRGB pixel, 0–255 (BT.601 weights in 8-bit fixed point).
 fn luma_of<const C: usize>(p: &[u8; C]) -> u32 {
-    (77 * u32::from(p[0]) + 150 * u32::from(p[1]) + 29 * u32::from(p[2])) >> 8
+    crate::image::luma_x256(p[0], p[1], p[2]) >> 8
 }
 
 /// The paper level of each [`BLOCK`]-square block: the brightest luma in it and its eight

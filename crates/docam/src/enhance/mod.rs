@@ -225,7 +225,7 @@ pub fn to_gray(image: &Image) -> Result<Image, EnhanceError> {
     let data = image
         .data()
         .chunks_exact(c)
-        .map(|p| ((77 * u32::from(p[0]) + 150 * u32::from(p[1]) + 29 * u32::from(p[2]) + 128) >> 8) as u8)
+        .map(|p| ((crate::image::luma_x256(p[0], p[1], p[2]) + 128) >> 8) as u8)
         .collect();
     Ok(Image::from_vec(image.width(), image.height(), PixelFormat::Gray, data)?)
 }
