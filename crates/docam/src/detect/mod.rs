@@ -61,7 +61,8 @@
 //!    outline plays no part in this score — among clutter a page borders many things — except
 //!    for one case: a card's coloured band, or a card without its band, has one side that
 //!    borders the rest of the card, not the desk. An outline that *holds* the answer (contains
-//!    it and shares two of its sides' lines), at least 1.15 times its area, with at least 0.45
+//!    it and carries two of its sides on its lines, within 2 working pixels, so near-duplicate
+//!    lines of one edge count as one), at least 1.15 times its area, with at least 0.45
 //!    of its score, replaces it when the strip between the two is unlike the desk: the
 //!    interquartile mean colour of the strip and of the desk just outside the answer's shared
 //!    sides differ by at least 40 grey levels (`quad::strip_difference`). The rest of a card
