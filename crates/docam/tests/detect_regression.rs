@@ -249,3 +249,13 @@ fn a_card_on_wood_is_found_with_its_band() {
 fn a_page_on_wood_among_pencils_is_not_extended_into_the_desk() {
     check(Category::Clutter, &[60068], 0.98, 0.95);
 }
+
+// Outlines that hold the choice and run on past it with desk on both sides of their sides: a
+// page or a card extended across a strip of desk (or a scrap) to another object's edge, not a
+// card round its band (all six failed before the holder's sides beyond the choice were asked to
+// look like its own edge: JI 0.19–0.75).
+#[test]
+fn pages_and_cards_are_not_extended_across_the_desk_to_another_objects_edge() {
+    check(Category::Clutter, &[110048, 110104, 60054], 0.98, 0.95);
+    check(Category::Combined, &[110011, 110063, 110095], 0.98, 0.95);
+}

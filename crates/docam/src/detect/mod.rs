@@ -67,7 +67,12 @@
 //!    interquartile mean colour of the strip and of the desk just outside the answer's shared
 //!    sides differ by at least 40 grey levels (`quad::strip_difference`). The rest of a card
 //!    round its band does; a strip of desk that a grain line, a weave or a page's shadow bounds,
-//!    or the desk between a page and a scrap, does not.
+//!    or the desk between a page and a scrap, does not. And the holder's sides beyond the
+//!    answer must look like its own edge: the strongest contrast across them at least 0.7 of
+//!    its weakest side's that carries none of the answer's (`quad::extension_likeness`). A
+//!    card's sides run on past its band with the card against the desk, as its far side does;
+//!    a page's sides continued across a strip of desk, a scrap or another object to that
+//!    object's edge have the same thing on both sides there.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
@@ -115,7 +120,9 @@ use edges::edge_points;
 use geometry::{Line, report_order};
 use hough::find_lines;
 use kernels::{View, blur, downscale, gaussian_kernel, gradient, trend};
-use quad::{Candidate, QuadLimits, candidates, contrast, coverage, strip_difference};
+use quad::{
+    Candidate, QuadLimits, candidates, contrast, coverage, extension_likeness, strip_difference,
+};
 use refine::{Polarity, refine};
 
 /// The shorter side of the working copy must have at least this many pixels.
@@ -156,11 +163,14 @@ const MAX_REFINED: usize = 12;
 /// The choice gives way to an outline that holds it (module documentation, step 5) when the
 /// holder's score is at least this fraction of the choice's, its area at least
 /// [`HOLDER_AREA`] times the choice's, and the strip between them differs from the desk by at
-/// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels). A card's band is
-/// 15–30 % of the card; a thinner strip is the desk or the page's shadow along a side.
+/// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels), and its sides
+/// beyond the choice are at least [`MIN_EXTENSION_LIKENESS`] as contrasted as its own weakest
+/// side ([`quad::extension_likeness`]). A card's band is 15–30 % of the card; a thinner strip
+/// is the desk or the page's shadow along a side.
 const HOLDER_SCORE: f64 = 0.45;
 const HOLDER_AREA: f64 = 1.15;
 const MIN_STRIP_DIFFERENCE: f64 = 40.0;
+const MIN_EXTENSION_LIKENESS: f64 = 0.7;
 /// At most this many holders are refined.
 const MAX_HOLDERS: usize = 4;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
@@ -525,6 +535,8 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
                 || !holds(&s.candidate, inner)
                 || strip_difference(&s.candidate, inner, &planes)
                     .is_none_or(|d| d < MIN_STRIP_DIFFERENCE)
+                || extension_likeness(&s.candidate, &s.contrast, inner, &planes)
+                    .is_some_and(|l| l < MIN_EXTENSION_LIKENESS)
             {
                 continue;
             }

@@ -140,10 +140,15 @@ impl Candidate {
     /// Whether side k of `other` lies on one of this outline's lines (within
     /// [`SHARED_SIDE_PX`] at both ends).
     pub fn carries_side_of(&self, other: &Candidate, k: usize) -> bool {
+        (0..4).any(|j| self.carries_on(j, other, k))
+    }
+
+    /// Whether side k of `other` lies on this outline's line j (within [`SHARED_SIDE_PX`] at
+    /// both ends).
+    fn carries_on(&self, j: usize, other: &Candidate, k: usize) -> bool {
         let (a, b) = (other.corners[k % 4], other.corners[(k + 1) % 4]);
-        self.lines
-            .iter()
-            .any(|l| l.distance(&a).abs() <= SHARED_SIDE_PX && l.distance(&b).abs() <= SHARED_SIDE_PX)
+        let line = &self.lines[j];
+        line.distance(&a).abs() <= SHARED_SIDE_PX && line.distance(&b).abs() <= SHARED_SIDE_PX
     }
 }
 
@@ -308,11 +313,13 @@ fn candidate(
 pub(crate) struct Contrast {
     /// Per side, mean inside − mean outside (grey levels per channel; unused channels 0).
     pub difference: [[f32; 3]; 4],
-    /// The smallest over the sides of the median, over the side's samples, of the distance
-    /// between the colours just inside and just outside (Euclidean over the channels, grey
-    /// levels). The median keeps it robust to a corner under an object, a scrap against part of
-    /// a side or a glare spot; an outline that runs along a desk's texture for most of a side
-    /// loses it.
+    /// Per side, the median over its samples of the distance between the colours just inside
+    /// and just outside (Euclidean over the channels, grey levels); 0 for a side without a
+    /// sample pair in the frame.
+    pub sides: [f64; 4],
+    /// The smallest of `sides`. The median keeps it robust to a corner under an object, a scrap
+    /// against part of a side or a glare spot; an outline that runs along a desk's texture for
+    /// most of a side loses it.
     pub typical: f64,
 }
 
@@ -320,14 +327,41 @@ pub(crate) struct Contrast {
 const CONTRAST_SAMPLES: usize = 16;
 const CONTRAST_OFFSET: f64 = 3.0;
 
-/// The contrast of a candidate's sides on the (unblurred) working planes. A side without a
-/// sample pair inside the frame has contrast 0.
+/// The colour pairs [`CONTRAST_OFFSET`] working pixels either side of the segment a → b (`n`
+/// a unit normal, pointing to the first of each pair), at [`CONTRAST_SAMPLES`] points over its
+/// middle 80 %; pairs with a sample outside the frame are left out.
+fn pairs_across<'a>(
+    planes: &'a Planes,
+    a: Vector2<f64>,
+    b: Vector2<f64>,
+    n: Vector2<f64>,
+) -> impl Iterator<Item = ([f32; 3], [f32; 3])> + 'a {
+    (0..CONTRAST_SAMPLES).filter_map(move |j| {
+        let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
+        let p = a + (b - a) * t;
+        Some((
+            bilinear(planes, p + n * CONTRAST_OFFSET)?,
+            bilinear(planes, p - n * CONTRAST_OFFSET)?,
+        ))
+    })
+}
+
+/// The Euclidean distance between two colours.
+fn colour_distance(u: &[f32; 3], v: &[f32; 3]) -> f32 {
+    u.iter()
+        .zip(v)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f32>()
+        .sqrt()
+}
+
+/// The contrast of a candidate's sides on the (unblurred) working planes.
 pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut difference = [[0f32; 3]; 4];
-    let mut typical = f64::INFINITY;
+    let mut sides = [0f64; 4];
     let mut distances: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
-    for (k, diff) in difference.iter_mut().enumerate() {
+    for k in 0..4 {
         let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
         let mut normal = c.lines[k].n;
         if normal.dot(&(centroid - a)) < 0.0 {
@@ -335,33 +369,85 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
         }
         let mut sum = [0f32; 3];
         distances.clear();
-        for j in 0..CONTRAST_SAMPLES {
-            let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
-            let p = a + (b - a) * t;
-            let (pi, po) = (p + normal * CONTRAST_OFFSET, p - normal * CONTRAST_OFFSET);
-            if let (Some(vi), Some(vo)) = (bilinear(planes, pi), bilinear(planes, po)) {
-                let mut d2 = 0f32;
-                for ch in 0..3 {
-                    let d = vi[ch] - vo[ch];
-                    sum[ch] += d;
-                    d2 += d * d;
-                }
-                distances.push(d2.sqrt());
-            }
+        for (vi, vo) in pairs_across(planes, a, b, normal) {
+            sum.iter_mut()
+                .zip(vi.iter().zip(&vo))
+                .for_each(|(s, (i, o))| *s += i - o);
+            distances.push(colour_distance(&vi, &vo));
         }
-        // Samples outside the frame do not count; a side with none in it has contrast 0.
-        let count = distances.len();
-        if count > 0 {
-            for (dc, s) in diff.iter_mut().zip(sum) {
-                *dc = s / count as f32;
-            }
+        if !distances.is_empty() {
+            let count = distances.len() as f32;
+            difference[k] = sum.map(|s| s / count);
         }
-        typical = typical.min(f64::from(median(&mut distances)));
+        sides[k] = f64::from(median(&mut distances));
     }
     Contrast {
         difference,
-        typical,
+        sides,
+        typical: sides.iter().copied().fold(f64::INFINITY, f64::min),
     }
+}
+
+/// An extension (below) counts when it is at least this fraction of the holder's side, and
+/// is measured when at least this many of its sample pairs are in the frame.
+const MIN_EXTENSION: f64 = 0.05;
+const MIN_EXTENSION_PAIRS: usize = 4;
+
+/// How much the parts of `holder`'s sides that run beyond `held` (an outline it holds) look
+/// like the holder's own edge: the contrast (as in [`Contrast::sides`]) of the strongest of
+/// those *extensions* — a holder's side beyond the end of a side of `held` that lies on its
+/// line — over the weakest contrast among the holder's sides that carry none of `held`'s
+/// (`holder_contrast`, the holder's [`contrast`]). A card's sides run on past its band with
+/// the body against the desk, as its far side does; the sides of a page continued across a
+/// strip of desk to a scrap's edge have desk on both sides there. `None` when there is no
+/// extension to measure (out of frame, or too short).
+pub(crate) fn extension_likeness(
+    holder: &Candidate,
+    holder_contrast: &Contrast,
+    held: &Candidate,
+    planes: &Planes,
+) -> Option<f64> {
+    let mut own_edge = f64::INFINITY;
+    let mut strongest: Option<f64> = None;
+    let mut distances: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
+    for j in 0..4 {
+        let (a, b) = (holder.corners[j], holder.corners[(j + 1) % 4]);
+        let carried: Vec<usize> = (0..4).filter(|&k| holder.carries_on(j, held, k)).collect();
+        if carried.is_empty() {
+            own_edge = own_edge.min(holder_contrast.sides[j]);
+            continue;
+        }
+        let along = |p: Vector2<f64>| (p - a).dot(&(b - a)) / (b - a).norm_squared();
+        for k in carried {
+            let (t0, t1) = {
+                let (u, v) = (along(held.corners[k]), along(held.corners[(k + 1) % 4]));
+                (u.min(v), u.max(v))
+            };
+            for (lo, hi) in [(0.0, t0), (t1, 1.0)] {
+                if hi - lo < MIN_EXTENSION {
+                    continue;
+                }
+                let (p, q) = (a + (b - a) * lo, a + (b - a) * hi);
+                distances.clear();
+                distances.extend(
+                    pairs_across(planes, p, q, holder.lines[j].n)
+                        .map(|(u, v)| colour_distance(&u, &v)),
+                );
+                if distances.len() >= MIN_EXTENSION_PAIRS {
+                    let c = f64::from(median(&mut distances));
+                    strongest = Some(strongest.map_or(c, |s| s.max(c)));
+                }
+            }
+        }
+    }
+    // A holder all of whose sides carry the held outline's has no edge of its own to compare.
+    strongest.map(|e| {
+        if own_edge.is_finite() {
+            e / own_edge
+        } else {
+            0.0
+        }
+    })
 }
 
 /// The strip by which a holder extends the outline it holds is sampled on this grid over the
@@ -400,8 +486,12 @@ pub(crate) fn strip_difference(
                 (j as f64 + 0.5) / STRIP_GRID as f64,
             );
             let [a, b, c, d] = holder.corners;
-            let p = a * ((1.0 - u) * (1.0 - v)) + b * (u * (1.0 - v)) + c * (u * v) + d * ((1.0 - u) * v);
-            if depth(&holder.corners, &p) < STRIP_MARGIN || depth(&held.corners, &p) > -STRIP_MARGIN {
+            let p = a * ((1.0 - u) * (1.0 - v))
+                + b * (u * (1.0 - v))
+                + c * (u * v)
+                + d * ((1.0 - u) * v);
+            if depth(&holder.corners, &p) < STRIP_MARGIN || depth(&held.corners, &p) > -STRIP_MARGIN
+            {
                 continue;
             }
             if let Some(colour) = bilinear(planes, p) {
