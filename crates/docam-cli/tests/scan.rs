@@ -18,15 +18,17 @@ fn workdir(name: &str) -> PathBuf {
     common::workdir("scan", name)
 }
 
-/// Writes a 1600 × 1200 PNG photo of an A4 page (210 × 297 units) tilted by `tilt` and returns its
-/// corners (TL, TR, BR, BL) as a `--corners` argument.
+/// Writes a 1600 × 1200 PNG photo of an A4 page (210 × 297 units, a checkerboard of 15 units) on
+/// a green desk, tilted by `tilt`, and returns its corners (TL, TR, BR, BL) as a `--corners`
+/// argument.
 fn write_photo(path: &Path, tilt: f64) -> String {
+    write_photo_with(path, tilt, |x, y| if (x / 15 + y / 15) % 2 == 0 { 40 } else { 230 }, [20, 60, 30, 255])
+}
+
+/// [`write_photo`] of a page of grey levels `paper(x, y)` on a desk of colour `desk`.
+fn write_photo_with(path: &Path, tilt: f64, paper: impl Fn(u32, u32) -> u8, desk: [u8; 4]) -> String {
     let (pw, ph) = (210u32, 297u32);
-    let page = Image::from_fn(pw, ph, PixelFormat::Rgb, |x, y, p| {
-        let v = if (x / 15 + y / 15) % 2 == 0 { 40 } else { 230 };
-        p.copy_from_slice(&[v, v, v]);
-    })
-    .unwrap();
+    let page = Image::from_fn(pw, ph, PixelFormat::Rgb, |x, y, p| p.fill(paper(x, y))).unwrap();
     let aspect = f64::from(ph) / f64::from(pw);
     let (a, b) = (1.0 / aspect.hypot(1.0), aspect / aspect.hypot(1.0));
     let (w, h) = (f64::from(pw), f64::from(ph));
@@ -34,7 +36,7 @@ fn write_photo(path: &Path, tilt: f64) -> String {
     let k = Intrinsics { fx: FOCAL, fy: FOCAL, skew: 0.0, cx: 799.5, cy: 599.5 };
     let q = EulerZyz { phi: 0.4, theta: tilt, gamma: -0.3 }.rotation();
     let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.0, 0.0, 2.5)) * to_frame;
-    let photo = warp(&page, &g.try_inverse().unwrap(), 1600, 1200, &WarpOptions { fill: [20, 60, 30, 255], ..WarpOptions::default() }).unwrap();
+    let photo = warp(&page, &g.try_inverse().unwrap(), 1600, 1200, &WarpOptions { fill: desk, ..WarpOptions::default() }).unwrap();
     io::write_png(path, &photo, &PngOptions::default()).unwrap();
     let at = |x: f64, y: f64| hom::project(&g, &Vector2::new(x, y)).unwrap();
     [at(-0.5, -0.5), at(w - 0.5, -0.5), at(w - 0.5, h - 0.5), at(-0.5, h - 0.5)]
@@ -42,6 +44,28 @@ fn write_photo(path: &Path, tilt: f64) -> String {
         .map(|c| format!("{},{}", c.x, c.y))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+#[test]
+fn a_page_found_with_a_low_confidence_is_written_with_a_warning_to_check_its_corners() {
+    let dir = workdir("low-confidence");
+    // A blank page 2 grey levels from the desk in red and green: found, but with a contrast
+    // (2.8 levels) below what the detector calls full.
+    write_photo_with(&dir.join("faint.png"), 0.5, |_, _| 200, [198, 198, 200, 255]);
+    let out = docam(&dir, &["scan", "faint.png", "-o", "faint-page.png", "--report", "r.json"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    let confidence = report[0]["detection"]["confidence"].as_f64().unwrap();
+    assert!(confidence < 0.5, "confidence {confidence}");
+    let warning = format!("warning: faint.png: the page was found with a low confidence ({confidence:.2})");
+    assert!(stderr_of(&out).contains(&warning), "{}", stderr_of(&out));
+    assert!(dir.join("faint-page.png").exists());
+
+    // A page that stands out from its desk gets no warning.
+    write_photo(&dir.join("clear.png"), 0.5);
+    let out = docam(&dir, &["scan", "clear.png", "-o", "clear-page.png"]);
+    assert!(out.status.success(), "{}", stderr_of(&out));
+    assert!(!stderr_of(&out).contains("warning"), "{}", stderr_of(&out));
 }
 
 fn image_size(path: &Path) -> (u32, u32) {

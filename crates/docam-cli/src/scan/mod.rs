@@ -163,6 +163,11 @@ impl Format {
     }
 }
 
+/// A detection below this confidence is written all the same, with a warning to check its
+/// corners. Of 867 detections on generated scenes (bench/scan's 204 and development sets,
+/// 2026-12-12), 20 of the 34 below it were wrong (JI < 0.95), 11 of the 833 above it.
+const LOW_CONFIDENCE: f64 = 0.5;
+
 /// One photo to scan: its name as given and where its bytes come from.
 struct Input {
     name: String,
@@ -220,7 +225,16 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         progress.show(index, &input.name);
         let result = scan_one(input, &plan, same_camera_focal, target, args.merge.then_some(&mut merged));
         match result {
-            Ok(report) => entries.push(Entry::Scanned(Box::new(report))),
+            Ok(report) => {
+                if let Some(confidence) = report.detection_confidence().filter(|&c| c < LOW_CONFIDENCE) {
+                    progress.clear();
+                    eprintln!(
+                        "warning: {}: the page was found with a low confidence ({confidence:.2}); check its corners (the report's \"corners\") or give them with --corners",
+                        input.name
+                    );
+                }
+                entries.push(Entry::Scanned(Box::new(report)));
+            }
             Err(error) => {
                 progress.clear();
                 eprintln!("error: {}: {error}", input.name);

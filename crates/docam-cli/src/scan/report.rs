@@ -135,6 +135,11 @@ pub enum CornersSource {
 }
 
 impl PageReport {
+    /// The detector's confidence, when the detector found the corners.
+    pub fn detection_confidence(&self) -> Option<f64> {
+        self.detection.as_ref().map(|d| d.confidence)
+    }
+
     /// The report of `scan` of the input `input` (a photo of `width × height` displayed pixels),
     /// enhanced by `mode`, turned by `orient`, written to `output`; `camera` is the camera file's
     /// path and the policy made of it.
