@@ -616,7 +616,7 @@ fn confidence_grows_with_the_contrast_of_the_page() {
 #[test]
 fn options_out_of_range_are_refused_by_name() {
     let img = Image::filled(100, 100, PixelFormat::Gray, &[0]).unwrap();
-    let cases: [(DetectOptions, &str); 5] = [
+    let cases: [(DetectOptions, &str); 6] = [
         (
             DetectOptions {
                 working_size: 10,
@@ -652,6 +652,13 @@ fn options_out_of_range_are_refused_by_name() {
                 ..Default::default()
             },
             "min_confidence",
+        ),
+        (
+            DetectOptions {
+                retry_below: -0.1,
+                ..Default::default()
+            },
+            "retry_below",
         ),
     ];
     for (options, name) in cases {

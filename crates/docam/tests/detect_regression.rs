@@ -186,7 +186,7 @@ fn a_card_among_clutter_tilted_55_degrees_is_found() {
 }
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to combined conditions (seed 2, a small card: no page found)"]
+#[ignore = "issue 4: detector not yet robust to combined conditions (seed 2, a small card: JI 0.79)"]
 fn a_card_under_combined_conditions_is_found() {
     check(Category::Combined, &[2], 0.98, 0.95);
 }
@@ -197,7 +197,7 @@ fn a_card_with_a_corner_out_of_frame_tilted_55_degrees_is_found() {
 }
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to an occluded corner (seed 2, a phone over a card's corner: no page found)"]
+#[ignore = "issue 4: detector not yet robust to an occluded corner (seed 2, a phone over a card's corner: JI 0.66)"]
 fn a_card_with_its_corner_under_a_phone_is_found() {
     check(Category::Occluded, &[2], 0.98, 0.95);
 }
@@ -258,4 +258,13 @@ fn a_page_on_wood_among_pencils_is_not_extended_into_the_desk() {
 fn pages_and_cards_are_not_extended_across_the_desk_to_another_objects_edge() {
     check(Category::Clutter, &[110048, 110104, 60054], 0.98, 0.95);
     check(Category::Combined, &[110011, 110063, 110095], 0.98, 0.95);
+}
+
+// Outlines that hold together only at a coarser scale (the second pass, 1.5 times the blur): a
+// receipt on a light desk under a shadow and a receipt on wood among scraps (JI 0.34 and no page
+// found with one pass).
+#[test]
+fn pages_whose_outline_holds_together_only_when_blurred_more_are_found() {
+    check(Category::Combined, &[81007], 0.98, 0.95);
+    check(Category::Clutter, &[90006], 0.98, 0.95);
 }

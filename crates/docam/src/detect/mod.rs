@@ -82,6 +82,13 @@
 //!    line through those points, twice with a narrowing band; the corners where neighbouring
 //!    lines meet.
 //!
+//! 7. **A second look.** When the answer's confidence is below
+//!    [`DetectOptions::retry_below`] (0.5), or nothing was found, steps 2–6 run again on the
+//!    same working copy with 1.5 times the blur, and the more confident answer is kept. The
+//!    coarser scale holds together what the finer one breaks up: a faint outline under JPEG
+//!    noise and blur, a side whose edge points the ruled lines of a scrap cut into short runs.
+//!    About one photo in twenty of the generated hard scenes takes it.
+//!
 //! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
 //! (0, 0) the centre of the top-left pixel), ordered TL, TR, BR, BL as the page appears: the
 //! side nearest the top of the photo (its midpoint highest) is the top side, and the corners run
@@ -155,6 +162,10 @@ const MIN_HIGH_THRESHOLD: f32 = 0.6;
 /// A point adds at most this many times the high threshold to its line's run
 /// ([`hough::FoundLine::run`]), so a faint but long side outranks short strong print.
 const RUN_CAP_PER_HIGH: f32 = 4.0;
+/// The blur of the second pass ([`DetectOptions::retry_below`]), in multiples of
+/// [`DetectOptions::blur_sigma`], and the largest blur allowed.
+pub const RETRY_BLUR: f32 = 1.5;
+const MAX_BLUR_SIGMA: f32 = 8.0;
 /// Candidates whose corners are all this close to a better one's are dropped (working pixels).
 const SAME_OUTLINE_PX: f64 = 2.0;
 /// At most this many candidates are refined at full resolution in the search for the best
@@ -206,6 +217,12 @@ pub struct DetectOptions {
     /// Below this confidence the result is [`DetectError::NoPageFound`] (default 0.15, in
     /// [0, 1]).
     pub min_confidence: f64,
+    /// When the answer's confidence is below this, or no page is found, the detection is run
+    /// once more on the same working copy with [`RETRY_BLUR`] times the blur, and the more
+    /// confident answer is kept (default 0.5, in [0, 1]; 0 never retries). A soft or noisy
+    /// outline — a light desk under blur and JPEG noise, a side whose edge points the ruled
+    /// lines of a scrap cut into pieces — can hold together only at the coarser scale.
+    pub retry_below: f64,
     /// The camera's intrinsics in pixels of this image, when known: the plausibility check then
     /// uses this K instead of a range of focal lengths (default `None`).
     pub intrinsics: Option<Intrinsics>,
@@ -229,6 +246,7 @@ impl Default for DetectOptions {
             min_area_fraction: 0.15,
             max_area_fraction: 0.95,
             min_confidence: 0.15,
+            retry_below: 0.5,
             intrinsics: None,
             refine: true,
             srgb: true,
@@ -243,7 +261,7 @@ impl DetectOptions {
         if self.working_size < 64 {
             return bad("working_size", f64::from(self.working_size));
         }
-        if !(self.blur_sigma > 0.0 && self.blur_sigma <= 8.0) {
+        if !(self.blur_sigma > 0.0 && self.blur_sigma <= MAX_BLUR_SIGMA) {
             return bad("blur_sigma", f64::from(self.blur_sigma));
         }
         if !(self.low_threshold > 0.0 && self.low_threshold.is_finite()) {
@@ -263,6 +281,9 @@ impl DetectOptions {
         }
         if !(0.0..=1.0).contains(&self.min_confidence) {
             return bad("min_confidence", self.min_confidence);
+        }
+        if !(0.0..=1.0).contains(&self.retry_below) {
+            return bad("retry_below", self.retry_below);
         }
         Ok(())
     }
@@ -394,13 +415,46 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         return Err(too_small);
     }
     let planes = downscale(view, factor);
+    let first = detect_on(view, &planes, factor, o);
+    let weak = match &first {
+        Ok(found) => found.confidence < o.retry_below,
+        Err(DetectError::NoPageFound { .. }) => o.retry_below > 0.0,
+        Err(_) => false,
+    };
+    if !weak {
+        return first;
+    }
+    let coarser = DetectOptions {
+        blur_sigma: (o.blur_sigma * RETRY_BLUR).min(MAX_BLUR_SIGMA),
+        ..o.clone()
+    };
+    let second = detect_on(view, &planes, factor, &coarser);
+    let confidence = |r: &Result<PageDetection, DetectError>| match r {
+        Ok(found) => found.confidence,
+        Err(_) => 0.0,
+    };
+    if confidence(&second) > confidence(&first) {
+        second
+    } else {
+        first
+    }
+}
+
+/// Steps 2 to 6 of the method on the working copy `planes` of `view`, downscaled by `factor`.
+fn detect_on(
+    view: &View<'_>,
+    planes: &kernels::Planes,
+    factor: usize,
+    o: &DetectOptions,
+) -> Result<PageDetection, DetectError> {
+    let (w, h) = (view.width, view.height);
     let (pw, ph) = (planes.width, planes.height);
     let EdgeMap {
         grad,
         level,
         low,
         lines,
-    } = edge_map(&planes, o);
+    } = edge_map(planes, o);
     let coverages: Vec<_> = lines
         .iter()
         .map(|l| coverage(l, &grad, low, SUPPORT_COS))
@@ -435,7 +489,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         let mut v: Vec<Scored> = kept
             .into_iter()
             .map(|candidate| {
-                let contrast = contrast(&candidate, &planes);
+                let contrast = contrast(&candidate, planes);
                 let partial = edge_term(&candidate.support)
                     * candidate.in_frame
                     * contrast_term(contrast.typical, contrast_full);
@@ -533,9 +587,9 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
             }
             if s.candidate.area_fraction < HOLDER_AREA * inner.area_fraction
                 || !holds(&s.candidate, inner)
-                || strip_difference(&s.candidate, inner, &planes)
+                || strip_difference(&s.candidate, inner, planes)
                     .is_none_or(|d| d < MIN_STRIP_DIFFERENCE)
-                || extension_likeness(&s.candidate, &s.contrast, inner, &planes)
+                || extension_likeness(&s.candidate, &s.contrast, inner, planes)
                     .is_some_and(|l| l < MIN_EXTENSION_LIKENESS)
             {
                 continue;
