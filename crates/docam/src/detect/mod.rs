@@ -87,7 +87,8 @@
 //!    same working copy with 1.5 times the blur, and the more confident answer is kept. The
 //!    coarser scale holds together what the finer one breaks up: a faint outline under JPEG
 //!    noise and blur, a side whose edge points the ruled lines of a scrap cut into short runs.
-//!    About one photo in twenty of the generated hard scenes takes it.
+//!    On the development scene sets (mostly clutter and combined conditions) about one photo
+//!    in twenty takes it.
 //!
 //! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
 //! (0, 0) the centre of the top-left pixel), ordered TL, TR, BR, BL as the page appears: the
