@@ -493,7 +493,7 @@ fn detect_on(
                 let contrast = contrast(&candidate, planes);
                 let partial = edge_term(&candidate.support)
                     * candidate.in_frame
-                    * contrast_term(contrast.typical, contrast_full);
+                    * contrast_term(contrast.typical(), contrast_full);
                 Scored {
                     reach: partial * area_weight(candidate.area_fraction),
                     partial,
@@ -640,7 +640,7 @@ fn detect_on(
         evidence: Evidence {
             edge_support: side(cand.support),
             in_frame: cand.in_frame,
-            contrast: chosen.contrast.typical,
+            contrast: chosen.contrast.typical(),
             plausibility: plaus,
             area_fraction: cand.area_fraction,
             refined_inliers: side(inliers),

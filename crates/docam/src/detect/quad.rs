@@ -317,10 +317,15 @@ pub(crate) struct Contrast {
     /// and just outside (Euclidean over the channels, grey levels); 0 for a side without a
     /// sample pair in the frame.
     pub sides: [f64; 4],
-    /// The smallest of `sides`. The median keeps it robust to a corner under an object, a scrap
-    /// against part of a side or a glare spot; an outline that runs along a desk's texture for
-    /// most of a side loses it.
-    pub typical: f64,
+}
+
+impl Contrast {
+    /// The contrast of the weakest side. The median over a side's samples keeps it robust to a
+    /// corner under an object, a scrap against part of a side or a glare spot; an outline that
+    /// runs along a desk's texture for most of a side loses it.
+    pub fn typical(&self) -> f64 {
+        self.sides.iter().copied().fold(f64::INFINITY, f64::min)
+    }
 }
 
 /// Samples per side for the contrast, and their distance from the side (working pixels).
@@ -381,11 +386,7 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
         }
         sides[k] = f64::from(median(&mut distances));
     }
-    Contrast {
-        difference,
-        sides,
-        typical: sides.iter().copied().fold(f64::INFINITY, f64::min),
-    }
+    Contrast { difference, sides }
 }
 
 /// An extension (below) counts when it is at least this fraction of the holder's side, and
@@ -412,8 +413,8 @@ pub(crate) fn extension_likeness(
     let mut distances: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
     for j in 0..4 {
         let (a, b) = (holder.corners[j], holder.corners[(j + 1) % 4]);
-        let carried: Vec<usize> = (0..4).filter(|&k| holder.carries_on(j, held, k)).collect();
-        if carried.is_empty() {
+        let mut carried = (0..4).filter(|&k| holder.carries_on(j, held, k)).peekable();
+        if carried.peek().is_none() {
             own_edge = own_edge.min(holder_contrast.sides[j]);
             continue;
         }
