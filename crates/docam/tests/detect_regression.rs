@@ -186,7 +186,6 @@ fn a_card_among_clutter_tilted_55_degrees_is_found() {
 }
 
 #[test]
-#[ignore = "issue 4: detector not yet robust to combined conditions (seed 2, a small card: JI 0.79)"]
 fn a_card_under_combined_conditions_is_found() {
     check(Category::Combined, &[2], 0.98, 0.95);
 }

@@ -100,8 +100,8 @@
 //! [`Evidence`] for the definitions):
 //! `edge · contrast · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
-//! `contrast = min(1, c / c_full)` for the contrast c of the outline's weakest side in grey
-//! levels, with c_full = 8 g between 6 and 25 grey levels (contrast relative to the image's
+//! `contrast = (t₁ t₂ t₃ t₄)^¼` with `tₖ = min(1, cₖ / c_full)` for the contrast cₖ of side k
+//! in grey levels, c_full = 8 g between 6 and 25 grey levels (contrast relative to the image's
 //! noise and texture),
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
 //! refinement). A clean page on a contrasting desk scores above 0.95; below
@@ -301,10 +301,10 @@ pub struct Evidence {
     pub edge_support: [f64; 4],
     /// The fraction of the outline's length inside the frame (1 when all corners are in view).
     pub in_frame: f64,
-    /// The contrast of the weakest side of the outline (grey levels, 0–255 per channel): per
-    /// side, the median over 16 points of the distance (Euclidean over R, G, B, or grey) between
-    /// the colours 3 working pixels inside and outside the side; the smallest over the sides.
-    pub contrast: f64,
+    /// Per side, the contrast across it (grey levels, 0–255 per channel): the median over 16
+    /// points of the distance (Euclidean over Y, Cb, Cr, or grey) between the colours 3 working
+    /// pixels inside and outside the side.
+    pub contrast: [f64; 4],
     /// Whether the coarse quadrilateral can be a rectangle seen by a pinhole camera, in [0, 1]:
     /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
     /// square pixels), or the given [`DetectOptions::intrinsics`], makes the page's two axes
@@ -493,7 +493,7 @@ fn detect_on(
                 let contrast = contrast(&candidate, planes);
                 let partial = edge_term(&candidate.support)
                     * candidate.in_frame
-                    * contrast_term(contrast.typical(), contrast_full);
+                    * contrast.term(contrast_full);
                 Scored {
                     reach: partial * area_weight(candidate.area_fraction),
                     partial,
@@ -640,7 +640,7 @@ fn detect_on(
         evidence: Evidence {
             edge_support: side(cand.support),
             in_frame: cand.in_frame,
-            contrast: chosen.contrast.typical(),
+            contrast: side(chosen.contrast.sides),
             plausibility: plaus,
             area_fraction: cand.area_fraction,
             refined_inliers: side(inliers),
@@ -729,11 +729,6 @@ fn edge_channels(planes: &[Vec<f32>]) -> Vec<Vec<f32>> {
 /// √(s₁ s₂ s₃ s₄): the squared geometric mean of the side supports.
 fn edge_term(support: &[f64; 4]) -> f64 {
     support.iter().product::<f64>().max(0.0).sqrt()
-}
-
-/// min(1, c / full) for c > 0, else 0.
-fn contrast_term(c: f64, full: f64) -> f64 {
-    (c / full).clamp(0.0, 1.0)
 }
 
 /// The median gradient magnitude of the working copy's interior, over every other row and

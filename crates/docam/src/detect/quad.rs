@@ -320,11 +320,19 @@ pub(crate) struct Contrast {
 }
 
 impl Contrast {
-    /// The contrast of the weakest side. The median over a side's samples keeps it robust to a
-    /// corner under an object, a scrap against part of a side or a glare spot; an outline that
-    /// runs along a desk's texture for most of a side loses it.
-    pub fn typical(&self) -> f64 {
-        self.sides.iter().copied().fold(f64::INFINITY, f64::min)
+    /// The contrast factor of the confidence, in [0, 1]: the geometric mean over the sides of
+    /// min(1, c / `full`) for each side's contrast c. The median over a side's samples keeps a
+    /// side robust to a corner under an object, a scrap against part of it or a glare spot; an
+    /// outline that runs along a desk's texture for most of a side loses there. The mean over
+    /// the sides, not the weakest side alone, lets a page with one side faint against a scrap of
+    /// the same paper outscore a part of it cut off by a line of print, a rule or a pen — the
+    /// edge support of that faint side already counts against it.
+    pub fn term(&self, full: f64) -> f64 {
+        self.sides
+            .iter()
+            .map(|&c| (c / full).clamp(0.0, 1.0))
+            .product::<f64>()
+            .powf(0.25)
     }
 }
 
