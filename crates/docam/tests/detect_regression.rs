@@ -267,3 +267,11 @@ fn pages_whose_outline_holds_together_only_when_blurred_more_are_found() {
     check(Category::Combined, &[81007], 0.98, 0.95);
     check(Category::Clutter, &[90006], 0.98, 0.95);
 }
+
+// Pages with one side faint against a scrap of white paper, which a contrast factor taken from
+// the weakest side alone sank below a part of the page cut off by a line of print (clutter
+// 31020: JI 0.83) or the page run on across the scrap to its far edge (clutter 170046: JI 0.79).
+#[test]
+fn pages_with_one_side_faint_against_a_scrap_are_found_whole() {
+    check(Category::Clutter, &[31020, 170046], 0.98, 0.95);
+}
