@@ -275,3 +275,13 @@ fn pages_whose_outline_holds_together_only_when_blurred_more_are_found() {
 fn pages_with_one_side_faint_against_a_scrap_are_found_whole() {
     check(Category::Clutter, &[31020, 170046], 0.98, 0.95);
 }
+
+// Pages cut short by a line of print: the dashed rule above a receipt's items (clutter 110080:
+// JI 0.90) and the rule under a letter's heading (combined 150097, on a light desk: JI 0.86) were
+// taken for a side, the paper on both sides of them counting as the contrast of an edge, until a
+// side's contrast was discounted by its line-ness.
+#[test]
+fn pages_cut_short_by_a_line_of_print_are_found_whole() {
+    check(Category::Clutter, &[110080], 0.98, 0.95);
+    check(Category::Combined, &[150097], 0.98, 0.95);
+}

@@ -46,7 +46,8 @@
 //!    corner are walked, and a path is dropped at its first unsupported side). Each candidate's
 //!    [`Evidence`] is measured: edge support along its sides, the part of its outline inside the
 //!    frame, the contrast across its sides (per side the median over its samples, so an object
-//!    over a corner or a scrap against part of a side does not sink it), and whether it can be
+//!    over a corner or a scrap against part of a side does not sink it) and whether each side
+//!    is an edge or a line drawn on one surface, and whether it can be
 //!    the image of a rectangle seen by a pinhole camera (asked of [`crate::rectify`], see
 //!    [`Evidence::plausibility`]).
 //! 5. **Choice.** Each of the best 64 candidates by edge support (near-duplicates dropped) has
@@ -100,9 +101,12 @@
 //! [`Evidence`] for the definitions):
 //! `edge · contrast · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
-//! `contrast = (t₁ t₂ t₃ t₄)^¼` with `tₖ = min(1, cₖ / c_full)` for the contrast cₖ of side k
-//! in grey levels, c_full = 8 g between 6 and 25 grey levels (contrast relative to the image's
-//! noise and texture),
+//! `contrast = (t₁ t₂ t₃ t₄)^¼` with `tₖ = min(1, cₖ / c_full) · ℓₖ` for the contrast cₖ of
+//! side k in grey levels, c_full = 8 g between 6 and 25 grey levels (contrast relative to the
+//! image's noise and texture), and ℓₖ its line factor: 1 for a side of line-ness λₖ ≤ 0.5,
+//! falling linearly to 0.1 at λₖ = 0.86 and staying there (a line of print, a table's rule or
+//! the edge of a column of text on a page has the page's paper either side and dips to the ink
+//! between; its contrast is the ink's, not an edge's),
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
 //! refinement). A clean page on a contrasting desk scores above 0.95; below
 //! [`DetectOptions::min_confidence`] nothing is returned.
@@ -302,9 +306,15 @@ pub struct Evidence {
     /// The fraction of the outline's length inside the frame (1 when all corners are in view).
     pub in_frame: f64,
     /// Per side, the contrast across it (grey levels, 0–255 per channel): the median over 16
-    /// points of the distance (Euclidean over Y, Cb, Cr, or grey) between the colours 3 working
+    /// points of the distance (Euclidean over R, G, B, or grey) between the colours 3 working
     /// pixels inside and outside the side.
     pub contrast: [f64; 4],
+    /// Per side, how much it looks like a line drawn on one surface (a line of print, a rule)
+    /// rather than an edge between two, in [0, 1]: the median over the same 16 points of
+    /// d / (d + c), for c the distance between the colours inside and outside and d the largest
+    /// distance, over the points within 2 working pixels across the side, from the colour
+    /// there to the nearer of the two (about 1/3 across a step edge, near 1 across a line).
+    pub lineness: [f64; 4],
     /// Whether the coarse quadrilateral can be a rectangle seen by a pinhole camera, in [0, 1]:
     /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
     /// square pixels), or the given [`DetectOptions::intrinsics`], makes the page's two axes
@@ -641,6 +651,7 @@ fn detect_on(
             edge_support: side(cand.support),
             in_frame: cand.in_frame,
             contrast: side(chosen.contrast.sides),
+            lineness: side(chosen.contrast.lineness),
             plausibility: plaus,
             area_fraction: cand.area_fraction,
             refined_inliers: side(inliers),

@@ -317,6 +317,15 @@ pub(crate) struct Contrast {
     /// and just outside (Euclidean over the channels, grey levels); 0 for a side without a
     /// sample pair in the frame.
     pub sides: [f64; 4],
+    /// Per side, how much it looks like a line drawn on one surface rather than the edge
+    /// between two, in [0, 1]: the median over its samples of d / (d + c), for c the distance
+    /// between the colours just inside and just outside and d the largest distance, over the
+    /// points within [`LINE_PROBE`] working pixels across the side, from the colour there to
+    /// the nearer of the two. Across a step edge, blurred or not, the colours run from one
+    /// side's to the other's (about 1/3: the step's midpoint is halfway); across a line of
+    /// print, a table's rule or the edge of a column of text, with the same paper either
+    /// side, they dip to the ink and come back (near 1). 0 for a side without a sample pair.
+    pub lineness: [f64; 4],
 }
 
 impl Contrast {
@@ -326,14 +335,36 @@ impl Contrast {
     /// outline that runs along a desk's texture for most of a side loses there. The mean over
     /// the sides, not the weakest side alone, lets a page with one side faint against a scrap of
     /// the same paper outscore a part of it cut off by a line of print, a rule or a pen — the
-    /// edge support of that faint side already counts against it.
+    /// edge support of that faint side already counts against it. Each side's term is
+    /// multiplied by its [`line_factor`]: the contrast across a line of print is the ink's,
+    /// not an edge's.
     pub fn term(&self, full: f64) -> f64 {
         self.sides
             .iter()
-            .map(|&c| (c / full).clamp(0.0, 1.0))
+            .zip(&self.lineness)
+            .map(|(&c, &l)| (c / full).clamp(0.0, 1.0) * line_factor(l))
             .product::<f64>()
             .powf(0.25)
     }
+}
+
+/// The line-ness ([`Contrast::lineness`]) up to which a side counts as an edge, and the one at
+/// which its factor would reach 0; the factor falls linearly between them but stays at least
+/// [`MIN_LINE_FACTOR`] (a page's side on a white desk can show as a thin shadow line). Over
+/// the development scene sets, 99.5 % of the true pages' sides measure at most 0.36, the lines
+/// of print and rules that cut a page short 0.75 and more.
+const EDGE_LINENESS: f64 = 0.5;
+const LINE_LINENESS: f64 = 0.9;
+const MIN_LINE_FACTOR: f64 = 0.1;
+/// The line-ness probes the colours at these offsets across a side (working pixels): a line
+/// of print a few working pixels wide, even with the coarse side a pixel or two off it.
+const LINE_PROBE: [f64; 5] = [-2.0, -1.0, 0.0, 1.0, 2.0];
+
+/// The factor by which a side of line-ness `l` ([`Contrast::lineness`]) keeps its contrast:
+/// 1 up to [`EDGE_LINENESS`], falling linearly towards 0 at [`LINE_LINENESS`], at least
+/// [`MIN_LINE_FACTOR`].
+fn line_factor(l: f64) -> f64 {
+    (1.0 - (l - EDGE_LINENESS) / (LINE_LINENESS - EDGE_LINENESS)).clamp(MIN_LINE_FACTOR, 1.0)
 }
 
 /// Samples per side for the contrast, and their distance from the side (working pixels).
@@ -342,21 +373,39 @@ const CONTRAST_OFFSET: f64 = 3.0;
 
 /// The colour pairs [`CONTRAST_OFFSET`] working pixels either side of the segment a → b (`n`
 /// a unit normal, pointing to the first of each pair), at [`CONTRAST_SAMPLES`] points over its
-/// middle 80 %; pairs with a sample outside the frame are left out.
+/// middle 80 %, each with its point on the segment; pairs with a sample outside the frame are
+/// left out.
 fn pairs_across<'a>(
     planes: &'a Planes,
     a: Vector2<f64>,
     b: Vector2<f64>,
     n: Vector2<f64>,
-) -> impl Iterator<Item = ([f32; 3], [f32; 3])> + 'a {
+) -> impl Iterator<Item = (Vector2<f64>, [f32; 3], [f32; 3])> + 'a {
     (0..CONTRAST_SAMPLES).filter_map(move |j| {
         let t = 0.1 + 0.8 * j as f64 / (CONTRAST_SAMPLES - 1) as f64;
         let p = a + (b - a) * t;
         Some((
+            p,
             bilinear(planes, p + n * CONTRAST_OFFSET)?,
             bilinear(planes, p - n * CONTRAST_OFFSET)?,
         ))
     })
+}
+
+/// The largest distance, over the points [`LINE_PROBE`] across `p` along `n`, from the colour
+/// there to the nearer of `inside` and `outside` ([`Contrast::lineness`]).
+fn dip_across(
+    planes: &Planes,
+    p: Vector2<f64>,
+    n: Vector2<f64>,
+    inside: &[f32; 3],
+    outside: &[f32; 3],
+) -> f32 {
+    LINE_PROBE
+        .iter()
+        .filter_map(|&o| bilinear(planes, p + n * o))
+        .map(|m| colour_distance(&m, inside).min(colour_distance(&m, outside)))
+        .fold(0.0, f32::max)
 }
 
 /// The Euclidean distance between two colours.
@@ -373,7 +422,9 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
     let centroid = c.corners.iter().sum::<Vector2<f64>>() / 4.0;
     let mut difference = [[0f32; 3]; 4];
     let mut sides = [0f64; 4];
+    let mut lineness = [0f64; 4];
     let mut distances: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
+    let mut ratios: Vec<f32> = Vec::with_capacity(CONTRAST_SAMPLES);
     for k in 0..4 {
         let (a, b) = (c.corners[k], c.corners[(k + 1) % 4]);
         let mut normal = c.lines[k].n;
@@ -382,19 +433,32 @@ pub(crate) fn contrast(c: &Candidate, planes: &Planes) -> Contrast {
         }
         let mut sum = [0f32; 3];
         distances.clear();
-        for (vi, vo) in pairs_across(planes, a, b, normal) {
+        ratios.clear();
+        for (p, vi, vo) in pairs_across(planes, a, b, normal) {
             sum.iter_mut()
                 .zip(vi.iter().zip(&vo))
                 .for_each(|(s, (i, o))| *s += i - o);
-            distances.push(colour_distance(&vi, &vo));
+            let step = colour_distance(&vi, &vo);
+            let dip = dip_across(planes, p, normal, &vi, &vo);
+            distances.push(step);
+            ratios.push(if dip + step > 0.0 {
+                dip / (dip + step)
+            } else {
+                0.0
+            });
         }
         if !distances.is_empty() {
             let count = distances.len() as f32;
             difference[k] = sum.map(|s| s / count);
         }
         sides[k] = f64::from(median(&mut distances));
+        lineness[k] = f64::from(median(&mut ratios));
     }
-    Contrast { difference, sides }
+    Contrast {
+        difference,
+        sides,
+        lineness,
+    }
 }
 
 /// An extension (below) counts when it is at least this fraction of the holder's side, and
@@ -440,7 +504,7 @@ pub(crate) fn extension_likeness(
                 distances.clear();
                 distances.extend(
                     pairs_across(planes, p, q, holder.lines[j].n)
-                        .map(|(u, v)| colour_distance(&u, &v)),
+                        .map(|(_, u, v)| colour_distance(&u, &v)),
                 );
                 if distances.len() >= MIN_EXTENSION_PAIRS {
                     let c = f64::from(median(&mut distances));
