@@ -285,3 +285,13 @@ fn pages_cut_short_by_a_line_of_print_are_found_whole() {
     check(Category::Clutter, &[110080], 0.98, 0.95);
     check(Category::Combined, &[150097], 0.98, 0.95);
 }
+
+// Sides across smooth white paper, a step of a couple of grey levels below thresholds that a
+// cloth or wooden desk elsewhere in the photo had set: two receipts with a short side on a scrap
+// (clutter 60016, combined 210123: JI 0.93 and 0.37) and a page on a light desk beside scraps
+// (combined 210035: JI 0.49), before the gradient was scaled up in blocks quieter than the photo.
+#[test]
+fn sides_across_smooth_white_paper_are_found() {
+    check(Category::Clutter, &[60016], 0.98, 0.95);
+    check(Category::Combined, &[210123, 210035], 0.98, 0.95);
+}

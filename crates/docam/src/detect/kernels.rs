@@ -192,6 +192,60 @@ pub(crate) struct Gradient {
     pub mag: Vec<f32>,
 }
 
+impl Gradient {
+    /// Scales the gradient up where it is quieter than `level` (the image's gradient level):
+    /// in each `block × block` block, by `level` over the block's local level (the median
+    /// magnitude over every other row and column), between 1 and `max_gain`, interpolated
+    /// bilinearly between the blocks' centres so that neighbouring pixels are scaled alike
+    /// (non-maximum suppression compares them). Thresholds on the scaled magnitude then stand
+    /// relative to the local noise where that is below the image's: a faint edge across smooth
+    /// paper counts as an edge there, while a textured desk elsewhere still sets the level.
+    pub(crate) fn lift_quiet_blocks(&mut self, level: f32, block: usize, max_gain: f32) {
+        let (w, h) = (self.width, self.height);
+        if w == 0 || h == 0 || block == 0 {
+            return;
+        }
+        let (bw, bh) = (w.div_ceil(block), h.div_ceil(block));
+        let mut gains = vec![1f32; bw * bh];
+        let mut sample = Vec::with_capacity(block * block / 4 + 1);
+        for by in 0..bh {
+            for bx in 0..bw {
+                sample.clear();
+                for y in (by * block..((by + 1) * block).min(h)).step_by(2) {
+                    let row = &self.mag[y * w..(y + 1) * w];
+                    sample.extend(row[bx * block..((bx + 1) * block).min(w)].iter().step_by(2));
+                }
+                let mid = sample.len() / 2;
+                let (_, local, _) = sample.select_nth_unstable_by(mid, f32::total_cmp);
+                gains[by * bw + bx] = (level / local.max(f32::MIN_POSITIVE)).clamp(1.0, max_gain);
+            }
+        }
+        if gains.iter().all(|&g| g == 1.0) {
+            return;
+        }
+        // Pixel i lies between block centres i0 and i0 + 1 at fraction t (clamped at the ends).
+        let between = |i: usize, blocks: usize| {
+            let at = ((i as f32 + 0.5) / block as f32 - 0.5).clamp(0.0, (blocks - 1) as f32);
+            let i0 = (at as usize).min(blocks.saturating_sub(2));
+            (i0, (i0 + 1).min(blocks - 1), at - i0 as f32)
+        };
+        let columns: Vec<(usize, usize, f32)> = (0..w).map(|x| between(x, bw)).collect();
+        for y in 0..h {
+            let (y0, y1, ty) = between(y, bh);
+            let (upper, lower) = (&gains[y0 * bw..(y0 + 1) * bw], &gains[y1 * bw..(y1 + 1) * bw]);
+            for (x, &(x0, x1, tx)) in columns.iter().enumerate() {
+                let top = upper[x0] + (upper[x1] - upper[x0]) * tx;
+                let bottom = lower[x0] + (lower[x1] - lower[x0]) * tx;
+                let gain = top + (bottom - top) * ty;
+                let i = y * w + x;
+                self.gx[i] *= gain;
+                self.gy[i] *= gain;
+                self.mag[i] *= gain;
+            }
+        }
+    }
+}
+
 /// The Scharr derivatives of the interior pixels of one row, from the rows above (`up`), at
 /// (`mid`) and below (`dn`), all of length m + 2, into `dx` and `dy` of length m: (3, 10, 3)
 /// smoothing across, central difference along, over 32, so a unit ramp gives 1.
@@ -433,5 +487,36 @@ mod tests {
             assert!((g.mag[i] - 4.25f32.sqrt()).abs() < 1e-5);
             assert_eq!(g.mag[0], 0.0);
         }
+    }
+
+    #[test]
+    fn quiet_blocks_are_lifted_towards_the_photo_s_level_and_busy_ones_left_alone() {
+        // 64 × 32: the left 40 columns textured (magnitude 3, the photo's level), the right 24
+        // smooth paper (0.5) with gradients along x; blocks of 8.
+        let (w, h) = (64, 32);
+        let mag: Vec<f32> = (0..w * h).map(|i| if i % w < 40 { 3.0 } else { 0.5 }).collect();
+        let mut g = Gradient {
+            width: w,
+            height: h,
+            gx: mag.clone(),
+            gy: vec![0.0; w * h],
+            mag,
+        };
+        g.lift_quiet_blocks(3.0, 8, 3.0);
+        for y in 0..h {
+            // Textured blocks keep their gradient; deep in the smooth part it is scaled by 3
+            // (3 / 0.5 = 6, capped), and the direction is kept.
+            assert_eq!(g.mag[y * w + 10], 3.0);
+            assert!((g.mag[y * w + 60] - 1.5).abs() < 1e-6);
+            assert_eq!(g.gx[y * w + 60], g.mag[y * w + 60]);
+            assert_eq!(g.gy[y * w + 60], 0.0);
+        }
+        // Between a textured and a smooth block's centres the gain is interpolated.
+        let edge = g.mag[16 * w + 42];
+        assert!(edge > 0.5 && edge < 1.5, "{edge}");
+
+        let before = g.mag.clone();
+        g.lift_quiet_blocks(0.0, 8, 3.0);
+        assert_eq!(g.mag, before, "a photo of level 0 has no quieter block");
     }
 }

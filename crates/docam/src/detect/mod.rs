@@ -16,7 +16,12 @@
 //!    [`DetectOptions::low_threshold`] and [`DetectOptions::high_threshold`], lowered in their
 //!    ratio when the image's own gradient level g (the median magnitude: its noise and texture)
 //!    is low, so that high = max(0.6, min(high_threshold, 4 g)) — a white page on a white desk
-//!    still has edges well above the noise.
+//!    still has edges well above the noise. Where the photo is quieter than g — in a block of
+//!    16 × 16 working pixels whose median magnitude g_b is below it — the gradient is first
+//!    scaled by g / g_b, at most 3 (interpolated between blocks): thresholds then stand
+//!    relative to the local noise, so the side of a receipt across a smooth scrap of white
+//!    paper (a step of a couple of grey levels) is an edge there, while a wooden or woven desk
+//!    elsewhere in the photo still sets g.
 //! 3. **Lines.** A Hough transform in which every edge point votes only within ±4° of its own
 //!    normal direction, with its gradient magnitude capped at 4 times the high threshold times
 //!    its weight: 1, or ¼ when other edge points lie 2–6 px from it on *both* sides along its
@@ -164,6 +169,10 @@ const MIN_CONTRAST_FULL: f64 = 6.0;
 /// [`MIN_HIGH_THRESHOLD`] (grey levels per working pixel).
 const HIGH_PER_LEVEL: f32 = 4.0;
 const MIN_HIGH_THRESHOLD: f32 = 0.6;
+/// The gradient is scaled up by at most this factor where a block of this many working pixels
+/// square is quieter than the image ([`kernels::Gradient::lift_quiet_blocks`]).
+const MAX_LOCAL_GAIN: f32 = 3.0;
+const LOCAL_LEVEL_BLOCK: usize = 16;
 /// A point adds at most this many times the high threshold to its line's run
 /// ([`hough::FoundLine::run`]), so a faint but long side outranks short strong print.
 const RUN_CAP_PER_HIGH: f32 = 4.0;
@@ -299,9 +308,9 @@ impl DetectOptions {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Evidence {
     /// Per side, the fraction of its samples inside the frame (one per working pixel, its ends
-    /// left out) with a gradient of at least the low threshold in use (at most
-    /// [`DetectOptions::low_threshold`]) within 20° of the
-    /// side's normal, within one working pixel of the side.
+    /// left out) with a gradient (scaled up where the photo is quiet, module documentation,
+    /// step 2) of at least the low threshold in use (at most [`DetectOptions::low_threshold`])
+    /// within 20° of the side's normal, within one working pixel of the side.
     pub edge_support: [f64; 4],
     /// The fraction of the outline's length inside the frame (1 when all corners are in view).
     pub in_frame: f64,
@@ -687,11 +696,13 @@ fn edge_map(planes: &kernels::Planes, o: &DetectOptions) -> EdgeMap {
     let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
     // The slope of the light across the photo, taken out of every channel's derivatives.
     let trends: Vec<[f32; 2]> = refs.iter().map(|c| trend(c, pw, ph)).collect();
-    let grad = gradient(&refs, pw, ph, &trends);
+    let mut grad = gradient(&refs, pw, ph, &trends);
 
     // Thresholds relative to the image's own gradient level where that is lower than the
-    // options' (a white page on a white desk), never higher.
+    // options' (a white page on a white desk), never higher; and relative to the local level
+    // where that is lower still (a side across a smooth scrap of white paper).
     let level = gradient_level(&grad.mag, pw, ph);
+    grad.lift_quiet_blocks(level, LOCAL_LEVEL_BLOCK, MAX_LOCAL_GAIN);
     let high = (HIGH_PER_LEVEL * level)
         .max(MIN_HIGH_THRESHOLD)
         .min(o.high_threshold);
