@@ -53,8 +53,8 @@
 //!    frame, the contrast across its sides (per side the median over its samples, so an object
 //!    over a corner or a scrap against part of a side does not sink it) and whether each side
 //!    is an edge or a line drawn on one surface, and whether it can be
-//!    the image of a rectangle seen by a pinhole camera (asked of [`crate::rectify`], see
-//!    [`Evidence::plausibility`]).
+//!    the image of a rectangle seen by a pinhole camera, and of one no more elongated than a
+//!    receipt (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
 //! 5. **Choice.** Each of the best 64 candidates by edge support (near-duplicates dropped) has
 //!    a bound: edge · contrast · in_frame · plausibility (the confidence before refinement, see
 //!    below) × (area fraction)^¼. The answer is the candidate of highest score, its confidence
@@ -328,7 +328,10 @@ pub struct Evidence {
     /// 1 when some focal length in [0.3, 3] × the long side (principal point at the centre,
     /// square pixels), or the given [`DetectOptions::intrinsics`], makes the page's two axes
     /// perpendicular within |cos| ≤ 0.1 by Sec. 6 ([`crate::rectify::estimate_pose`]), falling
-    /// linearly to 0 at |cos| = 0.35.
+    /// linearly to 0 at |cos| = 0.35, times a factor for the rectangle's elongation under that
+    /// camera: 1 up to 4.5 (long side over short; receipts reach about 4), falling linearly to
+    /// 0.4 at 5.4 and staying there (a card's coloured band is 5–8) — the best product over the
+    /// focal lengths.
     pub plausibility: f64,
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
