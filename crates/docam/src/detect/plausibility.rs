@@ -144,7 +144,10 @@ mod tests {
         let receipt = seen(0.08, 0.32);
         let band = seen(0.086, 0.013);
         assert_eq!(plausibility(&receipt, 4000, 3000, Some(&k)), 1.0);
-        assert_eq!(plausibility(&band, 4000, 3000, Some(&k)), MIN_ELONGATION_FACTOR);
+        assert_eq!(
+            plausibility(&band, 4000, 3000, Some(&k)),
+            MIN_ELONGATION_FACTOR
+        );
         assert_eq!(plausibility(&receipt, 4000, 3000, None), 1.0);
         let unknown = plausibility(&band, 4000, 3000, None);
         assert!(unknown < 0.8, "{unknown}");
