@@ -97,8 +97,9 @@ mod tests {
         Vector2::new(x, y)
     }
 
-    #[test]
-    fn a_tilted_photographed_rectangle_is_plausible_with_or_without_k() {
+    /// A 4000 × 3000 camera of f = 3000 px and the clockwise image of the page rectangle
+    /// w × h (metres, centred on the plane's origin) 2.5 m away, tilted by `tilt_deg`.
+    fn photographed(tilt_deg: f64, w: f64, h: f64) -> (Intrinsics, [Vector2<f64>; 4]) {
         let k = Intrinsics {
             fx: 3000.0,
             fy: 3000.0,
@@ -108,41 +109,28 @@ mod tests {
         };
         let q = EulerZyz {
             phi: 0.4,
-            theta: 45f64.to_radians(),
+            theta: tilt_deg.to_radians(),
             gamma: 0.3,
         }
         .rotation();
         let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.0, 0.0, 2.5));
-        let rect = [(-0.5, -0.7), (0.5, -0.7), (0.5, 0.7), (-0.5, 0.7)].map(|(x, y)| v(x, y));
+        let rect = [(-w, -h), (w, -h), (w, h), (-w, h)].map(|(x, y)| v(x / 2.0, y / 2.0));
         let mu = rect.map(|r| hom::project(&g, &r).unwrap());
-        let mu = super::super::geometry::clockwise(mu);
+        (k, super::super::geometry::clockwise(mu))
+    }
+
+    #[test]
+    fn a_tilted_photographed_rectangle_is_plausible_with_or_without_k() {
+        let (k, mu) = photographed(45.0, 1.0, 1.4);
         assert_eq!(plausibility(&mu, 4000, 3000, Some(&k)), 1.0);
         assert_eq!(plausibility(&mu, 4000, 3000, None), 1.0);
     }
 
     #[test]
     fn a_rectangle_more_elongated_than_a_receipt_is_less_plausible() {
-        let k = Intrinsics {
-            fx: 3000.0,
-            fy: 3000.0,
-            skew: 0.0,
-            cx: 1999.5,
-            cy: 1499.5,
-        };
-        let q = EulerZyz {
-            phi: 0.4,
-            theta: 30f64.to_radians(),
-            gamma: 0.3,
-        }
-        .rotation();
-        let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.0, 0.0, 2.5));
-        let seen = |w: f64, h: f64| {
-            let rect = [(-w, -h), (w, -h), (w, h), (-w, h)].map(|(x, y)| v(x / 2.0, y / 2.0));
-            super::super::geometry::clockwise(rect.map(|r| hom::project(&g, &r).unwrap()))
-        };
         // A receipt of 80 × 320 mm, a card's band of 86 × 13 mm.
-        let receipt = seen(0.08, 0.32);
-        let band = seen(0.086, 0.013);
+        let (k, receipt) = photographed(30.0, 0.08, 0.32);
+        let (_, band) = photographed(30.0, 0.086, 0.013);
         assert_eq!(plausibility(&receipt, 4000, 3000, Some(&k)), 1.0);
         assert_eq!(
             plausibility(&band, 4000, 3000, Some(&k)),
