@@ -110,6 +110,13 @@ impl Line {
     }
 }
 
+/// 1 for `x` up to `full_until`, falling linearly to 0 at `zero_at` (> `full_until`) and 0
+/// beyond: the shape of the detector's evidence factors (a rectangle's |cos|, a side's
+/// line-ness, a rectangle's elongation).
+pub(crate) fn falling_ramp(x: f64, full_until: f64, zero_at: f64) -> f64 {
+    ((zero_at - x) / (zero_at - full_until)).clamp(0.0, 1.0)
+}
+
 /// Half the shoelace sum of a polygon: its area, positive when the vertices run clockwise on
 /// the screen (x right, y down), negative when counter-clockwise (pixels²).
 pub(crate) fn signed_area(poly: &[Vector2<f64>]) -> f64 {

@@ -16,6 +16,8 @@ use nalgebra::{Matrix3, Vector2};
 use crate::camera::Intrinsics;
 use crate::rectify::{PageCorners, estimate_pose};
 
+use super::geometry::falling_ramp;
+
 /// |cos| up to this counts as a perfect rectangle (coarse corners are a pixel or two off).
 const ORTHOGONALITY_OK: f64 = 0.1;
 /// |cos| from this on counts as no rectangle.
@@ -54,9 +56,7 @@ pub(crate) fn plausibility(
         if !o.is_finite() {
             return 0.0;
         }
-        let rectangle =
-            ((ORTHOGONALITY_BAD - o) / (ORTHOGONALITY_BAD - ORTHOGONALITY_OK)).clamp(0.0, 1.0);
-        rectangle * elongation_factor(p.pose.aspect)
+        falling_ramp(o, ORTHOGONALITY_OK, ORTHOGONALITY_BAD) * elongation_factor(p.pose.aspect)
     };
     match intrinsics {
         Some(k) => under(&k.matrix()),
@@ -83,8 +83,7 @@ fn elongation_factor(aspect: f64) -> f64 {
         return MIN_ELONGATION_FACTOR;
     }
     let elongation = aspect.max(1.0 / aspect);
-    (1.0 - (elongation - ELONGATION_OK) / (ELONGATION_BAD - ELONGATION_OK))
-        .clamp(MIN_ELONGATION_FACTOR, 1.0)
+    falling_ramp(elongation, ELONGATION_OK, ELONGATION_BAD).max(MIN_ELONGATION_FACTOR)
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 
 use nalgebra::Vector2;
 
-use super::geometry::{Line, is_convex, signed_area};
+use super::geometry::{Line, falling_ramp, is_convex, signed_area};
 use super::kernels::{Gradient, Planes};
 
 /// A line's edge support, sampled once per working pixel along its whole length: prefix counts
@@ -364,7 +364,7 @@ const LINE_PROBE: [f64; 5] = [-2.0, -1.0, 0.0, 1.0, 2.0];
 /// 1 up to [`EDGE_LINENESS`], falling linearly towards 0 at [`LINE_LINENESS`], at least
 /// [`MIN_LINE_FACTOR`].
 fn line_factor(l: f64) -> f64 {
-    (1.0 - (l - EDGE_LINENESS) / (LINE_LINENESS - EDGE_LINENESS)).clamp(MIN_LINE_FACTOR, 1.0)
+    falling_ramp(l, EDGE_LINENESS, LINE_LINENESS).max(MIN_LINE_FACTOR)
 }
 
 /// Samples per side for the contrast, and their distance from the side (working pixels).
