@@ -68,8 +68,8 @@
 //!    for one case: a card's coloured band, or a card without its band, has one side that
 //!    borders the rest of the card, not the desk. An outline that *holds* the answer (contains
 //!    it and carries two of its sides on its lines, within 2 working pixels, so near-duplicate
-//!    lines of one edge count as one), at least 1.15 times its area, with at least 0.45
-//!    of its score, replaces it when the strip between the two is unlike the desk: the
+//!    lines of one edge count as one), at least 1.15 times its area, with at least two
+//!    thirds of its score, replaces it when the strip between the two is unlike the desk: the
 //!    interquartile mean colour of the strip and of the desk just outside the answer's shared
 //!    sides differ by at least 40 grey levels (`quad::strip_difference`). The rest of a card
 //!    round its band does; a strip of desk that a grain line, a weave or a page's shadow bounds,
@@ -191,8 +191,11 @@ const MAX_REFINED: usize = 12;
 /// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels), and its sides
 /// beyond the choice are at least [`MIN_EXTENSION_LIKENESS`] as contrasted as its own weakest
 /// side ([`quad::extension_likeness`]). A card's band is 15–30 % of the card; a thinner strip
-/// is the desk or the page's shadow along a side.
-const HOLDER_SCORE: f64 = 0.45;
+/// is the desk or the page's shadow along a side. Over the development scene sets (1434
+/// scenes) the holders that were cards scored 0.68–1.0 of their band's (or body's) score,
+/// while a receipt or a page lying on another object mostly outscored the object round it by
+/// 1.5 to 2 (seven of the ten it lost to); 0.45 took those, two thirds gives up two receipts.
+const HOLDER_SCORE: f64 = 2.0 / 3.0;
 const HOLDER_AREA: f64 = 1.15;
 const MIN_STRIP_DIFFERENCE: f64 = 40.0;
 const MIN_EXTENSION_LIKENESS: f64 = 0.7;
