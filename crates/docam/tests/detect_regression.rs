@@ -17,7 +17,8 @@
 //! Nine more scenes (clutter, combined conditions, a light gradient, cards and their coloured
 //! bands on wood, on a light desk, among clutter and under glare, a page among pencils on wood)
 //! hold the choice between candidates: a wrong outline can win there although the page's is among
-//! the candidates.
+//! the candidates. One more, a receipt among scraps at 1600 × 1200, holds the third look on a
+//! finer working copy.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -46,11 +47,11 @@ fn to_page(ginv: &Matrix3<f64>, p: &V2) -> Option<V2> {
     (q.z > 0.0).then(|| V2::new(q.x / q.z, q.y / q.z))
 }
 
-/// The SmartDoc JI of the detection of scene `seed` of `category` (0 for a miss), and the
-/// detection's confidence.
-fn score(category: Category, seed: u64) -> (f64, Option<f64>) {
+/// The SmartDoc JI of the detection of scene `seed` of `category` rendered at `size` (0 for a
+/// miss), and the detection's confidence.
+fn score(category: Category, seed: u64, size: (u32, u32)) -> (f64, Option<f64>) {
     let options = GenerateOptions {
-        size: Some(SIZE),
+        size: Some(size),
         ..GenerateOptions::default()
     };
     let spec = SceneSpec::generate(category, seed, &options).expect("scene");
@@ -84,7 +85,12 @@ fn score(category: Category, seed: u64) -> (f64, Option<f64>) {
 
 /// Asserts the mean and the least JI over `seeds` (of [`seeds`]) for `category`.
 fn check(category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
-    let scores: Vec<(f64, Option<f64>)> = seeds.iter().map(|&s| score(category, s)).collect();
+    check_at(SIZE, category, seeds, min_mean, min_each);
+}
+
+/// [`check`] on scenes rendered at `size`.
+fn check_at(size: (u32, u32), category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
+    let scores: Vec<(f64, Option<f64>)> = seeds.iter().map(|&s| score(category, s, size)).collect();
     for (seed, (ji, confidence)) in seeds.iter().zip(&scores) {
         println!(
             "{} seed {seed}: JI {ji:.5}, confidence {}",
@@ -294,4 +300,14 @@ fn pages_cut_short_by_a_line_of_print_are_found_whole() {
 fn sides_across_smooth_white_paper_are_found() {
     check(Category::Clutter, &[60016], 0.98, 0.95);
     check(Category::Combined, &[210123, 210035], 0.98, 0.95);
+}
+
+// Faint sides that hold together only on a finer working copy: a receipt whose long sides run
+// across a scrap of white paper among dashed scraps on wood (clutter 90042 at 1600 × 1200, where
+// the working copy is 534 px wide) was missed (best candidate's confidence 0.10) before the third
+// look at 1.5 times the working size; it is found with JI 0.947, the short side over the scrap
+// still a little off, hence the lower bar.
+#[test]
+fn faint_sides_are_found_on_a_finer_working_copy() {
+    check_at((1600, 1200), Category::Clutter, &[90042], 0.9, 0.9);
 }

@@ -94,7 +94,11 @@
 //!    coarser scale holds together what the finer one breaks up: a faint outline under JPEG
 //!    noise and blur, a side whose edge points the ruled lines of a scrap cut into short runs.
 //!    On the development scene sets (mostly clutter and combined conditions) about one photo
-//!    in twenty takes it.
+//!    in twenty takes it. When the answer is still below that confidence, steps 2–6 run a
+//!    third time, at the original blur, on a finer working copy ([`RETRY_FINER`] times
+//!    [`DetectOptions::working_size`] on its long side, when the photo has the pixels), and
+//!    again the most confident answer is kept: the short side of a small receipt, or a page's
+//!    edge between the dashes of a scrap of paper, can hold together only with more pixels.
 //!
 //! Corners are in full-resolution pixels of the image as given (DESIGN.md: x right, y down,
 //! (0, 0) the centre of the top-left pixel), ordered TL, TR, BR, BL as the page appears: the
@@ -179,6 +183,9 @@ const RUN_CAP_PER_HIGH: f32 = 4.0;
 /// The blur of the second pass ([`DetectOptions::retry_below`]), in multiples of
 /// [`DetectOptions::blur_sigma`], and the largest blur allowed.
 pub const RETRY_BLUR: f32 = 1.5;
+/// The working size of the third look ([`DetectOptions::retry_below`]), in multiples of
+/// [`DetectOptions::working_size`].
+pub const RETRY_FINER: f64 = 1.5;
 const MAX_BLUR_SIGMA: f32 = 8.0;
 /// Candidates whose corners are all this close to a better one's are dropped (working pixels).
 const SAME_OUTLINE_PX: f64 = 2.0;
@@ -238,7 +245,10 @@ pub struct DetectOptions {
     /// once more on the same working copy with [`RETRY_BLUR`] times the blur, and the more
     /// confident answer is kept (default 0.5, in [0, 1]; 0 never retries). A soft or noisy
     /// outline — a light desk under blur and JPEG noise, a side whose edge points the ruled
-    /// lines of a scrap cut into pieces — can hold together only at the coarser scale.
+    /// lines of a scrap cut into pieces — can hold together only at the coarser scale. When
+    /// the answer is still below it, a third look runs on a finer working copy
+    /// ([`RETRY_FINER`]), if the photo is large enough to give one, for faint sides that need
+    /// more pixels (module documentation, step 7).
     pub retry_below: f64,
     /// The camera's intrinsics in pixels of this image, when known: the plausibility check then
     /// uses this K instead of a range of focal lengths (default `None`).
@@ -459,11 +469,22 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         Ok(found) => found.confidence,
         Err(_) => 0.0,
     };
-    if confidence(&second) > confidence(&first) {
+    let mut best = if confidence(&second) > confidence(&first) {
         second
     } else {
         first
+    };
+    if confidence(&best) < o.retry_below {
+        let finer_size = (f64::from(o.working_size) * RETRY_FINER) as usize;
+        let finer = w.max(h).div_ceil(finer_size).max(1);
+        if finer < factor {
+            let third = detect_on(view, &downscale(view, finer), finer, o);
+            if confidence(&third) > confidence(&best) {
+                best = third;
+            }
+        }
     }
+    best
 }
 
 /// Steps 2 to 6 of the method on the working copy `planes` of `view`, downscaled by `factor`.
