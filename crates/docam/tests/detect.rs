@@ -570,13 +570,13 @@ fn a_page_of_the_desks_luma_is_found_by_its_colour() {
             .iter()
             .all(|&e| e < 1.0)
     );
-    scene_gray_has_no_page(&scene, found.confidence);
+    grey_copy_has_no_page_at_the_working_scale(&scene, found.confidence);
 }
 
 /// The same scene in grey has no edge to find at the working scale (one pass, no retries); the
 /// third look at full resolution can make out the 0.4 grey levels of luma between page and
 /// desk, but with less than half the confidence the colour gives.
-fn scene_gray_has_no_page(scene: &Scene, colour_confidence: f64) {
+fn grey_copy_has_no_page_at_the_working_scale(scene: &Scene, colour_confidence: f64) {
     let mut grey = scene.clone();
     grey.format = PixelFormat::Gray;
     let photo = render(&grey);

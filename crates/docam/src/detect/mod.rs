@@ -199,9 +199,10 @@ const MAX_REFINED: usize = 12;
 /// beyond the choice are at least [`MIN_EXTENSION_LIKENESS`] as contrasted as its own weakest
 /// side ([`quad::extension_likeness`]). A card's band is 15–30 % of the card; a thinner strip
 /// is the desk or the page's shadow along a side. Over the development scene sets (1434
-/// scenes) the holders that were cards scored 0.68–1.0 of their band's (or body's) score,
-/// while a receipt or a page lying on another object mostly outscored the object round it by
-/// 1.5 to 2 (seven of the ten it lost to); 0.45 took those, two thirds gives up two receipts.
+/// scenes) the right holders, mostly cards round their band (or body), scored 0.68–1.0 of its
+/// score, while a receipt or a page lying on another object mostly outscored the object round
+/// it by 1.5 to 2 (seven of the ten it lost to); 0.45 took those, two thirds gives up four
+/// right holders at 0.45–0.61 (three receipts, a legal page).
 const HOLDER_SCORE: f64 = 2.0 / 3.0;
 const HOLDER_AREA: f64 = 1.15;
 const MIN_STRIP_DIFFERENCE: f64 = 40.0;
@@ -469,11 +470,10 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
         Ok(found) => found.confidence,
         Err(_) => 0.0,
     };
-    let mut best = if confidence(&second) > confidence(&first) {
-        second
-    } else {
-        first
-    };
+    let mut best = first;
+    if confidence(&second) > confidence(&best) {
+        best = second;
+    }
     if confidence(&best) < o.retry_below {
         let finer_size = (f64::from(o.working_size) * RETRY_FINER) as usize;
         let finer = w.max(h).div_ceil(finer_size).max(1);
