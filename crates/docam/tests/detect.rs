@@ -552,9 +552,9 @@ fn grey_rgb_and_rgba_photos_give_the_same_corners() {
 #[test]
 fn a_page_of_the_desks_luma_is_found_by_its_colour() {
     let g = camera_page(800, 600, 1000.0, (0.5, 0.35, -0.2), (0.0, 0.0, 3.0));
-    // Equal BT.601 luma (≈ 143.9 and 143.5), different chroma.
+    // Equal BT.601 luma (144 and ≈ 143.5): a grey page on a teal desk.
     let scene = Scene {
-        page: [200.0, 120.0, 120.0],
+        page: [144.0, 144.0, 144.0],
         desk: [100.0, 160.0, 173.0],
         texture: 0.05,
         shading: 0.0,

@@ -311,3 +311,20 @@ fn sides_across_smooth_white_paper_are_found() {
 fn faint_sides_are_found_on_a_finer_working_copy() {
     check_at((1600, 1200), Category::Clutter, &[90042], 0.9, 0.9);
 }
+
+// An outline that is not paper: a black phone beside a card on checkered cloth (combined
+// 230053) was chosen over the card (JI 0.27 at confidence 0.89 here, 0.00 in the generated
+// photo) until a candidate's confidence asked its interior to look like paper.
+#[test]
+fn a_dark_outline_loses_to_the_page() {
+    check(Category::Combined, &[230053], 0.98, 0.95);
+}
+
+// A page on a white desk (combined 60037, a light gradient across it): the page round its text
+// block, the strip of margin between them 15 grey levels from the desk, was no holder when the
+// strip had to differ from the desk by 40 (JI 0.73, the left side on the text's edge); it is at
+// 0.3 of the contrast of the sides they share (JI 0.87, the right side still on the text's edge).
+#[test]
+fn a_page_on_a_white_desk_holds_a_part_of_it() {
+    check_at((1600, 1200), Category::Combined, &[60037], 0.85, 0.85);
+}

@@ -52,11 +52,12 @@
 //!    [`Evidence`] is measured: edge support along its sides, the part of its outline inside the
 //!    frame, the contrast across its sides (per side the median over its samples, so an object
 //!    over a corner or a scrap against part of a side does not sink it) and whether each side
-//!    is an edge or a line drawn on one surface, and whether it can be
-//!    the image of a rectangle seen by a pinhole camera, and of one no more elongated than a
-//!    receipt (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
+//!    is an edge or a line drawn on one surface, whether its interior looks like paper (light
+//!    and nearly grey, not a dark phone or a coloured folder: [`Evidence::paper`]), and whether
+//!    it can be the image of a rectangle seen by a pinhole camera, and of one no more elongated
+//!    than a receipt (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
 //! 5. **Choice.** Each of the best 64 candidates by edge support (near-duplicates dropped) has
-//!    a bound: edge · contrast · in_frame · plausibility (the confidence before refinement, see
+//!    a bound: edge · contrast · paper · in_frame · plausibility (the confidence before refinement, see
 //!    below) × (area fraction)^¼. The answer is the candidate of highest score, its confidence
 //!    after refinement (step 6) × (area fraction)^¼, found by branch and bound: candidates are
 //!    refined in the order of their bounds until the best score reaches the next bound
@@ -71,7 +72,8 @@
 //!    lines of one edge count as one), at least 1.15 times its area, with at least two
 //!    thirds of its score, replaces it when the strip between the two is unlike the desk: the
 //!    interquartile mean colour of the strip and of the desk just outside the answer's shared
-//!    sides differ by at least 40 grey levels (`quad::strip_difference`). The rest of a card
+//!    sides differ by at least 40 grey levels, or by 0.3 of the contrast of the weaker of those
+//!    sides when that is less (a white page on a white desk; `quad::strip_difference`). The rest of a card
 //!    round its band does; a strip of desk that a grain line, a weave or a page's shadow bounds,
 //!    or the desk between a page and a scrap, does not. And the holder's sides beyond the
 //!    answer must look like its own edge: the strongest contrast across them at least 0.7 of
@@ -108,14 +110,15 @@
 //!
 //! The confidence is the product of factors in [0, 1], each nondecreasing in its evidence (see
 //! [`Evidence`] for the definitions):
-//! `edge · contrast · in_frame · plausibility · refined`, with
+//! `edge · contrast · paper · in_frame · plausibility · refined`, with
 //! `edge = √(s₁ s₂ s₃ s₄)` over the four side supports,
 //! `contrast = (t₁ t₂ t₃ t₄)^¼` with `tₖ = min(1, cₖ / c_full) · ℓₖ` for the contrast cₖ of
 //! side k in grey levels, c_full = 8 g between 6 and 25 grey levels (contrast relative to the
 //! image's noise and texture), and ℓₖ its line factor: 1 for a side of line-ness λₖ ≤ 0.5,
 //! falling linearly to 0.1 at λₖ = 0.86 and staying there (a line of print, a table's rule or
 //! the edge of a column of text on a page has the page's paper either side and dips to the ink
-//! between; its contrast is the ink's, not an edge's),
+//! between; its contrast is the ink's, not an edge's), `paper` in [0.5, 1] the interior's
+//! likeness to paper ([`Evidence::paper`]),
 //! and `refined = (r₁ r₂ r₃ r₄)^¼` over the refinement's inlier fractions (1 without
 //! refinement). A clean page on a contrasting desk scores above 0.95; below
 //! [`DetectOptions::min_confidence`] nothing is returned.
@@ -126,6 +129,7 @@ mod error;
 mod geometry;
 mod hough;
 mod kernels;
+mod paper;
 mod plausibility;
 mod quad;
 mod refine;
@@ -195,7 +199,11 @@ const MAX_REFINED: usize = 12;
 /// The choice gives way to an outline that holds it (module documentation, step 5) when the
 /// holder's score is at least this fraction of the choice's, its area at least
 /// [`HOLDER_AREA`] times the choice's, and the strip between them differs from the desk by at
-/// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels), and its sides
+/// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels) — or by
+/// [`STRIP_PER_CONTRAST`] times the contrast of the weakest of the choice's sides that the
+/// holder carries, when that is less (a white page on a white desk, whose sides measure 17
+/// grey levels and whose paper differs from the desk by 10, round a part of it cut off by a
+/// column of text or a glare spot) — and its sides
 /// beyond the choice are at least [`MIN_EXTENSION_LIKENESS`] as contrasted as its own weakest
 /// side ([`quad::extension_likeness`]). A card's band is 15–30 % of the card; a thinner strip
 /// is the desk or the page's shadow along a side. Over the development scene sets (1434
@@ -206,6 +214,7 @@ const MAX_REFINED: usize = 12;
 const HOLDER_SCORE: f64 = 2.0 / 3.0;
 const HOLDER_AREA: f64 = 1.15;
 const MIN_STRIP_DIFFERENCE: f64 = 40.0;
+const STRIP_PER_CONTRAST: f64 = 0.3;
 const MIN_EXTENSION_LIKENESS: f64 = 0.7;
 /// At most this many holders are refined.
 const MAX_HOLDERS: usize = 4;
@@ -347,6 +356,12 @@ pub struct Evidence {
     /// 0.4 at 5.4 and staying there (a card's coloured band is 5–8) — the best product over the
     /// focal lengths.
     pub plausibility: f64,
+    /// How much the interior looks like paper, in [0.5, 1]: 1 when its median colour (over a
+    /// 14 × 14 grid, on the working copy) has a luma of at least half the photo's white (its
+    /// 99th percentile of luma) and a chroma √(Cb² + Cr²) of at most 15 grey levels, each
+    /// falling linearly to 0.5 — at a quarter of the white, at a chroma of 40 — and the smaller
+    /// of the two taken. A dark phone, a coloured folder or a card's band is not the page.
+    pub paper: f64,
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
     /// Per side, the fraction of the refinement's sample positions whose edge point lies within
@@ -416,8 +431,10 @@ pub fn detect_page(image: &Image, options: &DetectOptions) -> Result<PageDetecti
 struct Scored {
     candidate: Candidate,
     contrast: quad::Contrast,
-    /// edge · contrast · in_frame: the confidence before plausibility and refinement.
+    /// edge · contrast · in_frame · paper: the confidence before plausibility and refinement.
     partial: f64,
+    /// [`Evidence::paper`].
+    paper: f64,
     /// partial · (area fraction)^¼: an upper bound on the choice's score, which is this ×
     /// plausibility × refinement's factor.
     reach: f64,
@@ -532,17 +549,21 @@ fn detect_on(
     }
     let to_full =
         |p: &Vector2<f64>| p * factor as f64 + Vector2::repeat((factor as f64 - 1.0) / 2.0);
+    let white = paper::White::of(planes);
     let scored: Vec<Scored> = {
         let mut v: Vec<Scored> = kept
             .into_iter()
             .map(|candidate| {
                 let contrast = contrast(&candidate, planes);
+                let paper = white.paper(&candidate, planes);
                 let partial = edge_term(&candidate.support)
                     * candidate.in_frame
-                    * contrast.term(contrast_full);
+                    * contrast.term(contrast_full)
+                    * paper;
                 Scored {
                     reach: partial * area_weight(candidate.area_fraction),
                     partial,
+                    paper,
                     candidate,
                     contrast,
                 }
@@ -625,6 +646,15 @@ fn detect_on(
     // not the desk. An outline that holds it, across a strip unlike the desk, is the card.
     if let Some(b) = &best {
         let inner = &scored[b.index].candidate;
+        // The strip must differ from the desk by MIN_STRIP_DIFFERENCE, or by STRIP_PER_CONTRAST
+        // of the weakest of the choice's sides that the holder carries, when that is less.
+        let strip_needed = |holder: &Candidate| {
+            let weakest = (0..4)
+                .filter(|&k| holder.carries_side_of(inner, k))
+                .map(|k| scored[b.index].contrast.sides[k])
+                .fold(f64::INFINITY, f64::min);
+            MIN_STRIP_DIFFERENCE.min(STRIP_PER_CONTRAST * weakest)
+        };
         let wanted = HOLDER_SCORE * b.score;
         let mut holder: Option<Verified> = None;
         let mut tried = 0;
@@ -635,7 +665,7 @@ fn detect_on(
             if s.candidate.area_fraction < HOLDER_AREA * inner.area_fraction
                 || !holds(&s.candidate, inner)
                 || strip_difference(&s.candidate, inner, planes)
-                    .is_none_or(|d| d < MIN_STRIP_DIFFERENCE)
+                    .is_none_or(|d| d < strip_needed(&s.candidate))
                 || extension_likeness(&s.candidate, &s.contrast, inner, planes)
                     .is_some_and(|l| l < MIN_EXTENSION_LIKENESS)
             {
@@ -689,6 +719,7 @@ fn detect_on(
             contrast: side(chosen.contrast.sides),
             lineness: side(chosen.contrast.lineness),
             plausibility: plaus,
+            paper: chosen.paper,
             area_fraction: cand.area_fraction,
             refined_inliers: side(inliers),
         },
@@ -764,15 +795,18 @@ fn edge_channels(planes: &[Vec<f32>]) -> Vec<Vec<f32>> {
             let n = r.len();
             let (mut y, mut cb, mut cr) = (vec![0f32; n], vec![0f32; n], vec![0f32; n]);
             for i in 0..n {
-                let luma = 0.299 * r[i] + 0.587 * g[i] + 0.114 * b[i];
-                y[i] = luma;
-                cb[i] = 0.564 * (b[i] - luma);
-                cr[i] = 0.713 * (r[i] - luma);
+                [y[i], cb[i], cr[i]] = ycbcr([r[i], g[i], b[i]]);
             }
             vec![y, cb, cr]
         }
         other => other.to_vec(),
     }
+}
+
+/// Y, Cb, Cr (BT.601, Cb and Cr centred on 0) of an RGB colour.
+fn ycbcr([r, g, b]: [f32; 3]) -> [f32; 3] {
+    let y = 0.299 * r + 0.587 * g + 0.114 * b;
+    [y, 0.564 * (b - y), 0.713 * (r - y)]
 }
 
 /// √(s₁ s₂ s₃ s₄): the squared geometric mean of the side supports.

@@ -132,6 +132,24 @@ pub(crate) struct Candidate {
     pub area_fraction: f64,
 }
 
+#[cfg(test)]
+impl Candidate {
+    /// A rectangle with corners (x0, y0), (x1, y0), (x1, y1), (x0, y1), clockwise on the screen,
+    /// fully supported, in a frame of 100 × 100 working pixels.
+    pub(crate) fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Candidate {
+        let corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| Vector2::new(x, y));
+        let lines = [0, 1, 2, 3]
+            .map(|k| Line::through(&corners[k], &corners[(k + 1) % 4]).expect("distinct corners"));
+        Candidate {
+            corners,
+            lines,
+            support: [1.0; 4],
+            in_frame: 1.0,
+            area_fraction: (x1 - x0) * (y1 - y0) / 1e4,
+        }
+    }
+}
+
 /// A side of one outline counts as lying on a line of another when both its ends are this close
 /// to it (working pixels): near-duplicate lines of one edge make outlines that share it.
 const SHARED_SIDE_PX: f64 = 2.0;
@@ -552,24 +570,12 @@ pub(crate) fn strip_difference(
     planes: &Planes,
 ) -> Option<f64> {
     let mut strip: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::new());
-    for i in 0..STRIP_GRID {
-        for j in 0..STRIP_GRID {
-            let (u, v) = (
-                (i as f64 + 0.5) / STRIP_GRID as f64,
-                (j as f64 + 0.5) / STRIP_GRID as f64,
-            );
-            let [a, b, c, d] = holder.corners;
-            let p = a * ((1.0 - u) * (1.0 - v))
-                + b * (u * (1.0 - v))
-                + c * (u * v)
-                + d * ((1.0 - u) * v);
-            if depth(&holder.corners, &p) < STRIP_MARGIN || depth(&held.corners, &p) > -STRIP_MARGIN
-            {
-                continue;
-            }
-            if let Some(colour) = bilinear(planes, p) {
-                strip.iter_mut().zip(colour).for_each(|(s, v)| s.push(v));
-            }
+    for p in grid_over(&holder.corners) {
+        if depth(&holder.corners, &p) < STRIP_MARGIN || depth(&held.corners, &p) > -STRIP_MARGIN {
+            continue;
+        }
+        if let Some(colour) = bilinear(planes, p) {
+            strip.iter_mut().zip(colour).for_each(|(s, v)| s.push(v));
         }
     }
     let centroid = held.corners.iter().sum::<Vector2<f64>>() / 4.0;
@@ -602,6 +608,34 @@ pub(crate) fn strip_difference(
         .map(|v| v * v)
         .sum();
     Some(f64::from(d2.sqrt()))
+}
+
+/// The [`STRIP_GRID`] × [`STRIP_GRID`] points of an outline at the centres of a regular grid of
+/// its corners' bilinear parameters.
+fn grid_over(corners: &[Vector2<f64>; 4]) -> impl Iterator<Item = Vector2<f64>> + '_ {
+    let [a, b, c, d] = *corners;
+    (0..STRIP_GRID * STRIP_GRID).map(move |k| {
+        let u = ((k / STRIP_GRID) as f64 + 0.5) / STRIP_GRID as f64;
+        let v = ((k % STRIP_GRID) as f64 + 0.5) / STRIP_GRID as f64;
+        a * ((1.0 - u) * (1.0 - v)) + b * (u * (1.0 - v)) + c * (u * v) + d * ((1.0 - u) * v)
+    })
+}
+
+/// The channel-wise median colour of an outline's interior, over the points of
+/// [`grid_over`] at least [`STRIP_MARGIN`] inside it: the paper, through print, a photo on the
+/// page or a glare spot of less than half its area. `None` without [`MIN_STRIP_SAMPLES`]
+/// samples in the frame.
+pub(crate) fn interior_colour(c: &Candidate, planes: &Planes) -> Option<[f32; 3]> {
+    let mut interior: [Vec<f32>; 3] = std::array::from_fn(|_| Vec::new());
+    for p in grid_over(&c.corners) {
+        if depth(&c.corners, &p) < STRIP_MARGIN {
+            continue;
+        }
+        if let Some(colour) = bilinear(planes, p) {
+            interior.iter_mut().zip(colour).for_each(|(s, v)| s.push(v));
+        }
+    }
+    (interior[0].len() >= MIN_STRIP_SAMPLES).then(|| interior.each_mut().map(|v| median(v)))
 }
 
 /// How deep p lies inside the convex outline (corners clockwise on the screen): the smallest
@@ -661,20 +695,6 @@ fn bilinear(planes: &Planes, p: Vector2<f64>) -> Option<[f32; 3]> {
 mod tests {
     use super::*;
 
-    /// A rectangle with corners (x0, y0), (x1, y0), (x1, y1), (x0, y1), clockwise on the screen.
-    fn rectangle(x0: f64, y0: f64, x1: f64, y1: f64) -> Candidate {
-        let corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)].map(|(x, y)| Vector2::new(x, y));
-        let lines = [0, 1, 2, 3]
-            .map(|k| Line::through(&corners[k], &corners[(k + 1) % 4]).expect("distinct corners"));
-        Candidate {
-            corners,
-            lines,
-            support: [1.0; 4],
-            in_frame: 1.0,
-            area_fraction: (x1 - x0) * (y1 - y0) / 1e4,
-        }
-    }
-
     /// A 100 × 100 RGB desk of vertical stripes (3 px dark, 3 px light) with a light card on
     /// [30, 70]², its top 10 rows a red band.
     fn card_on_stripes() -> Planes {
@@ -709,8 +729,8 @@ mod tests {
     fn a_card_differs_from_the_desk_beyond_its_band() {
         let planes = card_on_stripes();
         let (band, card) = (
-            rectangle(30.0, 30.0, 70.0, 40.0),
-            rectangle(30.0, 30.0, 70.0, 70.0),
+            Candidate::rectangle(30.0, 30.0, 70.0, 40.0),
+            Candidate::rectangle(30.0, 30.0, 70.0, 70.0),
         );
         // The strip below the band is the card's light rest, the desk beyond it striped.
         let d = strip_difference(&card, &band, &planes).expect("the card's new side is in view");
@@ -721,8 +741,8 @@ mod tests {
     fn an_outline_extended_into_the_desk_measures_the_strip_like_the_desk() {
         let planes = card_on_stripes();
         let (card, extended) = (
-            rectangle(30.0, 30.0, 70.0, 70.0),
-            rectangle(30.0, 30.0, 70.0, 85.0),
+            Candidate::rectangle(30.0, 30.0, 70.0, 70.0),
+            Candidate::rectangle(30.0, 30.0, 70.0, 85.0),
         );
         // The strip is desk, as is what lies beside the card. Stripes 3 px wide along two of
         // the card's sides are the worst case (a few columns of one colour more than of the
