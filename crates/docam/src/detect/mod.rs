@@ -56,31 +56,30 @@
 //!    and nearly grey, not a dark phone or a coloured folder: [`Evidence::paper`]), and whether
 //!    it can be the image of a rectangle seen by a pinhole camera, and of one no more elongated
 //!    than a receipt (asked of [`crate::rectify`], see [`Evidence::plausibility`]).
-//! 5. **Choice.** Each of the best 64 candidates by edge support (near-duplicates dropped) has
-//!    a bound: edge · contrast · paper · in_frame · plausibility (the confidence before refinement, see
-//!    below) × (area fraction)^¼. The answer is the candidate of highest score, its confidence
+//! 5. **Choice.** Each of the best 64 candidates by edge support (near-duplicates dropped) has a
+//!    bound: edge · contrast · paper · in_frame · plausibility (the confidence before refinement,
+//!    see below) × (area fraction)^¼. The answer is the candidate of highest score, its confidence
 //!    after refinement (step 6) × (area fraction)^¼, found by branch and bound: candidates are
-//!    refined in the order of their bounds until the best score reaches the next bound
-//!    (refinement can only lower the confidence; usually one or two are refined, at most 12).
-//!    Between equally convincing outlines the page is the larger one (a table or a text block
-//!    on a page also has four straight sides); an outline that follows a desk's texture along
-//!    part of a side loses contrast and refinement inliers there. The background round the
-//!    outline plays no part in this score — among clutter a page borders many things — except
-//!    for one case: a card's coloured band, or a card without its band, has one side that
-//!    borders the rest of the card, not the desk. An outline that *holds* the answer (contains
-//!    it and carries two of its sides on its lines, within 2 working pixels, so near-duplicate
-//!    lines of one edge count as one), at least 1.15 times its area, with at least two
-//!    thirds of its score, replaces it when the strip between the two is unlike the desk: the
-//!    interquartile mean colour of the strip and of the desk just outside the answer's shared
-//!    sides differ by at least 40 grey levels, or by 0.3 of the contrast of the weaker of those
-//!    sides when that is less (a white page on a white desk; `quad::strip_difference`). The rest of a card
-//!    round its band does; a strip of desk that a grain line, a weave or a page's shadow bounds,
-//!    or the desk between a page and a scrap, does not. And the holder's sides beyond the
-//!    answer must look like its own edge: the strongest contrast across them at least 0.7 of
-//!    its weakest side's that carries none of the answer's (`quad::extension_likeness`). A
-//!    card's sides run on past its band with the card against the desk, as its far side does;
-//!    a page's sides continued across a strip of desk, a scrap or another object to that
-//!    object's edge have the same thing on both sides there.
+//!    refined in the order of their bounds until the best score reaches the next bound (refinement
+//!    can only lower the confidence; usually one or two are refined, at most 12). Between equally
+//!    convincing outlines the page is the larger one (a table or a text block on a page also has
+//!    four straight sides); an outline that follows a desk's texture along part of a side loses
+//!    contrast and refinement inliers there. The background round the outline plays no part in this
+//!    score — among clutter a page borders many things — except for one case: a card's coloured
+//!    band, or a card without its band, has one side that borders the rest of the card, not the
+//!    desk. An outline that *holds* the answer (contains it and carries two of its sides on its
+//!    lines, within 2 working pixels, so near-duplicate lines of one edge count as one), at least
+//!    1.15 times its area, with at least two thirds of its score, replaces it when the strip
+//!    between the two is unlike the desk: the interquartile mean colour of the strip and of the
+//!    desk just outside the answer's shared sides differ by at least 40 grey levels, or by 0.3 of
+//!    the contrast of the weakest of those sides when that is less (a white page on a white desk;
+//!    `quad::strip_difference`). The rest of a card round its band does; a strip of desk that a
+//!    grain line, a weave or a page's shadow bounds, or the desk between a page and a scrap, does
+//!    not. And the holder's sides beyond the answer must look like its own edge: the strongest
+//!    contrast across them at least 0.7 of its weakest side's that carries none of the answer's
+//!    (`quad::extension_likeness`). A card's sides run on past its band with the card against the
+//!    desk, as its far side does; a page's sides continued across a strip of desk, a scrap or
+//!    another object to that object's edge have the same thing on both sides there.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
@@ -197,20 +196,19 @@ const SAME_OUTLINE_PX: f64 = 2.0;
 /// score (the bound usually stops it after one or two).
 const MAX_REFINED: usize = 12;
 /// The choice gives way to an outline that holds it (module documentation, step 5) when the
-/// holder's score is at least this fraction of the choice's, its area at least
-/// [`HOLDER_AREA`] times the choice's, and the strip between them differs from the desk by at
-/// least [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels) — or by
-/// [`STRIP_PER_CONTRAST`] times the contrast of the weakest of the choice's sides that the
-/// holder carries, when that is less (a white page on a white desk, whose sides measure 17
-/// grey levels and whose paper differs from the desk by 10, round a part of it cut off by a
-/// column of text or a glare spot) — and its sides
-/// beyond the choice are at least [`MIN_EXTENSION_LIKENESS`] as contrasted as its own weakest
-/// side ([`quad::extension_likeness`]). A card's band is 15–30 % of the card; a thinner strip
-/// is the desk or the page's shadow along a side. Over the development scene sets (1434
-/// scenes) the right holders, mostly cards round their band (or body), scored 0.68–1.0 of its
-/// score, while a receipt or a page lying on another object mostly outscored the object round
-/// it by 1.5 to 2 (seven of the ten it lost to); 0.45 took those, two thirds gives up four
-/// right holders at 0.45–0.61 (three receipts, a legal page).
+/// holder's score is at least this fraction of the choice's, its area at least [`HOLDER_AREA`]
+/// times the choice's, and the strip between them differs from the desk by at least
+/// [`MIN_STRIP_DIFFERENCE`] ([`quad::strip_difference`], grey levels) — or by
+/// [`STRIP_PER_CONTRAST`] times the contrast of the weakest of the choice's sides that the holder
+/// carries, when that is less (a white page on a white desk, whose sides measure 17 grey levels and
+/// whose paper differs from the desk by 10, round a part of it cut off by a column of text or a
+/// glare spot) — and its sides beyond the choice are at least [`MIN_EXTENSION_LIKENESS`] as
+/// contrasted as its own weakest side ([`quad::extension_likeness`]). A card's band is 15–30 % of
+/// the card; a thinner strip is the desk or the page's shadow along a side. Over the development
+/// scene sets (1434 scenes) the right holders, mostly cards round their band (or body), scored
+/// 0.68–1.0 of its score, while a receipt or a page lying on another object mostly outscored the
+/// object round it by 1.5 to 2 (seven of the ten it lost to); 0.45 took those, two thirds gives up
+/// four right holders at 0.45–0.61 (three receipts, a legal page).
 const HOLDER_SCORE: f64 = 2.0 / 3.0;
 const HOLDER_AREA: f64 = 1.15;
 const MIN_STRIP_DIFFERENCE: f64 = 40.0;
