@@ -45,12 +45,9 @@ impl White {
         let mut luma: Vec<f32> = (0..h)
             .step_by(WHITE_STRIDE)
             .flat_map(|y| (0..w).step_by(WHITE_STRIDE).map(move |x| y * w + x))
-            .map(|i| {
-                luma_and_chroma(
-                    planes,
-                    std::array::from_fn(|k| planes.planes.get(k).map_or(0.0, |p| p[i])),
-                )
-                .0
+            .map(|i| match &planes.planes[..] {
+                [r, g, b] => ycbcr([r[i], g[i], b[i]])[0],
+                grey => grey[0][i],
             })
             .collect();
         let at = (luma.len().saturating_sub(1) as f64 * WHITE_QUANTILE) as usize;
