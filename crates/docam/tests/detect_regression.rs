@@ -18,7 +18,8 @@
 //! bands on wood, on a light desk, among clutter and under glare, a page among pencils on wood)
 //! hold the choice between candidates: a wrong outline can win there although the page's is among
 //! the candidates. One more, a receipt among scraps at 1600 × 1200, holds the third look on a
-//! finer working copy.
+//! finer working copy, and one more, a page on checkered cloth at 1600 × 1200, the lines that lie
+//! end to end with a weave's.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -327,4 +328,13 @@ fn a_dark_outline_loses_to_the_page() {
 #[test]
 fn a_page_on_a_white_desk_holds_a_part_of_it() {
     check_at((1600, 1200), Category::Combined, &[60037], 0.85, 0.85);
+}
+
+// Sides along a woven desk's stripes: a page on checkered cloth under a shadow and glare
+// (combined 150069 at 1600 × 1200) has two sides parallel to the weave, whose threads fill that
+// orientation's share of the lines; the sides, beyond those threads' ends, were among the lines
+// only once more than 4 lines end to end with their orientation were let in (JI 0.49 → 1.00).
+#[test]
+fn sides_along_a_weaves_stripes_are_found() {
+    check_at((1600, 1200), Category::Combined, &[150069], 0.98, 0.95);
 }

@@ -50,7 +50,11 @@ const SIMILAR_COS: f64 = 0.984_807_7;
 const SIMILAR_OVERLAP: f64 = 0.5;
 /// At most this many lines beyond `max_lines`: those turned away by the orientation bound
 /// alone although they lie end to end with the lines of their orientation (see [`similar`]).
-const MAX_END_TO_END: usize = 4;
+/// They are taken by run from every orientation, and a desk's grain, broken into pieces end to
+/// end, offers many: with 4 the short side of a receipt past a notebook's ruled lines, or a
+/// card's side beyond a scrap's stripes, was often left out (1794 development scenes: 8 gave
+/// 9 better, 3 worse; 16 gave 17 better, 9 worse).
+const MAX_END_TO_END: usize = 8;
 
 /// The largest gap between consecutive points of a run (working pixels).
 const MAX_GAP: f64 = 3.0;

@@ -39,7 +39,7 @@
 //!    longest *run* of points (gaps of at most 3 px): a page's side is one long straight edge,
 //!    while a line through wood grain or a weave gathers many short pieces. Up to
 //!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
-//!    orientation, and up to 4 more that this bound alone turned away although they lie end to
+//!    orientation, and up to 8 more that this bound alone turned away although they lie end to
 //!    end with those kept (their runs side by side with fewer than 8 of them over half the
 //!    shorter one's length): a receipt's short side beyond the ruled lines of a notebook under
 //!    it.
@@ -238,7 +238,7 @@ pub struct DetectOptions {
     /// See [`DetectOptions::low_threshold`].
     pub high_threshold: f32,
     /// The number of strongest lines from which quadrilaterals are formed (default 40, 4 to
-    /// 60; the work grows with the number of 4-cycles among them), and up to 4 more that lie
+    /// 60; the work grows with the number of 4-cycles among them), and up to 8 more that lie
     /// end to end with lines of their orientation (module documentation, step 3).
     pub max_lines: usize,
     /// The smallest and largest page area as a fraction of the frame (defaults 0.15 and 0.95;
