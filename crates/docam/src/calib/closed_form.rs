@@ -206,7 +206,7 @@ pub fn intrinsics_from_w(w: &Matrix3<f64>) -> Result<Intrinsics, CalibError> {
 /// normalized, K by Eq. 147. Three views in general; two with `zero_skew` (then skew = 0
 /// exactly). K is in the units of the image side of the homographies; for conditioning, give
 /// homographies to coordinates of order 1 (e.g. the paper's normalized units of Eq. 157, as
-/// [`calibrate`](super::calibrate) does) and convert K back.
+/// [`calibrate`](fn@super::calibrate) does) and convert K back.
 ///
 /// # Errors
 /// [`CalibError::TooFewViews`], [`CalibError::InvalidHomography`],

@@ -1,4 +1,4 @@
-//! The inputs, options and results of [`calibrate`](super::calibrate).
+//! The inputs, options and results of [`calibrate`](fn@super::calibrate).
 
 use std::fmt;
 use std::str::FromStr;
@@ -95,7 +95,7 @@ impl FromStr for DistortionModel {
     }
 }
 
-/// Options of [`calibrate`](super::calibrate).
+/// Options of [`calibrate`](fn@super::calibrate).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CalibrationOptions {
     /// Distortion terms to estimate (default [`DistortionModel::K1K2`], Zhang's model: k3 and
@@ -348,7 +348,7 @@ impl fmt::Display for CalibWarning {
     }
 }
 
-/// The result of [`calibrate`](super::calibrate).
+/// The result of [`calibrate`](fn@super::calibrate).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Calibration {
     /// K (pixels), distortion and the image size.

@@ -8,9 +8,9 @@
 //!
 //! | what | function |
 //! |---|---|
-//! | the direct linear transformation of App. A (Eq. 124–127) | [`dlt`] |
+//! | the direct linear transformation of App. A (Eq. 124–127) | [`dlt()`] |
 //! | the same with Hartley's normalization of both point sets | [`dlt_normalized`] |
-//! | Levenberg–Marquardt on the geometric error | [`refine`] |
+//! | Levenberg–Marquardt on the geometric error | [`refine()`] |
 //! | robust fits | [`ransac`], [`lmeds`] |
 //! | everything above behind one call | [`find_homography`] |
 //! | one-sided reprojection RMS | [`reprojection_rms`] |
@@ -40,7 +40,7 @@ pub use validate::DEGENERACY_TOLERANCE;
 /// The estimator used by [`find_homography`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
-    /// [`dlt`]: the DLT of App. A on the raw coordinates.
+    /// [`dlt()`]: the DLT of App. A on the raw coordinates.
     Dlt,
     /// [`dlt_normalized`]: the DLT on Hartley-normalized coordinates (the default).
     #[default]
@@ -58,7 +58,7 @@ pub struct HomographyOptions {
     pub method: Method,
     /// Options of the robust methods (ignored by [`Method::Dlt`] and [`Method::Normalized`]).
     pub robust: RobustOptions,
-    /// If set, the estimate is refined by [`refine`] (on the inliers) with this cost and the
+    /// If set, the estimate is refined by [`refine()`] (on the inliers) with this cost and the
     /// default [`RefineOptions`] otherwise. Default `None`: the linear estimate of App. A.
     pub refine: Option<Cost>,
 }
@@ -98,11 +98,11 @@ pub const NEAR_SINGULAR_DLT: f64 = 1e-6;
 pub const NEAR_SINGULAR_GAP: f64 = 0.5;
 
 /// Estimates the homography G with `dst ≈ P_G[src]` (Eq. 85) by `opts.method`, optionally refines
-/// it on the inliers ([`refine`] with `opts.refine`), and reports its inliers, its reprojection
+/// it on the inliers ([`refine()`] with `opts.refine`), and reports its inliers, its reprojection
 /// RMS and whether it is near-singular (see [`Homography::near_singular`] for the rule).
 ///
 /// # Errors
-/// Those of the method ([`dlt`], [`dlt_normalized`], [`ransac`], [`lmeds`]) and of [`refine`].
+/// Those of the method ([`dlt()`], [`dlt_normalized`], [`ransac`], [`lmeds`]) and of [`refine()`].
 ///
 /// ```
 /// use docam::estimate::{find_homography, HomographyOptions};

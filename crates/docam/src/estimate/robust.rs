@@ -48,7 +48,7 @@ pub struct RobustFit {
     /// best sample's model, re-fitted on the inliers of each re-fit while they change and the
     /// method's criterion does not get worse (at most 10 times; usually this ends at a fit of its
     /// own inliers). Unit Frobenius norm, the sign that gives the inliers positive scale (as
-    /// [`dlt`](super::dlt)).
+    /// [`dlt`](fn@super::dlt)).
     pub matrix: Matrix3<f64>,
     /// The inliers of `matrix` by the method's rule: for [`ransac`] the correspondences with
     /// ‖P_G\[ρ_k] − μ_k‖ ≤ threshold, for [`lmeds`] those within 2.5 σ.
@@ -68,7 +68,7 @@ const MAX_REFITS: usize = 10;
 /// N = ⌈log(1 − confidence) / log(1 − w⁴)⌉, at most `opts.max_iterations`.
 ///
 /// More than four points may contain repeated points (samples with them are skipped); with
-/// exactly four, the input is checked as by [`dlt`](super::dlt).
+/// exactly four, the input is checked as by [`dlt`](fn@super::dlt).
 ///
 /// # Errors
 /// [`EstimateError::LengthMismatch`], [`EstimateError::TooFewPoints`],

@@ -109,8 +109,8 @@ impl PageCorners {
 
     /// The similarity N = [[1/ℓ, 0, −c_x/ℓ], [0, 1/ℓ, −c_y/ℓ], [0, 0, 1]] taking the corners to
     /// a frame centred on their centroid c, with ℓ their RMS distance from it (> 0 for valid
-    /// corners). Used only to condition the arithmetic: with μ' = P_N[μ] and K' = N K the rays
-    /// K'^-1 H[μ'] = K^-1 H[μ] (Eq. 96) are unchanged.
+    /// corners). Used only to condition the arithmetic: with μ' = P_N\[μ\] and K' = N K the rays
+    /// K'^-1 H\[μ'\] = K^-1 H\[μ\] (Eq. 96) are unchanged.
     pub(crate) fn conditioning(&self) -> Matrix3<f64> {
         let c = self.mu.iter().sum::<Vector2<f64>>() / 4.0;
         let l = (self.mu.iter().map(|m| (m - c).norm_squared()).sum::<f64>() / 4.0).sqrt();

@@ -58,8 +58,8 @@ struct State {
 }
 
 /// The 8 residuals P_{KΠ}[ρ̂_k] − μ_k (image units) and, if asked, their 8×7 Jacobian with
-/// respect to (ω, s, α), ω the rotation vector of a right perturbation Q exp([ω]_×). `None` when a
-/// corner is not in front of the camera.
+/// respect to (ω, s, α), ω the rotation vector of a right perturbation Q exp(\[ω\]_×). `None`
+/// when a corner is not in front of the camera.
 fn residuals(
     k: &Matrix3<f64>,
     mu: &[Vector2<f64>; 4],
