@@ -18,8 +18,8 @@
 //! bands on wood, on a light desk, among clutter and under glare, a page among pencils on wood)
 //! hold the choice between candidates: a wrong outline can win there although the page's is among
 //! the candidates. One more, a receipt among scraps at 1600 × 1200, holds the third look on a
-//! finer working copy, and one more, a page on checkered cloth at 1600 × 1200, the lines that lie
-//! end to end with a weave's.
+//! finer working copy; a page on checkered cloth at 1600 × 1200, the lines that lie end to end
+//! with a weave's; and two cards, a side's run across a scrap's dashes.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -337,4 +337,15 @@ fn a_page_on_a_white_desk_holds_a_part_of_it() {
 #[test]
 fn sides_along_a_weaves_stripes_are_found() {
     check_at((1600, 1200), Category::Combined, &[150069], 0.98, 0.95);
+}
+
+// A card's faint side across the dashes of a white scrap under it: each dash's strong edge
+// leaves no point of the side within a couple of pixels, and the side's run broke at every
+// dash, too short to be among the lines (clutter 52012: JI 0.40; clutter 210024 at 1600 × 1200:
+// 0.80), until a gap beside an edge across the line four times as strong as its own points
+// could be 6 px instead of 3.
+#[test]
+fn a_faint_side_across_a_scraps_dashes_holds_together() {
+    check(Category::Clutter, &[52012], 0.98, 0.95);
+    check_at((1600, 1200), Category::Clutter, &[210024], 0.98, 0.95);
 }

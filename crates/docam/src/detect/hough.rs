@@ -30,9 +30,10 @@ pub(crate) struct FoundLine {
     /// The number of edge points within [`FIT_DISTANCE`] and aligned with it.
     pub support: usize,
     /// The sum of the votes (weight × capped gradient magnitude, see [`find_lines`]) of the
-    /// longest run of those points: consecutive along the line with gaps of at most [`MAX_GAP`]
-    /// (grey levels per pixel). Long straight edges have long runs; a Hough line through a
-    /// desk's texture gathers many short pieces.
+    /// longest run of those points: consecutive along the line with gaps of at most [`MAX_GAP`],
+    /// or [`MAX_CROSSING_GAP`] beside a much stronger edge across the line (grey levels per
+    /// pixel). Long straight edges have long runs; a Hough line through a desk's texture
+    /// gathers many short pieces.
     pub run: f32,
     /// The ends of that run: the feet on the line of its first and last points (pixels).
     pub ends: [Vector2<f64>; 2],
@@ -58,6 +59,16 @@ const MAX_END_TO_END: usize = 8;
 
 /// The largest gap between consecutive points of a run (working pixels).
 const MAX_GAP: f64 = 3.0;
+/// The largest gap next to a point of an edge across the line (working pixels), and how much
+/// stronger than the line's own points (their median magnitude) that edge must be. A strong
+/// edge across a faint side — a dash of a scrap under a white page's side, the end of a ruled
+/// line — leaves no point of the side within a couple of pixels of it: its gradient dominates
+/// there, and the side's is no maximum. The side's run then breaks at every dash. Text rows
+/// are as strong as the strokes across them, and do not bridge their gaps. On 1794
+/// development scenes gaps of 6 or 8 px with ratios of 3 or 4 each gave 9–10 better, none
+/// worse; 4.5 px with 2, 9 better; bridging every gap of up to 4.5 px, 21 better and 18 worse.
+const MAX_CROSSING_GAP: f64 = 6.0;
+const CROSSING_RATIO: f32 = 4.0;
 
 /// At most this many accumulator peaks per line asked for are refitted.
 const PEAKS_PER_LINE: usize = 8;
@@ -179,7 +190,7 @@ pub(crate) fn find_lines(
     let centre = Vector2::new(cx, cy);
     let mut lines: Vec<FoundLine> = Vec::new();
     let mut near = Vec::new();
-    let mut along = Vec::new();
+    let mut scratch = RunScratch::default();
     for &(_, t, i) in &peaks {
         if lines.len() >= FITTED_PER_LINE * max_lines {
             break;
@@ -195,7 +206,7 @@ pub(crate) fn find_lines(
         let Some(mut found) = refit(&index, &coarse, &mut near) else {
             continue;
         };
-        (found.run, found.ends) = longest_run(&index, &found.line, &near, &mut along, cap);
+        (found.run, found.ends) = longest_run(&index, &found.line, &near, cap, &mut scratch);
         if (found.support as f32) < min_votes {
             continue;
         }
@@ -230,34 +241,70 @@ pub(crate) fn find_lines(
     kept
 }
 
-/// [`FoundLine::run`] and [`FoundLine::ends`] of the points `near` of `line`; `along` is
-/// scratch.
+/// Scratch space of [`longest_run`].
+#[derive(Default)]
+struct RunScratch {
+    /// Per point, its abscissa along the line, its vote, and whether it is a crossing point.
+    along: Vec<(f64, f32, bool)>,
+    crossing: Vec<usize>,
+    magnitudes: Vec<f32>,
+}
+
+/// [`FoundLine::run`] and [`FoundLine::ends`] of the points `near` of `line`. Edge points on
+/// the line but across it, at least [`CROSSING_RATIO`] times as strong as the median of the
+/// line's own, bridge gaps of up to [`MAX_CROSSING_GAP`] with no vote of their own.
 fn longest_run(
     index: &PointIndex<'_>,
     line: &Line,
     near: &[usize],
-    along: &mut Vec<(f64, f32)>,
     cap: f32,
+    s: &mut RunScratch,
 ) -> (f32, [Vector2<f64>; 2]) {
-    along.clear();
-    along.extend(near.iter().map(|&k| {
+    let foot = |k: usize| {
         let p = &index.points[k];
-        (
-            line.abscissa(&Vector2::new(f64::from(p.x), f64::from(p.y))),
-            p.weight * p.mag.min(cap),
-        )
+        line.abscissa(&Vector2::new(f64::from(p.x), f64::from(p.y)))
+    };
+    s.along.clear();
+    s.along.extend(near.iter().map(|&k| {
+        let p = &index.points[k];
+        (foot(k), p.weight * p.mag.min(cap), false)
     }));
-    along.sort_by(|a, b| a.0.total_cmp(&b.0));
+    s.magnitudes.clear();
+    s.magnitudes
+        .extend(near.iter().map(|&k| index.points[k].mag));
+    if !s.magnitudes.is_empty() {
+        let middle = s.magnitudes.len() / 2;
+        let typical = *s
+            .magnitudes
+            .select_nth_unstable_by(middle, f32::total_cmp)
+            .1;
+        index.walk(line, false, &mut s.crossing);
+        s.along.extend(
+            s.crossing
+                .iter()
+                .filter(|&&k| index.points[k].mag >= CROSSING_RATIO * typical)
+                .map(|&k| (foot(k), 0.0, true)),
+        );
+    }
+    s.along.sort_by(|a, b| a.0.total_cmp(&b.0));
     let (mut best, mut current) = (0f32, 0f32);
     let (mut start, mut span) = (0.0, (0.0, 0.0));
-    let mut last = f64::NEG_INFINITY;
-    for &(t, m) in along.iter() {
-        if t - last > MAX_GAP {
+    let (mut last, mut last_crossing) = (f64::NEG_INFINITY, false);
+    for &(t, vote, crossing) in &s.along {
+        let gap = if crossing || last_crossing {
+            MAX_CROSSING_GAP
+        } else {
+            MAX_GAP
+        };
+        if t - last > gap {
             current = 0.0;
+        }
+        // A run starts at a point of the line's own, not at a crossing one.
+        if current == 0.0 {
             start = t;
         }
-        current += m;
-        last = t;
+        current += vote;
+        (last, last_crossing) = (t, crossing);
         if current > best {
             best = current;
             span = (start, t);
@@ -294,9 +341,15 @@ struct PointIndex<'a> {
 
 impl PointIndex<'_> {
     /// The points within [`FIT_DISTANCE`] of `line` whose normal is within the angle of
-    /// [`FIT_COS`] of the line's, found by walking the pixels of the band column by column (a
-    /// line nearer horizontal) or row by row: each pixel is visited once.
+    /// [`FIT_COS`] of the line's.
     fn near(&self, line: &Line, out: &mut Vec<usize>) {
+        self.walk(line, true, out);
+    }
+
+    /// The points within [`FIT_DISTANCE`] of `line` whose normal is (`aligned`) or is not
+    /// within the angle of [`FIT_COS`] of the line's, found by walking the pixels of the band
+    /// column by column (a line nearer horizontal) or row by row: each pixel is visited once.
+    fn walk(&self, line: &Line, aligned: bool, out: &mut Vec<usize>) {
         out.clear();
         let (nx, ny) = (line.n.x, line.n.y);
         let horizontal = ny.abs() >= nx.abs();
@@ -329,7 +382,7 @@ impl PointIndex<'_> {
                 let p = &self.points[k as usize];
                 let q = Vector2::new(f64::from(p.x), f64::from(p.y));
                 let cos = nx * f64::from(p.nx) + ny * f64::from(p.ny);
-                if line.distance(&q).abs() <= FIT_DISTANCE && cos.abs() >= FIT_COS {
+                if line.distance(&q).abs() <= FIT_DISTANCE && (cos.abs() >= FIT_COS) == aligned {
                     out.push(k as usize);
                 }
             }

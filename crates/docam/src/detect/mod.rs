@@ -36,8 +36,10 @@
 //!    sector of orientations (so a desk's grain, which fills its own orientations with peaks,
 //!    cannot crowd out the page's other sides) are refitted by total least squares to the
 //!    aligned edge points within 1.5 px. Lines are ranked by the votes summed over their
-//!    longest *run* of points (gaps of at most 3 px): a page's side is one long straight edge,
-//!    while a line through wood grain or a weave gathers many short pieces. Up to
+//!    longest *run* of points (gaps of at most 3 px, or 6 px beside an edge across the line at
+//!    least 4 times as strong as the line's own points — the dashes of a scrap under a white
+//!    page's faint side): a page's side is one long straight edge, while a line through wood
+//!    grain or a weave gathers many short pieces. Up to
 //!    [`DetectOptions::max_lines`] distinct lines are kept, at most 8 of them within 10° of one
 //!    orientation, and up to 8 more that this bound alone turned away although they lie end to
 //!    end with those kept (their runs side by side with fewer than 8 of them over half the
