@@ -456,6 +456,44 @@ mod tests {
     }
 
     #[test]
+    fn a_faint_line_holds_together_across_strong_edges_that_cross_it() {
+        // A faint horizontal side (magnitude 1) with no points for 3 px either side of five
+        // dashes across it (vertical edges): strong dashes (magnitude 20) bridge the gaps, weak
+        // ones (2, under 4 times the side's) do not, and the run is one piece between dashes.
+        let run_with_dashes = |dash: f32| {
+            let dashes = [50.0f32, 90.0, 130.0, 170.0, 210.0];
+            let mut pts: Vec<EdgePoint> = segment((10.0, 60.0), (250.0, 60.0), 241)
+                .into_iter()
+                .filter(|p| dashes.iter().all(|d| (p.x - d).abs() > 3.0))
+                .map(|p| EdgePoint { mag: 1.0, ..p })
+                .collect();
+            for &d in &dashes {
+                pts.extend(
+                    segment((d, 55.0), (d, 65.0), 11)
+                        .into_iter()
+                        .map(|p| EdgePoint { mag: dash, ..p }),
+                );
+            }
+            let lines = find_lines(&pts, 260, 120, 15.0, 20.0, 10, f32::INFINITY);
+            let side = lines
+                .iter()
+                .find(|l| {
+                    l.line.n.y.abs() > 0.99 && l.line.distance(&Vector2::new(0.0, 60.0)).abs() < 1.0
+                })
+                .expect("the faint side is found");
+            let ends = side.ends.map(|e| e.x);
+            (side.run, ends[0].min(ends[1]), ends[0].max(ends[1]))
+        };
+        let (strong, from, to) = run_with_dashes(20.0);
+        assert!(from < 11.0 && to > 249.0, "the run spans {from}..{to}");
+        let (weak, weak_from, weak_to) = run_with_dashes(2.0);
+        assert!(
+            weak_to - weak_from < 50.0 && strong > 4.0 * weak,
+            "runs {strong} and {weak}, the weak one over {weak_from}..{weak_to}"
+        );
+    }
+
+    #[test]
     fn finds_the_four_sides_of_a_rectangle_and_nothing_else() {
         let mut pts = segment((20.0, 10.0), (180.0, 10.0), 161);
         pts.extend(segment((180.0, 10.0), (180.0, 120.0), 111));
