@@ -7,6 +7,7 @@ use nalgebra::Vector2;
 
 use super::edges::EdgePoint;
 use super::geometry::Line;
+use super::kernels::median;
 
 /// Angular resolution of the accumulator: bins over [0, π) (1°; the refit does the rest).
 const THETA_BINS: usize = 180;
@@ -273,11 +274,7 @@ fn longest_run(
     s.magnitudes
         .extend(near.iter().map(|&k| index.points[k].mag));
     if !s.magnitudes.is_empty() {
-        let middle = s.magnitudes.len() / 2;
-        let typical = *s
-            .magnitudes
-            .select_nth_unstable_by(middle, f32::total_cmp)
-            .1;
+        let typical = median(&mut s.magnitudes);
         index.walk(line, false, &mut s.crossing);
         s.along.extend(
             s.crossing

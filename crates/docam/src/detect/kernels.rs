@@ -215,8 +215,7 @@ impl Gradient {
                     let row = &self.mag[y * w..(y + 1) * w];
                     sample.extend(row[bx * block..((bx + 1) * block).min(w)].iter().step_by(2));
                 }
-                let mid = sample.len() / 2;
-                let (_, local, _) = sample.select_nth_unstable_by(mid, f32::total_cmp);
+                let local = median(&mut sample);
                 gains[by * bw + bx] = (level / local.max(f32::MIN_POSITIVE)).clamp(1.0, max_gain);
             }
         }
@@ -295,8 +294,8 @@ pub(crate) fn trend(plane: &[f32], width: usize, height: usize) -> [f32; 2] {
     [median(&mut sx), median(&mut sy)]
 }
 
-/// The median of `v` (the upper one of an even count; 0 when empty).
-fn median(v: &mut [f32]) -> f32 {
+/// The median of `v` (the upper one of an even count; 0 when empty), reordering it.
+pub(crate) fn median(v: &mut [f32]) -> f32 {
     if v.is_empty() {
         return 0.0;
     }

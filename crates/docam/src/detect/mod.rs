@@ -145,7 +145,7 @@ use crate::image::Image;
 use edges::edge_points;
 use geometry::{Line, report_order};
 use hough::find_lines;
-use kernels::{View, blur, downscale, gaussian_kernel, gradient, trend};
+use kernels::{View, blur, downscale, gaussian_kernel, gradient, median, trend};
 use quad::{
     Candidate, QuadLimits, candidates, contrast, coverage, extension_likeness, strip_difference,
 };
@@ -824,12 +824,7 @@ fn gradient_level(mag: &[f32], width: usize, height: usize) -> f32 {
             row.iter().step_by(2).copied()
         })
         .collect();
-    if sample.is_empty() {
-        return 0.0;
-    }
-    let mid = sample.len() / 2;
-    let (_, m, _) = sample.select_nth_unstable_by(mid, f32::total_cmp);
-    *m
+    median(&mut sample)
 }
 
 /// Whether two outlines (working pixels) have every corner within [`SAME_OUTLINE_PX`] of one of

@@ -5,7 +5,7 @@
 use nalgebra::Vector2;
 
 use super::geometry::{Line, falling_ramp, is_convex, signed_area};
-use super::kernels::{Gradient, Planes};
+use super::kernels::{Gradient, Planes, median};
 
 /// A line's edge support, sampled once per working pixel along its whole length: prefix counts
 /// of the samples that lie inside the image and of those with a strong aligned gradient.
@@ -648,12 +648,6 @@ fn depth(corners: &[Vector2<f64>; 4], p: &Vector2<f64>) -> f64 {
             d.perp(&(p - a)) / d.norm()
         })
         .fold(f64::INFINITY, f64::min)
-}
-
-/// The median (the upper one of an even count) of the values, reordered; 0 for none.
-fn median(v: &mut [f32]) -> f32 {
-    v.sort_by(f32::total_cmp);
-    v.get(v.len() / 2).copied().unwrap_or(0.0)
 }
 
 /// The mean of the middle half of the values (reordered); 0 for none.
