@@ -19,7 +19,8 @@
 //! hold the choice between candidates: a wrong outline can win there although the page's is among
 //! the candidates. One more, a receipt among scraps at 1600 × 1200, holds the third look on a
 //! finer working copy; a page on checkered cloth at 1600 × 1200, the lines that lie end to end
-//! with a weave's; and two cards, a side's run across a scrap's dashes.
+//! with a weave's; two cards, a side's run across a scrap's dashes; and, at the size they draw,
+//! a card and a page whose first holder was still a part of them.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{PngCompression, ReadOptions, decode_image};
@@ -49,10 +50,11 @@ fn to_page(ginv: &Matrix3<f64>, p: &V2) -> Option<V2> {
 }
 
 /// The SmartDoc JI of the detection of scene `seed` of `category` rendered at `size` (0 for a
-/// miss), and the detection's confidence.
-fn score(category: Category, seed: u64, size: (u32, u32)) -> (f64, Option<f64>) {
+/// miss), and the detection's confidence. Without a size the scene draws its own, as
+/// `docam-scenes batch` does (a given size changes the draw: another scene of the same seed).
+fn score(category: Category, seed: u64, size: Option<(u32, u32)>) -> (f64, Option<f64>) {
     let options = GenerateOptions {
-        size: Some(size),
+        size,
         ..GenerateOptions::default()
     };
     let spec = SceneSpec::generate(category, seed, &options).expect("scene");
@@ -91,6 +93,21 @@ fn check(category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
 
 /// [`check`] on scenes rendered at `size`.
 fn check_at(size: (u32, u32), category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
+    check_sized(Some(size), category, seeds, min_mean, min_each);
+}
+
+/// [`check`] on scenes at the size they draw, as in the development scene sets.
+fn check_drawn(category: Category, seeds: &[u64], min_mean: f64, min_each: f64) {
+    check_sized(None, category, seeds, min_mean, min_each);
+}
+
+fn check_sized(
+    size: Option<(u32, u32)>,
+    category: Category,
+    seeds: &[u64],
+    min_mean: f64,
+    min_each: f64,
+) {
     let scores: Vec<(f64, Option<f64>)> = seeds.iter().map(|&s| score(category, s, size)).collect();
     for (seed, (ji, confidence)) in seeds.iter().zip(&scores) {
         println!(
@@ -348,4 +365,15 @@ fn sides_along_a_weaves_stripes_are_found() {
 fn a_faint_side_across_a_scraps_dashes_holds_together() {
     check(Category::Clutter, &[52012], 0.98, 0.95);
     check_at((1600, 1200), Category::Clutter, &[210024], 0.98, 0.95);
+}
+
+// A holder held in turn, at the size the scene draws (1600 × 1200 both): a card with a corner
+// under a dark object on a light desk (combined 370019), and a page on cloth among scraps with a
+// corner under an object and glare (combined 290043). The first holder found was still a part of
+// the card or page: in 370019 it came from the third, finer look and outscored the first look's
+// right answer (JI 0.79); in 290043 one side lay on the start of the lines of text (JI 0.87).
+// Asked again, the rule finds the card or page round it.
+#[test]
+fn a_holder_cut_short_is_held_in_turn() {
+    check_drawn(Category::Combined, &[370019, 290043], 0.98, 0.98);
 }

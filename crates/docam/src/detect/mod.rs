@@ -81,7 +81,9 @@
 //!    contrast across them at least 0.7 of its weakest side's that carries none of the answer's
 //!    (`quad::extension_likeness`). A card's sides run on past its band with the card against the
 //!    desk, as its far side does; a page's sides continued across a strip of desk, a scrap or
-//!    another object to that object's edge have the same thing on both sides there.
+//!    another object to that object's edge have the same thing on both sides there. A holder
+//!    found, the rule is asked again of it (at most three times): a holder may still be a part
+//!    of the page, one side on the start of its lines of text, and be held in turn by the page.
 //! 6. **Refinement** at full resolution: along normals across each side, the strongest change
 //!    of colour (the length of the colour derivative, of the side's polarity, in linear light
 //!    when [`DetectOptions::srgb`]), located to a fraction of a pixel by a parabola through the
@@ -216,8 +218,13 @@ const HOLDER_AREA: f64 = 1.15;
 const MIN_STRIP_DIFFERENCE: f64 = 40.0;
 const STRIP_PER_CONTRAST: f64 = 0.3;
 const MIN_EXTENSION_LIKENESS: f64 = 0.7;
-/// At most this many holders are refined.
+/// At most this many holders are refined, per round.
 const MAX_HOLDERS: usize = 4;
+/// The rule is applied to its own answer until no holder is found, at most this many times. On
+/// 960 development scenes (clutter and combined) a second round found the page or card round a
+/// first holder that was still a part of it (4 scenes better, 1 worse with both answers wrong);
+/// a third round changed none.
+const HOLDER_ROUNDS: usize = 3;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
 const HOLD_TOLERANCE: f64 = 3.0;
 /// A side's colour difference below this (grey levels) leaves its polarity unknown.
@@ -644,7 +651,7 @@ fn detect_on(
     }
     // A card's colour band, or a card without its band: one side borders the rest of the card,
     // not the desk. An outline that holds it, across a strip unlike the desk, is the card.
-    if let Some(b) = &best {
+    let holder_of = |b: &Verified| -> Option<Verified> {
         let inner = &scored[b.index].candidate;
         // The strip must differ from the desk by MIN_STRIP_DIFFERENCE, or by STRIP_PER_CONTRAST
         // of the weakest of the choice's sides that the holder carries, when that is less.
@@ -684,9 +691,15 @@ fn detect_on(
                 holder = Some(v);
             }
         }
-        if holder.is_some() {
-            best = holder;
-        }
+        holder
+    };
+    // A holder may itself be held: a text block's holder cut short by a column of print or a
+    // heading's rule, held in turn by the page.
+    for _ in 0..HOLDER_ROUNDS {
+        let Some(holder) = best.as_ref().and_then(holder_of) else {
+            break;
+        };
+        best = Some(holder);
     }
     let Some(Verified {
         index,
