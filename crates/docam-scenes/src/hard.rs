@@ -287,13 +287,16 @@ pub(crate) fn desk(kind: DeskKind, paper: Rgb8, draw: &mut Draw) -> Background {
     }
 }
 
-/// A white or light grey desk: its luma 12–55 levels below the paper's, or within 12 of it (a
-/// third of them: near-white on white).
+/// A white or light grey desk: its luma 12–55 levels below the paper's, or 3–12 below it (a
+/// third of them: near-white on white). Never closer than [`MIN_LIGHT_DESK_GAP`]: the renderer
+/// gives a page no edge of its own (no thickness, no contact shadow), so on a desk of the paper's
+/// own grey the page is not in the pixels at all (combined 470021 of the development sets, drawn
+/// when the gap started at 0: 0.0 and 0.5 grey levels across two of its sides).
 fn light_desk(paper: Rgb8, draw: &mut Draw) -> Background {
     let p = paper.0.map(f64::from);
-    let paper_luma = 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2];
+    let paper_luma = luma(p);
     let below = if draw.chance(0.35) {
-        draw.uniform(0.0, 12.0)
+        draw.uniform(MIN_LIGHT_DESK_GAP, 12.0)
     } else {
         draw.uniform(12.0, 55.0)
     };
@@ -303,7 +306,10 @@ fn light_desk(paper: Rgb8, draw: &mut Draw) -> Background {
         draw.uniform(-3.0, 3.0),
         draw.uniform(-5.0, 5.0),
     ];
-    let color = Rgb8(tint.map(|t| (v + t).clamp(0.0, 255.0) as u8));
+    // The tint moves the luma by up to 4 levels; the gap stays at least MIN_LIGHT_DESK_GAP.
+    let tinted = tint.map(|t| (v + t).clamp(0.0, 255.0).floor());
+    let lift = (MIN_LIGHT_DESK_GAP - (paper_luma - luma(tinted))).max(0.0).ceil();
+    let color = Rgb8(tinted.map(|c| (c - lift).clamp(0.0, 255.0) as u8));
     if draw.chance(0.4) {
         Background::Solid { color }
     } else {
@@ -314,6 +320,14 @@ fn light_desk(paper: Rgb8, draw: &mut Draw) -> Background {
             seed: draw.seed(),
         }
     }
+}
+
+/// The least luma gap between a light desk and the paper (grey levels).
+const MIN_LIGHT_DESK_GAP: f64 = 3.0;
+
+/// BT.601 luma of an RGB colour (0–255).
+fn luma([r, g, b]: [f64; 3]) -> f64 {
+    0.299 * r + 0.587 * g + 0.114 * b
 }
 
 /// Wood from pale birch and pine to dark walnut.

@@ -41,7 +41,7 @@ pub enum Category {
     Receipt,
     /// An ID-1 card on a contrasting desk.
     Card,
-    /// A white or light grey desk, solid or mottled, 0–55 grey levels below the paper (a third of
+    /// A white or light grey desk, solid or mottled, 3–55 grey levels below the paper (a third of
     /// them within 12: near-white on white).
     LightDesk,
     /// A wood desk of any tone, pale to dark.

@@ -68,9 +68,9 @@ fn every_category_is_found_by_its_name_and_basic_and_hard_split_all() {
 }
 
 #[test]
-fn light_desks_are_within_60_levels_of_the_paper_and_a_fifth_within_12() {
+fn light_desks_are_3_to_60_levels_below_the_paper_and_a_tenth_within_12() {
     let mut close = 0;
-    for seed in 0..30 {
+    for seed in 0..60 {
         let (spec, truth) = scene(Category::LightDesk, seed, (64, 48));
         assert!(
             truth.conditions.iter().any(|c| c == "light_desk"),
@@ -84,12 +84,12 @@ fn light_desks_are_within_60_levels_of_the_paper_and_a_fifth_within_12() {
             other => panic!("seed {seed}: a light desk is solid or mottled, not {other:?}"),
         };
         let below = luma8(spec.page.paper.0) - desk;
-        assert!(below < 60.0, "seed {seed}: {below}");
+        assert!((3.0..60.0).contains(&below), "seed {seed}: {below}");
         if below < 12.0 {
             close += 1;
         }
     }
-    assert!(close >= 6, "{close} of 30 near-white desks");
+    assert!(close >= 6, "{close} of 60 near-white desks");
 }
 
 #[test]
