@@ -308,7 +308,9 @@ fn light_desk(paper: Rgb8, draw: &mut Draw) -> Background {
     ];
     // The tint moves the luma by up to 4 levels; the gap stays at least MIN_LIGHT_DESK_GAP.
     let tinted = tint.map(|t| (v + t).clamp(0.0, 255.0).floor());
-    let lift = (MIN_LIGHT_DESK_GAP - (paper_luma - luma(tinted))).max(0.0).ceil();
+    let lift = (MIN_LIGHT_DESK_GAP - (paper_luma - luma(tinted)))
+        .max(0.0)
+        .ceil();
     let color = Rgb8(tinted.map(|c| (c - lift).clamp(0.0, 255.0) as u8));
     if draw.chance(0.4) {
         Background::Solid { color }
