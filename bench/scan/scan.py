@@ -3,6 +3,7 @@ ground truth (accuracy), and a 12 MP JPEG -> one-page PDF end to end (speed, pea
 Run through `bench/run scan`; see bench/scan/README.md."""
 
 import argparse
+import concurrent.futures
 import json
 import os
 import platform
@@ -123,11 +124,18 @@ def corner_error(quad, truth):
 def generate(args, with_batches=True):
     scenes = OUT / "scenes"
     stems = [f"{CATEGORIES[i % len(CATEGORIES)]}-{args.seed + i:06d}" for i in range(args.count)]
-    if not all((scenes / f"{s}.json").exists() for s in stems):
-        print(f"generating {args.count} scenes into {scenes} ...", flush=True)
+    # `--category mixed` cycles from each batch's first seed, so a batch is one cycle of the
+    # categories; those with a scene missing run side by side, one per core.
+    step = len(CATEGORIES)
+    todo = [(start, min(step, args.count - start)) for start in range(0, args.count, step)
+            if not all((scenes / f"{s}.json").exists() for s in stems[start:start + step])]
+    if todo:
+        print(f"generating {sum(n for _, n in todo)} scenes into {scenes} ({len(todo)} batches) ...",
+              flush=True)
         t0 = time.time()
-        run([args.docam_scenes, "batch", "--out", scenes, "--count", args.count, "--seed", args.seed,
-             "--category", "mixed"])
+        with concurrent.futures.ThreadPoolExecutor(os.cpu_count() or 1) as pool:
+            list(pool.map(lambda b: run([args.docam_scenes, "batch", "--out", scenes, "--count", b[1],
+                                         "--seed", args.seed + b[0], "--category", "mixed"]), todo))
         print(f"  {time.time() - t0:.0f} s", flush=True)
     truths = [json.loads((scenes / f"{s}.json").read_text()) for s in stems]
     for s, t in zip(stems, truths):
@@ -690,7 +698,7 @@ def main():
     ap.add_argument("--docam-scenes", required=True)
     ap.add_argument("--bench-scenes", required=True)
     ap.add_argument("--bench-detect", required=True)
-    ap.add_argument("--count", type=int, default=204)
+    ap.add_argument("--count", type=int, default=408)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--batches", type=int, default=3)
     ap.add_argument("--pages", type=int, default=10)
