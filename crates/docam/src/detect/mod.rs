@@ -221,9 +221,9 @@ const MIN_EXTENSION_LIKENESS: f64 = 0.7;
 /// At most this many holders are refined, per round.
 const MAX_HOLDERS: usize = 4;
 /// The rule is applied to its own answer until no holder is found, at most this many times. On
-/// 960 development scenes (clutter and combined) a second round found the page or card round a
-/// first holder that was still a part of it (4 scenes better, 1 worse with both answers wrong);
-/// a third round changed none.
+/// 1440 development scenes (clutter and combined) a second round found the page or card round a
+/// first holder that was still a part of it (4 scenes better, 1 worse with both answers wrong;
+/// on 684 held-out scenes none better, 1 worse, both wrong); a third round changed none.
 const HOLDER_ROUNDS: usize = 3;
 /// A corner counts as inside an outline up to this far outside it (working pixels).
 const HOLD_TOLERANCE: f64 = 3.0;
@@ -693,8 +693,8 @@ fn detect_on(
         }
         holder
     };
-    // A holder may itself be held: a text block's holder cut short by a column of print or a
-    // heading's rule, held in turn by the page.
+    // A holder may itself be held: still a part of the page or card (one side on the start of
+    // the lines of text), held in turn by the page.
     for _ in 0..HOLDER_ROUNDS {
         let Some(holder) = best.as_ref().and_then(holder_of) else {
             break;
