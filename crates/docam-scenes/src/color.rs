@@ -23,6 +23,12 @@ impl Rgb8 {
     }
 }
 
+/// BT.601 luma of an RGB colour (0–255 per channel).
+#[must_use]
+pub(crate) fn luma([r, g, b]: [f64; 3]) -> f64 {
+    0.299 * r + 0.587 * g + 0.114 * b
+}
+
 /// The sRGB decoding of an encoded value in [0, 1] to linear light.
 #[must_use]
 pub(crate) fn srgb_to_linear(v: f64) -> f64 {

@@ -14,7 +14,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::background::Background;
-use crate::color::Rgb8;
+use crate::color::{Rgb8, luma};
 use crate::random::Draw;
 
 /// The outline of a prop on the desk (mm, page frame).
@@ -326,11 +326,6 @@ fn light_desk(paper: Rgb8, draw: &mut Draw) -> Background {
 
 /// The least luma gap between a light desk and the paper (grey levels).
 const MIN_LIGHT_DESK_GAP: f64 = 3.0;
-
-/// BT.601 luma of an RGB colour (0–255).
-fn luma([r, g, b]: [f64; 3]) -> f64 {
-    0.299 * r + 0.587 * g + 0.114 * b
-}
 
 /// Wood from pale birch and pine to dark walnut.
 fn wood_desk(draw: &mut Draw) -> Background {

@@ -275,9 +275,7 @@ impl SceneSpec {
     pub fn condition_tags(&self) -> Vec<&'static str> {
         use crate::hard::PropKind;
         let mut tags = Vec::new();
-        let luma = |c: crate::Rgb8| {
-            0.299 * f64::from(c.0[0]) + 0.587 * f64::from(c.0[1]) + 0.114 * f64::from(c.0[2])
-        };
+        let luma = |c: crate::Rgb8| crate::color::luma(c.0.map(f64::from));
         let desk = match self.background {
             crate::Background::Solid { color } | crate::Background::Mottled { color, .. } => {
                 luma(color)
