@@ -27,7 +27,9 @@ use clap::{Parser, Subcommand};
 use docam::enhance::{EnhanceOptions, Mode, enhance};
 use docam::image::Image;
 use docam::io::{PngCompression, PngOptions, write_png};
-use docam_scenes::{Category, FlatOptions, GenerateOptions, Page, PageKind, SceneSpec, render_flat, write_scene};
+use docam_scenes::{
+    Category, FlatOptions, GenerateOptions, Page, PageKind, SceneSpec, render_flat, write_scene,
+};
 
 /// Command line of `docam-bench-ocr`.
 #[derive(Parser)]
@@ -73,16 +75,26 @@ enum Command {
 const PX_PER_MM: f64 = 300.0 / 25.4;
 
 fn srgb_to_linear(v: f64) -> f64 {
-    if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 fn linear_to_srgb(v: f64) -> f64 {
-    if v <= 0.003_130_8 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+    if v <= 0.003_130_8 {
+        v * 12.92
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// The image with each pixel's light multiplied by `light(x, y)`, in linear light.
 fn relight(image: &mut Image, light: impl Fn(f64, f64) -> f64) {
-    let decode: Vec<f64> = (0..=255).map(|c| srgb_to_linear(f64::from(c) / 255.0)).collect();
+    let decode: Vec<f64> = (0..=255)
+        .map(|c| srgb_to_linear(f64::from(c) / 255.0))
+        .collect();
     let (w, c) = (image.width() as usize, image.channels());
     for (y, row) in image.data_mut().chunks_exact_mut(w * c).enumerate() {
         for (x, px) in row.chunks_exact_mut(c).enumerate() {
@@ -97,7 +109,14 @@ fn relight(image: &mut Image, light: impl Fn(f64, f64) -> f64) {
 
 /// A soft half-plane shadow: the light falls to 1 − depth beyond the line at distance `offset`
 /// (pixels) from (cx, cy) with normal angle `angle`, over a smoothstep penumbra `soft` px wide.
-fn shadow(cx: f64, cy: f64, angle: f64, offset: f64, depth: f64, soft: f64) -> impl Fn(f64, f64) -> f64 {
+fn shadow(
+    cx: f64,
+    cy: f64,
+    angle: f64,
+    offset: f64,
+    depth: f64,
+    soft: f64,
+) -> impl Fn(f64, f64) -> f64 {
     let (nx, ny) = (angle.cos(), angle.sin());
     move |x, y| {
         let d = ((x - cx) * nx + (y - cy) * ny - offset) / soft;
@@ -108,7 +127,9 @@ fn shadow(cx: f64, cy: f64, angle: f64, offset: f64, depth: f64, soft: f64) -> i
 
 /// A number in [0, 1) from the seed and a salt (SplitMix64), for the bench's own draws.
 fn unit(seed: u64, salt: u64) -> f64 {
-    let mut z = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(salt.wrapping_mul(0xBF58_476D_1CE4_E5B9));
+    let mut z = seed
+        .wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(salt.wrapping_mul(0xBF58_476D_1CE4_E5B9));
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^= z >> 31;
@@ -118,7 +139,10 @@ fn unit(seed: u64, salt: u64) -> f64 {
 /// The printed text, one line per row of text lines (lines whose tops are within 0.01 mm),
 /// each row's lines left to right joined by a space.
 fn page_text(page: &Page) -> String {
-    let mut lines: Vec<(f64, f64, &str)> = page.text_lines().map(|t| (t.y_mm, t.x_mm, t.text.as_str())).collect();
+    let mut lines: Vec<(f64, f64, &str)> = page
+        .text_lines()
+        .map(|t| (t.y_mm, t.x_mm, t.text.as_str()))
+        .collect();
     lines.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut out = String::new();
     let mut last_y = f64::NEG_INFINITY;
@@ -151,8 +175,12 @@ fn scenes(out: &Path, count: u64, first_seed: u64) -> Result<(), String> {
         } else {
             (Category::Clean, None)
         };
-        let options = GenerateOptions { page, ..options.clone() };
-        let mut spec = SceneSpec::generate(category, seed, &options).map_err(|e| format!("seed {seed}: {e}"))?;
+        let options = GenerateOptions {
+            page,
+            ..options.clone()
+        };
+        let mut spec = SceneSpec::generate(category, seed, &options)
+            .map_err(|e| format!("seed {seed}: {e}"))?;
         let gradient = 0.2 + 0.2 * unit(seed, 1);
         spec.photometric.gradient = gradient;
         spec.photometric.exposure = 0.92 / (1.0 + gradient);
@@ -164,22 +192,38 @@ fn scenes(out: &Path, count: u64, first_seed: u64) -> Result<(), String> {
         let depth = 0.4 + 0.2 * unit(seed, 4);
         let soft = 80.0 + 120.0 * unit(seed, 5);
         if !generator_shadow {
-            relight(&mut photo, shadow(w / 2.0, h / 2.0, angle, offset, depth, soft));
+            relight(
+                &mut photo,
+                shadow(w / 2.0, h / 2.0, angle, offset, depth, soft),
+            );
         }
         let stem = format!("{}-{seed:06}", category.name());
         write_scene(&spec, &photo, out, &stem, PngCompression::Fast).map_err(|e| e.to_string())?;
 
         let (wmm, hmm) = spec.page.kind.size_mm();
-        let (fw, fh) = ((wmm * PX_PER_MM).round() as u32, (hmm * PX_PER_MM).round() as u32);
-        let flat = render_flat(&spec.page, fw, fh, &FlatOptions::default()).map_err(|e| e.to_string())?;
-        write_png(out.join(format!("{stem}.flat.png")), &flat, &PngOptions::default()).map_err(|e| e.to_string())?;
-        std::fs::write(out.join(format!("{stem}.txt")), page_text(&spec.page)).map_err(|e| e.to_string())?;
+        let (fw, fh) = (
+            (wmm * PX_PER_MM).round() as u32,
+            (hmm * PX_PER_MM).round() as u32,
+        );
+        let flat =
+            render_flat(&spec.page, fw, fh, &FlatOptions::default()).map_err(|e| e.to_string())?;
+        write_png(
+            out.join(format!("{stem}.flat.png")),
+            &flat,
+            &PngOptions::default(),
+        )
+        .map_err(|e| e.to_string())?;
+        std::fs::write(out.join(format!("{stem}.txt")), page_text(&spec.page))
+            .map_err(|e| e.to_string())?;
         let light = if generator_shadow {
             "the generator's shadow".to_owned()
         } else {
             format!("half-plane shadow depth {depth:.2} soft {soft:.0} px")
         };
-        println!("{stem}: {} {wmm}x{hmm} mm, gradient {gradient:.2}, {light}", spec.page.kind.name());
+        println!(
+            "{stem}: {} {wmm}x{hmm} mm, gradient {gradient:.2}, {light}",
+            spec.page.kind.name()
+        );
     }
     Ok(())
 }
@@ -202,27 +246,43 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn time(rounds: usize) -> Result<(), String> {
-    let options = GenerateOptions { page: Some(PageKind::A4), ..GenerateOptions::default() };
+    let options = GenerateOptions {
+        page: Some(PageKind::A4),
+        ..GenerateOptions::default()
+    };
     let spec = SceneSpec::generate(Category::Clean, 1, &options).map_err(|e| e.to_string())?;
-    let mut page = render_flat(&spec.page, 2480, 3508, &FlatOptions::default()).map_err(|e| e.to_string())?;
+    let mut page =
+        render_flat(&spec.page, 2480, 3508, &FlatOptions::default()).map_err(|e| e.to_string())?;
     relight(&mut page, shadow(1240.0, 1754.0, 0.7, 200.0, 0.5, 150.0));
     let mut cases = Vec::new();
     for mode in [Mode::Color, Mode::Gray, Mode::Bw] {
         for threads in [1usize, 0] {
             // One pool for all rounds, so its threads' CPU time is still there to read.
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
-            let opts = EnhanceOptions { mode, ..EnhanceOptions::default() };
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| e.to_string())?;
+            let opts = EnhanceOptions {
+                mode,
+                ..EnhanceOptions::default()
+            };
             let (mut wall, mut cpu) = (Vec::with_capacity(rounds), Vec::with_capacity(rounds));
             for _ in 0..rounds.max(1) {
                 let (start, cpu_start) = (Instant::now(), cpu_ns());
-                let out = pool.install(|| enhance(&page, &opts)).map_err(|e| e.to_string())?;
+                let out = pool
+                    .install(|| enhance(&page, &opts))
+                    .map_err(|e| e.to_string())?;
                 wall.push(start.elapsed().as_secs_f64() * 1e3);
                 if let (Some(a), Some(b)) = (cpu_start, cpu_ns()) {
                     cpu.push(b.saturating_sub(a) as f64 / 1e6);
                 }
                 std::hint::black_box(out);
             }
-            let cpu_ms = if cpu.is_empty() { "null".to_owned() } else { format!("{:.2}", median(cpu)) };
+            let cpu_ms = if cpu.is_empty() {
+                "null".to_owned()
+            } else {
+                format!("{:.2}", median(cpu))
+            };
             cases.push(format!(
                 "{{\"mode\": \"{}\", \"threads\": {threads}, \"wall_median_ms\": {:.2}, \"wall_min_ms\": {:.2}, \"cpu_median_ms\": {cpu_ms}}}",
                 mode.name(),
@@ -231,12 +291,19 @@ fn time(rounds: usize) -> Result<(), String> {
             ));
         }
     }
-    println!("{{\"width\": 2480, \"height\": 3508, \"rounds\": {rounds}, \"cases\": [{}]}}", cases.join(", "));
+    println!(
+        "{{\"width\": 2480, \"height\": 3508, \"rounds\": {rounds}, \"cases\": [{}]}}",
+        cases.join(", ")
+    );
     Ok(())
 }
 
 fn normalized(text: &str) -> Vec<char> {
-    text.split_whitespace().collect::<Vec<_>>().join(" ").chars().collect()
+    text.split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
+        .chars()
+        .collect()
 }
 
 /// The Levenshtein distance (insertions, deletions, substitutions of one character, each 1).
@@ -257,7 +324,11 @@ fn levenshtein(a: &[char], b: &[char]) -> usize {
 fn cer(truth: &Path, ocr: &Path) -> Result<(), String> {
     let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()));
     let (t, o) = (normalized(&read(truth)?), normalized(&read(ocr)?));
-    println!("{{\"distance\": {}, \"length\": {}}}", levenshtein(&t, &o), t.len());
+    println!(
+        "{{\"distance\": {}, \"length\": {}}}",
+        levenshtein(&t, &o),
+        t.len()
+    );
     Ok(())
 }
 

@@ -82,27 +82,43 @@ struct Case {
 
 fn upright_page(category: Category, seed: u64, cli: &Cli) -> Result<(Image, String), String> {
     let (w, h) = parse_size(&cli.size)?;
-    let options = GenerateOptions { size: Some((w, h)), ..GenerateOptions::default() };
+    let options = GenerateOptions {
+        size: Some((w, h)),
+        ..GenerateOptions::default()
+    };
     let spec = SceneSpec::generate(category, seed, &options).map_err(|e| e.to_string())?;
     let name = spec.page.kind.name().to_owned();
     match cli.source {
         Source::Flat => {
             let (wmm, hmm) = spec.page.kind.size_mm();
             let px = |mm: f64| (mm / 25.4 * cli.dpi).round().max(1.0) as u32;
-            let flat = render_flat(&spec.page, px(wmm), px(hmm), &FlatOptions { samples: 2, ..FlatOptions::default() })
-                .map_err(|e| e.to_string())?;
+            let flat = render_flat(
+                &spec.page,
+                px(wmm),
+                px(hmm),
+                &FlatOptions {
+                    samples: 2,
+                    ..FlatOptions::default()
+                },
+            )
+            .map_err(|e| e.to_string())?;
             Ok((flat, name))
         }
         Source::Photo => {
             let photo = spec.render().map_err(|e| e.to_string())?;
             let truth = spec.ground_truth().map_err(|e| e.to_string())?;
             let corners = truth.corners.map(|[x, y]| Vector2::new(x, y));
-            let scan = scan_page(&photo, corners, None, &ScanOptions::default()).map_err(|e| e.to_string())?;
+            let scan = scan_page(&photo, corners, None, &ScanOptions::default())
+                .map_err(|e| e.to_string())?;
             // The output's top-left corner is the printed corner nearest to its first corner; the
             // printed corners follow clockwise, so a turn by that many quarters makes it upright.
             let first = scan.corners[0];
             let k = (0..4)
-                .min_by(|&a, &b| (corners[a] - first).norm().total_cmp(&(corners[b] - first).norm()))
+                .min_by(|&a, &b| {
+                    (corners[a] - first)
+                        .norm()
+                        .total_cmp(&(corners[b] - first).norm())
+                })
                 .unwrap_or(0);
             let turn = Rotation::from_degrees(90 * k as u32).unwrap_or_default();
             Ok((turn.apply(scan.page).map_err(|e| e.to_string())?, name))
@@ -111,13 +127,19 @@ fn upright_page(category: Category, seed: u64, cli: &Cli) -> Result<(Image, Stri
 }
 
 fn parse_size(text: &str) -> Result<(u32, u32), String> {
-    let (w, h) = text.split_once('x').ok_or_else(|| format!("--size {text}: expected WIDTHxHEIGHT"))?;
+    let (w, h) = text
+        .split_once('x')
+        .ok_or_else(|| format!("--size {text}: expected WIDTHxHEIGHT"))?;
     let parse = |s: &str| s.parse::<u32>().map_err(|e| format!("--size {text}: {e}"));
     Ok((parse(w)?, parse(h)?))
 }
 
 fn run(cli: &Cli) -> Result<(), String> {
-    let kinds = [("document", Category::Clean), ("receipt", Category::Receipt), ("card", Category::Card)];
+    let kinds = [
+        ("document", Category::Clean),
+        ("receipt", Category::Receipt),
+        ("card", Category::Card),
+    ];
     let options = OrientOptions::default();
     let mut cases = Vec::new();
     for (kind, category) in kinds {
@@ -160,26 +182,43 @@ fn print_table(cases: &[Case], cli: &Cli) {
         Source::Flat => format!("flat pages at {} dpi", cli.dpi),
         Source::Photo => format!("{} photos scanned on their true corners", cli.size),
     };
-    println!("# docam::orient: {} pages per kind from seed {}, {source}, each turned 0/90/180/270°", cli.count, cli.seed);
+    println!(
+        "# docam::orient: {} pages per kind from seed {}, {source}, each turned 0/90/180/270°",
+        cli.count, cli.seed
+    );
     println!();
     println!("| kind | true turn | right | wrong | unknown | accuracy when answered |");
     println!("|---|---|---|---|---|---|");
     for kind in ["document", "receipt", "card"] {
         for turn in [0, 90, 180, 270] {
-            let of: Vec<&Case> = cases.iter().filter(|c| c.kind == kind && c.turn == turn).collect();
+            let of: Vec<&Case> = cases
+                .iter()
+                .filter(|c| c.kind == kind && c.turn == turn)
+                .collect();
             let right = of.iter().filter(|c| c.found == Some(turn)).count();
             let unknown = of.iter().filter(|c| c.found.is_none()).count();
             let wrong = of.len() - right - unknown;
             let answered = right + wrong;
-            let acc = if answered > 0 { format!("{:.1} %", 100.0 * right as f64 / answered as f64) } else { "–".into() };
+            let acc = if answered > 0 {
+                format!("{:.1} %", 100.0 * right as f64 / answered as f64)
+            } else {
+                "–".into()
+            };
             println!("| {kind} | {turn}° | {right} | {wrong} | {unknown} | {acc} |");
         }
     }
     println!();
     for kind in ["document", "receipt", "card"] {
-        let mut ms: Vec<f64> = cases.iter().filter(|c| c.kind == kind).map(|c| c.ms).collect();
+        let mut ms: Vec<f64> = cases
+            .iter()
+            .filter(|c| c.kind == kind)
+            .map(|c| c.ms)
+            .collect();
         ms.sort_by(f64::total_cmp);
-        let (w, h) = cases.iter().find(|c| c.kind == kind).map_or((0, 0), |c| (c.width.min(c.height), c.width.max(c.height)));
+        let (w, h) = cases
+            .iter()
+            .find(|c| c.kind == kind)
+            .map_or((0, 0), |c| (c.width.min(c.height), c.width.max(c.height)));
         if let Some(median) = ms.get(ms.len() / 2) {
             println!("{kind}: median detection time {median:.2} ms (e.g. {w} × {h} px)");
         }

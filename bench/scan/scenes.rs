@@ -33,7 +33,11 @@ struct Cli {
 }
 
 /// The cameras of the batches, cycled: stored size and focal length as a multiple of the long side.
-const CAMERAS: [((u32, u32), f64); 3] = [((3264, 2448), 0.9), ((2592, 1944), 1.2), ((4000, 3000), 0.8)];
+const CAMERAS: [((u32, u32), f64); 3] = [
+    ((3264, 2448), 0.9),
+    ((2592, 1944), 1.2),
+    ((4000, 3000), 0.8),
+];
 
 fn run(cli: &Cli) -> Result<(), String> {
     let mut seed = cli.seed;
@@ -47,9 +51,15 @@ fn run(cli: &Cli) -> Result<(), String> {
             cy: (f64::from(h) - 1.0) / 2.0 - 0.003 * f64::from(h),
             skew: 0.0,
         };
-        let options = GenerateOptions { size: Some((w, h)), exif: false, jpeg: false, ..GenerateOptions::default() };
+        let options = GenerateOptions {
+            size: Some((w, h)),
+            exif: false,
+            jpeg: false,
+            ..GenerateOptions::default()
+        };
         let dir = cli.out.join(format!("cam{b}"));
-        std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
         let mut written = 0;
         let mut tried = 0;
         while written < cli.pages {
@@ -58,21 +68,29 @@ fn run(cli: &Cli) -> Result<(), String> {
                 return Err(format!("batch {b}: too few scenes fit the shared camera"));
             }
             let category = Category::BASIC[(seed % Category::BASIC.len() as u64) as usize];
-            let mut spec = SceneSpec::generate(category, seed, &options).map_err(|e| e.to_string())?;
+            let mut spec =
+                SceneSpec::generate(category, seed, &options).map_err(|e| e.to_string())?;
             seed += 1;
             spec.camera = camera;
             let truth = spec.ground_truth().map_err(|e| e.to_string())?;
             let margin = 0.02 * f64::from(w.min(h));
             let inside = truth.corners.iter().all(|&[x, y]| {
-                x >= margin && y >= margin && x <= f64::from(w) - 1.0 - margin && y <= f64::from(h) - 1.0 - margin
+                x >= margin
+                    && y >= margin
+                    && x <= f64::from(w) - 1.0 - margin
+                    && y <= f64::from(h) - 1.0 - margin
             });
             if !inside || truth.page_fraction < 0.15 {
                 continue;
             }
             let image = spec.render().map_err(|e| e.to_string())?;
             let stem = format!("{}-{:06}", category.name(), spec.seed);
-            write_scene(&spec, &image, &dir, &stem, PngCompression::Fast).map_err(|e| e.to_string())?;
-            println!("cam{b}/{stem}: {w}x{h} f {f:.0} px, tilt {:.1} deg", truth.pose.tilt_deg);
+            write_scene(&spec, &image, &dir, &stem, PngCompression::Fast)
+                .map_err(|e| e.to_string())?;
+            println!(
+                "cam{b}/{stem}: {w}x{h} f {f:.0} px, tilt {:.1} deg",
+                truth.pose.tilt_deg
+            );
             written += 1;
         }
     }

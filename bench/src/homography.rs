@@ -7,7 +7,9 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Instant;
 
-use docam::estimate::{Cost, Homography, HomographyOptions, Method, RobustOptions, find_homography};
+use docam::estimate::{
+    Cost, Homography, HomographyOptions, Method, RobustOptions, find_homography,
+};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -134,7 +136,12 @@ impl SetResult {
                     error: None,
                 }
             }
-            Err(err) => Self { matrix: None, inliers: None, near_singular: false, error: Some(err.to_string()) },
+            Err(err) => Self {
+                matrix: None,
+                inliers: None,
+                near_singular: false,
+                error: Some(err.to_string()),
+            },
         }
     }
 }
@@ -175,10 +182,14 @@ pub enum HomographyBenchError {
 /// Runs every task of the job file at `job` and writes the results JSON to `output`.
 pub fn run(job: &Path, output: &Path) -> Result<(), HomographyBenchError> {
     let job_name = job.display().to_string();
-    let text = std::fs::read_to_string(job)
-        .map_err(|source| HomographyBenchError::Io { path: job_name.clone(), source })?;
-    let job: Job =
-        serde_json::from_str(&text).map_err(|source| HomographyBenchError::Job { path: job_name.clone(), source })?;
+    let text = std::fs::read_to_string(job).map_err(|source| HomographyBenchError::Io {
+        path: job_name.clone(),
+        source,
+    })?;
+    let job: Job = serde_json::from_str(&text).map_err(|source| HomographyBenchError::Job {
+        path: job_name.clone(),
+        source,
+    })?;
     if job.repeats == 0 {
         return Err(HomographyBenchError::NoRepeats { path: job_name });
     }
@@ -193,9 +204,12 @@ pub fn run(job: &Path, output: &Path) -> Result<(), HomographyBenchError> {
         results.push(run_task(task, sets, job.warmup, job.repeats));
     }
 
-    let json = serde_json::to_string(&Results { tasks: results }).map_err(HomographyBenchError::Serialize)?;
-    std::fs::write(output, json)
-        .map_err(|source| HomographyBenchError::Io { path: output.display().to_string(), source })
+    let json = serde_json::to_string(&Results { tasks: results })
+        .map_err(HomographyBenchError::Serialize)?;
+    std::fs::write(output, json).map_err(|source| HomographyBenchError::Io {
+        path: output.display().to_string(),
+        source,
+    })
 }
 
 /// Runs the whole batch `warmup` times untimed, then times `repeats` runs of it, and keeps the

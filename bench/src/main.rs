@@ -13,7 +13,10 @@ use clap::{Parser, Subcommand};
 
 /// Command line of `docam-bench`.
 #[derive(Parser)]
-#[command(version, about = "docam's half of the docam-vs-OpenCV benchmarks (driven by bench/run)")]
+#[command(
+    version,
+    about = "docam's half of the docam-vs-OpenCV benchmarks (driven by bench/run)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -36,7 +36,9 @@ pub enum PointsError {
         path: String,
     },
     /// The header's counts do not match the file's length, or are zero.
-    #[error("{path}: header says {sets} sets of {points} points, but the file holds {bytes} bytes of data")]
+    #[error(
+        "{path}: header says {sets} sets of {points} points, but the file holds {bytes} bytes of data"
+    )]
     BadLength {
         /// The file.
         path: String,
@@ -52,7 +54,10 @@ pub enum PointsError {
 /// Reads every set of a point-set file.
 pub fn read(path: &Path) -> Result<Vec<PointSet>, PointsError> {
     let name = || path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|source| PointsError::Io { path: name(), source })?;
+    let bytes = std::fs::read(path).map_err(|source| PointsError::Io {
+        path: name(),
+        source,
+    })?;
     let (header, body) = bytes
         .split_first_chunk::<24>()
         .ok_or_else(|| PointsError::BadHeader { path: name() })?;
@@ -65,7 +70,12 @@ pub fn read(path: &Path) -> Result<Vec<PointSet>, PointsError> {
     let (sets, points) = count(sets_bytes)
         .zip(count(points_bytes))
         .ok_or_else(|| PointsError::BadHeader { path: name() })?;
-    let bad_length = || PointsError::BadLength { path: name(), sets, points, bytes: body.len() };
+    let bad_length = || PointsError::BadLength {
+        path: name(),
+        sets,
+        points,
+        bytes: body.len(),
+    };
 
     let expected = sets
         .checked_mul(points)
@@ -83,8 +93,14 @@ pub fn read(path: &Path) -> Result<Vec<PointSet>, PointsError> {
     Ok(quads
         .chunks_exact(per_set)
         .map(|set| PointSet {
-            src: set.iter().map(|[sx, sy, _, _]| Vector2::new(*sx, *sy)).collect(),
-            dst: set.iter().map(|[_, _, dx, dy]| Vector2::new(*dx, *dy)).collect(),
+            src: set
+                .iter()
+                .map(|[sx, sy, _, _]| Vector2::new(*sx, *sy))
+                .collect(),
+            dst: set
+                .iter()
+                .map(|[_, _, dx, dy]| Vector2::new(*dx, *dy))
+                .collect(),
         })
         .collect())
 }

@@ -21,7 +21,10 @@ impl CameraModel {
             io::CameraFileError::Read { .. } => e.to_string(),
             other => format!("{}: {other}", path.display()),
         })?;
-        Ok(Self { camera, path: path.display().to_string() })
+        Ok(Self {
+            camera,
+            path: path.display().to_string(),
+        })
     }
 
     /// The file's path as given.
@@ -47,8 +50,18 @@ impl CameraModel {
         // pixel centres: u' + ½ = scale (u + ½)
         let shift = |p: f64| scale * (p + 0.5) - 0.5;
         let k = c.intrinsics;
-        let intrinsics =
-            Intrinsics { fx: k.fx * scale, fy: k.fy * scale, skew: k.skew * scale, cx: shift(k.cx), cy: shift(k.cy) };
-        Ok(LensCamera { intrinsics, distortion: c.distortion, width, height })
+        let intrinsics = Intrinsics {
+            fx: k.fx * scale,
+            fy: k.fy * scale,
+            skew: k.skew * scale,
+            cx: shift(k.cx),
+            cy: shift(k.cy),
+        };
+        Ok(LensCamera {
+            intrinsics,
+            distortion: c.distortion,
+            width,
+            height,
+        })
     }
 }

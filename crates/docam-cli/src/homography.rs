@@ -5,17 +5,27 @@ use docam::estimate::{self, Cost, HomographyOptions, Method, RobustOptions};
 use nalgebra::{Matrix3, Vector2};
 use serde::Serialize;
 
-use crate::points::parse_points;
 use crate::Failure;
+use crate::points::parse_points;
 
 /// Arguments of `docam homography`.
 #[derive(clap::Args)]
 pub struct Args {
     /// Source points (the plane, ρ): "x,y x,y ...", at least 4.
-    #[arg(long, required_unless_present = "sample", conflicts_with = "sample", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        required_unless_present = "sample",
+        conflicts_with = "sample",
+        allow_hyphen_values = true
+    )]
     src: Option<String>,
     /// Destination points (the image, μ), as many as --src, in the same order.
-    #[arg(long, required_unless_present = "sample", conflicts_with = "sample", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        required_unless_present = "sample",
+        conflicts_with = "sample",
+        allow_hyphen_values = true
+    )]
     dst: Option<String>,
     /// Use the paper's Fig. 12 correspondences (Eq. 128-129) as the input; prints Eq. 130 beside.
     #[arg(long)]
@@ -78,16 +88,28 @@ struct Report {
 /// Runs `docam homography`.
 pub fn run(args: &Args) -> Result<(), Failure> {
     let (src, dst) = if args.sample {
-        (docam::paper::points(&docam::paper::FIG12_PAGE_CORNERS).to_vec(),
-         docam::paper::points(&docam::paper::FIG12_IMAGE_CORNERS).to_vec())
+        (
+            docam::paper::points(&docam::paper::FIG12_PAGE_CORNERS).to_vec(),
+            docam::paper::points(&docam::paper::FIG12_IMAGE_CORNERS).to_vec(),
+        )
     } else {
-        (points_arg("--src", args.src.as_deref())?, points_arg("--dst", args.dst.as_deref())?)
+        (
+            points_arg("--src", args.src.as_deref())?,
+            points_arg("--dst", args.dst.as_deref())?,
+        )
     };
     if src.len() != dst.len() {
-        return Err(Failure::Usage(format!("--src has {} points but --dst has {}", src.len(), dst.len())));
+        return Err(Failure::Usage(format!(
+            "--src has {} points but --dst has {}",
+            src.len(),
+            dst.len()
+        )));
     }
     if !(args.threshold > 0.0 && args.threshold.is_finite()) {
-        return Err(Failure::Usage(format!("--threshold must be a positive number, got {}", args.threshold)));
+        return Err(Failure::Usage(format!(
+            "--threshold must be a positive number, got {}",
+            args.threshold
+        )));
     }
     let (method, method_name) = match args.method {
         MethodArg::Dlt => (Method::Dlt, "dlt"),
@@ -97,13 +119,18 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let opts = HomographyOptions {
         method,
-        robust: RobustOptions { threshold: args.threshold, seed: args.seed, ..RobustOptions::default() },
+        robust: RobustOptions {
+            threshold: args.threshold,
+            seed: args.seed,
+            ..RobustOptions::default()
+        },
         refine: args.refine.then_some(match args.cost {
             CostArg::Reprojection => Cost::Reprojection,
             CostArg::Symmetric => Cost::SymmetricTransfer,
         }),
     };
-    let fit = estimate::find_homography(&src, &dst, &opts).map_err(|e| Failure::Compute(e.to_string()))?;
+    let fit = estimate::find_homography(&src, &dst, &opts)
+        .map_err(|e| Failure::Compute(e.to_string()))?;
     let (matrix, normalization) = display_scale(&fit.matrix);
     let report = Report {
         matrix: std::array::from_fn(|r| std::array::from_fn(|c| matrix[(r, c)])),
@@ -116,7 +143,8 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         near_singular: fit.near_singular,
     };
     if args.json {
-        let text = serde_json::to_string_pretty(&report).map_err(|e| Failure::Compute(e.to_string()))?;
+        let text =
+            serde_json::to_string_pretty(&report).map_err(|e| Failure::Compute(e.to_string()))?;
         println!("{text}");
     } else {
         print_text(&report, args.sample);
@@ -135,18 +163,29 @@ fn display_scale(g: &Matrix3<f64>) -> (Matrix3<f64>, &'static str) {
     if g[(2, 2)].abs() > 1e-12 * g.amax() {
         (g / g[(2, 2)], "g33")
     } else {
-        let largest = g.iter().fold(0.0_f64, |a, &v| if v.abs() > a.abs() { v } else { a });
+        let largest = g
+            .iter()
+            .fold(0.0_f64, |a, &v| if v.abs() > a.abs() { v } else { a });
         (g / (g.norm() * largest.signum()), "frobenius")
     }
 }
 
 fn print_text(r: &Report, sample: bool) {
-    let scale = if r.normalization == "g33" { "g33 = 1" } else { "unit Frobenius norm" };
+    let scale = if r.normalization == "g33" {
+        "g33 = 1"
+    } else {
+        "unit Frobenius norm"
+    };
     println!("G ({}, {scale}):", r.method);
     for row in &r.matrix {
         println!("  {:>12.6} {:>12.6} {:>12.6}", row[0], row[1], row[2]);
     }
-    println!("reprojection RMS: {:.3e} over {} of {} points", r.rms, r.inlier_count, r.inliers.len());
+    println!(
+        "reprojection RMS: {:.3e} over {} of {} points",
+        r.rms,
+        r.inlier_count,
+        r.inliers.len()
+    );
     if r.near_singular {
         println!("warning: the estimate is near-singular; the points may be nearly degenerate");
     }
@@ -158,10 +197,18 @@ fn print_text(r: &Report, sample: bool) {
         for i in 0..3 {
             println!(
                 "  {:>9.4} {:>9.4} {:>9.4}   |  {:>9.4} {:>9.4} {:>9.4}",
-                p[(i, 0)], p[(i, 1)], p[(i, 2)], o[(i, 0)], o[(i, 1)], o[(i, 2)]
+                p[(i, 0)],
+                p[(i, 1)],
+                p[(i, 2)],
+                o[(i, 0)],
+                o[(i, 1)],
+                o[(i, 2)]
             );
         }
-        println!("max abs difference: {:.2e} (the paper prints 4 decimals)", (p - o).amax());
+        println!(
+            "max abs difference: {:.2e} (the paper prints 4 decimals)",
+            (p - o).amax()
+        );
     }
 }
 

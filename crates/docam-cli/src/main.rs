@@ -18,7 +18,9 @@ use clap::{Parser, Subcommand};
 /// docam: camera document scanning and camera calibration on operator-based homogeneous coordinates.
 #[derive(Parser)]
 #[command(name = "docam", version, about, long_about = None)]
-#[command(after_help = "Exit codes: 0 success, 1 computation failed (e.g. degenerate points), 2 bad arguments.")]
+#[command(
+    after_help = "Exit codes: 0 success, 1 computation failed (e.g. degenerate points), 2 bad arguments."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -83,7 +85,9 @@ fn one_line(message: &str) -> String {
         .lines()
         .map(str::trim)
         .take_while(|l| !l.starts_with("Usage:"))
-        .filter(|l| !l.is_empty() && !l.starts_with("tip:") && !l.starts_with("For more information"))
+        .filter(|l| {
+            !l.is_empty() && !l.starts_with("tip:") && !l.starts_with("For more information")
+        })
         .collect::<Vec<_>>()
         .join(" ")
 }

@@ -9,8 +9,8 @@ use docam::io::{self, CameraFileFormat, ImageFormat, JpegOptions, PngOptions, Re
 use docam::warp::{self, Interpolation, NewCamera, UndistortOptions, WarpOptions};
 
 use crate::Failure;
-use crate::interpolation::InterpolationArg;
 use crate::camera::CameraModel;
+use crate::interpolation::InterpolationArg;
 
 /// Arguments of `docam undistort`.
 #[derive(clap::Args)]
@@ -80,13 +80,18 @@ impl Format {
 pub fn run(args: &Args) -> Result<(), Failure> {
     let usage = Failure::Usage;
     if args.output.is_some() && args.inputs.len() > 1 {
-        return Err(usage("-o names the output of one input; use --out-dir for several".into()));
+        return Err(usage(
+            "-o names the output of one input; use --out-dir for several".into(),
+        ));
     }
     if let Some(out) = &args.output
         && args.format.is_none()
         && Format::from_path(out).is_none()
     {
-        return Err(usage(format!("-o {}: the name must end in .png, .jpg or .jpeg (or give --format)", out.display())));
+        return Err(usage(format!(
+            "-o {}: the name must end in .png, .jpg or .jpeg (or give --format)",
+            out.display()
+        )));
     }
     let new_camera = match args.alpha {
         None => NewCamera::Same,
@@ -95,19 +100,27 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     };
     let write_camera_format = match &args.write_camera {
         Some(path) => Some(CameraFileFormat::from_path(path).ok_or_else(|| {
-            usage(format!("--write-camera {}: the name must end in .json, .yml or .yaml", path.display()))
+            usage(format!(
+                "--write-camera {}: the name must end in .json, .yml or .yaml",
+                path.display()
+            ))
         })?),
         None => None,
     };
     let camera = CameraModel::read(&args.camera).map_err(|e| usage(format!("--camera: {e}")))?;
     if let Some(dir) = &args.out_dir {
-        std::fs::create_dir_all(dir).map_err(|e| usage(format!("--out-dir {}: {e}", dir.display())))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| usage(format!("--out-dir {}: {e}", dir.display())))?;
     }
     let interpolation = Interpolation::from(args.interpolation);
     let options = UndistortOptions {
         camera: new_camera,
         size: None,
-        warp: WarpOptions { interpolation, threads: args.threads, ..WarpOptions::default() },
+        warp: WarpOptions {
+            interpolation,
+            threads: args.threads,
+            ..WarpOptions::default()
+        },
     };
 
     let mut failures = 0;
@@ -123,18 +136,32 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             }
         }
     }
-    if let (Some(path), Some(format), Some(undistorted)) = (&args.write_camera, write_camera_format, first_camera) {
-        io::write_camera_file(path, &undistorted, format).map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
-        println!("wrote {} (the camera of the undistorted images)", path.display());
+    if let (Some(path), Some(format), Some(undistorted)) =
+        (&args.write_camera, write_camera_format, first_camera)
+    {
+        io::write_camera_file(path, &undistorted, format)
+            .map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
+        println!(
+            "wrote {} (the camera of the undistorted images)",
+            path.display()
+        );
     }
     match failures {
         0 => Ok(()),
-        n => Err(Failure::Compute(format!("{n} of {} inputs failed", args.inputs.len()))),
+        n => Err(Failure::Compute(format!(
+            "{n} of {} inputs failed",
+            args.inputs.len()
+        ))),
     }
 }
 
 /// Undistorts one photo and writes it; returns the camera of the undistorted image.
-fn undistort_one(input: &Path, args: &Args, camera: &CameraModel, options: &UndistortOptions) -> Result<LensCamera, String> {
+fn undistort_one(
+    input: &Path,
+    args: &Args,
+    camera: &CameraModel,
+    options: &UndistortOptions,
+) -> Result<LensCamera, String> {
     let decoded = io::read_image(input, &ReadOptions::default()).map_err(|e| e.to_string())?;
     let photo: &Image = &decoded.image;
     let lens = camera.for_image(photo.width(), photo.height())?;
@@ -146,26 +173,48 @@ fn undistort_one(input: &Path, args: &Args, camera: &CameraModel, options: &Undi
     let target = match &args.output {
         Some(out) => out.clone(),
         None => {
-            let stem = input.file_stem().and_then(|s| s.to_str()).unwrap_or("image");
+            let stem = input
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("image");
             let name = format!("{stem}-undistorted.{}", format.extension());
-            args.out_dir.as_deref().map_or_else(|| PathBuf::from(&name), |dir| dir.join(&name))
+            args.out_dir
+                .as_deref()
+                .map_or_else(|| PathBuf::from(&name), |dir| dir.join(&name))
         }
     };
     if same_file(input, &target) {
-        return Err(format!("the output {} is the input: not overwritten", target.display()));
+        return Err(format!(
+            "the output {} is the input: not overwritten",
+            target.display()
+        ));
     }
     let flat = warp::undistort(photo, &lens, options).map_err(|e| e.to_string())?;
     match format {
         Format::Jpg => {
-            let jpeg = JpegOptions { quality: args.quality, ..JpegOptions::default() };
+            let jpeg = JpegOptions {
+                quality: args.quality,
+                ..JpegOptions::default()
+            };
             io::write_jpeg(&target, &flat, &jpeg)
         }
         Format::Png => io::write_png(&target, &flat, &PngOptions::default()),
     }
     .map_err(|e| e.to_string())?;
-    println!("wrote {} ({}×{} px)", target.display(), flat.width(), flat.height());
-    let k = warp::undistorted_intrinsics(&lens, &options.camera, flat.width(), flat.height()).map_err(|e| e.to_string())?;
-    Ok(LensCamera { intrinsics: k, distortion: Distortion::default(), width: flat.width(), height: flat.height() })
+    println!(
+        "wrote {} ({}×{} px)",
+        target.display(),
+        flat.width(),
+        flat.height()
+    );
+    let k = warp::undistorted_intrinsics(&lens, &options.camera, flat.width(), flat.height())
+        .map_err(|e| e.to_string())?;
+    Ok(LensCamera {
+        intrinsics: k,
+        distortion: Distortion::default(),
+        width: flat.width(),
+        height: flat.height(),
+    })
 }
 
 /// Whether two paths name the same existing file.

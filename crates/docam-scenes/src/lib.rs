@@ -28,9 +28,9 @@
 #![deny(missing_docs)]
 
 mod background;
+pub mod board;
 mod color;
 mod content;
-pub mod board;
 pub mod exif;
 mod flat;
 pub mod font;

@@ -377,4 +377,3 @@ mod tests {
         assert_eq!(img.pixel(3, 0), None);
     }
 }
-

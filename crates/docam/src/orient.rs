@@ -86,7 +86,12 @@ pub enum Rotation {
 
 impl Rotation {
     /// The four turns, by increasing angle.
-    pub const ALL: [Rotation; 4] = [Rotation::None, Rotation::Cw90, Rotation::Cw180, Rotation::Cw270];
+    pub const ALL: [Rotation; 4] = [
+        Rotation::None,
+        Rotation::Cw90,
+        Rotation::Cw180,
+        Rotation::Cw270,
+    ];
 
     /// The clockwise angle (degrees): 0, 90, 180 or 270.
     ///
@@ -218,7 +223,14 @@ pub struct OrientOptions {
 
 impl Default for OrientOptions {
     fn default() -> Self {
-        Self { min_line_ratio: 1.5, min_energy_ratio: 2.0, min_asymmetry: 0.1, min_stem_asymmetry: 0.005, min_lines: 6, min_glyphs: 30 }
+        Self {
+            min_line_ratio: 1.5,
+            min_energy_ratio: 2.0,
+            min_asymmetry: 0.1,
+            min_stem_asymmetry: 0.005,
+            min_lines: 6,
+            min_glyphs: 30,
+        }
     }
 }
 
@@ -280,10 +292,25 @@ pub fn detect_orientation(page: &Image, options: &OrientOptions) -> PageOrientat
     let ink = InkMap::of(page);
     let profiles = Profiles::of(&ink);
     let reach = stroke_width(&ink).div_ceil(2);
-    let (run_rows, run_cols) = (profiles.runs(&profiles.rows, reach), profiles.runs(&profiles.cols, reach));
-    let (energy_rows, energy_cols) = (profiles.energy(&profiles.rows), profiles.energy(&profiles.cols));
-    let ratio = |a: f64, b: f64| if a >= b { (a + 1.0) / (b + 1.0) } else { (b + 1.0) / (a + 1.0) };
-    let by_runs = (run_rows >= run_cols, ratio(run_rows as f64, run_cols as f64));
+    let (run_rows, run_cols) = (
+        profiles.runs(&profiles.rows, reach),
+        profiles.runs(&profiles.cols, reach),
+    );
+    let (energy_rows, energy_cols) = (
+        profiles.energy(&profiles.rows),
+        profiles.energy(&profiles.cols),
+    );
+    let ratio = |a: f64, b: f64| {
+        if a >= b {
+            (a + 1.0) / (b + 1.0)
+        } else {
+            (b + 1.0) / (a + 1.0)
+        }
+    };
+    let by_runs = (
+        run_rows >= run_cols,
+        ratio(run_rows as f64, run_cols as f64),
+    );
     let by_energy = (energy_rows >= energy_cols, ratio(energy_rows, energy_cols));
     let runs_decide = by_runs.1 >= options.min_line_ratio;
     let energy_decides = by_energy.1 >= options.min_energy_ratio;
@@ -297,7 +324,14 @@ pub fn detect_orientation(page: &Image, options: &OrientOptions) -> PageOrientat
         Ok(found) => found,
         Err(line_ratio) => {
             let (upright_score, stem_score, text_lines) = (0.0, 0.0, 0);
-            return PageOrientation { rotation: None, confidence: 0.0, line_ratio, upright_score, stem_score, text_lines };
+            return PageOrientation {
+                rotation: None,
+                confidence: 0.0,
+                line_ratio,
+                upright_score,
+                stem_score,
+                text_lines,
+            };
         }
     };
     // Horizontal text: a row profile's low index is the text's top when upright. Vertical text:
@@ -305,17 +339,26 @@ pub fn detect_orientation(page: &Image, options: &OrientOptions) -> PageOrientat
     // counter-clockwise, which a clockwise quarter turn undoes.
     let lines = profiles.line_ink(&ink, horizontal);
     let total = lines.above + lines.below;
-    let upright_score = if total > 0.0 { (lines.above - lines.below) / total } else { 0.0 };
+    let upright_score = if total > 0.0 {
+        (lines.above - lines.below) / total
+    } else {
+        0.0
+    };
     // A glyph's ink lies left of its middle (B D E F K L P R b h k: the stem at the left): along
     // the reading direction, which is +x for horizontal text and, for vertical text read with its
     // top at the left, −y.
-    let lean = if lines.glyph_ink > 0.0 { lines.glyph_lean / lines.glyph_ink } else { 0.0 };
+    let lean = if lines.glyph_ink > 0.0 {
+        lines.glyph_lean / lines.glyph_ink
+    } else {
+        0.0
+    };
     let stem_score = if horizontal { -lean } else { lean };
     // The band decides only where most lines have one (mixed case); in capitals and digits the
     // few lines with a band edge are noise.
     let banded = lines.count >= options.min_lines && 10 * lines.count >= 3 * lines.glyph_lines;
     let by_band = banded && upright_score.abs() >= options.min_asymmetry;
-    let by_stems = lines.glyphs >= options.min_glyphs && stem_score.abs() >= options.min_stem_asymmetry;
+    let by_stems =
+        lines.glyphs >= options.min_glyphs && stem_score.abs() >= options.min_stem_asymmetry;
     let result = |rotation, confidence, text_lines| PageOrientation {
         rotation,
         confidence,
@@ -325,9 +368,17 @@ pub fn detect_orientation(page: &Image, options: &OrientOptions) -> PageOrientat
         text_lines,
     };
     let (up, strength, text_lines) = if by_band {
-        (upright_score > 0.0, (upright_score.abs() / 0.3).min(1.0), lines.count)
+        (
+            upright_score > 0.0,
+            (upright_score.abs() / 0.3).min(1.0),
+            lines.count,
+        )
     } else if by_stems {
-        (stem_score > 0.0, (stem_score.abs() / 0.06).min(1.0) / 2.0, lines.glyph_lines)
+        (
+            stem_score > 0.0,
+            (stem_score.abs() / 0.06).min(1.0) / 2.0,
+            lines.glyph_lines,
+        )
     } else {
         return result(None, 0.0, lines.count);
     };
@@ -337,7 +388,11 @@ pub fn detect_orientation(page: &Image, options: &OrientOptions) -> PageOrientat
         (false, true) => Rotation::Cw90,
         (false, false) => Rotation::Cw270,
     };
-    result(Some(rotation), (1.0 - 1.0 / line_ratio) * strength, text_lines)
+    result(
+        Some(rotation),
+        (1.0 - 1.0 / line_ratio) * strength,
+        text_lines,
+    )
 }
 
 /// The ink of the reduced page: 1 ink, 0 paper, row-major.
@@ -354,16 +409,29 @@ impl InkMap {
         let short = page.width().min(page.height());
         let factor = ((short + WORK_SHORT_SIDE / 2) / WORK_SHORT_SIDE).max(1) as usize;
         let luma = reduced_luma(page, factor);
-        let (width, height) = (page.width() as usize / factor, page.height() as usize / factor);
+        let (width, height) = (
+            page.width() as usize / factor,
+            page.height() as usize / factor,
+        );
         let paper = paper_level(&luma, width, height);
         let gw = width.div_ceil(BLOCK);
         let mut ink = vec![0u8; luma.len()];
-        for (y, (out, row)) in ink.chunks_exact_mut(width.max(1)).zip(luma.chunks_exact(width.max(1))).enumerate() {
+        for (y, (out, row)) in ink
+            .chunks_exact_mut(width.max(1))
+            .zip(luma.chunks_exact(width.max(1)))
+            .enumerate()
+        {
             // Ink below the block's threshold; none where the paper is too dark to hold print.
-            let thresholds = paper[(y / BLOCK) * gw..][..gw]
-                .iter()
-                .map(|&level| if level >= MIN_PAPER { (INK_FRACTION * f64::from(level)).ceil() as u16 } else { 0 });
-            for ((marks, values), threshold) in out.chunks_mut(BLOCK).zip(row.chunks(BLOCK)).zip(thresholds) {
+            let thresholds = paper[(y / BLOCK) * gw..][..gw].iter().map(|&level| {
+                if level >= MIN_PAPER {
+                    (INK_FRACTION * f64::from(level)).ceil() as u16
+                } else {
+                    0
+                }
+            });
+            for ((marks, values), threshold) in
+                out.chunks_mut(BLOCK).zip(row.chunks(BLOCK)).zip(thresholds)
+            {
                 for (o, &v) in marks.iter_mut().zip(values) {
                     *o = u8::from(v < threshold);
                 }
@@ -384,9 +452,16 @@ fn reduced_luma(page: &Image, factor: usize) -> Vec<u16> {
     let area = (factor * factor) as u32;
     for ry in 0..rh {
         sums.fill(0);
-        for row in page.data().chunks_exact(w * channels).skip(ry * factor).take(factor) {
+        for row in page
+            .data()
+            .chunks_exact(w * channels)
+            .skip(ry * factor)
+            .take(factor)
+        {
             match page.format() {
-                PixelFormat::Gray => add_blocks(&mut sums, row, factor, |p: &[u8; 1]| u32::from(p[0])),
+                PixelFormat::Gray => {
+                    add_blocks(&mut sums, row, factor, |p: &[u8; 1]| u32::from(p[0]))
+                }
                 PixelFormat::Rgb => add_blocks(&mut sums, row, factor, luma_of::<3>),
                 PixelFormat::Rgba => add_blocks(&mut sums, row, factor, luma_of::<4>),
             }
@@ -397,7 +472,12 @@ fn reduced_luma(page: &Image, factor: usize) -> Vec<u16> {
 }
 
 /// Adds the luma of each pixel of `row` to the sum of its block of `factor` columns.
-fn add_blocks<const C: usize>(sums: &mut [u32], row: &[u8], factor: usize, luma: impl Fn(&[u8; C]) -> u32) {
+fn add_blocks<const C: usize>(
+    sums: &mut [u32],
+    row: &[u8],
+    factor: usize,
+    luma: impl Fn(&[u8; C]) -> u32,
+) {
     let (pixels, _) = row.as_chunks::<C>();
     for (sum, block) in sums.iter_mut().zip(pixels.chunks_exact(factor)) {
         *sum += block.iter().map(&luma).sum::<u32>();
@@ -450,7 +530,9 @@ fn stroke_width(map: &InkMap) -> usize {
             }
         }
     }
-    (1..=32).max_by_key(|&k| (counts[k], usize::MAX - k)).unwrap_or(1)
+    (1..=32)
+        .max_by_key(|&k| (counts[k], usize::MAX - k))
+        .unwrap_or(1)
 }
 
 /// The lean of the glyphs of a line's profile along it (`across`: ink per entry): Σ over runs of
@@ -517,7 +599,10 @@ impl Profiles {
     fn of(map: &InkMap) -> Self {
         // A long page (a receipt) has its lines far apart for its width: wider strips keep
         // several lines in each.
-        let strip = STRIP.max(map.width.max(map.height) / 14).min(map.width.min(map.height)).max(1);
+        let strip = STRIP
+            .max(map.width.max(map.height) / 14)
+            .min(map.width.min(map.height))
+            .max(1);
         let (nv, nh) = ((map.width / strip).max(1), (map.height / strip).max(1));
         // Strip k covers [k · width / n, (k + 1) · width / n).
         let strip_of = |i: usize, len: usize, n: usize| (i * n / len.max(1)).min(n - 1);
@@ -534,9 +619,17 @@ impl Profiles {
             }
         }
         let extents = |len: usize, n: usize| -> Vec<(usize, usize)> {
-            (0..n).map(|k| ((k * len).div_ceil(n), ((k + 1) * len).div_ceil(n))).collect()
+            (0..n)
+                .map(|k| ((k * len).div_ceil(n), ((k + 1) * len).div_ceil(n)))
+                .collect()
         };
-        Self { rows, cols, row_strips: extents(map.width, nv), col_strips: extents(map.height, nh), strip }
+        Self {
+            rows,
+            cols,
+            row_strips: extents(map.width, nv),
+            col_strips: extents(map.height, nh),
+            strip,
+        }
     }
 
     /// The structure of `profiles` at the scale of text lines: the sum of the squared differences
@@ -576,7 +669,11 @@ impl Profiles {
             .map(|raw| {
                 widened.clear();
                 widened.extend((0..raw.len()).map(|i| {
-                    raw[i.saturating_sub(reach)..(i + reach + 1).min(raw.len())].iter().copied().max().unwrap_or(0)
+                    raw[i.saturating_sub(reach)..(i + reach + 1).min(raw.len())]
+                        .iter()
+                        .copied()
+                        .max()
+                        .unwrap_or(0)
                 }));
                 self.line_runs(&widened).count()
             })
@@ -612,8 +709,20 @@ impl Profiles {
     /// The glyphs of a line are the runs of its ink summed across the line (`horizontal`: a run
     /// of rows of a vertical strip, summed per column), no longer than the line is tall.
     fn line_ink(&self, map: &InkMap, horizontal: bool) -> LineInk {
-        let mut ink = LineInk { above: 0.0, below: 0.0, count: 0, glyph_lean: 0.0, glyph_ink: 0.0, glyph_lines: 0, glyphs: 0 };
-        let (profiles, extents) = if horizontal { (&self.rows, &self.row_strips) } else { (&self.cols, &self.col_strips) };
+        let mut ink = LineInk {
+            above: 0.0,
+            below: 0.0,
+            count: 0,
+            glyph_lean: 0.0,
+            glyph_ink: 0.0,
+            glyph_lines: 0,
+            glyphs: 0,
+        };
+        let (profiles, extents) = if horizontal {
+            (&self.rows, &self.row_strips)
+        } else {
+            (&self.cols, &self.col_strips)
+        };
         let mut across = Vec::new();
         for (profile, &(from, to)) in profiles.iter().zip(extents) {
             for (start, end) in self.line_runs(profile).filter(|&(s, e)| e - s >= MIN_LINE) {
@@ -621,7 +730,12 @@ impl Profiles {
                 if horizontal {
                     // Rows start..end of the strip's columns, summed per column.
                     across.resize(to - from, 0);
-                    for row in map.ink.chunks_exact(map.width).skip(start).take(end - start) {
+                    for row in map
+                        .ink
+                        .chunks_exact(map.width)
+                        .skip(start)
+                        .take(end - start)
+                    {
                         for (a, &v) in across.iter_mut().zip(&row[from..to]) {
                             *a += u32::from(v);
                         }
@@ -629,7 +743,9 @@ impl Profiles {
                 } else {
                     // Columns start..end of the strip's rows, summed per row.
                     let rows = map.ink.chunks_exact(map.width).skip(from).take(to - from);
-                    across.extend(rows.map(|row| row[start..end].iter().map(|&v| u32::from(v)).sum::<u32>()));
+                    across.extend(
+                        rows.map(|row| row[start..end].iter().map(|&v| u32::from(v)).sum::<u32>()),
+                    );
                 }
                 let (lean, mass, glyphs) = glyph_lean(&across, end - start);
                 if glyphs > 0 {
@@ -641,14 +757,24 @@ impl Profiles {
                 let run = &profile[start..end];
                 let peak = run.iter().copied().max().unwrap_or(0);
                 let in_band = |v: &u32| 2 * *v >= peak;
-                let (Some(top), Some(bottom)) = (run.iter().position(in_band), run.iter().rposition(in_band)) else {
+                let (Some(top), Some(bottom)) =
+                    (run.iter().position(in_band), run.iter().rposition(in_band))
+                else {
                     continue;
                 };
                 // A zone of one or two partly inked entries at a line's edge is the antialiasing
                 // of a line of capitals, not an ascender or a descender.
                 let zone = 2.max(run.len() / 8);
-                let above: u32 = if top >= zone { run[..top].iter().sum() } else { 0 };
-                let below: u32 = if run.len() - 1 - bottom >= zone { run[bottom + 1..].iter().sum() } else { 0 };
+                let above: u32 = if top >= zone {
+                    run[..top].iter().sum()
+                } else {
+                    0
+                };
+                let below: u32 = if run.len() - 1 - bottom >= zone {
+                    run[bottom + 1..].iter().sum()
+                } else {
+                    0
+                };
                 if above + below > 0 {
                     ink.above += f64::from(above);
                     ink.below += f64::from(below);
@@ -676,7 +802,8 @@ mod tests {
             let in_band = (top..top + band).contains(&row) && col < 5;
             let rises = row + rise >= top && row < top && col == 1 && glyph % 3 == 0;
             let drops = row >= top + band && row < top + band + drop && col == 3 && glyph % 3 == 1;
-            let ink = (2..44).contains(&line) && (80..820).contains(&x) && (in_band || rises || drops);
+            let ink =
+                (2..44).contains(&line) && (80..820).contains(&x) && (in_band || rises || drops);
             let v = if ink { 30 } else { 240 };
             p.copy_from_slice(&[v, v, v]);
         })
@@ -687,7 +814,10 @@ mod tests {
     fn each_quarter_turn_of_a_page_of_lines_is_undone() {
         let page = lines_page(4, 2);
         for turn in Rotation::ALL {
-            let found = detect_orientation(&turn.apply(page.clone()).unwrap(), &OrientOptions::default());
+            let found = detect_orientation(
+                &turn.apply(page.clone()).unwrap(),
+                &OrientOptions::default(),
+            );
             assert_eq!(found.rotation, Some(turn.inverse()), "{turn:?}: {found:?}");
             assert!(found.confidence > 0.5, "{found:?}");
         }
@@ -697,13 +827,19 @@ mod tests {
     fn lines_without_ascenders_or_descenders_cannot_tell_up_from_down() {
         let found = detect_orientation(&lines_page(0, 0), &OrientOptions::default());
         assert_eq!(found.rotation, None);
-        assert!(found.line_ratio > 2.0, "the direction is still seen: {found:?}");
+        assert!(
+            found.line_ratio > 2.0,
+            "the direction is still seen: {found:?}"
+        );
     }
 
     #[test]
     fn a_blank_page_and_a_checkerboard_are_unknown() {
         let blank = Image::filled(1240, 1754, PixelFormat::Rgb, &[250, 250, 248]).unwrap();
-        assert_eq!(detect_orientation(&blank, &OrientOptions::default()).rotation, None);
+        assert_eq!(
+            detect_orientation(&blank, &OrientOptions::default()).rotation,
+            None
+        );
         let board = Image::from_fn(1240, 1754, PixelFormat::Gray, |x, y, p| {
             p[0] = if (x / 88 + y / 88) % 2 == 0 { 30 } else { 230 };
         })
@@ -717,14 +853,19 @@ mod tests {
         // Smooth shapes of light and dark, as a photograph has: no lines, no glyphs.
         let photo = Image::from_fn(1200, 900, PixelFormat::Rgb, |x, y, p| {
             let (x, y) = (f64::from(x), f64::from(y));
-            let v = 128.0 + 60.0 * (0.031 * x + 0.017 * y).sin() + 50.0 * (0.023 * x - 0.041 * y).sin()
+            let v = 128.0
+                + 60.0 * (0.031 * x + 0.017 * y).sin()
+                + 50.0 * (0.023 * x - 0.041 * y).sin()
                 + 15.0 * (0.11 * x + 0.07 * y).sin();
             let v = v.clamp(0.0, 255.0) as u8;
             p.copy_from_slice(&[v, v / 2 + 60, 255 - v]);
         })
         .unwrap();
         for turn in Rotation::ALL {
-            let found = detect_orientation(&turn.apply(photo.clone()).unwrap(), &OrientOptions::default());
+            let found = detect_orientation(
+                &turn.apply(photo.clone()).unwrap(),
+                &OrientOptions::default(),
+            );
             assert_eq!(found.rotation, None, "{turn:?}: {found:?}");
         }
     }
@@ -733,16 +874,23 @@ mod tests {
     fn a_tiny_page_is_unknown_and_does_not_panic() {
         for (w, h) in [(1, 1), (3, 700), (700, 2)] {
             let img = Image::filled(w, h, PixelFormat::Gray, &[0]).unwrap();
-            assert_eq!(detect_orientation(&img, &OrientOptions::default()).rotation, None);
+            assert_eq!(
+                detect_orientation(&img, &OrientOptions::default()).rotation,
+                None
+            );
         }
     }
 
     #[test]
     fn turns_compose_and_name_the_corner_that_comes_to_the_top_left() {
-        let img = Image::from_fn(3, 2, PixelFormat::Gray, |x, y, p| p[0] = (y * 3 + x) as u8).unwrap();
+        let img =
+            Image::from_fn(3, 2, PixelFormat::Gray, |x, y, p| p[0] = (y * 3 + x) as u8).unwrap();
         for turn in Rotation::ALL {
             let turned = turn.apply(img.clone()).unwrap();
-            assert_eq!((turned.width(), turned.height()) == (2, 3), turn.swaps_axes());
+            assert_eq!(
+                (turned.width(), turned.height()) == (2, 3),
+                turn.swaps_axes()
+            );
             assert_eq!(turn.inverse().apply(turned.clone()).unwrap(), img);
             // The unturned corners TL, TR, BR, BL hold 0, 2, 5, 3.
             let corner_value = [0u8, 2, 5, 3][turn.top_left_corner()];
@@ -750,5 +898,4 @@ mod tests {
             assert_eq!(Rotation::from_degrees(turn.degrees()), Some(turn));
         }
     }
-
 }

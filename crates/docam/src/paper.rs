@@ -7,12 +7,20 @@
 /// 1:1.2941). Eq. 128 itself is lost from the published text; this order is the one the paper's
 /// G (Eq. 130) implies: `P_{G^-1}[μ_k]` rounds to these (to 5e-4). It is the corner numbering of
 /// Sec. 6.2: ρ_2 = Tρ_1, ρ_4 = Tρ_3 (Eq. 91), so 1–3 and 2–4 are the diagonals.
-pub const FIG12_PAGE_CORNERS: [[f64; 2]; 4] =
-    [[1.0, 1.2941], [-1.0, 1.2941], [-1.0, -1.2941], [1.0, -1.2941]];
+pub const FIG12_PAGE_CORNERS: [[f64; 2]; 4] = [
+    [1.0, 1.2941],
+    [-1.0, 1.2941],
+    [-1.0, -1.2941],
+    [1.0, -1.2941],
+];
 
 /// μ_k, the imaged corners of the page in Fig. 12(a) (Eq. 129), normalized image units.
-pub const FIG12_IMAGE_CORNERS: [[f64; 2]; 4] =
-    [[-0.2858, 0.5661], [0.3826, -0.0938], [-0.2884, -0.5403], [-0.8479, -0.1135]];
+pub const FIG12_IMAGE_CORNERS: [[f64; 2]; 4] = [
+    [-0.2858, 0.5661],
+    [0.3826, -0.0938],
+    [-0.2884, -0.5403],
+    [-0.8479, -0.1135],
+];
 
 /// G of Eq. 130, row-major, mapping [`FIG12_PAGE_CORNERS`] to [`FIG12_IMAGE_CORNERS`] (up to scale).
 pub const FIG12_HOMOGRAPHY: [[f64; 3]; 3] = [
@@ -83,7 +91,10 @@ mod tests {
     #[test]
     fn fig12_corner_order_is_the_one_eq130_implies() {
         let g_inv = matrix(&FIG12_HOMOGRAPHY).try_inverse().unwrap();
-        for (mu, rho) in points(&FIG12_IMAGE_CORNERS).iter().zip(points(&FIG12_PAGE_CORNERS)) {
+        for (mu, rho) in points(&FIG12_IMAGE_CORNERS)
+            .iter()
+            .zip(points(&FIG12_PAGE_CORNERS))
+        {
             let back = hom::project(&g_inv, mu).unwrap();
             assert!((back - rho).amax() < 5e-4, "{back} vs {rho}");
         }

@@ -3,12 +3,12 @@
 
 use std::f64::consts::PI;
 
-use docam::paper;
 use docam::camera::{
     Camera, CameraError, EulerZyz, Extrinsics, Intrinsics, NormalizedFrame, PhysicalIntrinsics,
     Sampling, focal_from_k, physical_from_k, rodrigues_from_rotation, rotation_from_rodrigues,
     rotation_z,
 };
+use docam::paper;
 use nalgebra::{Rotation3, Vector2, Vector3};
 use proptest::prelude::*;
 
@@ -341,7 +341,10 @@ fn k_eq156() -> Intrinsics {
 /// s, and Q = Q_z(φ) Q_y(θ) Q_z(γ), of Eq. 117.
 fn sec63_pose() -> (Rotation3<f64>, Vector3<f64>) {
     let [phi, theta, gamma] = paper::SEC63_EULER;
-    (EulerZyz { phi, theta, gamma }.rotation(), Vector3::from(paper::SEC63_TRANSLATION))
+    (
+        EulerZyz { phi, theta, gamma }.rotation(),
+        Vector3::from(paper::SEC63_TRANSLATION),
+    )
 }
 
 #[test]
@@ -364,7 +367,10 @@ fn sec_6_3_reference_plane_matches_eq_118() {
     // Eq. 117 → Q (Eq. 107) → Π = [q1 q2 s] (Eq. 84), against Eq. 118 printed to 4 decimals.
     let (q, s) = sec63_pose();
     let pi = hom::reference_plane(&q, &s);
-    assert!((pi - paper::matrix(&paper::SEC63_PLANE)).amax() <= 1e-4, "{pi}");
+    assert!(
+        (pi - paper::matrix(&paper::SEC63_PLANE)).amax() <= 1e-4,
+        "{pi}"
+    );
 }
 
 #[test]

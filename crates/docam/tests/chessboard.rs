@@ -100,7 +100,11 @@ fn a_7x7_board_starts_at_a_black_corner_square_the_topmost_of_the_two() {
     // 8 × 8 squares: colour leaves the board's own order and its half turn; the topmost first
     // corner decides.
     for roll in [0.0, 20.0, 75.0, 110.0, 160.0, 200.0, 290.0] {
-        assert_topmost_of_two_orders(BoardRender::looking_at(7, 7, 480, 480, 34.0, roll, 25.0, 30.0).unwrap(), size(7, 7), roll);
+        assert_topmost_of_two_orders(
+            BoardRender::looking_at(7, 7, 480, 480, 34.0, roll, 25.0, 30.0).unwrap(),
+            size(7, 7),
+            roll,
+        );
     }
 }
 
@@ -108,7 +112,11 @@ fn a_7x7_board_starts_at_a_black_corner_square_the_topmost_of_the_two() {
 fn an_8x6_board_starts_at_the_topmost_of_its_two_orders() {
     // 9 × 7 squares, all four corner squares black: colour cannot decide, the image rule does.
     for roll in [5.0, 80.0, 170.0, 260.0] {
-        assert_topmost_of_two_orders(BoardRender::looking_at(8, 6, 640, 480, 34.0, roll, 30.0, 45.0).unwrap(), size(8, 6), roll);
+        assert_topmost_of_two_orders(
+            BoardRender::looking_at(8, 6, 640, 480, 34.0, roll, 30.0, 45.0).unwrap(),
+            size(8, 6),
+            roll,
+        );
     }
 }
 
@@ -117,7 +125,11 @@ fn an_8x6_board_starts_at_the_topmost_of_its_two_orders() {
 fn assert_topmost_of_two_orders(board: BoardRender, board_size: BoardSize, roll: f64) {
     let truth = board.corners().unwrap();
     let turned = half_turn(&truth);
-    let expected = if truth[0].y <= turned[0].y { truth } else { turned };
+    let expected = if truth[0].y <= turned[0].y {
+        truth
+    } else {
+        turned
+    };
     let found = find(&board.render().unwrap(), board_size);
     let e = max_error(&found, &expected);
     assert!(e < 0.25, "roll {roll}°: max error {e} px");

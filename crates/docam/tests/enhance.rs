@@ -37,16 +37,26 @@ fn scene_sized(seed: u64, size: (u32, u32), fill: (f64, f64)) -> SceneSpec {
 }
 
 fn srgb_to_linear(v: f64) -> f64 {
-    if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 fn linear_to_srgb(v: f64) -> f64 {
-    if v <= 0.003_130_8 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+    if v <= 0.003_130_8 {
+        v * 12.92
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// The photo with each pixel's light multiplied by `light(x, y)` per channel, in linear light.
 fn relight(photo: &Image, light: impl Fn(f64, f64) -> [f64; 3]) -> Image {
-    let decode: Vec<f64> = (0..=255).map(|c| srgb_to_linear(f64::from(c) / 255.0)).collect();
+    let decode: Vec<f64> = (0..=255)
+        .map(|c| srgb_to_linear(f64::from(c) / 255.0))
+        .collect();
     Image::from_fn(photo.width(), photo.height(), photo.format(), |x, y, p| {
         let src = photo.pixel(x, y).unwrap();
         let l = light(f64::from(x), f64::from(y));
@@ -61,7 +71,10 @@ fn relight(photo: &Image, light: impl Fn(f64, f64) -> [f64; 3]) -> Image {
 /// A soft shadow across the photo: the light falls to `1 - depth` beyond a line through the
 /// image centre at `angle`, over a penumbra `soft` pixels wide.
 fn shadow(photo: &Image, angle: f64, depth: f64, soft: f64) -> Image {
-    let (cx, cy) = (f64::from(photo.width()) / 2.0, f64::from(photo.height()) / 2.0);
+    let (cx, cy) = (
+        f64::from(photo.width()) / 2.0,
+        f64::from(photo.height()) / 2.0,
+    );
     let (nx, ny) = (angle.cos(), angle.sin());
     relight(photo, |x, y| {
         let d = ((x - cx) * nx + (y - cy) * ny) / soft;
@@ -83,12 +96,18 @@ fn scan_and_reference(spec: &SceneSpec, photo: &Image, mode: Mode) -> (Image, Im
         ..ScanOptions::default()
     };
     let scan = scan_page(photo, corners, None, &options).unwrap();
-    let top_corner = corners.iter().position(|c| (c - scan.corners[0]).norm() < 1e-9).unwrap();
+    let top_corner = corners
+        .iter()
+        .position(|c| (c - scan.corners[0]).norm() < 1e-9)
+        .unwrap();
     let flat = render_flat(
         &spec.page,
         scan.page.width(),
         scan.page.height(),
-        &FlatOptions { top_corner, ..FlatOptions::default() },
+        &FlatOptions {
+            top_corner,
+            ..FlatOptions::default()
+        },
     )
     .unwrap();
     (scan.page, flat)
@@ -98,19 +117,30 @@ fn scan_and_reference(spec: &SceneSpec, photo: &Image, mode: Mode) -> (Image, Im
 fn inner(img: &Image) -> Image {
     let (w, h) = (img.width(), img.height());
     let (mx, my) = (w / 50, h / 50);
-    Image::from_fn(w - 2 * mx, h - 2 * my, img.format(), |x, y, p| p.copy_from_slice(img.pixel(x + mx, y + my).unwrap())).unwrap()
+    Image::from_fn(w - 2 * mx, h - 2 * my, img.format(), |x, y, p| {
+        p.copy_from_slice(img.pixel(x + mx, y + my).unwrap())
+    })
+    .unwrap()
 }
 
 fn psnr(a: &Image, b: &Image) -> f64 {
     let (a, b) = (inner(a), inner(b));
     assert_eq!(a.format(), b.format());
-    let mse = a.data().iter().zip(b.data()).map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2)).sum::<f64>()
+    let mse = a
+        .data()
+        .iter()
+        .zip(b.data())
+        .map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2))
+        .sum::<f64>()
         / a.data().len() as f64;
     10.0 * (255.0f64.powi(2) / mse.max(1e-12)).log10()
 }
 
 fn ssim(a: &Image, b: &Image) -> f64 {
-    let (a, b) = (inner(&enhance::to_gray(a).unwrap()), inner(&enhance::to_gray(b).unwrap()));
+    let (a, b) = (
+        inner(&enhance::to_gray(a).unwrap()),
+        inner(&enhance::to_gray(b).unwrap()),
+    );
     let (w, h) = (a.width() as usize, a.height() as usize);
     let (c1, c2) = ((0.01f64 * 255.0).powi(2), (0.03f64 * 255.0).powi(2));
     let (da, db) = (a.data(), b.data());
@@ -120,7 +150,10 @@ fn ssim(a: &Image, b: &Image) -> f64 {
             let (mut sa, mut sb, mut saa, mut sbb, mut sab) = (0.0, 0.0, 0.0, 0.0, 0.0);
             for j in 0..7 {
                 for i in 0..7 {
-                    let (p, q) = (f64::from(da[(y + j) * w + x + i]), f64::from(db[(y + j) * w + x + i]));
+                    let (p, q) = (
+                        f64::from(da[(y + j) * w + x + i]),
+                        f64::from(db[(y + j) * w + x + i]),
+                    );
                     sa += p;
                     sb += q;
                     saa += p * p;
@@ -131,7 +164,8 @@ fn ssim(a: &Image, b: &Image) -> f64 {
             let m = 49.0;
             let (ma, mb) = (sa / m, sb / m);
             let (va, vb, cov) = (saa / m - ma * ma, sbb / m - mb * mb, sab / m - ma * mb);
-            total += ((2.0 * ma * mb + c1) * (2.0 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            total += ((2.0 * ma * mb + c1) * (2.0 * cov + c2))
+                / ((ma * ma + mb * mb + c1) * (va + vb + c2));
             n += 1;
         }
     }
@@ -162,10 +196,21 @@ fn color_mode_is_far_closer_to_the_clean_page_than_the_photo_under_shading_and_s
         let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
         let (p_color, p_raw) = (psnr(&color, &flat), psnr(&raw, &flat));
         let (s_color, s_raw) = (ssim(&color, &flat), ssim(&raw, &flat));
-        eprintln!("seed {}: color PSNR {p_color:.2} dB SSIM {s_color:.4}; photo PSNR {p_raw:.2} dB SSIM {s_raw:.4}", spec.seed);
-        assert!(p_color > p_raw + 8.0, "seed {}: color {p_color:.2} dB vs photo {p_raw:.2} dB", spec.seed);
+        eprintln!(
+            "seed {}: color PSNR {p_color:.2} dB SSIM {s_color:.4}; photo PSNR {p_raw:.2} dB SSIM {s_raw:.4}",
+            spec.seed
+        );
+        assert!(
+            p_color > p_raw + 8.0,
+            "seed {}: color {p_color:.2} dB vs photo {p_raw:.2} dB",
+            spec.seed
+        );
         assert!(p_color > 20.0, "seed {}: color {p_color:.2} dB", spec.seed);
-        assert!(s_color > s_raw + 0.1, "seed {}: SSIM color {s_color:.4} vs photo {s_raw:.4}", spec.seed);
+        assert!(
+            s_color > s_raw + 0.1,
+            "seed {}: SSIM color {s_color:.4} vs photo {s_raw:.4}",
+            spec.seed
+        );
     }
 }
 
@@ -197,10 +242,18 @@ fn color_mode_removes_the_scene_generators_own_shadows() {
     for (seed, color, raw, flat) in generated_shadow_scans(PageKind::A4) {
         let (p_color, p_raw) = (psnr(&color, &flat), psnr(&raw, &flat));
         let (q_color, q_raw) = (paper_psnr(&color, &flat), paper_psnr(&raw, &flat));
-        eprintln!("shadow scene {seed}: color PSNR {p_color:.2} dB, on bare paper {q_color:.2} dB; photo {p_raw:.2} dB, on bare paper {q_raw:.2} dB");
+        eprintln!(
+            "shadow scene {seed}: color PSNR {p_color:.2} dB, on bare paper {q_color:.2} dB; photo {p_raw:.2} dB, on bare paper {q_raw:.2} dB"
+        );
         // At 2 MP the small print's blur bounds both PSNRs; on bare paper the light alone counts.
-        assert!(p_color > p_raw + 3.0, "seed {seed}: color {p_color:.2} dB vs photo {p_raw:.2} dB");
-        assert!(q_color > q_raw + 10.0, "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB");
+        assert!(
+            p_color > p_raw + 3.0,
+            "seed {seed}: color {p_color:.2} dB vs photo {p_raw:.2} dB"
+        );
+        assert!(
+            q_color > q_raw + 10.0,
+            "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB"
+        );
     }
 }
 
@@ -218,13 +271,31 @@ fn color_mode_keeps_a_cards_colour_band_and_still_whitens_its_paper_under_a_shad
             .filter(|(_, p)| p.iter().max().unwrap() - p.iter().min().unwrap() > 80)
             .map(|(i, _)| i)
             .collect();
-        assert!(band.len() * 10 > f.data().len() / 3, "seed {seed}: the card has no band to look at");
-        let mean = |img: &Image, c: usize| band.iter().map(|&i| f64::from(img.data()[3 * i + c])).sum::<f64>() / band.len() as f64;
-        let error = (0..3).map(|c| (mean(&a, c) - mean(&f, c)).abs()).fold(0.0, f64::max);
+        assert!(
+            band.len() * 10 > f.data().len() / 3,
+            "seed {seed}: the card has no band to look at"
+        );
+        let mean = |img: &Image, c: usize| {
+            band.iter()
+                .map(|&i| f64::from(img.data()[3 * i + c]))
+                .sum::<f64>()
+                / band.len() as f64
+        };
+        let error = (0..3)
+            .map(|c| (mean(&a, c) - mean(&f, c)).abs())
+            .fold(0.0, f64::max);
         let (q_color, q_raw) = (paper_psnr(&color, &flat), paper_psnr(&raw, &flat));
-        eprintln!("card under a shadow {seed}: band colour off by {error:.1} levels at most; bare paper color {q_color:.2} dB, photo {q_raw:.2} dB");
-        assert!(error < 30.0, "seed {seed}: the band's mean colour is off by {error:.1} levels");
-        assert!(q_color > q_raw + 8.0, "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB");
+        eprintln!(
+            "card under a shadow {seed}: band colour off by {error:.1} levels at most; bare paper color {q_color:.2} dB, photo {q_raw:.2} dB"
+        );
+        assert!(
+            error < 30.0,
+            "seed {seed}: the band's mean colour is off by {error:.1} levels"
+        );
+        assert!(
+            q_color > q_raw + 8.0,
+            "seed {seed}: bare paper, color {q_color:.2} dB vs photo {q_raw:.2} dB"
+        );
     }
 }
 
@@ -249,7 +320,10 @@ fn paper_psnr(a: &Image, flat: &Image) -> f64 {
     let (mut se, mut n) = (0.0, 0usize);
     for (i, px) in a.data().chunks_exact(c).enumerate() {
         if !near_ink[i] {
-            se += px.iter().map(|&v| (255.0 - f64::from(v)).powi(2)).sum::<f64>();
+            se += px
+                .iter()
+                .map(|&v| (255.0 - f64::from(v)).powi(2))
+                .sum::<f64>();
             n += c;
         }
     }
@@ -263,9 +337,19 @@ fn gray_mode_is_far_closer_to_the_clean_page_luma_than_the_photo_luma() {
         let (raw, _) = scan_and_reference(&spec, &photo, Mode::Photo);
         assert_eq!(gray.format(), PixelFormat::Gray);
         let flat = enhance::to_gray(&flat).unwrap();
-        let (p_gray, p_raw) = (psnr(&gray, &flat), psnr(&enhance::to_gray(&raw).unwrap(), &flat));
-        eprintln!("seed {}: gray PSNR {p_gray:.2} dB; photo luma {p_raw:.2} dB", spec.seed);
-        assert!(p_gray > p_raw + 8.0, "seed {}: gray {p_gray:.2} dB vs photo {p_raw:.2} dB", spec.seed);
+        let (p_gray, p_raw) = (
+            psnr(&gray, &flat),
+            psnr(&enhance::to_gray(&raw).unwrap(), &flat),
+        );
+        eprintln!(
+            "seed {}: gray PSNR {p_gray:.2} dB; photo luma {p_raw:.2} dB",
+            spec.seed
+        );
+        assert!(
+            p_gray > p_raw + 8.0,
+            "seed {}: gray {p_gray:.2} dB vs photo {p_raw:.2} dB",
+            spec.seed
+        );
     }
 }
 
@@ -291,7 +375,11 @@ fn bw_mode_gives_only_black_and_white_and_its_ink_is_the_clean_pages_ink() {
     for (spec, photo) in shaded_photos_sized((3264, 2448), (0.5, 0.8)) {
         let (bw, flat) = scan_and_reference(&spec, &photo, Mode::Bw);
         assert_eq!(bw.format(), PixelFormat::Gray);
-        assert!(bw.data().iter().all(|&v| v == 0 || v == 255), "seed {}", spec.seed);
+        assert!(
+            bw.data().iter().all(|&v| v == 0 || v == 255),
+            "seed {}",
+            spec.seed
+        );
         let f = ink_f_measure(&bw, &flat);
         eprintln!("seed {}: bw ink F-measure {f:.3}", spec.seed);
         assert!(f > 0.8, "seed {}: F-measure {f:.3}", spec.seed);
@@ -307,10 +395,18 @@ fn color_output_hardly_changes_under_a_uniform_gain_or_a_colour_cast() {
         let lit = relight(&photo, |_, _| gains);
         let (out, _) = scan_and_reference(&spec, &lit, Mode::Color);
         let (a, b) = (inner(&base), inner(&out));
-        let mean_abs = a.data().iter().zip(b.data()).map(|(&x, &y)| (f64::from(x) - f64::from(y)).abs()).sum::<f64>()
+        let mean_abs = a
+            .data()
+            .iter()
+            .zip(b.data())
+            .map(|(&x, &y)| (f64::from(x) - f64::from(y)).abs())
+            .sum::<f64>()
             / a.data().len() as f64;
         eprintln!("gains {gains:?}: mean |difference| {mean_abs:.3} code values");
-        assert!(mean_abs < 1.5, "gains {gains:?}: mean |difference| {mean_abs:.3}");
+        assert!(
+            mean_abs < 1.5,
+            "gains {gains:?}: mean |difference| {mean_abs:.3}"
+        );
     }
 }
 
@@ -325,21 +421,35 @@ fn color_mode_keeps_ink_colours_while_whitening_the_paper() {
             _ => [240.0, 230.0, 200.0],
         };
         for c in 0..3 {
-            p[c] = (255.0 * linear_to_srgb(srgb_to_linear(reflect[c] / 255.0) * light)).round() as u8;
+            p[c] =
+                (255.0 * linear_to_srgb(srgb_to_linear(reflect[c] / 255.0) * light)).round() as u8;
         }
     })
     .unwrap();
     let out = enhance::enhance(&page, &EnhanceOptions::default()).unwrap();
     for x in [30, 300, 570] {
-        assert_eq!(out.pixel(x, 50), Some(&[255u8, 255, 255][..]), "paper at x = {x}");
+        assert_eq!(
+            out.pixel(x, 50),
+            Some(&[255u8, 255, 255][..]),
+            "paper at x = {x}"
+        );
         let red = out.pixel(x.clamp(110, 490), 110).unwrap();
-        assert!(red[0] > 180 && red[1] < 90 && red[2] < 100, "red at x = {x}: {red:?}");
+        assert!(
+            red[0] > 180 && red[1] < 90 && red[2] < 100,
+            "red at x = {x}: {red:?}"
+        );
         let blue = out.pixel(x.clamp(110, 490), 260).unwrap();
-        assert!(blue[2] > 150 && blue[0] < 80 && blue[1] < 130, "blue at x = {x}: {blue:?}");
+        assert!(
+            blue[2] > 150 && blue[0] < 80 && blue[1] < 130,
+            "blue at x = {x}: {blue:?}"
+        );
     }
     // The red is the same across the light's range.
     let (l, r) = (out.pixel(110, 110).unwrap(), out.pixel(490, 110).unwrap());
-    assert!((i32::from(l[0]) - i32::from(r[0])).abs() <= 8, "{l:?} vs {r:?}");
+    assert!(
+        (i32::from(l[0]) - i32::from(r[0])).abs() <= 8,
+        "{l:?} vs {r:?}"
+    );
 }
 
 proptest! {
@@ -367,6 +477,3 @@ proptest! {
         prop_assert_eq!((got.count, u64::from(got.sum), got.sum_sq), (n, sum, sq));
     }
 }
-
-
-

@@ -13,15 +13,14 @@ mod common;
 use common::noise;
 use docam::image::{Image, PixelFormat};
 use docam::io::{
-    ChromaSubsampling, Decoded, FocalSource, ImageFormat, IoError,
-    JpegOptions, Orientation, PageSize, PdfDocument, PngOptions, ReadOptions, decode_image,
-    encode_jpeg, encode_png, read_image, write_jpeg, write_png,
+    ChromaSubsampling, Decoded, FocalSource, ImageFormat, IoError, JpegOptions, Orientation,
+    PageSize, PdfDocument, PngOptions, ReadOptions, decode_image, encode_jpeg, encode_png,
+    read_image, write_jpeg, write_png,
 };
 
 // ------------------------------------------------------------------------------------------
 // Helpers: images, files, CRC-32, PNG chunks, a TIFF/EXIF writer, JPEG segments.
 // ------------------------------------------------------------------------------------------
-
 
 /// A smooth image with a distinct, asymmetric pattern: JPEG keeps it well.
 fn smooth(width: u32, height: u32, format: PixelFormat) -> Image {

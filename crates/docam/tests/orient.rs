@@ -11,11 +11,23 @@ use nalgebra::Vector2;
 
 /// The page of the scene of `category` and `seed`, printed flat and upright at `dpi`.
 fn printed(category: Category, seed: u64, dpi: f64) -> Image {
-    let options = GenerateOptions { size: Some((640, 480)), ..GenerateOptions::default() };
+    let options = GenerateOptions {
+        size: Some((640, 480)),
+        ..GenerateOptions::default()
+    };
     let spec = SceneSpec::generate(category, seed, &options).unwrap();
     let (w, h) = spec.page.kind.size_mm();
     let px = |mm: f64| (mm / 25.4 * dpi).round() as u32;
-    render_flat(&spec.page, px(w), px(h), &FlatOptions { samples: 2, ..FlatOptions::default() }).unwrap()
+    render_flat(
+        &spec.page,
+        px(w),
+        px(h),
+        &FlatOptions {
+            samples: 2,
+            ..FlatOptions::default()
+        },
+    )
+    .unwrap()
 }
 
 #[test]
@@ -23,9 +35,19 @@ fn a_printed_document_turned_each_quarter_comes_back_upright() {
     for seed in [11, 12, 13] {
         let page = printed(Category::Clean, seed, 150.0);
         for turn in Rotation::ALL {
-            let found = detect_orientation(&turn.apply(page.clone()).unwrap(), &OrientOptions::default());
-            assert_eq!(found.rotation, Some(turn.inverse()), "seed {seed}, turned {turn:?}: {found:?}");
-            assert!(found.confidence > 0.3 && found.text_lines >= 20, "{found:?}");
+            let found = detect_orientation(
+                &turn.apply(page.clone()).unwrap(),
+                &OrientOptions::default(),
+            );
+            assert_eq!(
+                found.rotation,
+                Some(turn.inverse()),
+                "seed {seed}, turned {turn:?}: {found:?}"
+            );
+            assert!(
+                found.confidence > 0.3 && found.text_lines >= 20,
+                "{found:?}"
+            );
         }
     }
 }
@@ -34,7 +56,10 @@ fn a_printed_document_turned_each_quarter_comes_back_upright() {
 fn a_document_at_300_dpi_reads_its_direction_from_the_reduced_page() {
     let page = printed(Category::Clean, 21, 300.0);
     assert_eq!((page.width(), page.height()), (2480, 3508), "an A4 page");
-    let found = detect_orientation(&Rotation::Cw270.apply(page).unwrap(), &OrientOptions::default());
+    let found = detect_orientation(
+        &Rotation::Cw270.apply(page).unwrap(),
+        &OrientOptions::default(),
+    );
     assert_eq!(found.rotation, Some(Rotation::Cw90), "{found:?}");
 }
 
@@ -53,7 +78,10 @@ fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
     // A photo that is the printed page seen head-on, lying a quarter turn counter-clockwise.
     let upright = printed(Category::Clean, 31, 150.0);
     let photo = Rotation::Cw270.apply(upright).unwrap();
-    let (w, h) = (f64::from(photo.width()) - 0.5, f64::from(photo.height()) - 0.5);
+    let (w, h) = (
+        f64::from(photo.width()) - 0.5,
+        f64::from(photo.height()) - 0.5,
+    );
     let v = Vector2::new;
     let corners = [v(-0.5, -0.5), v(w, -0.5), v(w, h), v(-0.5, h)];
     let options = ScanOptions {
@@ -66,10 +94,23 @@ fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
     };
     let scan = scan_page(&photo, corners, None, &options).unwrap();
     assert_eq!(scan.rotation, Rotation::Cw90);
-    assert_eq!((scan.page.width(), scan.page.height()), (1240, 1754), "portrait A4 at 150 dpi");
+    assert_eq!(
+        (scan.page.width(), scan.page.height()),
+        (1240, 1754),
+        "portrait A4 at 150 dpi"
+    );
     let paper = scan.paper.unwrap();
     assert_eq!((paper.width_mm, paper.height_mm), (210.0, 297.0));
-    let kept = scan_page(&photo, corners, None, &ScanOptions { orient: OrientPolicy::None, ..options }).unwrap();
+    let kept = scan_page(
+        &photo,
+        corners,
+        None,
+        &ScanOptions {
+            orient: OrientPolicy::None,
+            ..options
+        },
+    )
+    .unwrap();
     // The aspect is the output's: measured on the landscape page, reported for the portrait one.
     assert!((scan.measured_aspect * kept.measured_aspect - 1.0).abs() < 1e-12);
     assert!(kept.measured_aspect < 1.0 && kept.paper.unwrap().width_mm == 297.0);
@@ -80,7 +121,11 @@ fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
     let again = detect_orientation(&scan.page, &OrientOptions::default());
     assert_eq!(again.rotation, Some(Rotation::None), "{again:?}");
 
-    assert_eq!((kept.page.width(), kept.page.height()), (1754, 1240), "as it lay: landscape");
+    assert_eq!(
+        (kept.page.width(), kept.page.height()),
+        (1754, 1240),
+        "as it lay: landscape"
+    );
     assert_eq!((kept.rotation, kept.orientation), (Rotation::None, None));
 }
 
@@ -91,9 +136,16 @@ fn receipts_and_cards_in_capitals_are_read_by_their_stems_and_never_turned_wrong
         for seed in 40..46 {
             let page = printed(category, seed, 300.0);
             for turn in Rotation::ALL {
-                let found = detect_orientation(&turn.apply(page.clone()).unwrap(), &OrientOptions::default());
+                let found = detect_orientation(
+                    &turn.apply(page.clone()).unwrap(),
+                    &OrientOptions::default(),
+                );
                 if let Some(rotation) = found.rotation {
-                    assert_eq!(rotation, turn.inverse(), "{category:?} seed {seed}, turned {turn:?}: {found:?}");
+                    assert_eq!(
+                        rotation,
+                        turn.inverse(),
+                        "{category:?} seed {seed}, turned {turn:?}: {found:?}"
+                    );
                     answered += 1;
                 }
             }

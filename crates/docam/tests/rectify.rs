@@ -110,8 +110,12 @@ fn scene(rng: &mut ChaCha8Rng, k: &Intrinsics, aspect: f64, tilt: f64, fill: f64
         let mut d = 4.0;
         for _ in 0..8 {
             let mu = project(&k.matrix(), &q, &(dir * d), &rho);
-            let lo = mu.iter().fold(Vector2::repeat(f64::INFINITY), |a, p| a.inf(p));
-            let hi = mu.iter().fold(Vector2::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
+            let lo = mu
+                .iter()
+                .fold(Vector2::repeat(f64::INFINITY), |a, p| a.inf(p));
+            let hi = mu
+                .iter()
+                .fold(Vector2::repeat(f64::NEG_INFINITY), |a, p| a.sup(p));
             d *= ((hi.x - lo.x) / w).max((hi.y - lo.y) / h) / fill;
         }
         let s = dir * d;
@@ -183,7 +187,11 @@ fn assert_recovers(found: &Sec6Pose, truth: &Scene, tol: f64) {
     let g_true = truth.k.matrix() * hom::reference_plane(&truth.rotation, &truth.translation);
     assert!((pose.homography.matrix() - g_true).norm() < tol * g_true.norm());
     assert!(!pose.mirrored_numbering);
-    assert!(pose.rectangle_rms < 1e-6, "rectangle rms {}", pose.rectangle_rms);
+    assert!(
+        pose.rectangle_rms < 1e-6,
+        "rectangle rms {}",
+        pose.rectangle_rms
+    );
     assert!(found.symmetry_residual < 1e-9);
     assert!(found.orthogonality < 1e-9);
     for xi in found.xi {
@@ -230,7 +238,12 @@ fn sec6_recovers_steep_views_up_to_80_degrees() {
 }
 
 /// A scene with a rotation given directly (not from random Euler angles).
-fn scene_with(k: &Intrinsics, rotation: Rotation3<f64>, translation: Vector3<f64>, aspect: f64) -> Scene {
+fn scene_with(
+    k: &Intrinsics,
+    rotation: Rotation3<f64>,
+    translation: Vector3<f64>,
+    aspect: f64,
+) -> Scene {
     let mu = project(&k.matrix(), &rotation, &translation, &page(aspect));
     Scene {
         k: *k,
@@ -252,7 +265,12 @@ fn sec6_works_when_the_x_sides_are_parallel_in_the_image() {
         (1.05, Vector3::new(0.0, 0.0, 2.8)),
     ] {
         for aspect in ASPECTS {
-            let truth = scene_with(&k, Rotation3::from_axis_angle(&Vector3::x_axis(), theta), s, aspect);
+            let truth = scene_with(
+                &k,
+                Rotation3::from_axis_angle(&Vector3::x_axis(), theta),
+                s,
+                aspect,
+            );
             let found = sec6(truth.mu, &k);
             assert_eq!(found.vanishing_a.z, 0.0, "μ_a is ideal");
             assert!(!hom::is_ideal(&found.vanishing_b, 1e-6));
@@ -269,7 +287,12 @@ fn sec6_works_when_the_y_sides_are_parallel_in_the_image() {
         (-1.0, Vector3::new(-0.1, -0.1, 2.6)),
     ] {
         for aspect in ASPECTS {
-            let truth = scene_with(&k, Rotation3::from_axis_angle(&Vector3::y_axis(), theta), s, aspect);
+            let truth = scene_with(
+                &k,
+                Rotation3::from_axis_angle(&Vector3::y_axis(), theta),
+                s,
+                aspect,
+            );
             let found = sec6(truth.mu, &k);
             assert_eq!(found.vanishing_b.z, 0.0, "μ_b is ideal");
             assert!(!hom::is_ideal(&found.vanishing_a, 1e-6));
@@ -398,7 +421,11 @@ fn corners_numbered_the_other_way_round_give_the_same_pose_with_mirrored_labels(
         let g_true = k.matrix() * hom::reference_plane(&truth.rotation, &truth.translation);
         assert!((pose.homography.matrix() - g_true).norm() < 1e-9 * g_true.norm());
         let rho = page(aspect);
-        for (got, expected) in pose.page_corners.iter().zip([rho[1], rho[0], rho[3], rho[2]]) {
+        for (got, expected) in pose
+            .page_corners
+            .iter()
+            .zip([rho[1], rho[0], rho[3], rho[2]])
+        {
             assert!((got - expected).norm() < 1e-9);
         }
         let refined = refine_pose(
@@ -419,12 +446,23 @@ fn corners_numbered_the_other_way_round_give_the_same_pose_with_mirrored_labels(
 #[test]
 fn invalid_corners_are_refused_with_the_reason() {
     let v = Vector2::new;
-    let good = [v(900.0, 700.0), v(120.0, 680.0), v(200.0, 90.0), v(850.0, 60.0)];
+    let good = [
+        v(900.0, 700.0),
+        v(120.0, 680.0),
+        v(200.0, 90.0),
+        v(850.0, 60.0),
+    ];
     let mut bad = good;
     bad[2].y = f64::NAN;
-    assert_eq!(PageCorners::new(bad), Err(RectifyError::NonFiniteCorner { index: 3 }));
+    assert_eq!(
+        PageCorners::new(bad),
+        Err(RectifyError::NonFiniteCorner { index: 3 })
+    );
     bad[2].y = f64::INFINITY;
-    assert_eq!(PageCorners::new(bad), Err(RectifyError::NonFiniteCorner { index: 3 }));
+    assert_eq!(
+        PageCorners::new(bad),
+        Err(RectifyError::NonFiniteCorner { index: 3 })
+    );
     // μ_4 on the line μ_1 μ_3
     let mut collinear = good;
     collinear[3] = good[0] + (good[2] - good[0]) * 0.4;
@@ -435,7 +473,10 @@ fn invalid_corners_are_refused_with_the_reason() {
     // two corners coincide
     let mut repeated = good;
     repeated[1] = good[0];
-    assert!(matches!(PageCorners::new(repeated), Err(RectifyError::CollinearCorners { .. })));
+    assert!(matches!(
+        PageCorners::new(repeated),
+        Err(RectifyError::CollinearCorners { .. })
+    ));
     // concave: μ_4 pushed inside the triangle μ_1 μ_2 μ_3
     let mut concave = good;
     concave[3] = v(500.0, 450.0);
@@ -451,8 +492,13 @@ fn invalid_corners_are_refused_with_the_reason() {
 #[test]
 fn a_singular_or_malformed_k_is_refused() {
     let v = Vector2::new;
-    let corners =
-        PageCorners::new([v(900.0, 700.0), v(120.0, 680.0), v(200.0, 90.0), v(850.0, 60.0)]).unwrap();
+    let corners = PageCorners::new([
+        v(900.0, 700.0),
+        v(120.0, 680.0),
+        v(200.0, 90.0),
+        v(850.0, 60.0),
+    ])
+    .unwrap();
     let singular = Matrix3::new(0.0, 0.0, 500.0, 0.0, 1000.0, 400.0, 0.0, 0.0, 1.0);
     assert_eq!(
         estimate_pose(&corners, &singular).unwrap_err(),
@@ -552,12 +598,15 @@ fn refinement_keeps_exact_corners_exact() {
             let truth = scene(&mut rng, &k, aspect, tilt, 0.7);
             let corners = PageCorners::new(truth.mu).unwrap();
             let seed = estimate_pose(&corners, &k.matrix()).unwrap();
-            let refined = refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
+            let refined =
+                refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
             assert!(refined.converged);
             let pose = refined.pose;
             assert!(relative_error(pose.aspect, aspect) < 1e-9);
             assert!((pose.normal - truth.normal()).norm() < 1e-9);
-            assert!((pose.translation - truth.translation).norm() < 1e-9 * truth.translation.norm());
+            assert!(
+                (pose.translation - truth.translation).norm() < 1e-9 * truth.translation.norm()
+            );
             assert!(pose.rectangle_rms < 1e-6);
         }
     }
@@ -574,7 +623,8 @@ fn refinement_lowers_the_corner_misfit_and_makes_the_axes_perpendicular() {
         let truth = scene(&mut rng, &k, ASPECTS[1], tilt, 0.8);
         let corners = PageCorners::new(gaussian_noise(&mut rng, &truth.mu, 0.5)).unwrap();
         let seed = estimate_pose(&corners, &k.matrix()).unwrap();
-        let refined = refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
+        let refined =
+            refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
         assert!(refined.converged);
         assert!(refined.pose.rectangle_rms <= seed.pose.rectangle_rms + 1e-12);
         assert_eq!(refined.initial_rms, seed.pose.rectangle_rms);
@@ -619,11 +669,16 @@ fn trials(
         let truth = scene(&mut rng, &k, ASPECTS[0], tilt, fill);
         let corners = PageCorners::new(add(&mut rng, &truth.mu)).unwrap();
         let seed = estimate_pose(&corners, &k.matrix()).unwrap();
-        let refined = refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
-        out.sec6.push(relative_error(seed.pose.aspect, truth.aspect));
-        out.refined.push(relative_error(refined.pose.aspect, truth.aspect));
-        out.normal_sec6.push(seed.pose.normal.angle(&truth.normal()));
-        out.normal_refined.push(refined.pose.normal.angle(&truth.normal()));
+        let refined =
+            refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
+        out.sec6
+            .push(relative_error(seed.pose.aspect, truth.aspect));
+        out.refined
+            .push(relative_error(refined.pose.aspect, truth.aspect));
+        out.normal_sec6
+            .push(seed.pose.normal.angle(&truth.normal()));
+        out.normal_refined
+            .push(refined.pose.normal.angle(&truth.normal()));
         let [m1, m2, m3, m4] = truth.mu;
         let width = ((m1 - m2).norm() + (m4 - m3).norm()) / 2.0;
         let height = ((m1 - m4).norm() + (m2 - m3).norm()) / 2.0;
@@ -646,7 +701,9 @@ fn report_aspect_error_vs_gaussian_noise_and_tilt() {
     for sigma in [0.1, 0.25, 0.5, 1.0] {
         let mut at_60 = (0.0, 0.0);
         for tilt in TILTS_DEG {
-            let t = trials(100, 1000, tilt.to_radians(), 0.8, |rng, mu| gaussian_noise(rng, mu, sigma));
+            let t = trials(100, 1000, tilt.to_radians(), 0.8, |rng, mu| {
+                gaussian_noise(rng, mu, sigma)
+            });
             println!(
                 "{tilt:>6} {sigma:>8} {:>8.4} /{:>7.4} {:>8.4} /{:>7.4} {:>15.4} / {:.4} {:>9.0} px",
                 100.0 * percentile(&t.sec6, 0.5),
@@ -660,7 +717,10 @@ fn report_aspect_error_vs_gaussian_noise_and_tilt() {
             // The least-squares optimum is no better for the aspect than Sec. 6: the error is
             // the information four corners carry, not a weakness of the method.
             let (p6, pr) = (percentile(&t.sec6, 0.95), percentile(&t.refined, 0.95));
-            assert!((pr / p6 - 1.0).abs() < 0.05, "tilt {tilt}, σ {sigma}: {p6} vs {pr}");
+            assert!(
+                (pr / p6 - 1.0).abs() < 0.05,
+                "tilt {tilt}, σ {sigma}: {p6} vs {pr}"
+            );
             at_60 = (p6, pr);
         }
         p95_by_sigma.push((sigma, at_60.0));
@@ -668,16 +728,29 @@ fn report_aspect_error_vs_gaussian_noise_and_tilt() {
     // The error grows in proportion to the noise.
     for pair in p95_by_sigma.windows(2) {
         let ((s0, e0), (s1, e1)) = (pair[0], pair[1]);
-        assert!(((e1 / e0) / (s1 / s0) - 1.0).abs() < 0.1, "{e0} at σ {s0}, {e1} at σ {s1}");
+        assert!(
+            ((e1 / e0) / (s1 / s0) - 1.0).abs() < 0.1,
+            "{e0} at σ {s0}, {e1} at σ {s1}"
+        );
     }
 }
 
 #[test]
 fn aspect_p95_is_within_0_1_percent_up_to_60_degrees_at_quarter_pixel_noise() {
     for tilt in TILTS_DEG {
-        let t = trials(101, 1000, tilt.to_radians(), 0.8, |rng, mu| gaussian_noise(rng, mu, 0.25));
-        assert!(percentile(&t.sec6, 0.95) <= 1e-3, "tilt {tilt}: Sec. 6 p95 {}", percentile(&t.sec6, 0.95));
-        assert!(percentile(&t.refined, 0.95) <= 1e-3, "tilt {tilt}: refined p95 {}", percentile(&t.refined, 0.95));
+        let t = trials(101, 1000, tilt.to_radians(), 0.8, |rng, mu| {
+            gaussian_noise(rng, mu, 0.25)
+        });
+        assert!(
+            percentile(&t.sec6, 0.95) <= 1e-3,
+            "tilt {tilt}: Sec. 6 p95 {}",
+            percentile(&t.sec6, 0.95)
+        );
+        assert!(
+            percentile(&t.refined, 0.95) <= 1e-3,
+            "tilt {tilt}: refined p95 {}",
+            percentile(&t.refined, 0.95)
+        );
     }
 }
 
@@ -687,7 +760,9 @@ fn report_aspect_error_with_uniform_half_pixel_noise() {
     // 60°, the p95 within 0.12 %.
     println!("aspect error (%), corners ±0.5 px uniform, fill 0.8, f = 3000 px, 2000 pages");
     for tilt in TILTS_DEG {
-        let t = trials(102, 2000, tilt.to_radians(), 0.8, |rng, mu| uniform_noise(rng, mu, 0.5));
+        let t = trials(102, 2000, tilt.to_radians(), 0.8, |rng, mu| {
+            uniform_noise(rng, mu, 0.5)
+        });
         let (m6, p6) = (percentile(&t.sec6, 0.5), percentile(&t.sec6, 0.95));
         let (mr, pr) = (percentile(&t.refined, 0.5), percentile(&t.refined, 0.95));
         println!(
@@ -707,9 +782,14 @@ fn at_half_pixel_gaussian_noise_and_60_degrees_the_p95_exceeds_0_1_percent_for_b
     // The requirement "±0.5 px → ≤ 0.1 % at 60°" read as Gaussian σ = 0.5 px in the p95 is not met by
     // four corners on a page filling 80 % of a 12 Mpx frame — by Sec. 6 nor by the least-squares
     // pose. This test pins that finding (it fails if the error were to drop below 0.1 %).
-    let t = trials(103, 2000, 60f64.to_radians(), 0.8, |rng, mu| gaussian_noise(rng, mu, 0.5));
+    let t = trials(103, 2000, 60f64.to_radians(), 0.8, |rng, mu| {
+        gaussian_noise(rng, mu, 0.5)
+    });
     let (p6, pr) = (percentile(&t.sec6, 0.95), percentile(&t.refined, 0.95));
-    assert!(p6 > 1e-3 && pr > 1e-3 && p6 < 2.5e-3 && pr < 2.5e-3, "{p6} {pr}");
+    assert!(
+        p6 > 1e-3 && pr > 1e-3 && p6 < 2.5e-3 && pr < 2.5e-3,
+        "{p6} {pr}"
+    );
     assert!(percentile(&t.sec6, 0.5) < 1e-3);
 }
 
@@ -728,7 +808,11 @@ fn focal_from_page_is_exact_for_exact_corners() {
         let corners = PageCorners::new(truth.mu).unwrap();
         match focal_from_page(&corners, WIDTH, HEIGHT, &FocalOptions::default()) {
             Ok(f) => {
-                assert!(relative_error(f.focal, focal) < 1e-9, "{} vs {focal}", f.focal);
+                assert!(
+                    relative_error(f.focal, focal) < 1e-9,
+                    "{} vs {focal}",
+                    f.focal
+                );
                 assert_eq!(f.principal_point, Vector2::new(k.cx, k.cy));
             }
             // a tilt about (nearly) one of the page's axes leaves f unobservable
@@ -742,7 +826,12 @@ fn focal_from_page_is_exact_for_exact_corners() {
 fn focal_from_page_refuses_parallel_sides_frontal_views_and_implausible_f() {
     let k = camera(3000.0);
     // Tilted about the page's x-axis: μ_a ideal, f does not enter the constraint.
-    let tilted = scene_with(&k, Rotation3::from_axis_angle(&Vector3::x_axis(), 0.9), Vector3::new(0.0, 0.1, 3.0), 1.3);
+    let tilted = scene_with(
+        &k,
+        Rotation3::from_axis_angle(&Vector3::x_axis(), 0.9),
+        Vector3::new(0.0, 0.1, 3.0),
+        1.3,
+    );
     let corners = PageCorners::new(tilted.mu).unwrap();
     assert_eq!(
         focal_from_page(&corners, WIDTH, HEIGHT, &FocalOptions::default()),
@@ -751,7 +840,8 @@ fn focal_from_page_refuses_parallel_sides_frontal_views_and_implausible_f() {
     // Nearly so: the same with a tiny in-plane turn.
     let near = scene_with(
         &k,
-        Rotation3::from_axis_angle(&Vector3::x_axis(), 0.9) * Rotation3::from_axis_angle(&Vector3::z_axis(), 1e-4),
+        Rotation3::from_axis_angle(&Vector3::x_axis(), 0.9)
+            * Rotation3::from_axis_angle(&Vector3::z_axis(), 1e-4),
         Vector3::new(0.0, 0.1, 3.0),
         1.3,
     );
@@ -761,7 +851,17 @@ fn focal_from_page_refuses_parallel_sides_frontal_views_and_implausible_f() {
         Err(FocalRejection::Unobservable { .. })
     ));
     // A nearly frontal view.
-    let frontal = scene_with(&k, EulerZyz { phi: 0.7, theta: 0.01, gamma: 0.4 }.rotation(), Vector3::new(0.0, 0.0, 3.0), 1.3);
+    let frontal = scene_with(
+        &k,
+        EulerZyz {
+            phi: 0.7,
+            theta: 0.01,
+            gamma: 0.4,
+        }
+        .rotation(),
+        Vector3::new(0.0, 0.0, 3.0),
+        1.3,
+    );
     let corners = PageCorners::new(frontal.mu).unwrap();
     assert!(matches!(
         focal_from_page(&corners, WIDTH, HEIGHT, &FocalOptions::default()),
@@ -769,7 +869,17 @@ fn focal_from_page_refuses_parallel_sides_frontal_views_and_implausible_f() {
     ));
     // f = 0.2 × the long side: outside 0.3–3×.
     let wide = camera(800.0);
-    let truth = scene_with(&wide, EulerZyz { phi: 0.7, theta: 0.8, gamma: 0.4 }.rotation(), Vector3::new(0.0, 0.0, 1.5), 1.3);
+    let truth = scene_with(
+        &wide,
+        EulerZyz {
+            phi: 0.7,
+            theta: 0.8,
+            gamma: 0.4,
+        }
+        .rotation(),
+        Vector3::new(0.0, 0.0, 1.5),
+        1.3,
+    );
     let corners = PageCorners::new(truth.mu).unwrap();
     assert!(matches!(
         focal_from_page(&corners, WIDTH, HEIGHT, &FocalOptions::default()),
@@ -777,7 +887,10 @@ fn focal_from_page_refuses_parallel_sides_frontal_views_and_implausible_f() {
     ));
     // Vanishing points on the same side of the centre: (v_a − c)·(v_b − c) > 0, f² < 0.
     let c = Vector2::new(k.cx, k.cy);
-    let (va, vb) = (c + Vector2::new(3000.0, 0.0), c + Vector2::new(2000.0, 3500.0));
+    let (va, vb) = (
+        c + Vector2::new(3000.0, 0.0),
+        c + Vector2::new(2000.0, 3500.0),
+    );
     let o = c + Vector2::new(-600.0, -500.0);
     let (p, q) = (o + (va - o) * 0.3, o + (vb - o) * 0.3);
     let far = hom::intersection(&hom::line_through(&p, &vb), &hom::line_through(&q, &va)).unwrap();
@@ -788,7 +901,10 @@ fn focal_from_page_refuses_parallel_sides_frontal_views_and_implausible_f() {
     ));
     assert_eq!(
         focal_constraint(&corners, 0, HEIGHT),
-        Err(FocalRejection::InvalidImageSize { width: 0, height: HEIGHT })
+        Err(FocalRejection::InvalidImageSize {
+            width: 0,
+            height: HEIGHT
+        })
     );
 }
 
@@ -809,7 +925,10 @@ fn focal_sigma_predicts_the_spread_of_the_estimates() {
         }
         let median_abs = percentile(&z.iter().map(|v| v.abs()).collect::<Vec<_>>(), 0.5);
         assert!(z.len() > 1000);
-        assert!((median_abs / 0.6745 - 1.0).abs() < 0.1, "tilt {tilt_deg}: median |z| {median_abs}");
+        assert!(
+            (median_abs / 0.6745 - 1.0).abs() < 0.1,
+            "tilt {tilt_deg}: median |z| {median_abs}"
+        );
     }
 }
 
@@ -826,7 +945,9 @@ fn report_focal_from_page_vs_tilt() {
             if let Ok(f) = focal_from_page(&corners, WIDTH, HEIGHT, &FocalOptions::default()) {
                 accepted += 1;
                 err.push(relative_error(f.focal, 3000.0));
-                let pose = estimate_pose(&corners, &camera(f.focal).matrix()).unwrap().pose;
+                let pose = estimate_pose(&corners, &camera(f.focal).matrix())
+                    .unwrap()
+                    .pose;
                 aspect.push(relative_error(pose.aspect, truth.aspect));
             }
         }
@@ -860,7 +981,10 @@ fn focal_guard_limit_trades_rejections_for_aspect() {
             let tilt = rng.random_range(0.0..60f64.to_radians());
             let truth = scene(&mut rng, &k, ASPECTS[0], tilt, 0.8);
             let corners = PageCorners::new(gaussian_noise(&mut rng, &truth.mu, 0.5)).unwrap();
-            let options = FocalOptions { max_relative_sigma: limit, ..FocalOptions::default() };
+            let options = FocalOptions {
+                max_relative_sigma: limit,
+                ..FocalOptions::default()
+            };
             let f = focal_from_page(&corners, WIDTH, HEIGHT, &options).map_or(3450.0, |f| f.focal);
             let pose = estimate_pose(&corners, &camera(f).matrix()).unwrap().pose;
             e.push(relative_error(pose.aspect, truth.aspect));
@@ -868,7 +992,11 @@ fn focal_guard_limit_trades_rejections_for_aspect() {
         percentile(&e, 0.9)
     };
     let (strict, default) = (p90(0.01), p90(FocalOptions::default().max_relative_sigma));
-    println!("aspect p90 with fallback: limit 0.01 → {:.3} %, default → {:.3} %", 100.0 * strict, 100.0 * default);
+    println!(
+        "aspect p90 with fallback: limit 0.01 → {:.3} %, default → {:.3} %",
+        100.0 * strict,
+        100.0 * default
+    );
     assert!(default < 0.5 * strict);
     assert!(default < 5e-3);
 }
@@ -966,7 +1094,11 @@ fn joint_focal_is_not_spoiled_by_bad_pages() {
             .map(|(_, c)| focal_constraint(c, WIDTH, HEIGHT).unwrap())
             .collect();
         let joint = focal_from_pages(&cs, &JointFocalOptions::default()).unwrap();
-        assert!(relative_error(joint.focal, focal) < 0.01, "{} vs {focal}", joint.focal);
+        assert!(
+            relative_error(joint.focal, focal) < 0.01,
+            "{} vs {focal}",
+            joint.focal
+        );
         joint_err.push(relative_error(joint.focal, focal));
         let (sw, swu) = cs.iter().fold((0.0, 0.0), |(sw, swu), c| {
             let w = 1.0 / (c.f_squared_sigma * c.f_squared_sigma);
@@ -990,7 +1122,11 @@ fn joint_focal_refuses_an_empty_batch() {
         focal_from_pages(&[], &JointFocalOptions::default()),
         Err(FocalRejection::NoPages)
     );
-    let negative = FocalConstraint { f_squared: -1e6, f_squared_sigma: 1e5, long_side: 4000.0 };
+    let negative = FocalConstraint {
+        f_squared: -1e6,
+        f_squared_sigma: 1e5,
+        long_side: 4000.0,
+    };
     assert_eq!(
         focal_from_pages(&[negative], &JointFocalOptions::default()),
         Err(FocalRejection::NoPages)
@@ -1141,10 +1277,15 @@ fn refinement_converges_in_a_few_iterations() {
         let truth = scene(&mut rng, &k, ASPECTS[0], tilt, 0.8);
         let corners = PageCorners::new(gaussian_noise(&mut rng, &truth.mu, 0.5)).unwrap();
         let seed = estimate_pose(&corners, &k.matrix()).unwrap();
-        let refined = refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
+        let refined =
+            refine_pose(&corners, &k.matrix(), &seed.pose, &RefineOptions::default()).unwrap();
         assert!(refined.converged);
         iterations.push(refined.iterations as f64);
     }
-    println!("iterations median {} p99 {}", percentile(&iterations, 0.5), percentile(&iterations, 0.99));
+    println!(
+        "iterations median {} p99 {}",
+        percentile(&iterations, 0.5),
+        percentile(&iterations, 0.99)
+    );
     assert!(percentile(&iterations, 0.5) <= 8.0 && percentile(&iterations, 0.99) <= 20.0);
 }

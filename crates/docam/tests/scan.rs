@@ -34,13 +34,34 @@ fn page_pixels_to_frame() -> Matrix3<f64> {
     let a = 1.0 / aspect.hypot(1.0);
     let b = aspect * a;
     let (w, h) = (f64::from(PAGE_W), f64::from(PAGE_H));
-    Matrix3::new(2.0 * a / w, 0.0, -a + a / w, 0.0, 2.0 * b / h, -b + b / h, 0.0, 0.0, 1.0)
+    Matrix3::new(
+        2.0 * a / w,
+        0.0,
+        -a + a / w,
+        0.0,
+        2.0 * b / h,
+        -b + b / h,
+        0.0,
+        0.0,
+        1.0,
+    )
 }
 
 /// A 1600 × 1200 photo of the page tilted by `tilt` radians, with the true corners (TL, TR, BR, BL).
 fn shoot(tilt: f64) -> (Image, [Vector2<f64>; 4], Intrinsics) {
-    let k = Intrinsics { fx: FOCAL, fy: FOCAL, skew: 0.0, cx: 799.5, cy: 599.5 };
-    let q = EulerZyz { phi: 0.7, theta: tilt, gamma: -0.6 }.rotation();
+    let k = Intrinsics {
+        fx: FOCAL,
+        fy: FOCAL,
+        skew: 0.0,
+        cx: 799.5,
+        cy: 599.5,
+    };
+    let q = EulerZyz {
+        phi: 0.7,
+        theta: tilt,
+        gamma: -0.6,
+    }
+    .rotation();
     let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.02, -0.03, 2.3));
     let page_to_photo = g * page_pixels_to_frame();
     let edge = |x: f64, y: f64| hom::project(&page_to_photo, &Vector2::new(x, y)).unwrap();
@@ -51,7 +72,10 @@ fn shoot(tilt: f64) -> (Image, [Vector2<f64>; 4], Intrinsics) {
         &page_to_photo.try_inverse().unwrap(),
         1600,
         1200,
-        &WarpOptions { fill: [40, 60, 50, 255], ..WarpOptions::default() },
+        &WarpOptions {
+            fill: [40, 60, 50, 255],
+            ..WarpOptions::default()
+        },
     )
     .unwrap();
     (photo, corners, k)
@@ -81,7 +105,11 @@ fn scan_recovers_the_flat_page_from_exact_corners_and_k() {
     // corners in a scrambled order: the scanner orders them
     let scrambled = [corners[2], corners[0], corners[3], corners[1]];
     let scan = scan_page(&photo, scrambled, None, &options).unwrap();
-    assert!((scan.measured_aspect - f64::from(PAGE_H) / f64::from(PAGE_W)).abs() < 1e-9, "{}", scan.measured_aspect);
+    assert!(
+        (scan.measured_aspect - f64::from(PAGE_H) / f64::from(PAGE_W)).abs() < 1e-9,
+        "{}",
+        scan.measured_aspect
+    );
     assert_eq!((scan.page.width(), scan.page.height()), (PAGE_W, PAGE_H));
     let quality = psnr(&scan.page, &flat_page());
     // two bilinear resamplings of sharp edges: measured 29.0 dB
@@ -103,7 +131,11 @@ fn a_snapped_paper_size_keeps_the_output_corners_on_the_photo_corners() {
     };
     let scan = scan_page(&photo, corners, None, &options).unwrap();
     let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
-    assert!((scan.measured_aspect / truth - 1.0).abs() > 0.005, "{}", scan.measured_aspect);
+    assert!(
+        (scan.measured_aspect / truth - 1.0).abs() > 0.005,
+        "{}",
+        scan.measured_aspect
+    );
     assert_eq!((scan.page.width(), scan.page.height()), (PAGE_W, PAGE_H));
     let quality = psnr(&scan.page, &flat_page());
     assert!(quality > 24.0, "PSNR {quality:.1} dB");
@@ -113,10 +145,17 @@ fn a_snapped_paper_size_keeps_the_output_corners_on_the_photo_corners() {
 fn scan_measures_the_true_aspect_and_snaps_to_a4() {
     for tilt in [0.0, 0.3, 0.6, 1.0] {
         let (photo, corners, _) = shoot(tilt);
-        let options = ScanOptions { focal: FocalPolicy::Given(FOCAL), ..ScanOptions::default() };
+        let options = ScanOptions {
+            focal: FocalPolicy::Given(FOCAL),
+            ..ScanOptions::default()
+        };
         let scan = scan_page(&photo, corners, None, &options).unwrap();
         let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
-        assert!((scan.measured_aspect / truth - 1.0).abs() < 1e-9, "tilt {tilt}: {}", scan.measured_aspect);
+        assert!(
+            (scan.measured_aspect / truth - 1.0).abs() < 1e-9,
+            "tilt {tilt}: {}",
+            scan.measured_aspect
+        );
         let paper = scan.paper.expect("snapped");
         assert_eq!(paper.paper, Paper::A4);
         // A4 at 300 dpi
@@ -131,11 +170,18 @@ fn scan_without_k_takes_exif_then_the_page_then_the_prior() {
     // EXIF first
     let (photo, corners, _) = shoot(0.8);
     let scan = scan_page(&photo, corners, Some(1000.0), &ScanOptions::default()).unwrap();
-    assert_eq!((scan.focal.source, scan.focal.px), (FocalSource::Exif, 1000.0));
+    assert_eq!(
+        (scan.focal.source, scan.focal.px),
+        (FocalSource::Exif, 1000.0)
+    );
     // without EXIF, the page's vanishing points
     let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
     assert_eq!(scan.focal.source, FocalSource::PageVanishingPoints);
-    assert!((scan.focal.px / FOCAL - 1.0).abs() < 1e-6, "{}", scan.focal.px);
+    assert!(
+        (scan.focal.px / FOCAL - 1.0).abs() < 1e-6,
+        "{}",
+        scan.focal.px
+    );
     // a frontal page: f is not observable, the prior is next
     let (photo, corners, _) = shoot(0.0);
     let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
@@ -145,27 +191,45 @@ fn scan_without_k_takes_exif_then_the_page_then_the_prior() {
 #[test]
 fn scan_without_a_paper_size_keeps_the_source_resolution() {
     let (photo, corners, k) = shoot(0.5);
-    let options = ScanOptions { focal: FocalPolicy::Camera(k), paper: PaperPolicy::None, ..ScanOptions::default() };
+    let options = ScanOptions {
+        focal: FocalPolicy::Camera(k),
+        paper: PaperPolicy::None,
+        ..ScanOptions::default()
+    };
     let scan = scan_page(&photo, corners, None, &options).unwrap();
     assert!(scan.paper.is_none() && scan.dpi.is_none());
     let [tl, tr, br, bl] = scan.corners;
     let across = (tr - tl).norm().max((br - bl).norm());
     let down = (bl - tl).norm().max((br - tr).norm());
     let (w, h) = (f64::from(scan.page.width()), f64::from(scan.page.height()));
-    assert!(w >= across.round() && h >= down.round(), "{w}×{h} for sides {across:.1}, {down:.1}");
+    assert!(
+        w >= across.round() && h >= down.round(),
+        "{w}×{h} for sides {across:.1}, {down:.1}"
+    );
     assert!((h / w / scan.measured_aspect - 1.0).abs() < 0.01);
 }
 
 #[test]
 fn scan_refuses_corners_that_are_no_page() {
     let (photo, _, k) = shoot(0.5);
-    let options = ScanOptions { focal: FocalPolicy::Camera(k), ..ScanOptions::default() };
+    let options = ScanOptions {
+        focal: FocalPolicy::Camera(k),
+        ..ScanOptions::default()
+    };
     let v = Vector2::new;
     let collinear = [v(0.0, 0.0), v(100.0, 0.0), v(200.0, 0.0), v(50.0, 80.0)];
     assert!(scan_page(&photo, collinear, None, &options).is_err());
-    let nan = [v(f64::NAN, 0.0), v(100.0, 0.0), v(100.0, 100.0), v(0.0, 100.0)];
+    let nan = [
+        v(f64::NAN, 0.0),
+        v(100.0, 0.0),
+        v(100.0, 100.0),
+        v(0.0, 100.0),
+    ];
     assert!(scan_page(&photo, nan, None, &options).is_err());
-    let bad_dpi = ScanOptions { dpi: 0.0, ..options };
+    let bad_dpi = ScanOptions {
+        dpi: 0.0,
+        ..options
+    };
     let square = [v(0.0, 0.0), v(100.0, 0.0), v(100.0, 100.0), v(0.0, 100.0)];
     assert!(scan_page(&photo, square, None, &bad_dpi).is_err());
 }

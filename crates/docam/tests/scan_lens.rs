@@ -6,7 +6,7 @@ use docam::camera::{Distortion, EulerZyz, Intrinsics, LensCamera};
 use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::rectify::FocalSource;
-use docam::scan::{FocalPolicy, PaperPolicy, PageScan, ScanError, ScanOptions, scan_page};
+use docam::scan::{FocalPolicy, PageScan, PaperPolicy, ScanError, ScanOptions, scan_page};
 use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -32,8 +32,20 @@ fn flat_page() -> Image {
 
 fn lens() -> LensCamera {
     LensCamera {
-        intrinsics: Intrinsics { fx: 1400.0, fy: 1400.0, skew: 0.0, cx: 805.0, cy: 596.0 },
-        distortion: Distortion { k1: -0.2, k2: 0.06, p1: 8e-4, p2: -6e-4, k3: 0.0 },
+        intrinsics: Intrinsics {
+            fx: 1400.0,
+            fy: 1400.0,
+            skew: 0.0,
+            cx: 805.0,
+            cy: 596.0,
+        },
+        distortion: Distortion {
+            k1: -0.2,
+            k2: 0.06,
+            p1: 8e-4,
+            p2: -6e-4,
+            k3: 0.0,
+        },
         width: 1600,
         height: 1200,
     }
@@ -47,8 +59,12 @@ fn sample(image: &Image, x: f64, y: f64, c: usize) -> Option<f64> {
     }
     let (x0, y0) = (x.floor().min(w - 2.0), y.floor().min(h - 2.0));
     let (fx, fy) = (x - x0, y - y0);
-    let at = |dx: f64, dy: f64| f64::from(image.pixel((x0 + dx) as u32, (y0 + dy) as u32).unwrap()[c]);
-    Some((at(0.0, 0.0) * (1.0 - fx) + at(1.0, 0.0) * fx) * (1.0 - fy) + (at(0.0, 1.0) * (1.0 - fx) + at(1.0, 1.0) * fx) * fy)
+    let at =
+        |dx: f64, dy: f64| f64::from(image.pixel((x0 + dx) as u32, (y0 + dy) as u32).unwrap()[c]);
+    Some(
+        (at(0.0, 0.0) * (1.0 - fx) + at(1.0, 0.0) * fx) * (1.0 - fy)
+            + (at(0.0, 1.0) * (1.0 - fx) + at(1.0, 1.0) * fx) * fy,
+    )
 }
 
 /// The distorted photo of the page tilted by `tilt`, the true corners in it (TL, TR, BR, BL,
@@ -56,24 +72,44 @@ fn sample(image: &Image, x: f64, y: f64, c: usize) -> Option<f64> {
 fn shoot(tilt: f64) -> (Image, [Vector2<f64>; 4], LensCamera) {
     let camera = lens();
     let k = camera.intrinsics;
-    let q = EulerZyz { phi: 0.5, theta: tilt, gamma: -0.4 }.rotation();
+    let q = EulerZyz {
+        phi: 0.5,
+        theta: tilt,
+        gamma: -0.4,
+    }
+    .rotation();
     let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.03, -0.02, 2.2));
     let aspect = f64::from(PAGE_H) / f64::from(PAGE_W);
     let a = 1.0 / aspect.hypot(1.0);
     let b = aspect * a;
     let (w, h) = (f64::from(PAGE_W), f64::from(PAGE_H));
-    let page_to_frame = Matrix3::new(2.0 * a / w, 0.0, -a + a / w, 0.0, 2.0 * b / h, -b + b / h, 0.0, 0.0, 1.0);
+    let page_to_frame = Matrix3::new(
+        2.0 * a / w,
+        0.0,
+        -a + a / w,
+        0.0,
+        2.0 * b / h,
+        -b + b / h,
+        0.0,
+        0.0,
+        1.0,
+    );
     let page_to_ideal = g * page_to_frame;
     let ideal = warp(
         &flat_page(),
         &page_to_ideal.try_inverse().unwrap(),
         1600,
         1200,
-        &WarpOptions { fill: [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 255], ..WarpOptions::default() },
+        &WarpOptions {
+            fill: [BACKGROUND[0], BACKGROUND[1], BACKGROUND[2], 255],
+            ..WarpOptions::default()
+        },
     )
     .unwrap();
     let photo = Image::from_fn(1600, 1200, PixelFormat::Rgb, |x, y, p| {
-        let at = camera.undistort_pixel(&Vector2::new(f64::from(x), f64::from(y))).unwrap();
+        let at = camera
+            .undistort_pixel(&Vector2::new(f64::from(x), f64::from(y)))
+            .unwrap();
         for (c, o) in p.iter_mut().enumerate() {
             *o = sample(&ideal, at.x, at.y, c).map_or(BACKGROUND[c], |v| v.round() as u8);
         }
@@ -84,15 +120,22 @@ fn shoot(tilt: f64) -> (Image, [Vector2<f64>; 4], LensCamera) {
         camera.distort_pixel(&ideal).unwrap()
     };
     let (r, s) = (w - 0.5, h - 0.5);
-    (photo, [edge(-0.5, -0.5), edge(r, -0.5), edge(r, s), edge(-0.5, s)], camera)
+    (
+        photo,
+        [edge(-0.5, -0.5), edge(r, -0.5), edge(r, s), edge(-0.5, s)],
+        camera,
+    )
 }
 
 /// The first position along `profile` where it rises through `threshold` (linear interpolation).
 fn rising(profile: &[f64], threshold: f64) -> Option<f64> {
-    profile.windows(2).position(|p| p[0] < threshold && p[1] >= threshold).map(|i| {
-        let (a, b) = (profile[i], profile[i + 1]);
-        i as f64 + (threshold - a) / (b - a)
-    })
+    profile
+        .windows(2)
+        .position(|p| p[0] < threshold && p[1] >= threshold)
+        .map(|i| {
+            let (a, b) = (profile[i], profile[i + 1]);
+            i as f64 + (threshold - a) / (b - a)
+        })
 }
 
 /// The largest distance (output pixels) of the inner edge of the page's frame from the straight
@@ -111,7 +154,10 @@ fn bowing(page: &Image) -> f64 {
     let mut side = |points: Vec<(f64, f64)>| {
         // Fit t = α + β s by least squares; the residuals are the bowing.
         let n = points.len() as f64;
-        let (ms, mt) = (points.iter().map(|p| p.0).sum::<f64>() / n, points.iter().map(|p| p.1).sum::<f64>() / n);
+        let (ms, mt) = (
+            points.iter().map(|p| p.0).sum::<f64>() / n,
+            points.iter().map(|p| p.1).sum::<f64>() / n,
+        );
         let sst: f64 = points.iter().map(|p| (p.0 - ms).powi(2)).sum();
         let beta = points.iter().map(|p| (p.0 - ms) * (p.1 - mt)).sum::<f64>() / sst;
         for &(s, t) in &points {
@@ -120,16 +166,61 @@ fn bowing(page: &Image) -> f64 {
     };
     let half_w = w / 3;
     let half_h = h / 3;
-    side(rows.iter().filter_map(|&y| rising(&(0..half_w).map(|x| value(x, y)).collect::<Vec<_>>(), threshold).map(|x| (y as f64, x))).collect());
-    side(rows.iter().filter_map(|&y| rising(&(0..half_w).map(|x| value(w - 1 - x, y)).collect::<Vec<_>>(), threshold).map(|x| (y as f64, x))).collect());
-    side(cols.iter().filter_map(|&x| rising(&(0..half_h).map(|y| value(x, y)).collect::<Vec<_>>(), threshold).map(|y| (x as f64, y))).collect());
-    side(cols.iter().filter_map(|&x| rising(&(0..half_h).map(|y| value(x, h - 1 - y)).collect::<Vec<_>>(), threshold).map(|y| (x as f64, y))).collect());
+    side(
+        rows.iter()
+            .filter_map(|&y| {
+                rising(
+                    &(0..half_w).map(|x| value(x, y)).collect::<Vec<_>>(),
+                    threshold,
+                )
+                .map(|x| (y as f64, x))
+            })
+            .collect(),
+    );
+    side(
+        rows.iter()
+            .filter_map(|&y| {
+                rising(
+                    &(0..half_w).map(|x| value(w - 1 - x, y)).collect::<Vec<_>>(),
+                    threshold,
+                )
+                .map(|x| (y as f64, x))
+            })
+            .collect(),
+    );
+    side(
+        cols.iter()
+            .filter_map(|&x| {
+                rising(
+                    &(0..half_h).map(|y| value(x, y)).collect::<Vec<_>>(),
+                    threshold,
+                )
+                .map(|y| (x as f64, y))
+            })
+            .collect(),
+    );
+    side(
+        cols.iter()
+            .filter_map(|&x| {
+                rising(
+                    &(0..half_h).map(|y| value(x, h - 1 - y)).collect::<Vec<_>>(),
+                    threshold,
+                )
+                .map(|y| (x as f64, y))
+            })
+            .collect(),
+    );
     worst
 }
 
 fn scan(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> PageScan {
     // Geometry only: the enhancement would move the grey levels the bowing is measured on.
-    let options = ScanOptions { focal, paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
+    let options = ScanOptions {
+        focal,
+        paper: PaperPolicy::None,
+        mode: Mode::Photo,
+        ..ScanOptions::default()
+    };
     scan_page(photo, corners, None, &options).unwrap()
 }
 
@@ -142,12 +233,21 @@ fn with_the_lens_the_aspect_is_exact_and_the_page_edges_are_straight_without_it_
     assert_eq!(with.focal.source, FocalSource::CameraFile);
     let with_error = (with.measured_aspect / truth - 1.0).abs();
     let without_error = (without.measured_aspect / truth - 1.0).abs();
-    assert!(with_error < 1e-6, "aspect error with the lens {with_error:e}");
-    assert!(without_error > 5e-3, "aspect error without the lens {without_error:e}");
+    assert!(
+        with_error < 1e-6,
+        "aspect error with the lens {with_error:e}"
+    );
+    assert!(
+        without_error > 5e-3,
+        "aspect error without the lens {without_error:e}"
+    );
     // Measured: aspect error 1e-16 with the lens, 1.05e-2 without; bowing 0.17 px and 3.2 px.
     let (bow_with, bow_without) = (bowing(&with.page), bowing(&without.page));
     assert!(bow_with < 0.5, "bowing with the lens {bow_with:.3} px");
-    assert!(bow_without > 2.0, "bowing without the lens {bow_without:.3} px");
+    assert!(
+        bow_without > 2.0,
+        "bowing without the lens {bow_without:.3} px"
+    );
     // The corners are reported as seen, and undistorted for the geometry.
     assert_eq!(with.corners, corners);
     let ideal = with.undistorted_corners.expect("undistorted with a lens");
@@ -160,7 +260,10 @@ fn with_the_lens_the_aspect_is_exact_and_the_page_edges_are_straight_without_it_
 #[test]
 fn a_lens_without_distortion_scans_as_the_pinhole_camera() {
     let (photo, corners, camera) = shoot(0.4);
-    let pinhole = LensCamera { distortion: Distortion::default(), ..camera };
+    let pinhole = LensCamera {
+        distortion: Distortion::default(),
+        ..camera
+    };
     let a = scan(&photo, corners, FocalPolicy::Lens(pinhole));
     let b = scan(&photo, corners, FocalPolicy::Camera(camera.intrinsics));
     assert_eq!(a.measured_aspect, b.measured_aspect);
@@ -170,7 +273,20 @@ fn a_lens_without_distortion_scans_as_the_pinhole_camera() {
 #[test]
 fn a_lens_for_another_image_size_is_refused() {
     let (photo, corners, camera) = shoot(0.4);
-    let other = LensCamera { width: 800, height: 600, ..camera };
-    let options = ScanOptions { focal: FocalPolicy::Lens(other), ..ScanOptions::default() };
-    assert!(matches!(scan_page(&photo, corners, None, &options), Err(ScanError::CameraSize { camera_width: 800, .. })));
+    let other = LensCamera {
+        width: 800,
+        height: 600,
+        ..camera
+    };
+    let options = ScanOptions {
+        focal: FocalPolicy::Lens(other),
+        ..ScanOptions::default()
+    };
+    assert!(matches!(
+        scan_page(&photo, corners, None, &options),
+        Err(ScanError::CameraSize {
+            camera_width: 800,
+            ..
+        })
+    ));
 }

@@ -12,7 +12,6 @@ use proptest::prelude::*;
 const FORMATS: [PixelFormat; 3] = [PixelFormat::Gray, PixelFormat::Rgb, PixelFormat::Rgba];
 const INTERPOLATIONS: [Interpolation; 2] = [Interpolation::Bilinear, Interpolation::Bicubic];
 
-
 fn translation(tx: f64, ty: f64) -> Matrix3<f64> {
     Matrix3::new(1.0, 0.0, tx, 0.0, 1.0, ty, 0.0, 0.0, 1.0)
 }

@@ -54,14 +54,16 @@ mod projection;
 mod reference;
 
 pub use line::{
-    are_parallel, cofactor, ideal_point, intersection, join, line_direction, line_through, meet,
-    parallel_line, transform_line, Line, LINE_AT_INFINITY,
+    LINE_AT_INFINITY, Line, are_parallel, cofactor, ideal_point, intersection, join,
+    line_direction, line_through, meet, parallel_line, transform_line,
 };
 pub use operators::{
     direction, from_homogeneous, from_homogeneous_into, from_homogeneous_with, is_ideal, scale_of,
     to_homogeneous, to_homogeneous_with, truncate, xi,
 };
-pub use projection::{project, project_inverse_with, project_into, project_iter, project_with, ProjMatrix};
+pub use projection::{
+    ProjMatrix, project, project_into, project_inverse_with, project_iter, project_with,
+};
 pub use reference::{
     horizon, project_1d, reference_line, reference_line_distance, reference_plane,
     reference_plane_distance, reference_plane_normal,

@@ -5,8 +5,8 @@
 //! Every function works for any n that nalgebra's type-level dimensions allow (n = 1, 2, 3, …).
 
 use nalgebra::{
-    allocator::Allocator, DefaultAllocator, Dim, DimName, DimNameAdd, DimNameDiff, DimNameSub,
-    DimNameSum, OMatrix, OVector, Storage, Vector, U1,
+    DefaultAllocator, Dim, DimName, DimNameAdd, DimNameDiff, DimNameSub, DimNameSum, OMatrix,
+    OVector, Storage, U1, Vector, allocator::Allocator,
 };
 
 /// H_s (Eq. 6): appends the scale `s` to `x`, giving `[x; s]`.
@@ -196,7 +196,11 @@ where
 
 /// `k · H_0^-1[y]` with `k = s / scale`, or `None` if that is not a finite point. Shared by H_s^-1
 /// and P_{M,s}, whose inputs differ only in how nalgebra knows the output dimension.
-pub(crate) fn scaled_head<D, R, S>(y: &Vector<f64, R, S>, scale: f64, s: f64) -> Option<OVector<f64, D>>
+pub(crate) fn scaled_head<D, R, S>(
+    y: &Vector<f64, R, S>,
+    scale: f64,
+    s: f64,
+) -> Option<OVector<f64, D>>
 where
     D: DimName,
     R: Dim,

@@ -2,8 +2,8 @@
 //! P_{M,s}^-1 = P_{M^-1,s} (Eq. 17), for points of any dimension n with an (n+1)×(n+1) matrix M.
 
 use nalgebra::{
-    allocator::Allocator, DefaultAllocator, DimName, DimNameAdd, DimNameSum, OMatrix, OVector,
-    Storage, Vector, U1,
+    DefaultAllocator, DimName, DimNameAdd, DimNameSum, OMatrix, OVector, Storage, U1, Vector,
+    allocator::Allocator,
 };
 
 use crate::operators::{scaled_head, to_homogeneous_with};
@@ -26,11 +26,17 @@ pub type ProjMatrix<D> = OMatrix<f64, DimNameSum<D, U1>, DimNameSum<D, U1>>;
 /// assert_eq!(hom::project(&m, &Vector2::new(1.0, 1.0)), Some(Vector2::new(3.0, 2.0)));
 /// ```
 #[must_use]
-pub fn project_with<D, S>(m: &ProjMatrix<D>, x: &Vector<f64, D, S>, s: f64) -> Option<OVector<f64, D>>
+pub fn project_with<D, S>(
+    m: &ProjMatrix<D>,
+    x: &Vector<f64, D, S>,
+    s: f64,
+) -> Option<OVector<f64, D>>
 where
     D: DimName + DimNameAdd<U1>,
     S: Storage<f64, D>,
-    DefaultAllocator: Allocator<D> + Allocator<DimNameSum<D, U1>> + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
+    DefaultAllocator: Allocator<D>
+        + Allocator<DimNameSum<D, U1>>
+        + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
 {
     let y = m * to_homogeneous_with(x, s);
     scaled_head(&y, y[D::DIM], s)
@@ -53,7 +59,9 @@ pub fn project<D, S>(m: &ProjMatrix<D>, x: &Vector<f64, D, S>) -> Option<OVector
 where
     D: DimName + DimNameAdd<U1>,
     S: Storage<f64, D>,
-    DefaultAllocator: Allocator<D> + Allocator<DimNameSum<D, U1>> + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
+    DefaultAllocator: Allocator<D>
+        + Allocator<DimNameSum<D, U1>>
+        + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
 {
     project_with(m, x, 1.0)
 }
@@ -69,11 +77,17 @@ where
 /// assert_eq!(hom::project_inverse_with(&g, &Vector2::new(3.0, 3.0), 1.0), Some(Vector2::new(1.0, 1.0)));
 /// ```
 #[must_use]
-pub fn project_inverse_with<D, S>(m: &ProjMatrix<D>, x: &Vector<f64, D, S>, s: f64) -> Option<OVector<f64, D>>
+pub fn project_inverse_with<D, S>(
+    m: &ProjMatrix<D>,
+    x: &Vector<f64, D, S>,
+    s: f64,
+) -> Option<OVector<f64, D>>
 where
     D: DimName + DimNameAdd<U1>,
     S: Storage<f64, D>,
-    DefaultAllocator: Allocator<D> + Allocator<DimNameSum<D, U1>> + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
+    DefaultAllocator: Allocator<D>
+        + Allocator<DimNameSum<D, U1>>
+        + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
 {
     let inv = m.clone().try_inverse()?;
     project_with(&inv, x, s)
@@ -90,10 +104,15 @@ where
 /// hom::project_into(&g, &xs, &mut out);
 /// assert_eq!(out, [Some(Vector2::new(1.0, 0.0)), Some(Vector2::new(2.0, 2.0))]);
 /// ```
-pub fn project_into<D>(m: &ProjMatrix<D>, xs: &[OVector<f64, D>], out: &mut [Option<OVector<f64, D>>])
-where
+pub fn project_into<D>(
+    m: &ProjMatrix<D>,
+    xs: &[OVector<f64, D>],
+    out: &mut [Option<OVector<f64, D>>],
+) where
     D: DimName + DimNameAdd<U1>,
-    DefaultAllocator: Allocator<D> + Allocator<DimNameSum<D, U1>> + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
+    DefaultAllocator: Allocator<D>
+        + Allocator<DimNameSum<D, U1>>
+        + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
 {
     for (x, o) in xs.iter().zip(out.iter_mut()) {
         *o = project(m, x);
@@ -117,7 +136,9 @@ pub fn project_iter<'a, D>(
 ) -> impl Iterator<Item = Option<OVector<f64, D>>> + 'a
 where
     D: DimName + DimNameAdd<U1>,
-    DefaultAllocator: Allocator<D> + Allocator<DimNameSum<D, U1>> + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
+    DefaultAllocator: Allocator<D>
+        + Allocator<DimNameSum<D, U1>>
+        + Allocator<DimNameSum<D, U1>, DimNameSum<D, U1>>,
 {
     xs.iter().map(move |x| project(m, x))
 }

@@ -19,11 +19,10 @@ mod common;
 use common::plane::*;
 use common::*;
 use hom::{
-    are_parallel, cofactor, direction, from_homogeneous, ideal_point, intersection, is_ideal,
-    join, line_direction, line_through, meet, parallel_line, project, project_1d,
-    reference_line, reference_line_distance, reference_plane, reference_plane_distance,
-    reference_plane_normal, scale_of, to_homogeneous, transform_line, truncate, horizon,
-    LINE_AT_INFINITY,
+    LINE_AT_INFINITY, are_parallel, cofactor, direction, from_homogeneous, horizon, ideal_point,
+    intersection, is_ideal, join, line_direction, line_through, meet, parallel_line, project,
+    project_1d, reference_line, reference_line_distance, reference_plane, reference_plane_distance,
+    reference_plane_normal, scale_of, to_homogeneous, transform_line, truncate,
 };
 use nalgebra::{Matrix2, Matrix3, Rotation3, Vector1, Vector2, Vector3};
 use proptest::prelude::*;

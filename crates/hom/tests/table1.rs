@@ -20,8 +20,8 @@
 mod common;
 
 use hom::{
-    from_homogeneous, from_homogeneous_with, project, project_inverse_with, project_with,
-    scale_of, to_homogeneous, to_homogeneous_with, truncate, xi,
+    from_homogeneous, from_homogeneous_with, project, project_inverse_with, project_with, scale_of,
+    to_homogeneous, to_homogeneous_with, truncate, xi,
 };
 use proptest::prelude::*;
 

@@ -32,10 +32,12 @@ const ZHANG_IMAGE_SIZE: (u32, u32) = (640, 480);
 
 /// Arguments of `docam calibrate`.
 #[derive(clap::Args)]
-#[command(after_help = "Examples:\n  docam calibrate left*.jpg --board 9x6 --square 0.025 -o camera.json\n  \
+#[command(
+    after_help = "Examples:\n  docam calibrate left*.jpg --board 9x6 --square 0.025 -o camera.json\n  \
     docam calibrate --zhang Model.txt data1.txt data2.txt data3.txt data4.txt data5.txt --skew\n  \
     docam calibrate --zhang Model.txt images/CalibIm*.png --squares 8x8 --skew\n  \
-    docam calibrate --points corners.csv --image-size 1280x720 --model k1k2p1p2k3")]
+    docam calibrate --points corners.csv --image-size 1280x720 --model k1k2p1p2k3"
+)]
 pub struct Args {
     /// Photos of the chessboard (JPEG or PNG), one view each; with --zhang, Zhang's data files
     /// (data1.txt …) or, with --squares, photos of his grid of squares.
@@ -142,7 +144,12 @@ pub struct Input {
 
 impl Input {
     fn skipped(name: String, error: String) -> Self {
-        Self { name, corners: Vec::new(), error: Some(error), view: None }
+        Self {
+            name,
+            corners: Vec::new(),
+            error: Some(error),
+            view: None,
+        }
     }
 }
 
@@ -159,7 +166,10 @@ struct Gathered {
 /// Runs `docam calibrate`.
 pub fn run(args: &Args) -> Result<(), Failure> {
     let start = Instant::now();
-    let format = args.format.map(CameraFileFormat::from).or_else(|| args.output.as_deref().and_then(CameraFileFormat::from_path));
+    let format = args
+        .format
+        .map(CameraFileFormat::from)
+        .or_else(|| args.output.as_deref().and_then(CameraFileFormat::from_path));
     let format = format.unwrap_or(CameraFileFormat::Json);
     let mut gathered = if let Some(model) = &args.zhang {
         gather_zhang(args, model)?
@@ -183,12 +193,24 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let (width, height) = gathered.size;
     let calibrate_start = Instant::now();
     let calibration = calib::calibrate(&gathered.views, width, height, &options).map_err(|e| {
-        Failure::Compute(format!("{} of {} inputs give a view; {e}", gathered.views.len(), gathered.inputs.len()))
+        Failure::Compute(format!(
+            "{} of {} inputs give a view; {e}",
+            gathered.views.len(),
+            gathered.inputs.len()
+        ))
     })?;
     gathered.timing.calibrate = ms_since(calibrate_start);
 
-    let setup = Setup { target: &gathered.target, model: args.model, skew: args.skew, fix_aspect_ratio: args.fix_aspect_ratio };
-    print!("{}", summary::summary(&gathered.inputs, &setup, &calibration));
+    let setup = Setup {
+        target: &gathered.target,
+        model: args.model,
+        skew: args.skew,
+        fix_aspect_ratio: args.fix_aspect_ratio,
+    };
+    print!(
+        "{}",
+        summary::summary(&gathered.inputs, &setup, &calibration)
+    );
     if let Some(path) = &args.output {
         let metadata = CameraMetadata {
             model: Some(args.model.name().to_owned()),
@@ -202,9 +224,18 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     }
     if let Some(path) = &args.report {
         gathered.timing.total = ms_since(start);
-        let report = Report::new(&gathered.inputs, gathered.board, args.model, args.skew, &calibration, gathered.timing);
-        let json = serde_json::to_vec_pretty(&report).map_err(|e| Failure::Compute(e.to_string()))?;
-        io::write_atomic(path, &json).map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
+        let report = Report::new(
+            &gathered.inputs,
+            gathered.board,
+            args.model,
+            args.skew,
+            &calibration,
+            gathered.timing,
+        );
+        let json =
+            serde_json::to_vec_pretty(&report).map_err(|e| Failure::Compute(e.to_string()))?;
+        io::write_atomic(path, &json)
+            .map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
     }
     Ok(())
 }
@@ -222,7 +253,10 @@ fn gather_images(args: &Args) -> Result<Gathered, Failure> {
         return Err(Failure::Usage("give the photos of the chessboard".into()));
     }
     if !(args.square.is_finite() && args.square > 0.0) {
-        return Err(Failure::Usage(format!("--square must be a positive length, got {}", args.square)));
+        return Err(Failure::Usage(format!(
+            "--square must be a positive length, got {}",
+            args.square
+        )));
     }
     let board_points = chessboard::board_points(size, args.square);
     let options = ChessboardOptions::default();
@@ -265,8 +299,16 @@ fn gather_images(args: &Args) -> Result<Gathered, Failure> {
         timing.detect += ms_since(start);
         match found {
             Ok(board) => {
-                inputs.push(Input { name, corners: board.corners.clone(), error: None, view: Some(views.len()) });
-                views.push(PlanarView { board: board_points.clone(), image: board.corners });
+                inputs.push(Input {
+                    name,
+                    corners: board.corners.clone(),
+                    error: None,
+                    view: Some(views.len()),
+                });
+                views.push(PlanarView {
+                    board: board_points.clone(),
+                    image: board.corners,
+                });
             }
             Err(e) => inputs.push(skip(&progress, name, e.to_string())),
         }
@@ -277,8 +319,15 @@ fn gather_images(args: &Args) -> Result<Gathered, Failure> {
         inputs,
         views,
         size: size_px,
-        target: format!("a {}×{} chessboard (square {})", size.columns, size.rows, args.square),
-        board: Some(Board { columns: size.columns, rows: size.rows, square: args.square }),
+        target: format!(
+            "a {}×{} chessboard (square {})",
+            size.columns, size.rows, args.square
+        ),
+        board: Some(Board {
+            columns: size.columns,
+            rows: size.rows,
+            square: args.square,
+        }),
         timing,
     })
 }
@@ -294,7 +343,9 @@ fn skip(progress: &Progress, name: String, why: String) -> Input {
 /// (with `--squares`).
 fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
     if args.inputs.is_empty() {
-        return Err(Failure::Usage("--zhang MODEL.txt needs Zhang's data files (data1.txt …) or photos as inputs".into()));
+        return Err(Failure::Usage(
+            "--zhang MODEL.txt needs Zhang's data files (data1.txt …) or photos as inputs".into(),
+        ));
     }
     let photos = args.inputs.iter().any(|p| is_photo(p));
     if photos && args.squares.is_none() {
@@ -304,7 +355,10 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
     let start = Instant::now();
     let text = std::fs::read_to_string(model_path).map_err(|e| what(e.to_string()))?;
     let board = calib::zhang::read_model(&text).map_err(|e| what(e.to_string()))?;
-    let mut timing = Timing { read: ms_since(start), ..Timing::default() };
+    let mut timing = Timing {
+        read: ms_since(start),
+        ..Timing::default()
+    };
     let progress = Progress::new(args.inputs.len());
     let mut image_size = args.image_size;
     let mut inputs = Vec::with_capacity(args.inputs.len());
@@ -313,7 +367,9 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
         let name = path.display().to_string();
         progress.show(index, &name);
         let points = match args.squares {
-            Some(squares) if is_photo(path) => square_corners(path, squares, &mut image_size, &mut timing),
+            Some(squares) if is_photo(path) => {
+                square_corners(path, squares, &mut image_size, &mut timing)
+            }
             _ => {
                 let start = Instant::now();
                 let data = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"));
@@ -323,8 +379,16 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
         };
         match points {
             Ok(image) if image.len() == board.len() => {
-                inputs.push(Input { name, corners: image.clone(), error: None, view: Some(views.len()) });
-                views.push(PlanarView { board: board.clone(), image });
+                inputs.push(Input {
+                    name,
+                    corners: image.clone(),
+                    error: None,
+                    view: Some(views.len()),
+                });
+                views.push(PlanarView {
+                    board: board.clone(),
+                    image,
+                });
             }
             Ok(image) => {
                 let why = format!("{} points, the model has {}", image.len(), board.len());
@@ -334,7 +398,9 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
         }
     }
     progress.clear();
-    let squares = args.squares.filter(|_| photos).map_or(String::new(), |s| format!(", found in photos as {}×{} squares", s.columns, s.rows));
+    let squares = args.squares.filter(|_| photos).map_or(String::new(), |s| {
+        format!(", found in photos as {}×{} squares", s.columns, s.rows)
+    });
     Ok(Gathered {
         inputs,
         views,
@@ -347,12 +413,19 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
 
 /// Whether an input is a photo (by its extension) rather than a data file.
 fn is_photo(path: &Path) -> bool {
-    path.extension().and_then(|e| e.to_str()).is_some_and(|e| ["png", "jpg", "jpeg"].contains(&e.to_ascii_lowercase().as_str()))
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| ["png", "jpg", "jpeg"].contains(&e.to_ascii_lowercase().as_str()))
 }
 
 /// The corners of a grid of squares found in a photo (Zhang's order), checking the photo's size
 /// against the others'.
-fn square_corners(path: &Path, squares: BoardSize, image_size: &mut Option<(u32, u32)>, timing: &mut Timing) -> Result<Vec<Vector2<f64>>, String> {
+fn square_corners(
+    path: &Path,
+    squares: BoardSize,
+    image_size: &mut Option<(u32, u32)>,
+    timing: &mut Timing,
+) -> Result<Vec<Vector2<f64>>, String> {
     let start = Instant::now();
     let decoded = io::read_image(path, &ReadOptions::default());
     timing.read += ms_since(start);
@@ -363,7 +436,12 @@ fn square_corners(path: &Path, squares: BoardSize, image_size: &mut Option<(u32,
     };
     let this = (photo.width(), photo.height());
     match *image_size {
-        Some((w, h)) if (w, h) != this => return Err(format!("the image is {}×{} px, the others {w}×{h}", this.0, this.1)),
+        Some((w, h)) if (w, h) != this => {
+            return Err(format!(
+                "the image is {}×{} px, the others {w}×{h}",
+                this.0, this.1
+            ));
+        }
         Some(_) => {}
         None => *image_size = Some(this),
     }
@@ -376,10 +454,14 @@ fn square_corners(path: &Path, squares: BoardSize, image_size: &mut Option<(u32,
 /// A plain corner file: every view's board and image points.
 fn gather_points(args: &Args, path: &Path) -> Result<Gathered, Failure> {
     if !args.inputs.is_empty() {
-        return Err(Failure::Usage("--points FILE takes no other inputs (every view is in the file)".into()));
+        return Err(Failure::Usage(
+            "--points FILE takes no other inputs (every view is in the file)".into(),
+        ));
     }
     let Some(size) = args.image_size else {
-        return Err(Failure::Usage("--points needs --image-size WIDTHxHEIGHT (the images' size in pixels)".into()));
+        return Err(Failure::Usage(
+            "--points needs --image-size WIDTHxHEIGHT (the images' size in pixels)".into(),
+        ));
     };
     let start = Instant::now();
     let what = |e: String| Failure::Compute(format!("{}: {e}", path.display()));
@@ -388,7 +470,12 @@ fn gather_points(args: &Args, path: &Path) -> Result<Gathered, Failure> {
     let inputs = views
         .iter()
         .enumerate()
-        .map(|(v, view)| Input { name: format!("view {}", v + 1), corners: view.image.clone(), error: None, view: Some(v) })
+        .map(|(v, view)| Input {
+            name: format!("view {}", v + 1),
+            corners: view.image.clone(),
+            error: None,
+            view: Some(v),
+        })
         .collect();
     Ok(Gathered {
         inputs,
@@ -396,7 +483,10 @@ fn gather_points(args: &Args, path: &Path) -> Result<Gathered, Failure> {
         size,
         target: format!("the corners of {}", path.display()),
         board: None,
-        timing: Timing { read: ms_since(start), ..Timing::default() },
+        timing: Timing {
+            read: ms_since(start),
+            ..Timing::default()
+        },
     })
 }
 

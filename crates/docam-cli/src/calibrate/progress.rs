@@ -15,7 +15,10 @@ pub struct Progress {
 impl Progress {
     /// A bar over `total` images (inactive unless stderr is a terminal and `total` > 1).
     pub fn new(total: usize) -> Self {
-        Self { total, active: total > 1 && std::io::stderr().is_terminal() }
+        Self {
+            total,
+            active: total > 1 && std::io::stderr().is_terminal(),
+        }
     }
 
     /// Shows that image `index` (from 0) of the total, `name`, is being processed.
@@ -36,7 +39,12 @@ impl Progress {
 /// The bar's text with `index` images done out of `total`.
 fn line(index: usize, total: usize, name: &str) -> String {
     let filled = (index * BAR).checked_div(total).unwrap_or(0).min(BAR);
-    format!("[{}{}] {}/{total} {name}", "█".repeat(filled), "░".repeat(BAR - filled), index + 1)
+    format!(
+        "[{}{}] {}/{total} {name}",
+        "█".repeat(filled),
+        "░".repeat(BAR - filled),
+        index + 1
+    )
 }
 
 #[cfg(test)]
@@ -45,7 +53,13 @@ mod tests {
 
     #[test]
     fn the_bar_fills_with_the_images_done() {
-        assert_eq!(line(0, 4, "a.jpg"), format!("[{}] 1/4 a.jpg", "░".repeat(24)));
-        assert_eq!(line(2, 4, "c.jpg"), format!("[{}{}] 3/4 c.jpg", "█".repeat(12), "░".repeat(12)));
+        assert_eq!(
+            line(0, 4, "a.jpg"),
+            format!("[{}] 1/4 a.jpg", "░".repeat(24))
+        );
+        assert_eq!(
+            line(2, 4, "c.jpg"),
+            format!("[{}{}] 3/4 c.jpg", "█".repeat(12), "░".repeat(12))
+        );
     }
 }

@@ -156,7 +156,10 @@ impl Report {
         Self {
             images,
             board,
-            image_size: Size { width: cam.width, height: cam.height },
+            image_size: Size {
+                width: cam.width,
+                height: cam.height,
+            },
             model: model.name(),
             skew,
             camera: Camera {
@@ -186,10 +189,18 @@ impl Report {
                 k3: s.k3,
             },
             rms_px: calibration.rms_px,
-            points: inputs.iter().filter(|i| i.view.is_some()).map(|i| i.corners.len()).sum(),
+            points: inputs
+                .iter()
+                .filter(|i| i.view.is_some())
+                .map(|i| i.corners.len())
+                .sum(),
             cross_validation_px: calibration.cross_validation_px,
             cross_validation_max_px: calibration.cross_validation_max_px,
-            warnings: calibration.warnings.iter().map(ToString::to_string).collect(),
+            warnings: calibration
+                .warnings
+                .iter()
+                .map(ToString::to_string)
+                .collect(),
             iterations: calibration.iterations,
             timing_ms: timing,
         }

@@ -35,7 +35,11 @@ pub fn summary(inputs: &[Input], setup: &Setup<'_>, calibration: &Calibration) -
         if setup.skew { ", with skew" } else { "" }
     );
 
-    let name_width = inputs.iter().map(|i| i.name.chars().count()).max().unwrap_or(0);
+    let name_width = inputs
+        .iter()
+        .map(|i| i.name.chars().count())
+        .max()
+        .unwrap_or(0);
     let _ = writeln!(out, "\nviews:");
     for input in inputs {
         let view = input.view.and_then(|v| calibration.views.get(v));
@@ -48,7 +52,11 @@ pub fn summary(inputs: &[Input], setup: &Setup<'_>, calibration: &Calibration) -
                     input.corners.len(),
                     v.rms_px,
                     v.tilt_deg,
-                    if v.outlier { "  OUTLIER: fits much worse than the others" } else { "" }
+                    if v.outlier {
+                        "  OUTLIER: fits much worse than the others"
+                    } else {
+                        ""
+                    }
                 );
             }
             (None, error) => {
@@ -77,16 +85,29 @@ pub fn summary(inputs: &[Input], setup: &Setup<'_>, calibration: &Calibration) -
     for (name, value, sigma, unit, why_none) in rows {
         let line = match sigma {
             Some(sigma) => with_sigma(value, sigma, unit),
-            None if name == "fy" && setup.fix_aspect_ratio => format!("{value:.4} {unit} (aspect ratio fixed)"),
+            None if name == "fy" && setup.fix_aspect_ratio => {
+                format!("{value:.4} {unit} (aspect ratio fixed)")
+            }
             None if value == 0.0 => format!("0 ({why_none})"),
             None => format!("{} {unit} ({why_none})", trim(value, 6)),
         };
         let _ = writeln!(out, "  {name:<4} {}", line.trim_end());
     }
 
-    let points: usize = inputs.iter().filter(|i| i.view.is_some()).map(|i| i.corners.len()).sum();
-    let _ = writeln!(out, "\nRMS reprojection error: {:.4} px over {points} points", calibration.rms_px);
-    match (calibration.cross_validation_px, calibration.cross_validation_max_px) {
+    let points: usize = inputs
+        .iter()
+        .filter(|i| i.view.is_some())
+        .map(|i| i.corners.len())
+        .sum();
+    let _ = writeln!(
+        out,
+        "\nRMS reprojection error: {:.4} px over {points} points",
+        calibration.rms_px
+    );
+    match (
+        calibration.cross_validation_px,
+        calibration.cross_validation_max_px,
+    ) {
         (Some(rms), max) => {
             let max = max.map_or(String::new(), |m| format!(", max {m:.2} px"));
             let _ = writeln!(
@@ -95,7 +116,10 @@ pub fn summary(inputs: &[Input], setup: &Setup<'_>, calibration: &Calibration) -
             );
         }
         (None, _) => {
-            let _ = writeln!(out, "cross-validation: not available (too few views to calibrate two halves, or a half failed)");
+            let _ = writeln!(
+                out,
+                "cross-validation: not available (too few views to calibrate two halves, or a half failed)"
+            );
         }
     }
     if calibration.warnings.is_empty() {
@@ -122,14 +146,22 @@ fn with_sigma(value: f64, sigma: f64, unit: &str) -> String {
     } else {
         String::new()
     };
-    let unit = if unit.is_empty() { String::new() } else { format!(" {unit}") };
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
     format!("{value:.decimals$} ± {sigma:.decimals$}{unit}{relative}")
 }
 
 /// `value` with at most `decimals` decimals, trailing zeros removed.
 fn trim(value: f64, decimals: usize) -> String {
     let s = format!("{value:.decimals$}");
-    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_owned() } else { s }
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    } else {
+        s
+    }
 }
 
 #[cfg(test)]
@@ -138,9 +170,18 @@ mod tests {
 
     #[test]
     fn a_value_is_shown_to_the_decimal_place_of_its_sigma() {
-        assert_eq!(with_sigma(832.4997, 0.3812, "px"), "832.50 ± 0.38 px (0.05 %)");
-        assert_eq!(with_sigma(1149.49, 16.48, "px"), "1149.49 ± 16.48 px (1.43 %)");
-        assert_eq!(with_sigma(-0.228601, 0.00412, ""), "-0.2286 ± 0.0041 (1.80 %)");
+        assert_eq!(
+            with_sigma(832.4997, 0.3812, "px"),
+            "832.50 ± 0.38 px (0.05 %)"
+        );
+        assert_eq!(
+            with_sigma(1149.49, 16.48, "px"),
+            "1149.49 ± 16.48 px (1.43 %)"
+        );
+        assert_eq!(
+            with_sigma(-0.228601, 0.00412, ""),
+            "-0.2286 ± 0.0041 (1.80 %)"
+        );
     }
 
     #[test]

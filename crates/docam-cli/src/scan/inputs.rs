@@ -16,9 +16,16 @@ impl CornerTable {
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let what = |e: String| format!("{}: {e}", path.display());
         if text.trim_start().starts_with('{') {
-            let raw: HashMap<String, [[f64; 2]; 4]> =
-                serde_json::from_str(&text).map_err(|e| what(format!("not a JSON object of input → four [x, y] corners: {e}")))?;
-            Ok(Self(raw.into_iter().map(|(k, c)| (k, c.map(|[x, y]| Vector2::new(x, y)))).collect()))
+            let raw: HashMap<String, [[f64; 2]; 4]> = serde_json::from_str(&text).map_err(|e| {
+                what(format!(
+                    "not a JSON object of input → four [x, y] corners: {e}"
+                ))
+            })?;
+            Ok(Self(
+                raw.into_iter()
+                    .map(|(k, c)| (k, c.map(|[x, y]| Vector2::new(x, y))))
+                    .collect(),
+            ))
         } else {
             let mut table = HashMap::new();
             for (number, line) in text.lines().enumerate() {
@@ -27,14 +34,21 @@ impl CornerTable {
                     continue;
                 }
                 let fields: Vec<&str> = line.split(',').map(str::trim).collect();
-                let values: Option<Vec<f64>> = fields.get(1..).map(|v| v.iter().filter_map(|s| s.parse().ok()).collect());
+                let values: Option<Vec<f64>> = fields
+                    .get(1..)
+                    .map(|v| v.iter().filter_map(|s| s.parse().ok()).collect());
                 match values {
                     Some(v) if fields.len() == 9 && v.len() == 8 => {
                         let corners = std::array::from_fn(|k| Vector2::new(v[2 * k], v[2 * k + 1]));
                         table.insert(fields[0].to_owned(), corners);
                     }
                     _ if number == 0 => {} // a header
-                    _ => return Err(what(format!("line {}: expected path,x1,y1,x2,y2,x3,y3,x4,y4", number + 1))),
+                    _ => {
+                        return Err(what(format!(
+                            "line {}: expected path,x1,y1,x2,y2,x3,y3,x4,y4",
+                            number + 1
+                        )));
+                    }
                 }
             }
             Ok(Self(table))

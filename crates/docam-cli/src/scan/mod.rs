@@ -20,8 +20,8 @@ use nalgebra::Vector2;
 use self::inputs::CornerTable;
 use self::report::{CornersSource, Entry, PageReport, Timing};
 use crate::Failure;
-use crate::interpolation::InterpolationArg;
 use crate::camera::CameraModel;
+use crate::interpolation::InterpolationArg;
 use crate::points::parse_points;
 
 /// The sample photo `docam scan` scans when no input is given: an A4 page photographed by the
@@ -208,25 +208,47 @@ struct Plan {
 /// Runs `docam scan`.
 pub fn run(args: &Args) -> Result<(), Failure> {
     let inputs: Vec<Input> = if args.inputs.is_empty() {
-        vec![Input { name: SAMPLE_NAME.into(), sample: true }]
+        vec![Input {
+            name: SAMPLE_NAME.into(),
+            sample: true,
+        }]
     } else {
-        args.inputs.iter().map(|name| Input { name: name.clone(), sample: false }).collect()
+        args.inputs
+            .iter()
+            .map(|name| Input {
+                name: name.clone(),
+                sample: false,
+            })
+            .collect()
     };
     let plan = plan(args, inputs.len())?;
     let targets = targets(args, &inputs, plan.format)?;
 
     let progress = Progress::new(inputs.len());
-    let same_camera_focal = if args.same_camera { Some(joint_focal(&inputs, &plan, &progress)?) } else { None };
+    let same_camera_focal = if args.same_camera {
+        Some(joint_focal(&inputs, &plan, &progress)?)
+    } else {
+        None
+    };
 
     let mut entries = Vec::with_capacity(inputs.len());
     let mut merged = PdfDocument::new();
     let mut failures = 0;
     for (index, (input, target)) in inputs.iter().zip(&targets).enumerate() {
         progress.show(index, &input.name);
-        let result = scan_one(input, &plan, same_camera_focal, target, args.merge.then_some(&mut merged));
+        let result = scan_one(
+            input,
+            &plan,
+            same_camera_focal,
+            target,
+            args.merge.then_some(&mut merged),
+        );
         match result {
             Ok(report) => {
-                if let Some(confidence) = report.detection_confidence().filter(|&c| c < LOW_CONFIDENCE) {
+                if let Some(confidence) = report
+                    .detection_confidence()
+                    .filter(|&c| c < LOW_CONFIDENCE)
+                {
                     progress.clear();
                     eprintln!(
                         "warning: {}: the page was found with a low confidence ({confidence:.2}); check its corners (the report's \"corners\") or give them with --corners",
@@ -239,7 +261,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
                 progress.clear();
                 eprintln!("error: {}: {error}", input.name);
                 failures += 1;
-                entries.push(Entry::Failed { input: input.name.clone(), error });
+                entries.push(Entry::Failed {
+                    input: input.name.clone(),
+                    error,
+                });
             }
         }
     }
@@ -249,44 +274,63 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         if merged.page_count() == 0 {
             eprintln!("error: no page was scanned; {} not written", path.display());
         } else {
-            merged.write(path).map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
+            merged
+                .write(path)
+                .map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
             println!("wrote {} ({} pages)", path.display(), merged.page_count());
         }
     }
     if let Some(path) = &args.report {
-        let json = serde_json::to_vec_pretty(&entries).map_err(|e| Failure::Compute(e.to_string()))?;
-        io::write_atomic(path, &json).map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
+        let json =
+            serde_json::to_vec_pretty(&entries).map_err(|e| Failure::Compute(e.to_string()))?;
+        io::write_atomic(path, &json)
+            .map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
     }
     match failures {
         0 => Ok(()),
-        n => Err(Failure::Compute(format!("{n} of {} inputs failed", inputs.len()))),
+        n => Err(Failure::Compute(format!(
+            "{n} of {} inputs failed",
+            inputs.len()
+        ))),
     }
 }
 
 /// Checks the arguments and gathers what every input shares.
 fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
     let usage = |m: String| Failure::Usage(m);
-    let format = match (args.format, args.output.as_deref().and_then(Format::from_path)) {
+    let format = match (
+        args.format,
+        args.output.as_deref().and_then(Format::from_path),
+    ) {
         (Some(f), _) => f,
         (None, Some(f)) => f,
         (None, None) if args.merge => Format::Pdf,
         (None, None) => Format::Png,
     };
     if args.merge && format != Format::Pdf {
-        return Err(usage("--merge writes one PDF: use --format pdf (or an output ending in .pdf)".into()));
+        return Err(usage(
+            "--merge writes one PDF: use --format pdf (or an output ending in .pdf)".into(),
+        ));
     }
     let corners = match &args.corners {
         None => None,
-        Some(_) if count > 1 => return Err(usage("--corners gives the corners of one input; use --corners-from for a batch".into())),
+        Some(_) if count > 1 => {
+            return Err(usage(
+                "--corners gives the corners of one input; use --corners-from for a batch".into(),
+            ));
+        }
         Some(text) => {
             let points = parse_points(text).map_err(|e| usage(format!("--corners: {e}")))?;
-            let corners: [Vector2<f64>; 4] =
-                points.try_into().map_err(|p: Vec<_>| usage(format!("--corners needs 4 points, got {}", p.len())))?;
+            let corners: [Vector2<f64>; 4] = points
+                .try_into()
+                .map_err(|p: Vec<_>| usage(format!("--corners needs 4 points, got {}", p.len())))?;
             Some(corners)
         }
     };
     let table = match &args.corners_from {
-        Some(path) => Some(CornerTable::read(path).map_err(|e| usage(format!("--corners-from: {e}")))?),
+        Some(path) => {
+            Some(CornerTable::read(path).map_err(|e| usage(format!("--corners-from: {e}")))?)
+        }
         None => None,
     };
     let camera = match &args.camera {
@@ -296,13 +340,23 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
     let paper = match args.paper.to_ascii_lowercase().as_str() {
         "auto" => PaperPolicy::Auto,
         "none" => PaperPolicy::None,
-        name => PaperPolicy::Fixed(name.parse::<Paper>().map_err(|e| usage(format!("--paper: {e}; or auto, none")))?),
+        name => PaperPolicy::Fixed(
+            name.parse::<Paper>()
+                .map_err(|e| usage(format!("--paper: {e}; or auto, none")))?,
+        ),
     };
     if !(args.dpi.is_finite() && args.dpi > 0.0) {
-        return Err(usage(format!("--dpi must be a positive number, got {}", args.dpi)));
+        return Err(usage(format!(
+            "--dpi must be a positive number, got {}",
+            args.dpi
+        )));
     }
     let focal = match args.focal {
-        Some(f) if !(f.is_finite() && f > 0.0) => return Err(usage(format!("--focal must be a positive number of pixels, got {f}"))),
+        Some(f) if !(f.is_finite() && f > 0.0) => {
+            return Err(usage(format!(
+                "--focal must be a positive number of pixels, got {f}"
+            )));
+        }
         Some(f) => FocalPolicy::Given(f),
         None => FocalPolicy::Auto,
     };
@@ -317,23 +371,37 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         orient: args.orient.policy(),
         ..ScanOptions::default()
     };
-    Ok(Plan { format, options, camera, corners, table, quality: args.quality })
+    Ok(Plan {
+        format,
+        options,
+        camera,
+        corners,
+        table,
+        quality: args.quality,
+    })
 }
 
 /// The output path of each input (with --merge, the PDF's path for all).
 fn targets(args: &Args, inputs: &[Input], format: Format) -> Result<Vec<PathBuf>, Failure> {
     let default_name = |input: &Input| {
-        let stem = Path::new(&input.name).file_stem().and_then(|s| s.to_str()).unwrap_or("page");
+        let stem = Path::new(&input.name)
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("page");
         PathBuf::from(format!("{stem}-scan.{}", format.extension()))
     };
     if args.merge {
-        let path = args.output.clone().unwrap_or_else(|| PathBuf::from("scan.pdf"));
+        let path = args
+            .output
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("scan.pdf"));
         return Ok(vec![path; inputs.len()]);
     }
     match &args.output {
         Some(out) if inputs.len() == 1 && !out.is_dir() => Ok(vec![out.clone()]),
         Some(dir) => {
-            std::fs::create_dir_all(dir).map_err(|e| Failure::Usage(format!("-o {}: {e}", dir.display())))?;
+            std::fs::create_dir_all(dir)
+                .map_err(|e| Failure::Usage(format!("-o {}: {e}", dir.display())))?;
             Ok(inputs.iter().map(|i| dir.join(default_name(i))).collect())
         }
         None => Ok(inputs.iter().map(default_name).collect()),
@@ -341,7 +409,11 @@ fn targets(args: &Args, inputs: &[Input], format: Format) -> Result<Vec<PathBuf>
 }
 
 /// The corners of a photo: given, from the table, or detected.
-fn find_corners(input: &Input, photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], CornersSource), String> {
+fn find_corners(
+    input: &Input,
+    photo: &Image,
+    plan: &Plan,
+) -> Result<([Vector2<f64>; 4], CornersSource), String> {
     if let Some(c) = plan.corners {
         return Ok((c, CornersSource::Given));
     }
@@ -363,7 +435,10 @@ fn detect_page(photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], Corners
         Some(camera) => Some(camera.for_image(photo.width(), photo.height())?),
         None => None,
     };
-    let options = DetectOptions { intrinsics: lens.map(|l| l.intrinsics), ..DetectOptions::default() };
+    let options = DetectOptions {
+        intrinsics: lens.map(|l| l.intrinsics),
+        ..DetectOptions::default()
+    };
     let not_found = |e: detect::DetectError| format!("{e} (give the corners with --corners)");
     match lens.filter(|l| !l.distortion.is_zero()) {
         None => {
@@ -371,11 +446,14 @@ fn detect_page(photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], Corners
             Ok((found.corners, CornersSource::Detected(found.confidence)))
         }
         Some(lens) => {
-            let straight = warp::undistort(photo, &lens, &UndistortOptions::default()).map_err(|e| e.to_string())?;
+            let straight = warp::undistort(photo, &lens, &UndistortOptions::default())
+                .map_err(|e| e.to_string())?;
             let found = detect::detect_page(&straight, &options).map_err(not_found)?;
             let mut corners = found.corners;
             for corner in &mut corners {
-                *corner = lens.distort_pixel(corner).ok_or("the camera file's K is singular")?;
+                *corner = lens
+                    .distort_pixel(corner)
+                    .ok_or("the camera file's K is singular")?;
             }
             Ok((corners, CornersSource::Detected(found.confidence)))
         }
@@ -391,7 +469,13 @@ fn prepare(input: &Input, plan: &Plan) -> Result<Prepared, String> {
     let start = Instant::now();
     let (corners, source) = find_corners(input, &decoded.image, plan)?;
     timing.detect = ms_since(start);
-    Ok(Prepared { photo: decoded.image, exif_focal_px: decoded.exif.focal_px, corners, source, timing })
+    Ok(Prepared {
+        photo: decoded.image,
+        exif_focal_px: decoded.exif.focal_px,
+        corners,
+        source,
+        timing,
+    })
 }
 
 /// `--same-camera`: one focal length from all pages' vanishing points (robust to bad pages).
@@ -399,7 +483,9 @@ fn joint_focal(inputs: &[Input], plan: &Plan, progress: &Progress) -> Result<f64
     let mut constraints = Vec::new();
     for (index, input) in inputs.iter().enumerate() {
         progress.show(index, &input.name);
-        let Ok(p) = prepare(input, plan) else { continue }; // reported in the main pass
+        let Ok(p) = prepare(input, plan) else {
+            continue;
+        }; // reported in the main pass
         let constraint = scan::order_corners(p.corners)
             .ok()
             .and_then(|c| PageCorners::from_report_order(c).ok())
@@ -409,7 +495,11 @@ fn joint_focal(inputs: &[Input], plan: &Plan, progress: &Progress) -> Result<f64
     progress.clear();
     rectify::focal_from_pages(&constraints, &JointFocalOptions::default())
         .map(|joint| joint.focal)
-        .map_err(|e| Failure::Compute(format!("--same-camera: no focal length from these pages: {e}")))
+        .map_err(|e| {
+            Failure::Compute(format!(
+                "--same-camera: no focal length from these pages: {e}"
+            ))
+        })
 }
 
 /// Scans one input and writes its page (or adds it to the merged PDF).
@@ -429,12 +519,27 @@ fn scan_one(
     } else if let Some(f) = same_camera_focal {
         options.focal = FocalPolicy::SameCamera(f);
     }
-    let scan = scan::scan_page(&prepared.photo, prepared.corners, prepared.exif_focal_px, &options).map_err(|e| e.to_string())?;
+    let scan = scan::scan_page(
+        &prepared.photo,
+        prepared.corners,
+        prepared.exif_focal_px,
+        &options,
+    )
+    .map_err(|e| e.to_string())?;
     prepared.timing.rectify = ms_since(start);
 
     let start = Instant::now();
-    let page_size = scan.paper.map_or(PageSize::Dpi(plan.options.dpi), |p| PageSize::Millimetres { width: p.width_mm, height: p.height_mm });
-    let jpeg = JpegOptions { quality: plan.quality, dpi: scan.dpi, ..JpegOptions::default() };
+    let page_size = scan
+        .paper
+        .map_or(PageSize::Dpi(plan.options.dpi), |p| PageSize::Millimetres {
+            width: p.width_mm,
+            height: p.height_mm,
+        });
+    let jpeg = JpegOptions {
+        quality: plan.quality,
+        dpi: scan.dpi,
+        ..JpegOptions::default()
+    };
     let written = match (plan.format, merged) {
         (Format::Pdf, Some(doc)) => {
             let bytes = io::encode_jpeg(&scan.page, &jpeg).map_err(|e| e.to_string())?;
@@ -448,15 +553,28 @@ fn scan_one(
             doc.write(target).map_err(|e| e.to_string())?;
             true
         }
-        (Format::Jpg, _) => io::write_jpeg(target, &scan.page, &jpeg).map(|()| true).map_err(|e| e.to_string())?,
-        (Format::Png, _) => io::write_png(target, &scan.page, &PngOptions::default()).map(|()| true).map_err(|e| e.to_string())?,
+        (Format::Jpg, _) => io::write_jpeg(target, &scan.page, &jpeg)
+            .map(|()| true)
+            .map_err(|e| e.to_string())?,
+        (Format::Png, _) => io::write_png(target, &scan.page, &PngOptions::default())
+            .map(|()| true)
+            .map_err(|e| e.to_string())?,
     };
     prepared.timing.encode = ms_since(start);
     if written {
-        let paper = scan.paper.map_or_else(|| "no standard size".to_owned(), |p| p.paper.name().to_owned());
-        let lens = if scan.undistorted_corners.is_some() && plan.camera.is_some() { ", lens distortion corrected" } else { "" };
+        let paper = scan.paper.map_or_else(
+            || "no standard size".to_owned(),
+            |p| p.paper.name().to_owned(),
+        );
+        let lens = if scan.undistorted_corners.is_some() && plan.camera.is_some() {
+            ", lens distortion corrected"
+        } else {
+            ""
+        };
         let turned = match scan.orientation {
-            Some(found) if found.rotation.is_some() => format!(", turned {}° clockwise to upright", scan.rotation.degrees()),
+            Some(found) if found.rotation.is_some() => {
+                format!(", turned {}° clockwise to upright", scan.rotation.degrees())
+            }
             Some(_) => ", orientation unknown (kept as in the photo)".to_owned(),
             None => String::new(),
         };
@@ -471,7 +589,16 @@ fn scan_one(
         );
     }
     let camera = plan.camera.as_ref().map(|c| (c.path(), options.focal));
-    Ok(PageReport::new(&input.name, (width, height), &scan, (plan.options.mode, plan.options.orient), &prepared.source, camera, &target.to_string_lossy(), prepared.timing))
+    Ok(PageReport::new(
+        &input.name,
+        (width, height),
+        &scan,
+        (plan.options.mode, plan.options.orient),
+        &prepared.source,
+        camera,
+        &target.to_string_lossy(),
+        prepared.timing,
+    ))
 }
 
 fn ms_since(start: Instant) -> f64 {
@@ -486,7 +613,10 @@ struct Progress {
 
 impl Progress {
     fn new(total: usize) -> Self {
-        Self { total, active: total > 1 && std::io::stderr().is_terminal() }
+        Self {
+            total,
+            active: total > 1 && std::io::stderr().is_terminal(),
+        }
     }
 
     fn show(&self, index: usize, name: &str) {

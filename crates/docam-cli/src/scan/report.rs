@@ -177,11 +177,18 @@ impl PageReport {
             corners: scan.corners.map(|c| [c.x, c.y]),
             corners_source,
             detection,
-            focal: Focal { px: scan.focal.px, source: scan.focal.source.name() },
+            focal: Focal {
+                px: scan.focal.px,
+                source: scan.focal.source.name(),
+            },
             camera,
             aspect: scan.paper.map_or(scan.measured_aspect, |p| p.aspect),
             measured_aspect: scan.measured_aspect,
-            paper: scan.paper.map(|p| Paper { name: p.paper.name(), width_mm: p.width_mm, height_mm: p.height_mm }),
+            paper: scan.paper.map(|p| Paper {
+                name: p.paper.name(),
+                width_mm: p.width_mm,
+                height_mm: p.height_mm,
+            }),
             plane: Plane {
                 normal: v3(&scan.plane.normal),
                 s: v3(&scan.plane.s),

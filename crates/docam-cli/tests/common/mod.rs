@@ -15,7 +15,11 @@ pub fn workdir(suite: &str, name: &str) -> PathBuf {
 
 /// Runs `docam ARGS...` in `dir`.
 pub fn docam(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_docam")).current_dir(dir).args(args).output().expect("the docam binary runs")
+    Command::new(env!("CARGO_BIN_EXE_docam"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .expect("the docam binary runs")
 }
 
 /// What a run printed on stderr.

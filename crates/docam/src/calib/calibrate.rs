@@ -3,8 +3,13 @@
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 
 use super::closed_form::{closed_form, focal_only, minimum_views, pose_from_homography};
-use super::lm::{self, CameraVector, LmResult, LmSettings, Parametrization, Pose, CX, CY, FULL, FX, FY, K1, SKEW};
-use super::{CalibError, CalibWarning, Calibration, CalibrationOptions, ParameterStdDev, PlanarView, ViewResult};
+use super::lm::{
+    self, CX, CY, CameraVector, FULL, FX, FY, K1, LmResult, LmSettings, Parametrization, Pose, SKEW,
+};
+use super::{
+    CalibError, CalibWarning, Calibration, CalibrationOptions, ParameterStdDev, PlanarView,
+    ViewResult,
+};
 use crate::camera::{Intrinsics, LensCamera, NormalizedFrame};
 use crate::estimate::dlt_normalized;
 
@@ -68,16 +73,24 @@ pub fn calibrate(
     let fit = fit(views, width, height, options)?;
     let views_out = view_results(&fit);
     let (cross_validation_px, cross_validation_max_px) = if options.cross_validate {
-        cross_validate(views, &fit, options).map_or((None, None), |(rms, max)| (Some(rms), Some(max)))
+        cross_validate(views, &fit, options)
+            .map_or((None, None), |(rms, max)| (Some(rms), Some(max)))
     } else {
         (None, None)
     };
     let mut warnings = warnings(&fit, &views_out, options);
-    if let Some(rms_px) = cross_validation_px.filter(|&cv| cv > HALVES_LIMIT_PX && cv > HALVES_FACTOR * fit.rms_px) {
+    if let Some(rms_px) =
+        cross_validation_px.filter(|&cv| cv > HALVES_LIMIT_PX && cv > HALVES_FACTOR * fit.rms_px)
+    {
         // After the parameter warnings, before outliers and convergence (the enum's order).
         let at = warnings
             .iter()
-            .position(|w| matches!(w, CalibWarning::OutlierViews { .. } | CalibWarning::NotConverged { .. }))
+            .position(|w| {
+                matches!(
+                    w,
+                    CalibWarning::OutlierViews { .. } | CalibWarning::NotConverged { .. }
+                )
+            })
             .unwrap_or(warnings.len());
         warnings.insert(at, CalibWarning::HalvesDisagree { rms_px });
     }
@@ -106,30 +119,58 @@ struct Fit {
     points: Vec<usize>,
 }
 
-fn validate(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptions) -> Result<(), CalibError> {
+fn validate(
+    views: &[PlanarView],
+    width: u32,
+    height: u32,
+    options: &CalibrationOptions,
+) -> Result<(), CalibError> {
     if width == 0 || height == 0 {
         return Err(CalibError::InvalidImageSize { width, height });
     }
     let ratio = options.aspect_ratio;
     if options.fix_aspect_ratio && !(ratio.is_finite() && ratio > 0.0) {
-        return Err(CalibError::InvalidOption { name: "aspect_ratio", value: ratio });
+        return Err(CalibError::InvalidOption {
+            name: "aspect_ratio",
+            value: ratio,
+        });
     }
     if !(options.tolerance.is_finite() && options.tolerance >= 0.0) {
-        return Err(CalibError::InvalidOption { name: "tolerance", value: options.tolerance });
+        return Err(CalibError::InvalidOption {
+            name: "tolerance",
+            value: options.tolerance,
+        });
     }
     let (needed, reason) = minimum_views(!options.skew);
     if views.len() < needed {
-        return Err(CalibError::TooFewViews { needed, got: views.len(), reason });
+        return Err(CalibError::TooFewViews {
+            needed,
+            got: views.len(),
+            reason,
+        });
     }
     for (v, view) in views.iter().enumerate() {
         if view.board.len() != view.image.len() {
-            return Err(CalibError::LengthMismatch { view: v, board: view.board.len(), image: view.image.len() });
+            return Err(CalibError::LengthMismatch {
+                view: v,
+                board: view.board.len(),
+                image: view.image.len(),
+            });
         }
         if view.board.len() < 4 {
-            return Err(CalibError::TooFewPoints { view: v, got: view.board.len(), needed: 4 });
+            return Err(CalibError::TooFewPoints {
+                view: v,
+                got: view.board.len(),
+                needed: 4,
+            });
         }
         let finite = |p: &Vector2<f64>| p.x.is_finite() && p.y.is_finite();
-        if let Some(index) = view.board.iter().zip(&view.image).position(|(b, i)| !(finite(b) && finite(i))) {
+        if let Some(index) = view
+            .board
+            .iter()
+            .zip(&view.image)
+            .position(|(b, i)| !(finite(b) && finite(i)))
+        {
             return Err(CalibError::NonFinite { view: v, index });
         }
     }
@@ -164,22 +205,38 @@ fn parametrization(options: &CalibrationOptions) -> Parametrization {
     Parametrization { columns }
 }
 
-fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptions) -> Result<Fit, CalibError> {
+fn fit(
+    views: &[PlanarView],
+    width: u32,
+    height: u32,
+    options: &CalibrationOptions,
+) -> Result<Fit, CalibError> {
     validate(views, width, height, options)?;
-    let frame = NormalizedFrame::new(width, height).map_err(|_| CalibError::InvalidImageSize { width, height })?;
+    let frame = NormalizedFrame::new(width, height)
+        .map_err(|_| CalibError::InvalidImageSize { width, height })?;
     let homographies = views
         .iter()
         .enumerate()
         .map(|(v, view)| {
-            let image: Vec<Vector2<f64>> = view.image.iter().map(|mu| frame.to_normalized(mu)).collect();
-            dlt_normalized(&view.board, &image).map_err(|source| CalibError::DegenerateHomography { view: v, source })
+            let image: Vec<Vector2<f64>> = view
+                .image
+                .iter()
+                .map(|mu| frame.to_normalized(mu))
+                .collect();
+            dlt_normalized(&view.board, &image)
+                .map_err(|source| CalibError::DegenerateHomography { view: v, source })
         })
         .collect::<Result<Vec<Matrix3<f64>>, CalibError>>()?;
     let (k_normalized, closed_form_error) = match closed_form(&homographies, !options.skew) {
         Ok(k) => (k, None),
-        Err(error @ (CalibError::NotPositiveDefinite { .. } | CalibError::DegenerateViews { .. })) => {
+        Err(
+            error @ (CalibError::NotPositiveDefinite { .. } | CalibError::DegenerateViews { .. }),
+        ) => {
             // The frame is centred on the image: this presumes the principal point there.
-            (focal_only(&homographies).map_err(|_| error.clone())?, Some(error))
+            (
+                focal_only(&homographies).map_err(|_| error.clone())?,
+                Some(error),
+            )
         }
         Err(error) => return Err(error),
     };
@@ -203,11 +260,16 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
                 CalibError::BoardBehindCamera { .. } => CalibError::BoardBehindCamera { view: v },
                 _ => CalibError::DegenerateHomography {
                     view: v,
-                    source: crate::estimate::EstimateError::Degenerate("no pose fits the homography".into()),
+                    source: crate::estimate::EstimateError::Degenerate(
+                        "no pose fits the homography".into(),
+                    ),
                 },
             })?;
             let rotation = pose.rotation.inverse();
-            Ok(Pose { rotation, translation: -(rotation * pose.position) })
+            Ok(Pose {
+                rotation,
+                translation: -(rotation * pose.position),
+            })
         })
         .collect::<Result<Vec<Pose>, CalibError>>()?;
 
@@ -216,15 +278,32 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
     let observations = 2 * points.iter().sum::<usize>();
     let parameters = param.columns.len() + 6 * views.len();
     if observations <= parameters {
-        return Err(CalibError::TooFewObservations { parameters, observations });
+        return Err(CalibError::TooFewObservations {
+            parameters,
+            observations,
+        });
     }
-    let mut camera0: CameraVector = [k.fx, k.fy, if options.skew { k.skew } else { 0.0 }, k.cx, k.cy, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let mut camera0: CameraVector = [
+        k.fx,
+        k.fy,
+        if options.skew { k.skew } else { 0.0 },
+        k.cx,
+        k.cy,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+    ];
     if let Some(d) = initial_distortion(&camera0, &poses, views, options.model.terms()) {
         for (&t, value) in options.model.terms().iter().zip(d) {
             camera0[K1 + t] = value;
         }
     }
-    let settings = LmSettings { max_iterations: options.max_iterations, tolerance: options.tolerance };
+    let settings = LmSettings {
+        max_iterations: options.max_iterations,
+        tolerance: options.tolerance,
+    };
     let lm = lm::refine(camera0, poses, views, &param, settings)?;
 
     let ssr: f64 = lm.view_ssr.iter().sum();
@@ -253,20 +332,39 @@ fn fit(views: &[PlanarView], width: u32, height: u32, options: &CalibrationOptio
     }
     let c = lm.camera;
     let camera = LensCamera {
-        intrinsics: Intrinsics { fx: c[FX], fy: c[FY], skew: c[SKEW], cx: c[CX], cy: c[CY] },
+        intrinsics: Intrinsics {
+            fx: c[FX],
+            fy: c[FY],
+            skew: c[SKEW],
+            cx: c[CX],
+            cy: c[CY],
+        },
         distortion: lm::distortion_of(&c),
         width,
         height,
     };
     let rms_px = (ssr / points.iter().sum::<usize>() as f64).sqrt();
-    Ok(Fit { camera, std_dev: ParameterStdDev::from_array(sigma), covariance, rms_px, lm, points, closed_form_error })
+    Ok(Fit {
+        camera,
+        std_dev: ParameterStdDev::from_array(sigma),
+        covariance,
+        rms_px,
+        lm,
+        points,
+        closed_form_error,
+    })
 }
 
 /// The distortion terms `terms` by linear least squares with K and the poses held (Zhang,
 /// Sec. 3.3, for any of the terms: the distortion is linear in its coefficients, so
 /// observed − ideal pixel = K_2×2 Σ_t c_t b_t(x)). `None` when the system is singular, or when
 /// the solution does not lower the reprojection error (the refinement then starts from zero).
-fn initial_distortion(camera: &CameraVector, poses: &[Pose], views: &[PlanarView], terms: &[usize]) -> Option<Vec<f64>> {
+fn initial_distortion(
+    camera: &CameraVector,
+    poses: &[Pose],
+    views: &[PlanarView],
+    terms: &[usize],
+) -> Option<Vec<f64>> {
     if terms.is_empty() {
         return None;
     }
@@ -306,10 +404,18 @@ fn initial_distortion(camera: &CameraVector, poses: &[Pose], views: &[PlanarView
     let cost: Option<f64> = views
         .iter()
         .zip(poses)
-        .flat_map(|(view, pose)| view.board.iter().zip(&view.image).map(move |(p, mu)| (pose, p, mu)))
-        .map(|(pose, p, mu)| lm::project_only(&trial, pose, p).map(|pixel| (pixel - mu).norm_squared()))
+        .flat_map(|(view, pose)| {
+            view.board
+                .iter()
+                .zip(&view.image)
+                .map(move |(p, mu)| (pose, p, mu))
+        })
+        .map(|(pose, p, mu)| {
+            lm::project_only(&trial, pose, p).map(|pixel| (pixel - mu).norm_squared())
+        })
         .sum();
-    (cost? < cost_zero && solution.iter().all(|v| v.is_finite())).then(|| solution.iter().copied().collect())
+    (cost? < cost_zero && solution.iter().all(|v| v.is_finite()))
+        .then(|| solution.iter().copied().collect())
 }
 
 /// The angle (degrees) between two unit vectors.
@@ -353,11 +459,16 @@ fn view_results(fit: &Fit) -> Vec<ViewResult> {
 fn warnings(fit: &Fit, views: &[ViewResult], options: &CalibrationOptions) -> Vec<CalibWarning> {
     let mut warnings = Vec::new();
     if let Some(error) = &fit.closed_form_error {
-        warnings.push(CalibWarning::ClosedFormFailed { reason: error.to_string() });
+        warnings.push(CalibWarning::ClosedFormFailed {
+            reason: error.to_string(),
+        });
     }
     let recommended = minimum_views(!options.skew).0 + 1;
     if views.len() < recommended {
-        warnings.push(CalibWarning::TooFewViews { views: views.len(), recommended });
+        warnings.push(CalibWarning::TooFewViews {
+            views: views.len(),
+            recommended,
+        });
     }
     let max_tilt_deg = views.iter().map(|v| v.tilt_deg).fold(0.0, f64::max);
     if max_tilt_deg < FRONTAL_TILT_DEG {
@@ -384,15 +495,20 @@ fn warnings(fit: &Fit, views: &[ViewResult], options: &CalibrationOptions) -> Ve
         };
         let relative_sigma = s / scale;
         if relative_sigma.is_nan() || relative_sigma > RELATIVE_SIGMA_LIMIT {
-            warnings.push(CalibWarning::PoorlyDetermined { parameter: name, relative_sigma });
+            warnings.push(CalibWarning::PoorlyDetermined {
+                parameter: name,
+                relative_sigma,
+            });
         }
     }
     // The farthest image corner, on the normalized plane (ignoring the distortion itself), and
     // 1σ of the modelled distortion there (pixels), with the correlations of the terms.
     let corner = farthest_corner(&fit.camera);
     let basis = lm::distortion_basis(&corner);
-    let pixel_basis: Vec<Vector2<f64>> =
-        basis.iter().map(|b| Vector2::new(k.fx * b.x + k.skew * b.y, k.fy * b.y)).collect();
+    let pixel_basis: Vec<Vector2<f64>> = basis
+        .iter()
+        .map(|b| Vector2::new(k.fx * b.x + k.skew * b.y, k.fy * b.y))
+        .collect();
     let effect_px = fit.covariance.as_ref().map_or(0.0, |cov| {
         let mut variance = 0.0;
         for (a, ba) in pixel_basis.iter().enumerate() {
@@ -409,15 +525,25 @@ fn warnings(fit: &Fit, views: &[ViewResult], options: &CalibrationOptions) -> Ve
         let relative_sigma = s / values[t].abs();
         let loose = relative_sigma.is_nan() || relative_sigma > DISTORTION_RELATIVE_LIMIT;
         if loose && visible {
-            warnings.push(CalibWarning::PoorlyDetermined { parameter: name, relative_sigma });
+            warnings.push(CalibWarning::PoorlyDetermined {
+                parameter: name,
+                relative_sigma,
+            });
         }
     }
-    let outliers: Vec<usize> = views.iter().enumerate().filter(|(_, v)| v.outlier).map(|(i, _)| i).collect();
+    let outliers: Vec<usize> = views
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.outlier)
+        .map(|(i, _)| i)
+        .collect();
     if !outliers.is_empty() {
         warnings.push(CalibWarning::OutlierViews { views: outliers });
     }
     if !fit.lm.converged {
-        warnings.push(CalibWarning::NotConverged { iterations: fit.lm.iterations });
+        warnings.push(CalibWarning::NotConverged {
+            iterations: fit.lm.iterations,
+        });
     }
     warnings
 }
@@ -426,15 +552,25 @@ fn warnings(fit: &Fit, views: &[ViewResult], options: &CalibrationOptions) -> Ve
 /// plane (K^-1, without the distortion).
 fn farthest_corner(camera: &LensCamera) -> Vector2<f64> {
     let k = &camera.intrinsics;
-    let (w, h) = (f64::from(camera.width) - 1.0, f64::from(camera.height) - 1.0);
-    [Vector2::new(0.0, 0.0), Vector2::new(w, 0.0), Vector2::new(0.0, h), Vector2::new(w, h)]
-        .iter()
-        .map(|p| {
-            let y = (p.y - k.cy) / k.fy;
-            Vector2::new((p.x - k.cx - k.skew * y) / k.fx, y)
-        })
-        .filter(|x| x.x.is_finite() && x.y.is_finite())
-        .fold(Vector2::zeros(), |best, x| if x.norm() > best.norm() { x } else { best })
+    let (w, h) = (
+        f64::from(camera.width) - 1.0,
+        f64::from(camera.height) - 1.0,
+    );
+    [
+        Vector2::new(0.0, 0.0),
+        Vector2::new(w, 0.0),
+        Vector2::new(0.0, h),
+        Vector2::new(w, h),
+    ]
+    .iter()
+    .map(|p| {
+        let y = (p.y - k.cy) / k.fy;
+        Vector2::new((p.x - k.cx - k.skew * y) / k.fx, y)
+    })
+    .filter(|x| x.x.is_finite() && x.y.is_finite())
+    .fold(Vector2::zeros(), |best, x| {
+        if x.norm() > best.norm() { x } else { best }
+    })
 }
 
 /// Split-half cross-validation: (RMS, max) distance (pixels) between the projections by the two
@@ -442,7 +578,11 @@ fn farthest_corner(camera: &LensCamera) -> Vector2<f64> {
 /// rotation of one camera frame that best aligns them (a camera frame is only defined through the
 /// board poses, so a small common rotation of them is not a difference between the cameras; the
 /// same reasoning as mrcal's projection differences).
-fn cross_validate(views: &[PlanarView], full: &Fit, options: &CalibrationOptions) -> Option<(f64, f64)> {
+fn cross_validate(
+    views: &[PlanarView],
+    full: &Fit,
+    options: &CalibrationOptions,
+) -> Option<(f64, f64)> {
     let halves: [Vec<PlanarView>; 2] =
         [0, 1].map(|parity| views.iter().skip(parity).step_by(2).cloned().collect());
     let needed = minimum_views(!options.skew).0;
@@ -470,7 +610,8 @@ fn cross_validate(views: &[PlanarView], full: &Fit, options: &CalibrationOptions
         rays.iter()
             .map(|(ray, target)| {
                 let q = r * ray;
-                (q.z > 0.0).then(|| b.normalized_to_pixel(&Vector2::new(q.x / q.z, q.y / q.z)) - target)
+                (q.z > 0.0)
+                    .then(|| b.normalized_to_pixel(&Vector2::new(q.x / q.z, q.y / q.z)) - target)
             })
             .collect()
     };
@@ -485,7 +626,12 @@ fn cross_validate(views: &[PlanarView], full: &Fit, options: &CalibrationOptions
             let mut step = Vector3::zeros();
             step[k] = h;
             let (plus, minus) = (residuals(&(omega + step))?, residuals(&(omega - step))?);
-            columns.push(plus.iter().zip(&minus).map(|(p, m)| (p - m) / (2.0 * h)).collect::<Vec<_>>());
+            columns.push(
+                plus.iter()
+                    .zip(&minus)
+                    .map(|(p, m)| (p - m) / (2.0 * h))
+                    .collect::<Vec<_>>(),
+            );
         }
         let mut jtj = Matrix3::zeros();
         let mut jtr = Vector3::zeros();
@@ -497,7 +643,9 @@ fn cross_validate(views: &[PlanarView], full: &Fit, options: &CalibrationOptions
                 }
             }
         }
-        let Some(step) = jtj.cholesky().map(|c| c.solve(&-jtr)) else { break };
+        let Some(step) = jtj.cholesky().map(|c| c.solve(&-jtr)) else {
+            break;
+        };
         let candidate = omega + step;
         match residuals(&candidate) {
             Some(next) if cost(&next) < cost(&current) => {
@@ -513,6 +661,10 @@ fn cross_validate(views: &[PlanarView], full: &Fit, options: &CalibrationOptions
     }
     let distances: Vec<f64> = current.iter().map(Vector2::norm).collect();
     let max = distances.iter().copied().fold(0.0, f64::max);
-    (!distances.is_empty())
-        .then(|| ((distances.iter().map(|d| d * d).sum::<f64>() / distances.len() as f64).sqrt(), max))
+    (!distances.is_empty()).then(|| {
+        (
+            (distances.iter().map(|d| d * d).sum::<f64>() / distances.len() as f64).sqrt(),
+            max,
+        )
+    })
 }

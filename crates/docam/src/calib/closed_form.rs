@@ -74,26 +74,39 @@ pub fn stacked_system(homographies: &[Matrix3<f64>]) -> DMatrix<f64> {
 pub fn solve_w(homographies: &[Matrix3<f64>], zero_skew: bool) -> Result<Matrix3<f64>, CalibError> {
     let (needed, reason) = minimum_views(zero_skew);
     if homographies.len() < needed {
-        return Err(CalibError::TooFewViews { needed, got: homographies.len(), reason });
+        return Err(CalibError::TooFewViews {
+            needed,
+            got: homographies.len(),
+            reason,
+        });
     }
-    if let Some(index) =
-        homographies.iter().position(|g| !g.iter().all(|x| x.is_finite()) || g.norm() == 0.0)
+    if let Some(index) = homographies
+        .iter()
+        .position(|g| !g.iter().all(|x| x.is_finite()) || g.norm() == 0.0)
     {
         return Err(CalibError::InvalidHomography { index });
     }
     let full = stacked_system(homographies);
     // Unknown columns: all six, or without w12 (column 3).
-    let columns: Vec<usize> = if zero_skew { vec![0, 1, 2, 4, 5] } else { (0..6).collect() };
+    let columns: Vec<usize> = if zero_skew {
+        vec![0, 1, 2, 4, 5]
+    } else {
+        (0..6).collect()
+    };
     let n = columns.len();
     let rows = full.nrows().max(n);
     let mut system = DMatrix::zeros(rows, n);
     for (c, &source) in columns.iter().enumerate() {
-        system.view_mut((0, c), (full.nrows(), 1)).copy_from(&full.column(source));
+        system
+            .view_mut((0, c), (full.nrows(), 1))
+            .copy_from(&full.column(source));
     }
     let svd = system
         .try_svd(false, true, f64::EPSILON, MAX_SVD_ITERATIONS)
         .ok_or(CalibError::DegenerateViews { ratio: f64::NAN })?;
-    let v_t = svd.v_t.ok_or(CalibError::DegenerateViews { ratio: f64::NAN })?;
+    let v_t = svd
+        .v_t
+        .ok_or(CalibError::DegenerateViews { ratio: f64::NAN })?;
     let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
     order.sort_by(|&i, &j| svd.singular_values[j].total_cmp(&svd.singular_values[i]));
     let sv = |k: usize| svd.singular_values[order[k]];
@@ -111,7 +124,11 @@ pub fn solve_w(homographies: &[Matrix3<f64>], zero_skew: bool) -> Result<Matrix3
 
 /// The number of views the closed form needs, and why.
 pub(crate) fn minimum_views(zero_skew: bool) -> (usize, &'static str) {
-    if zero_skew { (2, "with zero skew") } else { (3, "with skew") }
+    if zero_skew {
+        (2, "with zero skew")
+    } else {
+        (3, "with skew")
+    }
 }
 
 /// W̃ with the sign that makes it positive definite, as W = K^-T K^-1 is (Eq. 137). An SVD null
@@ -130,8 +147,16 @@ pub(crate) fn minimum_views(zero_skew: bool) -> (usize, &'static str) {
 /// ```
 pub fn normalize_sign(w: &Matrix3<f64>) -> Result<Matrix3<f64>, CalibError> {
     let symmetric = (w + w.transpose()) / 2.0;
-    let signed = if symmetric.trace() < 0.0 { -symmetric } else { symmetric };
-    let mut eigenvalues: Vec<f64> = SymmetricEigen::new(signed).eigenvalues.iter().copied().collect();
+    let signed = if symmetric.trace() < 0.0 {
+        -symmetric
+    } else {
+        symmetric
+    };
+    let mut eigenvalues: Vec<f64> = SymmetricEigen::new(signed)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
     eigenvalues.sort_by(f64::total_cmp);
     let eigenvalues = [eigenvalues[0], eigenvalues[1], eigenvalues[2]];
     if eigenvalues[0] > 0.0 && eigenvalues.iter().all(|e| e.is_finite()) {
@@ -172,13 +197,21 @@ pub fn intrinsics_from_w_as_printed(w: &Matrix3<f64>) -> Result<Intrinsics, Cali
         cx: (w12 * w23 - w22 * w13) / d,
         cy: (w12 * w13 - w11 * w23) / d,
     };
-    let finite = [k.fx, k.fy, k.skew, k.cx, k.cy].iter().all(|x| x.is_finite());
+    let finite = [k.fx, k.fy, k.skew, k.cx, k.cy]
+        .iter()
+        .all(|x| x.is_finite());
     if d > 0.0 && finite && k.fx > 0.0 && k.fy > 0.0 {
         Ok(k)
     } else {
-        let mut eigenvalues: Vec<f64> = SymmetricEigen::new(*w).eigenvalues.iter().copied().collect();
+        let mut eigenvalues: Vec<f64> = SymmetricEigen::new(*w)
+            .eigenvalues
+            .iter()
+            .copied()
+            .collect();
         eigenvalues.sort_by(f64::total_cmp);
-        Err(CalibError::NotPositiveDefinite { eigenvalues: [eigenvalues[0], eigenvalues[1], eigenvalues[2]] })
+        Err(CalibError::NotPositiveDefinite {
+            eigenvalues: [eigenvalues[0], eigenvalues[1], eigenvalues[2]],
+        })
     }
 }
 
@@ -227,7 +260,10 @@ pub fn intrinsics_from_w(w: &Matrix3<f64>) -> Result<Intrinsics, CalibError> {
 /// assert!((fit.fx - 2.6).abs() < 1e-9 && (fit.skew - 0.01).abs() < 1e-9 && (fit.cy - 0.02).abs() < 1e-9);
 /// # Ok::<(), docam::calib::CalibError>(())
 /// ```
-pub fn closed_form(homographies: &[Matrix3<f64>], zero_skew: bool) -> Result<Intrinsics, CalibError> {
+pub fn closed_form(
+    homographies: &[Matrix3<f64>],
+    zero_skew: bool,
+) -> Result<Intrinsics, CalibError> {
     let mut k = intrinsics_from_w(&solve_w(homographies, zero_skew)?)?;
     if zero_skew {
         k.skew = 0.0;
@@ -264,13 +300,27 @@ pub(crate) fn focal_only(homographies: &[Matrix3<f64>]) -> Result<Intrinsics, Ca
         w.iter().all(|&x| x > 0.0 && x.is_finite()).then_some(w)
     };
     if let Some(w) = solve(&[vec![(0, 1.0)], vec![(1, 1.0)], vec![(2, 1.0)]]) {
-        return Ok(Intrinsics { fx: (w[2] / w[0]).sqrt(), fy: (w[2] / w[1]).sqrt(), skew: 0.0, cx: 0.0, cy: 0.0 });
+        return Ok(Intrinsics {
+            fx: (w[2] / w[0]).sqrt(),
+            fy: (w[2] / w[1]).sqrt(),
+            skew: 0.0,
+            cx: 0.0,
+            cy: 0.0,
+        });
     }
     if let Some(w) = solve(&[vec![(0, 1.0), (1, 1.0)], vec![(2, 1.0)]]) {
         let f = (w[1] / w[0]).sqrt();
-        return Ok(Intrinsics { fx: f, fy: f, skew: 0.0, cx: 0.0, cy: 0.0 });
+        return Ok(Intrinsics {
+            fx: f,
+            fy: f,
+            skew: 0.0,
+            cx: 0.0,
+            cy: 0.0,
+        });
     }
-    Err(CalibError::NotPositiveDefinite { eigenvalues: [f64::NAN; 3] })
+    Err(CalibError::NotPositiveDefinite {
+        eigenvalues: [f64::NAN; 3],
+    })
 }
 
 /// The pose of the camera for one view (B.2, Eq. 151–154), in the paper's convention

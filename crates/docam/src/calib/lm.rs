@@ -10,7 +10,10 @@
 //! Jacobian at δ = 0 is −\[R p\]_× (no singularity), and stored as a rotation (its Rodrigues
 //! vector is reported).
 
-use nalgebra::{DMatrix, Dyn, OMatrix, U6, DVector, Matrix2, Matrix3, Matrix6, Rotation3, SMatrix, SVector, Vector2, Vector3, Vector6};
+use nalgebra::{
+    DMatrix, DVector, Dyn, Matrix2, Matrix3, Matrix6, OMatrix, Rotation3, SMatrix, SVector, U6,
+    Vector2, Vector3, Vector6,
+};
 
 use super::{CalibError, PlanarView};
 use crate::camera::Distortion;
@@ -40,13 +43,23 @@ pub(crate) struct Pose {
 
 /// The distortion of a camera vector.
 pub(crate) fn distortion_of(c: &CameraVector) -> Distortion {
-    Distortion { k1: c[K1], k2: c[K1 + 1], p1: c[K1 + 2], p2: c[K1 + 3], k3: c[K1 + 4] }
+    Distortion {
+        k1: c[K1],
+        k2: c[K1 + 1],
+        p1: c[K1 + 2],
+        p2: c[K1 + 3],
+        k3: c[K1 + 4],
+    }
 }
 
 /// The pixel of the board point `p` (plane z = 0) seen in view `pose` by camera `c`, with the
 /// Jacobians with respect to the full camera vector (2×10) and to the pose (2×6: rotation
 /// increment δ, then t). `None` when the point is not in front of the camera.
-pub(crate) fn project(c: &CameraVector, pose: &Pose, p: &Vector2<f64>) -> Option<(Vector2<f64>, Row10, Jac6)> {
+pub(crate) fn project(
+    c: &CameraVector,
+    pose: &Pose,
+    p: &Vector2<f64>,
+) -> Option<(Vector2<f64>, Row10, Jac6)> {
     let rp = pose.rotation * Vector3::new(p.x, p.y, 0.0);
     let pc = rp + pose.translation;
     if pc.z.is_nan() || pc.z <= 0.0 {
@@ -75,7 +88,9 @@ pub(crate) fn project(c: &CameraVector, pose: &Pose, p: &Vector2<f64>) -> Option
     let d_x_pc = SMatrix::<f64, 2, 3>::new(inv_z, 0.0, -x.x * inv_z, 0.0, inv_z, -x.y * inv_z);
     let chain = kp * d_xd_x * d_x_pc; // ∂pixel/∂p_c, 2×3
     let mut j_pose = Jac6::zeros();
-    j_pose.fixed_view_mut::<2, 3>(0, 0).copy_from(&(chain * -cross(&rp)));
+    j_pose
+        .fixed_view_mut::<2, 3>(0, 0)
+        .copy_from(&(chain * -cross(&rp)));
     j_pose.fixed_view_mut::<2, 3>(0, 3).copy_from(&chain);
     Some((pixel, j_camera, j_pose))
 }
@@ -103,7 +118,9 @@ fn cross(a: &Vector3<f64>) -> Matrix3<f64> {
 pub(crate) fn apply_pose_step(pose: &Pose, step: &Vector6<f64>) -> Pose {
     let delta = Rotation3::new(Vector3::new(step[0], step[1], step[2]));
     Pose {
-        rotation: Rotation3::from_matrix_unchecked(orthonormalize(&(delta * pose.rotation).into_inner())),
+        rotation: Rotation3::from_matrix_unchecked(orthonormalize(
+            &(delta * pose.rotation).into_inner(),
+        )),
         translation: pose.translation + Vector3::new(step[3], step[4], step[5]),
     }
 }
@@ -181,23 +198,33 @@ fn view_ssr(c: &CameraVector, poses: &[Pose], views: &[PlanarView]) -> Option<Ve
         .iter()
         .zip(poses)
         .map(|(view, pose)| {
-            view.board.iter().zip(&view.image).try_fold(0.0, |acc, (p, mu)| {
-                let pixel = project_only(c, pose, p)?;
-                Some(acc + (pixel - mu).norm_squared())
-            })
+            view.board
+                .iter()
+                .zip(&view.image)
+                .try_fold(0.0, |acc, (p, mu)| {
+                    let pixel = project_only(c, pose, p)?;
+                    Some(acc + (pixel - mu).norm_squared())
+                })
         })
         .collect::<Option<Vec<f64>>>()
         .filter(|v| v.iter().all(|x| x.is_finite()))
 }
 
 /// The pixel alone (no Jacobian).
-pub(crate) fn project_only(c: &CameraVector, pose: &Pose, p: &Vector2<f64>) -> Option<Vector2<f64>> {
+pub(crate) fn project_only(
+    c: &CameraVector,
+    pose: &Pose,
+    p: &Vector2<f64>,
+) -> Option<Vector2<f64>> {
     let pc = pose.rotation * Vector3::new(p.x, p.y, 0.0) + pose.translation;
     if pc.z.is_nan() || pc.z <= 0.0 {
         return None;
     }
     let xd = distortion_of(c).distort(&Vector2::new(pc.x / pc.z, pc.y / pc.z));
-    Some(Vector2::new(c[FX] * xd.x + c[SKEW] * xd.y + c[CX], c[FY] * xd.y + c[CY]))
+    Some(Vector2::new(
+        c[FX] * xd.x + c[SKEW] * xd.y + c[CX],
+        c[FY] * xd.y + c[CY],
+    ))
 }
 
 /// The normal equations, accumulated on the entries of the full camera vector that some free
@@ -211,7 +238,9 @@ fn normal_equations(
 ) -> Option<Normal> {
     let e = param.matrix();
     let e_t = e.transpose();
-    let active: Vec<usize> = (0..FULL).filter(|&k| param.columns.iter().any(|col| col[k] != 0.0)).collect();
+    let active: Vec<usize> = (0..FULL)
+        .filter(|&k| param.columns.iter().any(|col| col[k] != 0.0))
+        .collect();
     let mut u_full = [[0.0; FULL]; FULL];
     let mut b_full = [0.0; FULL];
     let mut v = Vec::with_capacity(views.len());
@@ -224,10 +253,14 @@ fn normal_equations(
         for (point, mu) in view.board.iter().zip(&view.image) {
             let (pixel, j_camera, j_pose) = project(c, pose, point)?;
             let r = pixel - mu;
-            let (a, b): ([f64; FULL], [f64; FULL]) =
-                (std::array::from_fn(|k| j_camera[(0, k)]), std::array::from_fn(|k| j_camera[(1, k)]));
-            let (pc, pd): ([f64; 6], [f64; 6]) =
-                (std::array::from_fn(|k| j_pose[(0, k)]), std::array::from_fn(|k| j_pose[(1, k)]));
+            let (a, b): ([f64; FULL], [f64; FULL]) = (
+                std::array::from_fn(|k| j_camera[(0, k)]),
+                std::array::from_fn(|k| j_camera[(1, k)]),
+            );
+            let (pc, pd): ([f64; 6], [f64; 6]) = (
+                std::array::from_fn(|k| j_pose[(0, k)]),
+                std::array::from_fn(|k| j_pose[(1, k)]),
+            );
             for (n, &i) in active.iter().enumerate() {
                 let row = &mut u_full[i];
                 for &j in &active[n..] {
@@ -251,7 +284,10 @@ fn normal_equations(
         w.push(&e_t * SMatrix::<f64, FULL, 6>::from_fn(|i, k| w_full[i][k]));
         b_p.push(Vector6::from_column_slice(&b_j));
     }
-    let u_full = SMatrix::<f64, FULL, FULL>::from_fn(|i, j| if i <= j { u_full[i][j] } else { u_full[j][i] });
+    let u_full =
+        SMatrix::<f64, FULL, FULL>::from_fn(
+            |i, j| if i <= j { u_full[i][j] } else { u_full[j][i] },
+        );
     let u = &e_t * u_full * &e;
     let b_i = &e_t * SVector::<f64, FULL>::from_column_slice(&b_full);
     Some(Normal { u, b_i, v, w, b_p })
@@ -282,7 +318,11 @@ fn solve(normal: &Normal, lambda: f64) -> Option<SchurSolution> {
         rhs -= &w_v_inv * b_j;
         v_inverses.push(v_inv);
     }
-    let step_i = if p == 0 { DVector::zeros(0) } else { s.clone().cholesky()?.solve(&rhs) };
+    let step_i = if p == 0 {
+        DVector::zeros(0)
+    } else {
+        s.clone().cholesky()?.solve(&rhs)
+    };
     let steps_p = normal
         .v
         .iter()
@@ -290,7 +330,8 @@ fn solve(normal: &Normal, lambda: f64) -> Option<SchurSolution> {
         .zip(&normal.b_p)
         .zip(&v_inverses)
         .map(|(((_, w_j), b_j), v_inv)| {
-            let wt_step: Vector6<f64> = Vector6::from_iterator((w_j.transpose() * &step_i).iter().copied());
+            let wt_step: Vector6<f64> =
+                Vector6::from_iterator((w_j.transpose() * &step_i).iter().copied());
             v_inv * (b_j - wt_step)
         })
         .collect();
@@ -317,9 +358,8 @@ pub(crate) fn refine(
     let mut iterations = 0;
     let mut converged = false;
     'outer: while iterations < settings.max_iterations {
-        let normal = normal_equations(&camera, &poses, views, param).ok_or_else(|| {
-            CalibError::Refinement("a board point went behind the camera".into())
-        })?;
+        let normal = normal_equations(&camera, &poses, views, param)
+            .ok_or_else(|| CalibError::Refinement("a board point went behind the camera".into()))?;
         loop {
             if iterations >= settings.max_iterations {
                 break 'outer;
@@ -328,15 +368,24 @@ pub(crate) fn refine(
             let Some((step_i, steps_p, _)) = solve(&normal, lambda) else {
                 lambda *= 10.0;
                 if lambda > 1e16 {
-                    return Err(CalibError::Refinement("the normal equations are singular".into()));
+                    return Err(CalibError::Refinement(
+                        "the normal equations are singular".into(),
+                    ));
                 }
                 continue;
             };
             let new_camera = param.apply(&camera, step_i.as_slice());
-            let new_poses: Vec<Pose> =
-                poses.iter().zip(&steps_p).map(|(pose, s)| apply_pose_step(pose, s)).collect();
+            let new_poses: Vec<Pose> = poses
+                .iter()
+                .zip(&steps_p)
+                .map(|(pose, s)| apply_pose_step(pose, s))
+                .collect();
             // Effect of the step in pixels, from the diagonal of JᵀJ.
-            let effect: f64 = step_i.iter().enumerate().map(|(a, d)| normal.u[(a, a)] * d * d).sum::<f64>()
+            let effect: f64 = step_i
+                .iter()
+                .enumerate()
+                .map(|(a, d)| normal.u[(a, a)] * d * d)
+                .sum::<f64>()
                 + normal
                     .v
                     .iter()
@@ -371,8 +420,21 @@ pub(crate) fn refine(
     }
     let intrinsic_inverse = normal_equations(&camera, &poses, views, param)
         .and_then(|normal| solve(&normal, 0.0))
-        .and_then(|(_, _, s)| if s.nrows() == 0 { Some(s) } else { s.cholesky().map(|c| c.inverse()) });
-    Ok(LmResult { camera, poses, iterations, converged, view_ssr: ssr, intrinsic_inverse })
+        .and_then(|(_, _, s)| {
+            if s.nrows() == 0 {
+                Some(s)
+            } else {
+                s.cholesky().map(|c| c.inverse())
+            }
+        });
+    Ok(LmResult {
+        camera,
+        poses,
+        iterations,
+        converged,
+        view_ssr: ssr,
+        intrinsic_inverse,
+    })
 }
 
 #[cfg(test)]
@@ -380,7 +442,9 @@ mod tests {
     use super::*;
 
     fn sample_camera() -> CameraVector {
-        [820.0, 790.0, 1.5, 330.0, 250.0, -0.28, 0.11, 1.2e-3, -8e-4, -0.03]
+        [
+            820.0, 790.0, 1.5, 330.0, 250.0, -0.28, 0.11, 1.2e-3, -8e-4, -0.03,
+        ]
     }
 
     fn sample_pose() -> Pose {
@@ -394,7 +458,11 @@ mod tests {
     fn analytic_jacobian_matches_central_differences() {
         let c = sample_camera();
         let pose = sample_pose();
-        for p in [Vector2::new(0.3, -0.2), Vector2::new(-0.5, 0.6), Vector2::new(0.0, 0.0)] {
+        for p in [
+            Vector2::new(0.3, -0.2),
+            Vector2::new(-0.5, 0.6),
+            Vector2::new(0.0, 0.0),
+        ] {
             let (pixel, j_camera, j_pose) = project(&c, &pose, &p).unwrap();
             assert!((pixel - project_only(&c, &pose, &p).unwrap()).norm() < 1e-12);
             for k in 0..FULL {
@@ -406,7 +474,10 @@ mod tests {
                     - project_only(&minus, &pose, &p).unwrap())
                     / (2.0 * h);
                 let analytic = Vector2::new(j_camera[(0, k)], j_camera[(1, k)]);
-                assert!((analytic - numeric).norm() < 1e-6 * (1.0 + analytic.norm()), "camera {k}: {analytic} vs {numeric}");
+                assert!(
+                    (analytic - numeric).norm() < 1e-6 * (1.0 + analytic.norm()),
+                    "camera {k}: {analytic} vs {numeric}"
+                );
             }
             for k in 0..6 {
                 let h = 1e-7;
@@ -416,36 +487,62 @@ mod tests {
                 let minus = project_only(&c, &apply_pose_step(&pose, &-step), &p).unwrap();
                 let numeric = (plus - minus) / (2.0 * h);
                 let analytic = Vector2::new(j_pose[(0, k)], j_pose[(1, k)]);
-                assert!((analytic - numeric).norm() < 1e-5 * (1.0 + analytic.norm()), "pose {k}: {analytic} vs {numeric}");
+                assert!(
+                    (analytic - numeric).norm() < 1e-5 * (1.0 + analytic.norm()),
+                    "pose {k}: {analytic} vs {numeric}"
+                );
             }
         }
     }
 
     #[test]
     fn points_behind_the_camera_have_no_projection() {
-        let pose = Pose { rotation: Rotation3::identity(), translation: Vector3::new(0.0, 0.0, -1.0) };
+        let pose = Pose {
+            rotation: Rotation3::identity(),
+            translation: Vector3::new(0.0, 0.0, -1.0),
+        };
         assert!(project(&sample_camera(), &pose, &Vector2::new(0.1, 0.1)).is_none());
     }
 
     #[test]
     fn schur_step_equals_the_dense_gauss_newton_step() {
         let truth = sample_camera();
-        let poses = vec![sample_pose(), Pose { rotation: Rotation3::from_euler_angles(-0.3, 0.35, 1.0), translation: Vector3::new(0.1, -0.2, 3.0) }];
+        let poses = vec![
+            sample_pose(),
+            Pose {
+                rotation: Rotation3::from_euler_angles(-0.3, 0.35, 1.0),
+                translation: Vector3::new(0.1, -0.2, 3.0),
+            },
+        ];
         let views: Vec<PlanarView> = poses
             .iter()
             .enumerate()
             .map(|(j, pose)| {
-                let board: Vec<Vector2<f64>> = (0..20).map(|k| Vector2::new(f64::from(k % 5) * 0.1 - 0.2, f64::from(k / 5) * 0.1 - 0.15)).collect();
+                let board: Vec<Vector2<f64>> = (0..20)
+                    .map(|k| {
+                        Vector2::new(f64::from(k % 5) * 0.1 - 0.2, f64::from(k / 5) * 0.1 - 0.15)
+                    })
+                    .collect();
                 let image = board
                     .iter()
                     .enumerate()
-                    .map(|(k, p)| project_only(&truth, pose, p).unwrap() + Vector2::new((k as f64 + j as f64).sin(), (k as f64 * 1.3).cos()))
+                    .map(|(k, p)| {
+                        project_only(&truth, pose, p).unwrap()
+                            + Vector2::new((k as f64 + j as f64).sin(), (k as f64 * 1.3).cos())
+                    })
                     .collect();
                 PlanarView { board, image }
             })
             .collect();
         let param = Parametrization {
-            columns: (0..FULL).filter(|&k| k != SKEW).map(|k| { let mut e = [0.0; FULL]; e[k] = 1.0; e }).collect(),
+            columns: (0..FULL)
+                .filter(|&k| k != SKEW)
+                .map(|k| {
+                    let mut e = [0.0; FULL];
+                    e[k] = 1.0;
+                    e
+                })
+                .collect(),
         };
         let normal = normal_equations(&truth, &poses, &views, &param).unwrap();
         let (step_i, steps_p, _) = solve(&normal, 0.0).unwrap();
@@ -473,13 +570,22 @@ mod tests {
                 row += 2;
             }
         }
-        let dense = (j.transpose() * &j).lu().solve(&(-(j.transpose() * r))).unwrap();
+        let dense = (j.transpose() * &j)
+            .lu()
+            .solve(&(-(j.transpose() * r)))
+            .unwrap();
         for a in 0..p {
-            assert!((dense[a] - step_i[a]).abs() < 1e-7 * (1.0 + dense[a].abs()), "intrinsic {a}");
+            assert!(
+                (dense[a] - step_i[a]).abs() < 1e-7 * (1.0 + dense[a].abs()),
+                "intrinsic {a}"
+            );
         }
         for (v, s) in steps_p.iter().enumerate() {
             for k in 0..6 {
-                assert!((dense[p + 6 * v + k] - s[k]).abs() < 1e-7 * (1.0 + s[k].abs()), "view {v} pose {k}");
+                assert!(
+                    (dense[p + 6 * v + k] - s[k]).abs() < 1e-7 * (1.0 + s[k].abs()),
+                    "view {v} pose {k}"
+                );
             }
         }
     }

@@ -45,11 +45,18 @@ pub const CSV_HEADER: &str = "view,board_x,board_y,image_x,image_y";
 /// # Ok::<(), docam::calib::CalibError>(())
 /// ```
 pub fn read_views(text: &str) -> Result<Vec<PlanarView>, CalibError> {
-    if text.trim_start().starts_with('[') { read_json(text) } else { read_csv(text) }
+    if text.trim_start().starts_with('[') {
+        read_json(text)
+    } else {
+        read_csv(text)
+    }
 }
 
 fn parse_error(line: usize, message: impl Into<String>) -> CalibError {
-    CalibError::Parse { line, message: message.into() }
+    CalibError::Parse {
+        line,
+        message: message.into(),
+    }
 }
 
 fn read_csv(text: &str) -> Result<Vec<PlanarView>, CalibError> {
@@ -61,16 +68,25 @@ fn read_csv(text: &str) -> Result<Vec<PlanarView>, CalibError> {
     let Some((header_line, header)) = lines.next() else {
         return Err(parse_error(0, "the corner file is empty"));
     };
-    let fields: Vec<String> = header.split(',').map(|f| f.trim().to_ascii_lowercase()).collect();
+    let fields: Vec<String> = header
+        .split(',')
+        .map(|f| f.trim().to_ascii_lowercase())
+        .collect();
     if fields.join(",") != CSV_HEADER {
-        return Err(parse_error(header_line, format!("expected the header `{CSV_HEADER}`, got `{header}`")));
+        return Err(parse_error(
+            header_line,
+            format!("expected the header `{CSV_HEADER}`, got `{header}`"),
+        ));
     }
     let mut labels: Vec<String> = Vec::new();
     let mut views: Vec<PlanarView> = Vec::new();
     for (line, row) in lines {
         let fields: Vec<&str> = row.split(',').map(str::trim).collect();
         if fields.len() != 5 {
-            return Err(parse_error(line, format!("expected 5 fields, got {}", fields.len())));
+            return Err(parse_error(
+                line,
+                format!("expected 5 fields, got {}", fields.len()),
+            ));
         }
         let mut numbers = [0.0; 4];
         for (value, field) in numbers.iter_mut().zip(&fields[1..]) {
@@ -96,9 +112,11 @@ fn read_csv(text: &str) -> Result<Vec<PlanarView>, CalibError> {
 }
 
 fn read_json(text: &str) -> Result<Vec<PlanarView>, CalibError> {
-    let value: serde_json::Value =
-        serde_json::from_str(text).map_err(|e| parse_error(e.line(), format!("malformed JSON: {e}")))?;
-    let array = value.as_array().ok_or_else(|| parse_error(0, "expected an array of views"))?;
+    let value: serde_json::Value = serde_json::from_str(text)
+        .map_err(|e| parse_error(e.line(), format!("malformed JSON: {e}")))?;
+    let array = value
+        .as_array()
+        .ok_or_else(|| parse_error(0, "expected an array of views"))?;
     array
         .iter()
         .enumerate()
@@ -107,7 +125,9 @@ fn read_json(text: &str) -> Result<Vec<PlanarView>, CalibError> {
                 let list = object
                     .get(key)
                     .and_then(serde_json::Value::as_array)
-                    .ok_or_else(|| parse_error(0, format!("view {v}: `{key}` must be an array of [x, y]")))?;
+                    .ok_or_else(|| {
+                        parse_error(0, format!("view {v}: `{key}` must be an array of [x, y]"))
+                    })?;
                 list.iter()
                     .enumerate()
                     .map(|(k, p)| {
@@ -115,7 +135,12 @@ fn read_json(text: &str) -> Result<Vec<PlanarView>, CalibError> {
                         let xy = pair.and_then(|a| Some((a[0].as_f64()?, a[1].as_f64()?)));
                         xy.filter(|(x, y)| x.is_finite() && y.is_finite())
                             .map(|(x, y)| Vector2::new(x, y))
-                            .ok_or_else(|| parse_error(0, format!("view {v}: `{key}` point {k} is not a pair of numbers")))
+                            .ok_or_else(|| {
+                                parse_error(
+                                    0,
+                                    format!("view {v}: `{key}` point {k} is not a pair of numbers"),
+                                )
+                            })
                     })
                     .collect()
             };
@@ -123,7 +148,11 @@ fn read_json(text: &str) -> Result<Vec<PlanarView>, CalibError> {
             if board.len() != image.len() {
                 return Err(parse_error(
                     0,
-                    format!("view {v}: {} board points but {} image points", board.len(), image.len()),
+                    format!(
+                        "view {v}: {} board points but {} image points",
+                        board.len(),
+                        image.len()
+                    ),
                 ));
             }
             Ok(PlanarView { board, image })

@@ -181,7 +181,18 @@ impl ParameterStdDev {
 
     pub(crate) fn from_array(s: [Option<f64>; 10]) -> Self {
         let [fx, fy, skew, cx, cy, k1, k2, p1, p2, k3] = s;
-        ParameterStdDev { fx, fy, skew, cx, cy, k1, k2, p1, p2, k3 }
+        ParameterStdDev {
+            fx,
+            fy,
+            skew,
+            cx,
+            cy,
+            k1,
+            k2,
+            p1,
+            p2,
+            k3,
+        }
     }
 }
 
@@ -323,13 +334,19 @@ impl fmt::Display for CalibWarning {
                 "all boards have nearly the same orientation (normals within {max_difference_deg:.1}°): add \
                  views tilted in different directions"
             ),
-            CalibWarning::PoorlyDetermined { parameter, relative_sigma } => {
+            CalibWarning::PoorlyDetermined {
+                parameter,
+                relative_sigma,
+            } => {
                 let hint = if matches!(*parameter, "k1" | "k2" | "p1" | "p2" | "k3") {
                     "choose a simpler distortion model (fewer terms) or add views that fill the image corners"
                 } else {
                     "add tilted views, or fix the principal point / aspect ratio"
                 };
-                write!(f, "{parameter} is poorly determined (relative σ {relative_sigma:.3}): {hint}")
+                write!(
+                    f,
+                    "{parameter} is poorly determined (relative σ {relative_sigma:.3}): {hint}"
+                )
             }
             CalibWarning::HalvesDisagree { rms_px } => write!(
                 f,

@@ -17,7 +17,10 @@ fn read_pairs(text: &str) -> Result<Vec<Vector2<f64>>, CalibError> {
                 message: format!("`{token}` is not a number"),
             })?;
             if !value.is_finite() {
-                return Err(CalibError::Parse { line: l + 1, message: format!("`{token}` is not finite") });
+                return Err(CalibError::Parse {
+                    line: l + 1,
+                    message: format!("`{token}` is not finite"),
+                });
             }
             numbers.push(value);
         }
@@ -25,10 +28,16 @@ fn read_pairs(text: &str) -> Result<Vec<Vector2<f64>>, CalibError> {
     if numbers.len() % 2 != 0 {
         return Err(CalibError::Parse {
             line: 0,
-            message: format!("{} numbers: coordinates come in (x, y) pairs", numbers.len()),
+            message: format!(
+                "{} numbers: coordinates come in (x, y) pairs",
+                numbers.len()
+            ),
         });
     }
-    Ok(numbers.chunks_exact(2).map(|p| Vector2::new(p[0], p[1])).collect())
+    Ok(numbers
+        .chunks_exact(2)
+        .map(|p| Vector2::new(p[0], p[1]))
+        .collect())
 }
 
 /// The model plane's points of `Model.txt` (Zhang's inches, on Z = 0).
@@ -66,9 +75,16 @@ pub fn read_views(model: &str, data: &[&str]) -> Result<Vec<PlanarView>, CalibEr
         .map(|(v, text)| {
             let image = read_data(text)?;
             if image.len() != board.len() {
-                return Err(CalibError::LengthMismatch { view: v, board: board.len(), image: image.len() });
+                return Err(CalibError::LengthMismatch {
+                    view: v,
+                    board: board.len(),
+                    image: image.len(),
+                });
             }
-            Ok(PlanarView { board: board.clone(), image })
+            Ok(PlanarView {
+                board: board.clone(),
+                image,
+            })
         })
         .collect()
 }

@@ -33,7 +33,11 @@ impl Distortion {
     /// Zhang's radial model: x_d = x (1 + k1 r² + k2 r⁴).
     #[must_use]
     pub fn radial(k1: f64, k2: f64) -> Self {
-        Self { k1, k2, ..Self::default() }
+        Self {
+            k1,
+            k2,
+            ..Self::default()
+        }
     }
 
     /// The coefficients in OpenCV's order [k1, k2, p1, p2, k3].
@@ -135,7 +139,10 @@ impl Distortion {
                 return None;
             }
         }
-        (self.distort(&x) - xd).norm().le(&(1e3 * tolerance)).then_some(x)
+        (self.distort(&x) - xd)
+            .norm()
+            .le(&(1e3 * tolerance))
+            .then_some(x)
     }
 }
 
@@ -144,7 +151,13 @@ mod tests {
     use super::*;
 
     fn sample() -> Distortion {
-        Distortion { k1: -0.31, k2: 0.12, p1: 8e-4, p2: -1.1e-3, k3: -0.02 }
+        Distortion {
+            k1: -0.31,
+            k2: 0.12,
+            p1: 8e-4,
+            p2: -1.1e-3,
+            k3: -0.02,
+        }
     }
 
     #[test]
@@ -158,7 +171,10 @@ mod tests {
                 let mut step = Vector2::zeros();
                 step[axis] = h;
                 let numeric = (d.distort(&(x + step)) - d.distort(&(x - step))) / (2.0 * h);
-                assert!((jacobian.column(axis) - numeric).norm() < 1e-8, "at ({u}, {v}) axis {axis}");
+                assert!(
+                    (jacobian.column(axis) - numeric).norm() < 1e-8,
+                    "at ({u}, {v}) axis {axis}"
+                );
             }
         }
     }
@@ -169,7 +185,9 @@ mod tests {
         for i in -8..=8 {
             for j in -6..=6 {
                 let x = Vector2::new(f64::from(i) * 0.08, f64::from(j) * 0.08);
-                let back = d.undistort(&d.distort(&x)).expect("converges inside the field");
+                let back = d
+                    .undistort(&d.distort(&x))
+                    .expect("converges inside the field");
                 assert!((back - x).norm() < 1e-12, "at {x:?}: {back:?}");
             }
         }
@@ -187,9 +205,15 @@ mod tests {
     #[test]
     fn tangential_terms_follow_the_published_formula() {
         // Only p1: x_d = x + 2 p1 x y, y_d = y + p1 (r² + 2 y²).
-        let d = Distortion { p1: 0.01, ..Distortion::default() };
+        let d = Distortion {
+            p1: 0.01,
+            ..Distortion::default()
+        };
         let x = Vector2::new(0.5, 0.2);
-        let expected = Vector2::new(0.5 + 2.0 * 0.01 * 0.5 * 0.2, 0.2 + 0.01 * (0.29 + 2.0 * 0.04));
+        let expected = Vector2::new(
+            0.5 + 2.0 * 0.01 * 0.5 * 0.2,
+            0.2 + 0.01 * (0.29 + 2.0 * 0.04),
+        );
         assert!((d.distort(&x) - expected).norm() < 1e-15);
     }
 

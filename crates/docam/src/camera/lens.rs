@@ -61,7 +61,10 @@ impl LensCamera {
     pub fn undistort_pixel(&self, pixel: &Vector2<f64>) -> Option<Vector2<f64>> {
         let x = self.pixel_to_normalized(pixel)?;
         let k = &self.intrinsics;
-        Some(Vector2::new(k.fx * x.x + k.skew * x.y + k.cx, k.fy * x.y + k.cy))
+        Some(Vector2::new(
+            k.fx * x.x + k.skew * x.y + k.cx,
+            k.fy * x.y + k.cy,
+        ))
     }
 
     /// Where the distortion-free camera's pixel is seen through the lens (the inverse of

@@ -59,8 +59,8 @@ pub use error::CameraError;
 pub use extrinsics::Extrinsics;
 pub use homography::{PlaneHomography, SINGULARITY_TOLERANCE};
 pub use intrinsics::{
-    FULL_FRAME_DIAGONAL_MM, Intrinsics, PhysicalIntrinsics, Sampling, equivalent_focal_to_pixels, focal_from_k,
-    physical_from_k,
+    FULL_FRAME_DIAGONAL_MM, Intrinsics, PhysicalIntrinsics, Sampling, equivalent_focal_to_pixels,
+    focal_from_k, physical_from_k,
 };
 pub use lens::LensCamera;
 pub use normalized::NormalizedFrame;

@@ -231,7 +231,10 @@ impl Gradient {
         let columns: Vec<(usize, usize, f32)> = (0..w).map(|x| between(x, bw)).collect();
         for y in 0..h {
             let (y0, y1, ty) = between(y, bh);
-            let (upper, lower) = (&gains[y0 * bw..(y0 + 1) * bw], &gains[y1 * bw..(y1 + 1) * bw]);
+            let (upper, lower) = (
+                &gains[y0 * bw..(y0 + 1) * bw],
+                &gains[y1 * bw..(y1 + 1) * bw],
+            );
             for (x, &(x0, x1, tx)) in columns.iter().enumerate() {
                 let top = upper[x0] + (upper[x1] - upper[x0]) * tx;
                 let bottom = lower[x0] + (lower[x1] - lower[x0]) * tx;
@@ -462,12 +465,19 @@ mod tests {
             })
             .collect();
         let [tx, ty] = trend(&lit, w, h);
-        assert!((tx - 0.4).abs() < 1e-4 && (ty - 0.3).abs() < 1e-4, "{tx} {ty}");
+        assert!(
+            (tx - 0.4).abs() < 1e-4 && (ty - 0.3).abs() < 1e-4,
+            "{tx} {ty}"
+        );
         let i = 30 * w + 40;
         let raw = gradient(&[&lit], w, h, &[]);
         assert!((raw.gy[i] / raw.gx[i]).atan().to_degrees() > 5.0);
         let level = gradient(&[&lit, &lit, &lit], w, h, &[[tx, ty]; 3]);
-        assert!(level.gy[i].abs() < 1e-4 * level.gx[i].abs(), "{}", level.gy[i]);
+        assert!(
+            level.gy[i].abs() < 1e-4 * level.gx[i].abs(),
+            "{}",
+            level.gy[i]
+        );
         assert!(level.mag[30 * w + 10] < 1e-4);
     }
 
@@ -493,7 +503,9 @@ mod tests {
         // 64 × 32: the left 40 columns textured (magnitude 3, the photo's level), the right 24
         // smooth paper (0.5) with gradients along x; blocks of 8.
         let (w, h) = (64, 32);
-        let mag: Vec<f32> = (0..w * h).map(|i| if i % w < 40 { 3.0 } else { 0.5 }).collect();
+        let mag: Vec<f32> = (0..w * h)
+            .map(|i| if i % w < 40 { 3.0 } else { 0.5 })
+            .collect();
         let mut g = Gradient {
             width: w,
             height: h,

@@ -93,7 +93,8 @@ fn flatten_into<const C: usize, const P: usize>(page: &Image, out: &mut Image) {
     let encode = encode_table();
     let (w, stride) = (page.width() as usize, page.stride());
     // Horizontal interpolation between block centres, the same for every row.
-    let xmap: Vec<(usize, usize, f32)> = (0..w).map(|x| lerp_index(x, bg.block, bg.width)).collect();
+    let xmap: Vec<(usize, usize, f32)> =
+        (0..w).map(|x| lerp_index(x, bg.block, bg.width)).collect();
     let src = page.data();
     let row_len = bg.width * P;
     out.data_mut()
@@ -105,7 +106,10 @@ fn flatten_into<const C: usize, const P: usize>(page: &Image, out: &mut Image) {
             |(block_row, gains), (y, (dst, src))| {
                 // The gains of this row: between two rows of blocks, then between block centres.
                 let (y0, y1, wy) = lerp_index(y, bg.block, bg.height);
-                let (r0, r1) = (&bg.scale[y0 * row_len..][..row_len], &bg.scale[y1 * row_len..][..row_len]);
+                let (r0, r1) = (
+                    &bg.scale[y0 * row_len..][..row_len],
+                    &bg.scale[y1 * row_len..][..row_len],
+                );
                 for ((s, &a), &b) in block_row.iter_mut().zip(r0).zip(r1) {
                     *s = a + wy * (b - a);
                 }
@@ -118,7 +122,11 @@ fn flatten_into<const C: usize, const P: usize>(page: &Image, out: &mut Image) {
                 if C == P {
                     apply(dst, src, gains, &decode, &encode);
                 } else {
-                    for ((d, s), g) in dst.chunks_exact_mut(C).zip(src.chunks_exact(C)).zip(gains.chunks_exact(P)) {
+                    for ((d, s), g) in dst
+                        .chunks_exact_mut(C)
+                        .zip(src.chunks_exact(C))
+                        .zip(gains.chunks_exact(P))
+                    {
                         apply(&mut d[..P], &s[..P], g, &decode, &encode);
                         d[P..].copy_from_slice(&s[P..]);
                     }
@@ -129,7 +137,13 @@ fn flatten_into<const C: usize, const P: usize>(page: &Image, out: &mut Image) {
 
 /// dst = sRGB(linear(src) × gain), byte by byte.
 #[inline]
-fn apply(dst: &mut [u8], src: &[u8], gains: &[f32], decode: &[f32; 256], encode: &[u8; ENCODE_STEPS]) {
+fn apply(
+    dst: &mut [u8],
+    src: &[u8],
+    gains: &[f32],
+    decode: &[f32; 256],
+    encode: &[u8; ENCODE_STEPS],
+) {
     for ((d, &s), &g) in dst.iter_mut().zip(src).zip(gains) {
         let v = decode[usize::from(s)] * g;
         let i = ((v * (ENCODE_STEPS - 1) as f32 + 0.5) as usize).min(ENCODE_STEPS - 1);
@@ -165,7 +179,11 @@ fn background<const C: usize, const P: usize>(page: &Image) -> Background {
 
     let n = bw * bh;
     let mut planes: Vec<Vec<f32>> = (0..P)
-        .map(|c| (0..n).map(|i| decode[usize::from(maxima[i * P + c])]).collect())
+        .map(|c| {
+            (0..n)
+                .map(|i| decode[usize::from(maxima[i * P + c])])
+                .collect()
+        })
         .collect();
     let mut scratch = Scratch::default();
     for plane in &mut planes {
@@ -175,7 +193,9 @@ fn background<const C: usize, const P: usize>(page: &Image) -> Background {
     fill_from_paper(&mut planes, &mut printed, bw, bh);
     for plane in &mut planes {
         for _ in 0..2 {
-            separable(plane, bw, bh, &mut scratch, |line, s| box_fit(line, blur, s));
+            separable(plane, bw, bh, &mut scratch, |line, s| {
+                box_fit(line, blur, s)
+            });
         }
         let floor = FLOOR_FRACTION * plane.iter().copied().fold(0.0, f32::max);
         let floor = floor.max(1e-4);
@@ -187,12 +207,17 @@ fn background<const C: usize, const P: usize>(page: &Image) -> Background {
     // The paper's level relative to the background (mean over channels).
     let mut ratios: Vec<f32> = (0..n)
         .map(|i| {
-            let sum: f32 = (0..P).map(|c| decode[usize::from(means[i * P + c])] / planes[c][i]).sum();
+            let sum: f32 = (0..P)
+                .map(|c| decode[usize::from(means[i * P + c])] / planes[c][i])
+                .sum();
             sum / P as f32
         })
         .collect();
     let k = ((n - 1) as f64 * PAPER_PERCENTILE).round() as usize;
-    let paper = ratios.select_nth_unstable_by(k, f32::total_cmp).1.clamp(0.25, 1.0);
+    let paper = ratios
+        .select_nth_unstable_by(k, f32::total_cmp)
+        .1
+        .clamp(0.25, 1.0);
     let gain = 1.0 / (WHITE_FRACTION * paper);
 
     let mut scale = vec![0f32; n * P];
@@ -201,7 +226,12 @@ fn background<const C: usize, const P: usize>(page: &Image) -> Background {
             *s = gain / planes[c][i];
         }
     }
-    Background { width: bw, height: bh, block, scale }
+    Background {
+        width: bw,
+        height: bh,
+        block,
+        scale,
+    }
 }
 
 /// Which samples of the closed background are printed areas rather than paper: those whose
@@ -215,12 +245,15 @@ fn printed_areas(planes: &[Vec<f32>]) -> Vec<bool> {
     if n == 0 {
         return Vec::new();
     }
-    let brightness: Vec<f32> = (0..n).map(|i| planes.iter().map(|p| p[i]).sum::<f32>() / planes.len() as f32).collect();
+    let brightness: Vec<f32> = (0..n)
+        .map(|i| planes.iter().map(|p| p[i]).sum::<f32>() / planes.len() as f32)
+        .collect();
     let mut sorted = brightness.clone();
     sorted.sort_unstable_by(f32::total_cmp);
     let median = sorted[n / 2];
     let level = sorted[((n - 1) as f64 * PAPER_PERCENTILE).round() as usize];
-    let chroma = |i: usize, c: usize| planes[c][i] / (brightness[i] * planes.len() as f32).max(1e-6);
+    let chroma =
+        |i: usize, c: usize| planes[c][i] / (brightness[i] * planes.len() as f32).max(1e-6);
     let paper: Vec<usize> = (0..n).filter(|&i| brightness[i] >= median).collect();
     let reference: Vec<f32> = (0..planes.len())
         .map(|c| {
@@ -233,7 +266,10 @@ fn printed_areas(planes: &[Vec<f32>]) -> Vec<bool> {
         .map(|i| {
             brightness[i] < DARK_FRACTION * level
                 || (planes.len() > 1
-                    && reference.iter().enumerate().any(|(c, &r)| (chroma(i, c) - r).abs() > CHROMA_TOLERANCE))
+                    && reference
+                        .iter()
+                        .enumerate()
+                        .any(|(c, &r)| (chroma(i, c) - r).abs() > CHROMA_TOLERANCE))
         })
         .collect()
 }
@@ -250,17 +286,25 @@ fn fill_from_paper(planes: &mut [Vec<f32>], printed: &mut [bool], w: usize, h: u
         let (x, y) = ((i % w) as isize, (i / w) as isize);
         (-1..=1isize)
             .flat_map(move |dy| (-1..=1isize).map(move |dx| (x + dx, y + dy)))
-            .filter(move |&(nx, ny)| (nx, ny) != (x, y) && nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize)
+            .filter(move |&(nx, ny)| {
+                (nx, ny) != (x, y) && nx >= 0 && ny >= 0 && nx < w as isize && ny < h as isize
+            })
             .map(move |(nx, ny)| ny as usize * w + nx as usize)
     };
-    let mut frontier: Vec<usize> = (0..w * h).filter(|&i| printed[i] && neighbours(i).any(|j| !printed[j])).collect();
+    let mut frontier: Vec<usize> = (0..w * h)
+        .filter(|&i| printed[i] && neighbours(i).any(|j| !printed[j]))
+        .collect();
     let mut queued = vec![false; w * h];
     let mut values = Vec::new();
     while !frontier.is_empty() {
         values.clear();
         for &i in &frontier {
             let known: Vec<usize> = neighbours(i).filter(|&j| !printed[j]).collect();
-            values.extend(planes.iter().map(|p| known.iter().map(|&j| p[j]).sum::<f32>() / known.len() as f32));
+            values.extend(
+                planes
+                    .iter()
+                    .map(|p| known.iter().map(|&j| p[j]).sum::<f32>() / known.len() as f32),
+            );
         }
         let channels = planes.len();
         for (k, &i) in frontier.iter().enumerate() {
@@ -284,7 +328,11 @@ fn fill_from_paper(planes: &mut [Vec<f32>], printed: &mut [bool], w: usize, h: u
 
 /// Per block of `block × block` pixels (`blocks_x` across; partial blocks at the right and bottom
 /// edges), the maximum and the rounded mean code value of the first `P` channels, interleaved.
-fn block_stats<const C: usize, const P: usize>(page: &Image, block: usize, blocks_x: usize) -> (Vec<u8>, Vec<u8>) {
+fn block_stats<const C: usize, const P: usize>(
+    page: &Image,
+    block: usize,
+    blocks_x: usize,
+) -> (Vec<u8>, Vec<u8>) {
     let w = page.width() as usize;
     let stride = page.stride();
     let rows: Vec<(Vec<u8>, Vec<u8>)> = page
@@ -294,7 +342,11 @@ fn block_stats<const C: usize, const P: usize>(page: &Image, block: usize, block
             let mut max = vec![0u8; blocks_x * P];
             let mut sum = vec![0u32; blocks_x * P];
             for row in band.chunks_exact(stride) {
-                for (bx, (m, s)) in max.chunks_exact_mut(P).zip(sum.chunks_exact_mut(P)).enumerate() {
+                for (bx, (m, s)) in max
+                    .chunks_exact_mut(P)
+                    .zip(sum.chunks_exact_mut(P))
+                    .enumerate()
+                {
                     let x0 = bx * block;
                     let x1 = (x0 + block).min(w);
                     for px in row[x0 * C..x1 * C].chunks_exact(C) {
@@ -318,7 +370,10 @@ fn block_stats<const C: usize, const P: usize>(page: &Image, block: usize, block
             (max, mean)
         })
         .collect();
-    let (mut maxima, mut means) = (Vec::with_capacity(rows.len() * blocks_x * P), Vec::with_capacity(rows.len() * blocks_x * P));
+    let (mut maxima, mut means) = (
+        Vec::with_capacity(rows.len() * blocks_x * P),
+        Vec::with_capacity(rows.len() * blocks_x * P),
+    );
     for (m, s) in rows {
         maxima.extend_from_slice(&m);
         means.extend_from_slice(&s);
@@ -339,8 +394,12 @@ fn closing(plane: &mut [f32], w: usize, h: usize, r: usize, scratch: &mut Scratc
             (0..pw).map(move |x| row[x.saturating_sub(pad).min(w - 1)])
         })
         .collect();
-    separable(&mut ext, pw, ph, scratch, |line, s| extreme(line, r, s, f32::NEG_INFINITY, f32::max));
-    separable(&mut ext, pw, ph, scratch, |line, s| extreme(line, r, s, f32::INFINITY, f32::min));
+    separable(&mut ext, pw, ph, scratch, |line, s| {
+        extreme(line, r, s, f32::NEG_INFINITY, f32::max)
+    });
+    separable(&mut ext, pw, ph, scratch, |line, s| {
+        extreme(line, r, s, f32::INFINITY, f32::min)
+    });
     for (y, row) in plane.chunks_exact_mut(w).enumerate() {
         row.copy_from_slice(&ext[(y + pad) * pw + pad..][..w]);
     }
@@ -357,7 +416,13 @@ struct Scratch {
 }
 
 /// Applies the in-place line filter `op` to every row, then to every column, of a `w × h` plane.
-fn separable(plane: &mut [f32], w: usize, h: usize, scratch: &mut Scratch, op: impl Fn(&mut [f32], &mut Scratch)) {
+fn separable(
+    plane: &mut [f32],
+    w: usize,
+    h: usize,
+    scratch: &mut Scratch,
+    op: impl Fn(&mut [f32], &mut Scratch),
+) {
     let mut line = std::mem::take(&mut scratch.line);
     for row in plane.chunks_exact_mut(w) {
         op(row, scratch);
@@ -382,7 +447,13 @@ fn extreme(line: &mut [f32], r: usize, s: &mut Scratch, pad: f32, op: fn(f32, f3
     let n = line.len();
     let k = 2 * r + 1;
     let m = n + 2 * r;
-    let padded = |i: usize| if i >= r && i < r + n { line[i - r] } else { pad };
+    let padded = |i: usize| {
+        if i >= r && i < r + n {
+            line[i - r]
+        } else {
+            pad
+        }
+    };
     s.a.resize(m, 0.0);
     s.b.resize(m, 0.0);
     // a: prefix extremes within blocks of k; b: suffix extremes within them.
@@ -392,7 +463,11 @@ fn extreme(line: &mut [f32], r: usize, s: &mut Scratch, pad: f32, op: fn(f32, f3
     }
     for i in (0..m).rev() {
         let v = padded(i);
-        s.b[i] = if i % k == k - 1 || i == m - 1 { v } else { op(s.b[i + 1], v) };
+        s.b[i] = if i % k == k - 1 || i == m - 1 {
+            v
+        } else {
+            op(s.b[i + 1], v)
+        };
     }
     for (j, v) in line.iter_mut().enumerate() {
         *v = op(s.b[j], s.a[j + 2 * r]);
@@ -422,7 +497,11 @@ fn box_fit(line: &mut [f32], r: usize, s: &mut Scratch) {
         let mean_i = (lo + hi - 1) as f64 / 2.0;
         let mean_v = (s.sums[hi] - s.sums[lo]) / count;
         let var_i = (count * count - 1.0) / 12.0;
-        let slope = if var_i > 0.0 { ((s.moments[hi] - s.moments[lo]) / count - mean_i * mean_v) / var_i } else { 0.0 };
+        let slope = if var_i > 0.0 {
+            ((s.moments[hi] - s.moments[lo]) / count - mean_i * mean_v) / var_i
+        } else {
+            0.0
+        };
         *v = (mean_v + slope * (j as f64 - mean_i)) as f32;
     }
 }
@@ -443,11 +522,19 @@ fn encode_table() -> Box<[u8; ENCODE_STEPS]> {
 }
 
 fn srgb_to_linear(v: f64) -> f64 {
-    if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) }
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
 }
 
 fn linear_to_srgb(v: f64) -> f64 {
-    if v <= 0.003_130_8 { v * 12.92 } else { 1.055 * v.powf(1.0 / 2.4) - 0.055 }
+    if v <= 0.003_130_8 {
+        v * 12.92
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 #[cfg(test)]
@@ -468,7 +555,10 @@ mod tests {
         let line: Vec<f32> = (0..37u32).map(|i| ((i * 7919) % 101) as f32).collect();
         let mut s = Scratch::default();
         for r in [1, 2, 3, 5, 18, 40] {
-            for (pad, op) in [(f32::NEG_INFINITY, f32::max as fn(f32, f32) -> f32), (f32::INFINITY, f32::min)] {
+            for (pad, op) in [
+                (f32::NEG_INFINITY, f32::max as fn(f32, f32) -> f32),
+                (f32::INFINITY, f32::min),
+            ] {
                 let mut got = line.clone();
                 extreme(&mut got, r, &mut s, pad, op);
                 assert_eq!(got, brute(&line, r, op), "r = {r}");

@@ -41,10 +41,18 @@ const MIN_RUNS: usize = 50;
 /// (0, 1) or a window of 0.
 pub fn sauvola(gray: &Image, window: u32, k: f64) -> Result<Image, EnhanceError> {
     if !(k.is_finite() && k > 0.0 && k < 1.0) {
-        return Err(EnhanceError::InvalidOption { name: "sauvola k", expected: "in (0, 1)", value: k });
+        return Err(EnhanceError::InvalidOption {
+            name: "sauvola k",
+            expected: "in (0, 1)",
+            value: k,
+        });
     }
     if window == 0 {
-        return Err(EnhanceError::InvalidOption { name: "the window", expected: "at least 1 pixel", value: 0.0 });
+        return Err(EnhanceError::InvalidOption {
+            name: "the window",
+            expected: "at least 1 pixel",
+            value: 0.0,
+        });
     }
     let ii = IntegralImage::new(gray)?;
     let r = (window.min(MAX_WINDOW) / 2) as usize;
@@ -135,10 +143,19 @@ mod tests {
 
     #[test]
     fn sauvola_gives_only_black_and_white_and_keeps_uniform_paper_white() {
-        let page = Image::from_fn(64, 48, PixelFormat::Gray, |x, y, p| p[0] = (150 + (x * 3 + y) % 60) as u8).unwrap();
+        let page = Image::from_fn(64, 48, PixelFormat::Gray, |x, y, p| {
+            p[0] = (150 + (x * 3 + y) % 60) as u8
+        })
+        .unwrap();
         let bw = sauvola(&page, 31, 0.3).unwrap();
         assert!(bw.data().iter().all(|&v| v == 0 || v == 255));
         let paper = Image::filled(64, 48, PixelFormat::Gray, &[240]).unwrap();
-        assert!(sauvola(&paper, 31, 0.3).unwrap().data().iter().all(|&v| v == 255));
+        assert!(
+            sauvola(&paper, 31, 0.3)
+                .unwrap()
+                .data()
+                .iter()
+                .all(|&v| v == 255)
+        );
     }
 }

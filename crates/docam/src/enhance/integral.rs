@@ -68,7 +68,12 @@ impl IntegralImage {
                 below_sq[x + 1] = prev_sq[x + 1].wrapping_add(run_sq);
             }
         }
-        Ok(Self { width: w, height: h, sum, sum_sq })
+        Ok(Self {
+            width: w,
+            height: h,
+            sum,
+            sum_sq,
+        })
     }
 
     /// The image's width (pixels).
@@ -91,12 +96,19 @@ impl IntegralImage {
         let (x0, y0) = (x0.min(x1), y0.min(y1));
         let s = self.width + 1;
         let (a, b, c, d) = (y0 * s + x0, y0 * s + x1, y1 * s + x0, y1 * s + x1);
-        let sum = self.sum[d].wrapping_sub(self.sum[b]).wrapping_sub(self.sum[c]).wrapping_add(self.sum[a]);
+        let sum = self.sum[d]
+            .wrapping_sub(self.sum[b])
+            .wrapping_sub(self.sum[c])
+            .wrapping_add(self.sum[a]);
         let sum_sq = self.sum_sq[d]
             .wrapping_sub(self.sum_sq[b])
             .wrapping_sub(self.sum_sq[c])
             .wrapping_add(self.sum_sq[a]);
-        WindowSums { count: ((x1 - x0) * (y1 - y0)) as u32, sum, sum_sq }
+        WindowSums {
+            count: ((x1 - x0) * (y1 - y0)) as u32,
+            sum,
+            sum_sq,
+        }
     }
 }
 
@@ -108,9 +120,18 @@ mod tests {
     #[test]
     fn window_sums_equal_the_brute_force_sums_everywhere() {
         let (w, h) = (23u32, 17u32);
-        let img = Image::from_fn(w, h, PixelFormat::Gray, |x, y, p| p[0] = ((x * 97 + y * 31 + x * y * 7) % 256) as u8).unwrap();
+        let img = Image::from_fn(w, h, PixelFormat::Gray, |x, y, p| {
+            p[0] = ((x * 97 + y * 31 + x * y * 7) % 256) as u8
+        })
+        .unwrap();
         let ii = IntegralImage::new(&img).unwrap();
-        for (x0, y0, x1, y1) in [(0, 0, 23, 17), (3, 4, 9, 15), (22, 16, 23, 17), (5, 5, 5, 9), (10, 2, 40, 40)] {
+        for (x0, y0, x1, y1) in [
+            (0, 0, 23, 17),
+            (3, 4, 9, 15),
+            (22, 16, 23, 17),
+            (5, 5, 5, 9),
+            (10, 2, 40, 40),
+        ] {
             let (mut sum, mut sq, mut n) = (0u64, 0u64, 0u32);
             for y in y0..y1.min(h) {
                 for x in x0..x1.min(w) {
@@ -121,7 +142,11 @@ mod tests {
                 }
             }
             let got = ii.window(x0 as usize, y0 as usize, x1 as usize, y1 as usize);
-            assert_eq!((got.count, u64::from(got.sum), got.sum_sq), (n, sum, sq), "{x0},{y0}..{x1},{y1}");
+            assert_eq!(
+                (got.count, u64::from(got.sum), got.sum_sq),
+                (n, sum, sq),
+                "{x0},{y0}..{x1},{y1}"
+            );
         }
     }
 
@@ -131,7 +156,10 @@ mod tests {
         let img = Image::filled(5000, 4000, PixelFormat::Gray, &[255]).unwrap();
         let ii = IntegralImage::new(&img).unwrap();
         let corner = ii.window(4900, 3900, 5000, 4000);
-        assert_eq!((corner.count, corner.sum, corner.sum_sq), (10_000, 2_550_000, 650_250_000));
+        assert_eq!(
+            (corner.count, corner.sum, corner.sum_sq),
+            (10_000, 2_550_000, 650_250_000)
+        );
         let big = ii.window(0, 0, 4000, 4000);
         assert_eq!(big.sum_sq, 16_000_000 * 65_025);
     }
@@ -139,6 +167,9 @@ mod tests {
     #[test]
     fn colour_images_are_refused() {
         let img = Image::new(2, 2, PixelFormat::Rgb).unwrap();
-        assert!(matches!(IntegralImage::new(&img), Err(EnhanceError::NotGray(PixelFormat::Rgb))));
+        assert!(matches!(
+            IntegralImage::new(&img),
+            Err(EnhanceError::NotGray(PixelFormat::Rgb))
+        ));
     }
 }

@@ -175,10 +175,18 @@ pub fn enhance(page: &Image, options: &EnhanceOptions) -> Result<Image, EnhanceE
     if options.mode == Mode::Bw {
         let k = options.sauvola_k;
         if !(k.is_finite() && k > 0.0 && k < 1.0) {
-            return Err(EnhanceError::InvalidOption { name: "sauvola k", expected: "in (0, 1)", value: k });
+            return Err(EnhanceError::InvalidOption {
+                name: "sauvola k",
+                expected: "in (0, 1)",
+                value: k,
+            });
         }
         if options.window == Some(0) {
-            return Err(EnhanceError::InvalidOption { name: "the window", expected: "at least 1 pixel", value: 0.0 });
+            return Err(EnhanceError::InvalidOption {
+                name: "the window",
+                expected: "at least 1 pixel",
+                value: 0.0,
+            });
         }
     }
     let run = || -> Result<Image, EnhanceError> {
@@ -227,7 +235,12 @@ pub fn to_gray(image: &Image) -> Result<Image, EnhanceError> {
         .chunks_exact(c)
         .map(|p| ((crate::image::luma_x256(p[0], p[1], p[2]) + 128) >> 8) as u8)
         .collect();
-    Ok(Image::from_vec(image.width(), image.height(), PixelFormat::Gray, data)?)
+    Ok(Image::from_vec(
+        image.width(),
+        image.height(),
+        PixelFormat::Gray,
+        data,
+    )?)
 }
 
 #[cfg(test)]
@@ -239,35 +252,76 @@ mod tests {
         for mode in Mode::ALL {
             assert_eq!(mode.name().parse::<Mode>().unwrap(), mode);
         }
-        assert!(matches!("blue".parse::<Mode>(), Err(EnhanceError::UnknownMode(_))));
+        assert!(matches!(
+            "blue".parse::<Mode>(),
+            Err(EnhanceError::UnknownMode(_))
+        ));
     }
 
     #[test]
     fn bw_options_that_cannot_work_are_refused() {
         let page = Image::filled(8, 8, PixelFormat::Gray, &[200]).unwrap();
         for k in [0.0, 1.0, f64::NAN] {
-            let options = EnhanceOptions { mode: Mode::Bw, sauvola_k: k, ..EnhanceOptions::default() };
-            assert!(matches!(enhance(&page, &options), Err(EnhanceError::InvalidOption { .. })));
+            let options = EnhanceOptions {
+                mode: Mode::Bw,
+                sauvola_k: k,
+                ..EnhanceOptions::default()
+            };
+            assert!(matches!(
+                enhance(&page, &options),
+                Err(EnhanceError::InvalidOption { .. })
+            ));
         }
-        let options = EnhanceOptions { mode: Mode::Bw, window: Some(0), ..EnhanceOptions::default() };
-        assert!(matches!(enhance(&page, &options), Err(EnhanceError::InvalidOption { .. })));
+        let options = EnhanceOptions {
+            mode: Mode::Bw,
+            window: Some(0),
+            ..EnhanceOptions::default()
+        };
+        assert!(matches!(
+            enhance(&page, &options),
+            Err(EnhanceError::InvalidOption { .. })
+        ));
     }
 
     #[test]
     fn photo_mode_is_the_identity() {
-        let page = Image::from_fn(5, 3, PixelFormat::Rgb, |x, y, p| p.fill((x * 40 + y) as u8)).unwrap();
-        let options = EnhanceOptions { mode: Mode::Photo, ..EnhanceOptions::default() };
+        let page =
+            Image::from_fn(5, 3, PixelFormat::Rgb, |x, y, p| p.fill((x * 40 + y) as u8)).unwrap();
+        let options = EnhanceOptions {
+            mode: Mode::Photo,
+            ..EnhanceOptions::default()
+        };
         assert_eq!(enhance(&page, &options).unwrap(), page);
     }
 
     #[test]
     fn gray_and_bw_give_one_channel_color_keeps_the_format() {
         let page = Image::filled(40, 30, PixelFormat::Rgba, &[200, 190, 180, 77]).unwrap();
-        for (mode, format) in [(Mode::Color, PixelFormat::Rgba), (Mode::Gray, PixelFormat::Gray), (Mode::Bw, PixelFormat::Gray)] {
-            let out = enhance(&page, &EnhanceOptions { mode, ..EnhanceOptions::default() }).unwrap();
-            assert_eq!((out.format(), out.width(), out.height()), (format, 40, 30), "{mode:?}");
+        for (mode, format) in [
+            (Mode::Color, PixelFormat::Rgba),
+            (Mode::Gray, PixelFormat::Gray),
+            (Mode::Bw, PixelFormat::Gray),
+        ] {
+            let out = enhance(
+                &page,
+                &EnhanceOptions {
+                    mode,
+                    ..EnhanceOptions::default()
+                },
+            )
+            .unwrap();
+            assert_eq!(
+                (out.format(), out.width(), out.height()),
+                (format, 40, 30),
+                "{mode:?}"
+            );
         }
         let color = enhance(&page, &EnhanceOptions::default()).unwrap();
-        assert!(color.data().chunks_exact(4).all(|p| p == [255, 255, 255, 77]));
+        assert!(
+            color
+                .data()
+                .chunks_exact(4)
+                .all(|p| p == [255, 255, 255, 77])
+        );
     }
 }

@@ -236,7 +236,9 @@ pub enum CameraFileError {
         count: usize,
     },
     /// A distortion model other than Brown–Conrady (e.g. fisheye).
-    #[error("line {line}: the {model} distortion model is not supported (docam reads plumb_bob / OpenCV's standard model)")]
+    #[error(
+        "line {line}: the {model} distortion model is not supported (docam reads plumb_bob / OpenCV's standard model)"
+    )]
     UnsupportedModel {
         /// Where.
         line: usize,
@@ -312,14 +314,25 @@ pub fn parse_camera_file(text: &str) -> Result<CameraFile, CameraFileError> {
         ));
     }
     let Some(k_node) = root.get("camera_matrix") else {
-        return Err(CameraFileError::NotACameraFile("there is no camera_matrix".into()));
+        return Err(CameraFileError::NotACameraFile(
+            "there is no camera_matrix".into(),
+        ));
     };
     let format = layout_of(text, &root);
     let width = dimension(&root, "image_width")?;
     let height = dimension(&root, "image_height")?;
     let k_values = matrix_values(k_node, "camera_matrix")?;
     let k = match k_values {
-        Shape::Grid { rows: 3, cols: 3, values } | Shape::Flat(values) if values.len() == 9 => values,
+        Shape::Grid {
+            rows: 3,
+            cols: 3,
+            values,
+        }
+        | Shape::Flat(values)
+            if values.len() == 9 =>
+        {
+            values
+        }
         other => {
             return Err(invalid(
                 k_node,
@@ -338,7 +351,10 @@ pub fn parse_camera_file(text: &str) -> Result<CameraFile, CameraFileError> {
     let metadata = CameraMetadata {
         camera_name: optional_text(&root, "camera_name")?,
         model: optional_text(&root, "model")?,
-        rms_px: match root.get("rms_px").or_else(|| root.get("avg_reprojection_error")) {
+        rms_px: match root
+            .get("rms_px")
+            .or_else(|| root.get("avg_reprojection_error"))
+        {
             Some(node) => Some(number(node, "rms_px")?),
             None => None,
         },
@@ -384,7 +400,11 @@ pub fn format_camera(camera: &LensCamera, format: CameraFileFormat) -> String {
 /// assert!(ros.contains("distortion_model: plumb_bob\n"));
 /// ```
 #[must_use]
-pub fn format_camera_with(camera: &LensCamera, metadata: &CameraMetadata, format: CameraFileFormat) -> String {
+pub fn format_camera_with(
+    camera: &LensCamera,
+    metadata: &CameraMetadata,
+    format: CameraFileFormat,
+) -> String {
     match format {
         CameraFileFormat::Json => format_json(camera, metadata),
         CameraFileFormat::OpenCvYaml => format_opencv(camera, metadata),
@@ -412,7 +432,11 @@ pub fn format_camera_with(camera: &LensCamera, metadata: &CameraMetadata, format
 ///
 /// # Errors
 /// [`CameraFileError::InvalidCamera`] (nothing is written), [`CameraFileError::Write`].
-pub fn write_camera_file(path: &Path, camera: &LensCamera, format: CameraFileFormat) -> Result<(), CameraFileError> {
+pub fn write_camera_file(
+    path: &Path,
+    camera: &LensCamera,
+    format: CameraFileFormat,
+) -> Result<(), CameraFileError> {
     write_camera_file_with(path, camera, &CameraMetadata::default(), format)
 }
 
@@ -428,7 +452,9 @@ pub fn write_camera_file_with(
 ) -> Result<(), CameraFileError> {
     check_camera(camera)?;
     if metadata.rms_px.is_some_and(|r| !r.is_finite()) {
-        return Err(CameraFileError::InvalidCamera("rms_px is not finite".into()));
+        return Err(CameraFileError::InvalidCamera(
+            "rms_px is not finite".into(),
+        ));
     }
     let text = format_camera_with(camera, metadata, format);
     write_atomic(path, text.as_bytes())?;
@@ -440,10 +466,16 @@ pub fn write_camera_file_with(
 // ------------------------------------------------------------------------------------------
 
 fn layout_of(text: &str, root: &Node) -> CameraFileFormat {
-    if text.trim_start_matches('\u{feff}').trim_start().starts_with('{') {
+    if text
+        .trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with('{')
+    {
         CameraFileFormat::Json
     } else if tree::has_yaml_directive(text)
-        || root.get("camera_matrix").is_some_and(|k| k.tag.as_deref() == Some("opencv-matrix"))
+        || root
+            .get("camera_matrix")
+            .is_some_and(|k| k.tag.as_deref() == Some("opencv-matrix"))
     {
         CameraFileFormat::OpenCvYaml
     } else {
@@ -464,7 +496,11 @@ fn scalar<'a>(node: &'a Node, key: &str) -> Result<&'a str, CameraFileError> {
         Value::Scalar(text) => Ok(text),
         Value::Null => Err(invalid(node, key, "no value")),
         Value::Seq(_) => Err(invalid(node, key, "expected a single value, found a list")),
-        Value::Map(_) => Err(invalid(node, key, "expected a single value, found a mapping")),
+        Value::Map(_) => Err(invalid(
+            node,
+            key,
+            "expected a single value, found a mapping",
+        )),
     }
 }
 
@@ -472,10 +508,17 @@ fn scalar<'a>(node: &'a Node, key: &str) -> Result<&'a str, CameraFileError> {
 fn number(node: &Node, key: &str) -> Result<f64, CameraFileError> {
     let text = scalar(node, key)?;
     let lower = text.to_ascii_lowercase();
-    let special = matches!(lower.trim_start_matches(['+', '-']), ".inf" | ".nan" | "inf" | "nan" | "infinity");
+    let special = matches!(
+        lower.trim_start_matches(['+', '-']),
+        ".inf" | ".nan" | "inf" | "nan" | "infinity"
+    );
     match text.parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(v),
-        _ if special => Err(invalid(node, key, format!("`{text}` is not a finite number"))),
+        _ if special => Err(invalid(
+            node,
+            key,
+            format!("`{text}` is not a finite number"),
+        )),
         _ => Err(invalid(node, key, format!("`{text}` is not a number"))),
     }
 }
@@ -488,7 +531,11 @@ fn whole(node: &Node, key: &str) -> Result<u32, CameraFileError> {
     }
     match text.parse::<f64>() {
         Ok(v) if v.fract() == 0.0 && (0.0..=f64::from(u32::MAX)).contains(&v) => Ok(v as u32),
-        _ => Err(invalid(node, key, format!("`{text}` is not a whole number from 0 to {}", u32::MAX))),
+        _ => Err(invalid(
+            node,
+            key,
+            format!("`{text}` is not a whole number from 0 to {}", u32::MAX),
+        )),
     }
 }
 
@@ -503,7 +550,9 @@ fn dimension(root: &Node, key: &'static str) -> Result<u32, CameraFileError> {
 fn optional_text(root: &Node, key: &str) -> Result<Option<String>, CameraFileError> {
     match root.get(key) {
         None => Ok(None),
-        Some(Node { value: Value::Null, .. }) => Ok(None),
+        Some(Node {
+            value: Value::Null, ..
+        }) => Ok(None),
         Some(node) => scalar(node, key).map(|s| Some(s.to_owned())),
     }
 }
@@ -513,7 +562,11 @@ enum Shape {
     /// A list of numbers.
     Flat(Vec<f64>),
     /// A list of rows, or an OpenCV/ROS {rows, cols, data} mapping: row-major values.
-    Grid { rows: usize, cols: usize, values: Vec<f64> },
+    Grid {
+        rows: usize,
+        cols: usize,
+        values: Vec<f64>,
+    },
 }
 
 impl Shape {
@@ -539,29 +592,42 @@ fn numbers(items: &[Node], key: &str) -> Result<Vec<f64>, CameraFileError> {
 /// (OpenCV's `!!opencv-matrix`, its JSON `type_id` form, or ROS).
 fn matrix_values(node: &Node, key: &str) -> Result<Shape, CameraFileError> {
     match &node.value {
-        Value::Seq(items) if items.iter().all(|i| matches!(i.value, Value::Seq(_))) && !items.is_empty() => {
+        Value::Seq(items)
+            if items.iter().all(|i| matches!(i.value, Value::Seq(_))) && !items.is_empty() =>
+        {
             let mut values = Vec::new();
             let mut cols = None;
             for row in items {
-                let Value::Seq(entries) = &row.value else { continue };
+                let Value::Seq(entries) = &row.value else {
+                    continue;
+                };
                 if *cols.get_or_insert(entries.len()) != entries.len() {
                     return Err(invalid(row, key, "rows of different lengths"));
                 }
                 values.extend(numbers(entries, key)?);
             }
-            Ok(Shape::Grid { rows: items.len(), cols: cols.unwrap_or(0), values })
+            Ok(Shape::Grid {
+                rows: items.len(),
+                cols: cols.unwrap_or(0),
+                values,
+            })
         }
         Value::Seq(items) => Ok(Shape::Flat(numbers(items, key)?)),
         Value::Map(_) => {
             let field = |name: &'static str| {
-                node.get(name).ok_or_else(|| invalid(node, key, format!("the matrix has no `{name}`")))
+                node.get(name)
+                    .ok_or_else(|| invalid(node, key, format!("the matrix has no `{name}`")))
             };
             let rows = whole(field("rows")?, key)? as usize;
             let cols = whole(field("cols")?, key)? as usize;
             if let Some(dt) = node.get("dt") {
                 let dt = scalar(dt, key)?;
                 if dt.starts_with(|c: char| c.is_ascii_digit() && c != '1') {
-                    return Err(invalid(node, key, format!("dt `{dt}`: a multi-channel matrix is not a camera parameter")));
+                    return Err(invalid(
+                        node,
+                        key,
+                        format!("dt `{dt}`: a multi-channel matrix is not a camera parameter"),
+                    ));
                 }
             }
             let data = field("data")?;
@@ -574,13 +640,20 @@ fn matrix_values(node: &Node, key: &str) -> Result<Shape, CameraFileError> {
                 return Err(invalid(
                     data,
                     key,
-                    format!("rows × cols = {rows} × {cols} but data has {} numbers", values.len()),
+                    format!(
+                        "rows × cols = {rows} × {cols} but data has {} numbers",
+                        values.len()
+                    ),
                 ));
             }
             Ok(Shape::Grid { rows, cols, values })
         }
         Value::Null => Err(invalid(node, key, "no value")),
-        Value::Scalar(s) => Err(invalid(node, key, format!("expected a matrix, found `{s}`"))),
+        Value::Scalar(s) => Err(invalid(
+            node,
+            key,
+            format!("expected a matrix, found `{s}`"),
+        )),
     }
 }
 
@@ -591,11 +664,18 @@ fn distortion(node: &Node) -> Result<Distortion, CameraFileError> {
         && rows > 1
         && cols > 1
     {
-        return Err(invalid(node, KEY, format!("expected a 1×n or n×1 matrix, found {rows}×{cols}")));
+        return Err(invalid(
+            node,
+            KEY,
+            format!("expected a 1×n or n×1 matrix, found {rows}×{cols}"),
+        ));
     }
     let values = shape.values();
     if values.len() > 5 && values[5..].iter().any(|&c| c != 0.0) {
-        return Err(CameraFileError::TooManyCoefficients { line: node.line, count: values.len() });
+        return Err(CameraFileError::TooManyCoefficients {
+            line: node.line,
+            count: values.len(),
+        });
     }
     let used = &values[..values.len().min(5)];
     Distortion::from_slice(used).ok_or_else(|| invalid(node, KEY, "coefficients must be finite"))
@@ -607,13 +687,19 @@ fn check_model(root: &Node) -> Result<(), CameraFileError> {
     if let Some(node) = root.get("distortion_model") {
         let model = scalar(node, "distortion_model")?;
         if !matches!(model, "plumb_bob" | "rational_polynomial") {
-            return Err(CameraFileError::UnsupportedModel { line: node.line, model: model.to_owned() });
+            return Err(CameraFileError::UnsupportedModel {
+                line: node.line,
+                model: model.to_owned(),
+            });
         }
     }
     if let Some(node) = root.get("fisheye_model")
         && !matches!(scalar(node, "fisheye_model")?, "0" | "false")
     {
-        return Err(CameraFileError::UnsupportedModel { line: node.line, model: "fisheye".into() });
+        return Err(CameraFileError::UnsupportedModel {
+            line: node.line,
+            model: "fisheye".into(),
+        });
     }
     Ok(())
 }
@@ -625,11 +711,19 @@ fn check_model(root: &Node) -> Result<(), CameraFileError> {
 fn check_camera(camera: &LensCamera) -> Result<(), CameraFileError> {
     let k = &camera.intrinsics;
     let values = [k.fx, k.fy, k.skew, k.cx, k.cy];
-    if values.iter().chain(camera.distortion.to_array().iter()).any(|v| !v.is_finite()) {
-        return Err(CameraFileError::InvalidCamera("a parameter is not finite".into()));
+    if values
+        .iter()
+        .chain(camera.distortion.to_array().iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(CameraFileError::InvalidCamera(
+            "a parameter is not finite".into(),
+        ));
     }
     if k.fx == 0.0 || k.fy == 0.0 {
-        return Err(CameraFileError::InvalidCamera("K is singular (fx or fy is zero)".into()));
+        return Err(CameraFileError::InvalidCamera(
+            "K is singular (fx or fy is zero)".into(),
+        ));
     }
     if camera.width == 0 || camera.height == 0 {
         return Err(CameraFileError::InvalidCamera(format!(
@@ -691,7 +785,8 @@ fn quoted(s: &str) -> String {
 /// A YAML scalar: plain when it is a simple word, else double-quoted.
 fn yaml_text(s: &str) -> String {
     let plain = !s.is_empty()
-        && s.chars().all(|c| c.is_ascii_alphanumeric() || "_-./".contains(c))
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "_-./".contains(c))
         && !s.starts_with(['-', '.'])
         && s.parse::<f64>().is_err();
     if plain { s.to_owned() } else { quoted(s) }
@@ -703,11 +798,22 @@ fn format_json(camera: &LensCamera, metadata: &CameraMetadata) -> String {
         let cells: Vec<String> = k[3 * r..3 * r + 3].iter().map(|&v| shortest(v)).collect();
         format!("[{}]", cells.join(", "))
     };
-    let d: Vec<String> = camera.distortion.to_array().iter().map(|&v| shortest(v)).collect();
+    let d: Vec<String> = camera
+        .distortion
+        .to_array()
+        .iter()
+        .map(|&v| shortest(v))
+        .collect();
     let mut out = String::from("{\n");
     let _ = writeln!(out, "  \"image_width\": {},", camera.width);
     let _ = writeln!(out, "  \"image_height\": {},", camera.height);
-    let _ = writeln!(out, "  \"camera_matrix\": [{}, {}, {}],", row(0), row(1), row(2));
+    let _ = writeln!(
+        out,
+        "  \"camera_matrix\": [{}, {}, {}],",
+        row(0),
+        row(1),
+        row(2)
+    );
     let _ = write!(out, "  \"distortion_coefficients\": [{}]", d.join(", "));
     let mut extra = |key: &str, value: String| {
         let _ = write!(out, ",\n  \"{key}\": {value}");
@@ -768,7 +874,11 @@ fn format_opencv(camera: &LensCamera, metadata: &CameraMetadata) -> String {
 fn ros_matrix(out: &mut String, key: &str, rows: usize, cols: usize, values: &[f64]) {
     let cells: Vec<String> = values.iter().map(|&v| shortest(v)).collect();
     let lines: Vec<String> = cells.chunks(cols.max(1)).map(|c| c.join(", ")).collect();
-    let _ = writeln!(out, "{key}:\n  rows: {rows}\n  cols: {cols}\n  data: [{}]", lines.join(",\n         "));
+    let _ = writeln!(
+        out,
+        "{key}:\n  rows: {rows}\n  cols: {cols}\n  data: [{}]",
+        lines.join(",\n         ")
+    );
 }
 
 fn format_ros(camera: &LensCamera, metadata: &CameraMetadata) -> String {
@@ -776,12 +886,30 @@ fn format_ros(camera: &LensCamera, metadata: &CameraMetadata) -> String {
     let mut out = String::new();
     let _ = writeln!(out, "image_width: {}", camera.width);
     let _ = writeln!(out, "image_height: {}", camera.height);
-    let _ = writeln!(out, "camera_name: {}", yaml_text(metadata.camera_name.as_deref().unwrap_or("camera")));
+    let _ = writeln!(
+        out,
+        "camera_name: {}",
+        yaml_text(metadata.camera_name.as_deref().unwrap_or("camera"))
+    );
     ros_matrix(&mut out, "camera_matrix", 3, 3, &k);
     out.push_str("distortion_model: plumb_bob\n");
-    ros_matrix(&mut out, "distortion_coefficients", 1, 5, &camera.distortion.to_array());
-    ros_matrix(&mut out, "rectification_matrix", 3, 3, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
-    let p = [k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0];
+    ros_matrix(
+        &mut out,
+        "distortion_coefficients",
+        1,
+        5,
+        &camera.distortion.to_array(),
+    );
+    ros_matrix(
+        &mut out,
+        "rectification_matrix",
+        3,
+        3,
+        &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+    );
+    let p = [
+        k[0], k[1], k[2], 0.0, k[3], k[4], k[5], 0.0, k[6], k[7], k[8], 0.0,
+    ];
     ros_matrix(&mut out, "projection_matrix", 3, 4, &p);
     out
 }
@@ -799,7 +927,13 @@ mod tests {
             assert_eq!(opencv_number(written.parse().unwrap()), written);
         }
         assert!(opencv_number(1.5e-120).ends_with("e-120"));
-        for v in [std::f64::consts::PI, -1.0 / 3.0, 1e-300, 123456.789e10, 0.1 + 0.2] {
+        for v in [
+            std::f64::consts::PI,
+            -1.0 / 3.0,
+            1e-300,
+            123456.789e10,
+            0.1 + 0.2,
+        ] {
             assert_eq!(opencv_number(v).parse::<f64>().unwrap(), v);
         }
     }

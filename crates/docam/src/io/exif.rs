@@ -3,7 +3,6 @@
 use super::Orientation;
 use crate::camera::equivalent_focal_to_pixels;
 
-
 /// Which EXIF fields gave [`ExifInfo::focal_px`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum FocalSource {

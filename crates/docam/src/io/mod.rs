@@ -38,9 +38,9 @@ use std::path::Path;
 
 pub use self::atomic::{write_atomic, write_atomic_with};
 pub use self::camera_file::{
-    CameraFile, CameraFileError, CameraFileFormat, CameraMetadata, format_camera, format_camera_with,
-    parse_camera, parse_camera_file, read_camera_file, read_camera_file_with_metadata, write_camera_file,
-    write_camera_file_with,
+    CameraFile, CameraFileError, CameraFileFormat, CameraMetadata, format_camera,
+    format_camera_with, parse_camera, parse_camera_file, read_camera_file,
+    read_camera_file_with_metadata, write_camera_file, write_camera_file_with,
 };
 pub use self::error::IoError;
 pub use self::exif::{ExifInfo, FocalSource};

@@ -48,7 +48,10 @@ impl PageCorners {
     /// # Ok::<(), RectifyError>(())
     /// ```
     pub fn new(mu: [Vector2<f64>; 4]) -> Result<Self, RectifyError> {
-        if let Some(i) = mu.iter().position(|m| !(m.x.is_finite() && m.y.is_finite())) {
+        if let Some(i) = mu
+            .iter()
+            .position(|m| !(m.x.is_finite() && m.y.is_finite()))
+        {
             return Err(RectifyError::NonFiniteCorner { index: i + 1 });
         }
         for [i, j, k] in [[0, 1, 2], [0, 1, 3], [0, 2, 3], [1, 2, 3]] {
@@ -114,6 +117,16 @@ impl PageCorners {
     pub(crate) fn conditioning(&self) -> Matrix3<f64> {
         let c = self.mu.iter().sum::<Vector2<f64>>() / 4.0;
         let l = (self.mu.iter().map(|m| (m - c).norm_squared()).sum::<f64>() / 4.0).sqrt();
-        Matrix3::new(1.0 / l, 0.0, -c.x / l, 0.0, 1.0 / l, -c.y / l, 0.0, 0.0, 1.0)
+        Matrix3::new(
+            1.0 / l,
+            0.0,
+            -c.x / l,
+            0.0,
+            1.0 / l,
+            -c.y / l,
+            0.0,
+            0.0,
+            1.0,
+        )
     }
 }

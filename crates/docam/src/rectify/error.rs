@@ -33,7 +33,9 @@ pub enum RectifyError {
     /// The page is seen (numerically) edge-on: the ray to some corner makes with the page's plane
     /// an angle whose sine is at most [`super::EDGE_ON_TOLERANCE`], so its depth is not
     /// determined.
-    #[error("the page is seen edge-on (sine of the most grazing corner ray's elevation: {elevation:e})")]
+    #[error(
+        "the page is seen edge-on (sine of the most grazing corner ray's elevation: {elevation:e})"
+    )]
     EdgeOn {
         /// The smallest sine, over the corners, of the angle between the corner's ray and the
         /// plane of the page (dimensionless).

@@ -73,7 +73,9 @@ pub enum FocalRejection {
     },
     /// The view is too frontal for f to be determined: the standard deviation of f per pixel of
     /// corner noise, relative to f, exceeds the limit of [`FocalOptions::max_relative_sigma`].
-    #[error("f is not observable: σ_f / f = {relative_sigma:.3} per pixel of corner noise exceeds {limit}")]
+    #[error(
+        "f is not observable: σ_f / f = {relative_sigma:.3} per pixel of corner noise exceeds {limit}"
+    )]
     Unobservable {
         /// σ_f / f per pixel of corner noise (dimensionless per pixel).
         relative_sigma: f64,
@@ -264,12 +266,18 @@ pub fn focal_constraint(
 
 /// x ≤ limit, false when either is NaN.
 fn at_most(x: f64, limit: f64) -> bool {
-    matches!(x.partial_cmp(&limit), Some(Ordering::Less | Ordering::Equal))
+    matches!(
+        x.partial_cmp(&limit),
+        Some(Ordering::Less | Ordering::Equal)
+    )
 }
 
 /// The plausible range of f for an image whose long side is `long_side` pixels.
 fn range(options: &FocalOptions, long_side: f64) -> (f64, f64) {
-    (options.min_factor * long_side, options.max_factor * long_side)
+    (
+        options.min_factor * long_side,
+        options.max_factor * long_side,
+    )
 }
 
 /// The focal length (pixels) from one page's vanishing points ([`focal_constraint`]), guarded:
@@ -553,7 +561,10 @@ mod tests {
                 hp[corner][axis] += e;
                 hm[corner][axis] -= e;
                 let numeric = (u(&hp) - u(&hm)) / (2.0 * e);
-                assert!((analytic - numeric).abs() < 1e-6 * analytic.abs().max(1.0), "{analytic} vs {numeric}");
+                assert!(
+                    (analytic - numeric).abs() < 1e-6 * analytic.abs().max(1.0),
+                    "{analytic} vs {numeric}"
+                );
             }
         }
     }

@@ -103,8 +103,8 @@ mod sec6;
 pub use corners::{COLLINEAR_TOLERANCE, PageCorners};
 pub use error::RectifyError;
 pub use focal::{
-    DEFAULT_MAX_RELATIVE_SIGMA, FocalConstraint, FocalEstimate, FocalOptions,
-    FocalRejection, FocalSource, JointFocal, JointFocalOptions, PRIOR_FOCAL_35MM, focal_constraint,
+    DEFAULT_MAX_RELATIVE_SIGMA, FocalConstraint, FocalEstimate, FocalOptions, FocalRejection,
+    FocalSource, JointFocal, JointFocalOptions, PRIOR_FOCAL_35MM, focal_constraint,
     focal_from_page, focal_from_pages, focal_prior,
 };
 pub use paper_size::{

@@ -154,7 +154,10 @@ impl Paper {
         let (short, long) = match self.sides_mm() {
             (short, Some(long)) => {
                 let miss = (ratio * short / long - 1.0).abs();
-                if !matches!(miss.partial_cmp(&tolerance), Some(Ordering::Less | Ordering::Equal)) {
+                if !matches!(
+                    miss.partial_cmp(&tolerance),
+                    Some(Ordering::Less | Ordering::Equal)
+                ) {
                     return None;
                 }
                 (short, long)
@@ -184,7 +187,9 @@ impl fmt::Display for Paper {
 
 /// A name that is not a paper size (see [`Paper::name`]).
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
-#[error("unknown paper size {0:?} (known: a4, a5, letter, legal, tabloid, id-card, business-card, receipt, receipt58)")]
+#[error(
+    "unknown paper size {0:?} (known: a4, a5, letter, legal, tabloid, id-card, business-card, receipt, receipt58)"
+)]
 pub struct UnknownPaper(pub String);
 
 impl FromStr for Paper {

@@ -102,7 +102,9 @@ impl PagePose {
         for (rho, m) in page_corners.iter_mut().zip(mu) {
             *rho = homography
                 .project_inverse(m)
-                .ok_or(RectifyError::Degenerate("a corner maps to infinity on the page"))?;
+                .ok_or(RectifyError::Degenerate(
+                    "a corner maps to infinity on the page",
+                ))?;
         }
         let [r1, r2, r3, r4] = page_corners;
         let (aspect, mirrored_numbering) = match fitted {
@@ -112,14 +114,16 @@ impl PagePose {
             None => (side_aspect(&page_corners), (r1.x + r4.x) < (r2.x + r3.x)),
         };
         if !(aspect.is_finite() && aspect > 0.0) {
-            return Err(RectifyError::Degenerate("the aspect ratio is not finite and positive"));
+            return Err(RectifyError::Degenerate(
+                "the aspect ratio is not finite and positive",
+            ));
         }
         let ideal = rectangle(aspect, mirrored_numbering);
         let mut sum = 0.0;
         for (rho, m) in ideal.iter().zip(mu) {
-            let projected = homography
-                .project(rho)
-                .ok_or(RectifyError::Degenerate("a rectangle corner maps to infinity"))?;
+            let projected = homography.project(rho).ok_or(RectifyError::Degenerate(
+                "a rectangle corner maps to infinity",
+            ))?;
             sum += (projected - m).norm_squared();
         }
         Ok(Self {

@@ -151,7 +151,9 @@ pub fn refine_pose(
     let mu = corners.sec6();
     let signs = corner_signs(initial.mirrored_numbering);
     if !(initial.aspect.is_finite() && initial.aspect > 0.0) {
-        return Err(RectifyError::Degenerate("the seed's aspect ratio is not positive"));
+        return Err(RectifyError::Degenerate(
+            "the seed's aspect ratio is not positive",
+        ));
     }
     let mut x = State {
         rotation: initial.rotation,
@@ -159,8 +161,9 @@ pub fn refine_pose(
         alpha: initial.aspect.atan(),
     };
     let mut jac = SMatrix::<f64, 8, 7>::zeros();
-    let mut r = residuals(&k_px, mu, &signs, &x, Some(&mut jac))
-        .ok_or(RectifyError::Degenerate("the seed puts a corner behind the camera"))?;
+    let mut r = residuals(&k_px, mu, &signs, &x, Some(&mut jac)).ok_or(
+        RectifyError::Degenerate("the seed puts a corner behind the camera"),
+    )?;
     let mut cost = r.norm_squared();
     let mut lambda = 1e-3;
     let mut iterations = 0;

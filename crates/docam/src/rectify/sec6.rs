@@ -209,13 +209,16 @@ pub fn estimate_pose(corners: &PageCorners, k: &Matrix3<f64>) -> Result<Sec6Pose
     let bottom = b_matrix(&delta[3]) - T * b_matrix(&delta[2]);
     let bb = Matrix4x2::from_rows(&[top.row(0), top.row(1), bottom.row(0), bottom.row(1)]);
     if !bb.iter().all(|v| v.is_finite()) {
-        return Err(RectifyError::Degenerate("the symmetry matrix is not finite"));
+        return Err(RectifyError::Degenerate(
+            "the symmetry matrix is not finite",
+        ));
     }
-    let svd = SVD::try_new(bb, false, true, f64::EPSILON, MAX_SVD_ITERATIONS)
-        .ok_or(RectifyError::Degenerate("the SVD of the symmetry matrix did not converge"))?;
-    let v_t = svd
-        .v_t
-        .ok_or(RectifyError::Degenerate("the SVD returned no right-singular vectors"))?;
+    let svd = SVD::try_new(bb, false, true, f64::EPSILON, MAX_SVD_ITERATIONS).ok_or(
+        RectifyError::Degenerate("the SVD of the symmetry matrix did not converge"),
+    )?;
+    let v_t = svd.v_t.ok_or(RectifyError::Degenerate(
+        "the SVD returned no right-singular vectors",
+    ))?;
     // Sorted in descending order: the last row of V^T belongs to the smallest singular value.
     let gamma_vec = v_t.row(1);
     let symmetry_residual = svd.singular_values[1];

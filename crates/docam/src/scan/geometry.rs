@@ -24,7 +24,10 @@ use super::MM_PER_INCH;
 /// [`RectifyError::NonFiniteCorner`] for a NaN or infinite coordinate. Whether the corners form a
 /// convex quadrilateral is checked by [`crate::rectify::PageCorners`].
 pub fn order_corners(corners: [Vector2<f64>; 4]) -> Result<[Vector2<f64>; 4], RectifyError> {
-    if let Some(index) = corners.iter().position(|c| !(c.x.is_finite() && c.y.is_finite())) {
+    if let Some(index) = corners
+        .iter()
+        .position(|c| !(c.x.is_finite() && c.y.is_finite()))
+    {
         return Err(RectifyError::NonFiniteCorner { index });
     }
     let centre = corners.iter().sum::<Vector2<f64>>() / 4.0;
@@ -68,7 +71,9 @@ pub fn output_size(
     dpi: f64,
 ) -> (u32, u32) {
     let (w, h) = match physical_mm {
-        Some((width_mm, height_mm)) => (width_mm / MM_PER_INCH * dpi, height_mm / MM_PER_INCH * dpi),
+        Some((width_mm, height_mm)) => {
+            (width_mm / MM_PER_INCH * dpi, height_mm / MM_PER_INCH * dpi)
+        }
         None => {
             let [tl, tr, br, bl] = corners;
             let across = (tr - tl).norm().max((br - bl).norm());

@@ -57,7 +57,9 @@ pub enum ScanError {
         index: usize,
     },
     /// A lens camera for another image size than the photo's.
-    #[error("the camera is for {camera_width}×{camera_height} images; the photo is {width}×{height}")]
+    #[error(
+        "the camera is for {camera_width}×{camera_height} images; the photo is {width}×{height}"
+    )]
     CameraSize {
         /// The camera's image width (pixels).
         camera_width: u32,
@@ -273,7 +275,13 @@ pub fn scan_page(
     let page_corners = PageCorners::from_report_order(ideal)?;
     let (k, focal) = intrinsics(photo, &page_corners, exif_focal_px, options.focal)?;
     let sec6 = rectify::estimate_pose(&page_corners, &k.matrix())?;
-    let pose = rectify::refine_pose(&page_corners, &k.matrix(), &sec6.pose, &RefineOptions::default())?.pose;
+    let pose = rectify::refine_pose(
+        &page_corners,
+        &k.matrix(),
+        &sec6.pose,
+        &RefineOptions::default(),
+    )?
+    .pose;
 
     let paper = match options.paper {
         PaperPolicy::Auto => rectify::snap(pose.aspect, options.snap_tolerance),
@@ -291,7 +299,12 @@ pub fn scan_page(
     // generated scene) the pose's G misses the corners by its residual and a snapped size adds the
     // snap's difference, and the page would come out cropped or bordered.
     let (w, h) = (f64::from(width) - 0.5, f64::from(height) - 0.5);
-    let edges = [Vector2::new(-0.5, -0.5), Vector2::new(w, -0.5), Vector2::new(w, h), Vector2::new(-0.5, h)];
+    let edges = [
+        Vector2::new(-0.5, -0.5),
+        Vector2::new(w, -0.5),
+        Vector2::new(w, h),
+        Vector2::new(-0.5, h),
+    ];
     let out_to_photo = estimate::dlt_normalized(&edges, &ideal)?;
     let warp_options = WarpOptions {
         interpolation: options.interpolation,
@@ -299,12 +312,21 @@ pub fn scan_page(
         ..WarpOptions::default()
     };
     let page = match lens {
-        Some(camera) if !camera.distortion.is_zero() => warp::warp_through_lens(photo, &out_to_photo, &camera, width, height, &warp_options)?,
+        Some(camera) if !camera.distortion.is_zero() => {
+            warp::warp_through_lens(photo, &out_to_photo, &camera, width, height, &warp_options)?
+        }
         _ => warp::warp(photo, &out_to_photo, width, height, &warp_options)?,
     };
     let page = match options.mode {
         Mode::Photo => page,
-        mode => enhance::enhance(&page, &EnhanceOptions { mode, threads: options.threads, ..EnhanceOptions::default() })?,
+        mode => enhance::enhance(
+            &page,
+            &EnhanceOptions {
+                mode,
+                threads: options.threads,
+                ..EnhanceOptions::default()
+            },
+        )?,
     };
     let orientation = match options.orient {
         OrientPolicy::None => None,
@@ -324,7 +346,11 @@ pub fn scan_page(
         focal,
         measured_aspect,
         paper,
-        plane: PlaneReport { normal: pose.normal, s: pose.translation, angles: pose.angles },
+        plane: PlaneReport {
+            normal: pose.normal,
+            s: pose.translation,
+            angles: pose.angles,
+        },
         dpi: paper.map(|_| options.dpi),
         orientation,
         rotation,
@@ -351,10 +377,24 @@ fn intrinsics(
 ) -> Result<(Intrinsics, FocalReport), ScanError> {
     let (width, height) = (photo.width(), photo.height());
     let (px, source) = match policy {
-        FocalPolicy::Camera(k) => return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile })),
+        FocalPolicy::Camera(k) => {
+            return Ok((
+                k,
+                FocalReport {
+                    px: k.fx,
+                    source: FocalSource::CameraFile,
+                },
+            ));
+        }
         FocalPolicy::Lens(camera) => {
             let k = camera.intrinsics;
-            return Ok((k, FocalReport { px: k.fx, source: FocalSource::CameraFile }));
+            return Ok((
+                k,
+                FocalReport {
+                    px: k.fx,
+                    source: FocalSource::CameraFile,
+                },
+            ));
         }
         FocalPolicy::Given(f) => (f, FocalSource::Given),
         FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
@@ -370,7 +410,13 @@ fn intrinsics(
     let centre = NormalizedFrame::new(width, height)
         .map_err(RectifyError::Camera)?
         .centre();
-    let k = Intrinsics { fx: px, fy: px, skew: 0.0, cx: centre.x, cy: centre.y };
+    let k = Intrinsics {
+        fx: px,
+        fy: px,
+        skew: 0.0,
+        cx: centre.x,
+        cy: centre.y,
+    };
     Ok((k, FocalReport { px, source }))
 }
 
@@ -390,13 +436,18 @@ fn checked_lens(photo: &Image, camera: LensCamera) -> Result<LensCamera, ScanErr
 
 /// The corners (TL, TR, BR, BL, observed pixels) moved to the ideal pinhole image (unchanged
 /// without distortion).
-fn undistort_corners(camera: &LensCamera, corners: &[Vector2<f64>; 4]) -> Result<[Vector2<f64>; 4], ScanError> {
+fn undistort_corners(
+    camera: &LensCamera,
+    corners: &[Vector2<f64>; 4],
+) -> Result<[Vector2<f64>; 4], ScanError> {
     let mut ideal = *corners;
     if camera.distortion.is_zero() {
         return Ok(ideal);
     }
     for (index, (out, corner)) in ideal.iter_mut().zip(corners).enumerate() {
-        *out = camera.undistort_pixel(corner).ok_or(ScanError::Undistort { index })?;
+        *out = camera
+            .undistort_pixel(corner)
+            .ok_or(ScanError::Undistort { index })?;
     }
     Ok(ideal)
 }
@@ -405,6 +456,10 @@ fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(ScanError::InvalidOption { name, expected: "a positive number", value })
+        Err(ScanError::InvalidOption {
+            name,
+            expected: "a positive number",
+            value,
+        })
     }
 }

@@ -28,7 +28,9 @@ use nalgebra::Matrix3;
 
 use super::geometry::{Bounds, Map};
 use super::scalar::{Source, bicubic_at, bilinear_at, fill_pixels};
-use super::{ANTIALIAS_THRESHOLD, BAND_ROWS, Interpolation, MAX_SUPERSAMPLING, TILE, WarpError, WarpOptions};
+use super::{
+    ANTIALIAS_THRESHOLD, BAND_ROWS, Interpolation, MAX_SUPERSAMPLING, TILE, WarpError, WarpOptions,
+};
 use crate::camera::{Distortion, Intrinsics, LensCamera};
 use crate::image::Image;
 
@@ -78,13 +80,21 @@ impl Lens {
     fn new(camera: &LensCamera) -> Result<Self, WarpError> {
         let k = camera.intrinsics;
         let all = [k.fx, k.fy, k.skew, k.cx, k.cy];
-        if !all.iter().chain(camera.distortion.to_array().iter()).all(|v| v.is_finite()) {
+        if !all
+            .iter()
+            .chain(camera.distortion.to_array().iter())
+            .all(|v| v.is_finite())
+        {
             return Err(WarpError::InvalidLens("a parameter is not finite"));
         }
         if k.fx == 0.0 || k.fy == 0.0 {
             return Err(WarpError::InvalidLens("K is singular (f_x or f_y is zero)"));
         }
-        Ok(Self { k, d: camera.distortion, max_r2: monotonic_r2(&camera.distortion) })
+        Ok(Self {
+            k,
+            d: camera.distortion,
+            max_r2: monotonic_r2(&camera.distortion),
+        })
     }
 
     /// The observed pixel of the normalized point (x, y), or `None` beyond the fold-back limit.
@@ -117,7 +127,13 @@ impl InverseK {
     fn new(k: &Intrinsics) -> Self {
         let (d, e) = (1.0 / k.fy, -k.cy / k.fy);
         let a = 1.0 / k.fx;
-        Self { a, b: -k.skew * d * a, c: (-k.cx - k.skew * e) * a, d, e }
+        Self {
+            a,
+            b: -k.skew * d * a,
+            c: (-k.cx - k.skew * e) * a,
+            d,
+            e,
+        }
     }
 
     #[inline(always)]
@@ -230,7 +246,9 @@ pub fn undistorted_intrinsics(
             if all.iter().all(|v| v.is_finite()) && k.fx != 0.0 && k.fy != 0.0 {
                 Ok(k)
             } else {
-                Err(WarpError::InvalidLens("the given K' is singular or not finite"))
+                Err(WarpError::InvalidLens(
+                    "the given K' is singular or not finite",
+                ))
             }
         }
         NewCamera::Alpha(alpha) => {
@@ -243,7 +261,12 @@ pub fn undistorted_intrinsics(
 }
 
 /// The [`NewCamera::Alpha`] K' (see [`undistorted_intrinsics`]).
-fn fit_alpha(camera: &LensCamera, alpha: f64, width: u32, height: u32) -> Result<Intrinsics, WarpError> {
+fn fit_alpha(
+    camera: &LensCamera,
+    alpha: f64,
+    width: u32,
+    height: u32,
+) -> Result<Intrinsics, WarpError> {
     let (w, h) = (f64::from(camera.width), f64::from(camera.height));
     let n = BORDER_SAMPLES;
     let at = |t: usize, length: f64| -0.5 + length * t as f64 / (n - 1) as f64;
@@ -252,8 +275,14 @@ fn fit_alpha(camera: &LensCamera, alpha: f64, width: u32, height: u32) -> Result
             .pixel_to_normalized(&nalgebra::Vector2::new(u, v))
             .ok_or(WarpError::NoUndistortedField)
     };
-    let (mut outer_x, mut outer_y) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
-    let (mut inner_x, mut inner_y) = ((f64::NEG_INFINITY, f64::INFINITY), (f64::NEG_INFINITY, f64::INFINITY));
+    let (mut outer_x, mut outer_y) = (
+        (f64::INFINITY, f64::NEG_INFINITY),
+        (f64::INFINITY, f64::NEG_INFINITY),
+    );
+    let (mut inner_x, mut inner_y) = (
+        (f64::NEG_INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::INFINITY),
+    );
     for t in 0..n {
         let (u, v) = (at(t, w), at(t, h));
         let left = undistort(-0.5, v)?;
@@ -276,11 +305,20 @@ fn fit_alpha(camera: &LensCamera, alpha: f64, width: u32, height: u32) -> Result
         (f, -0.5 - f * lo)
     };
     let blend = |inner: (f64, f64), outer: (f64, f64)| {
-        (inner.0 + alpha * (outer.0 - inner.0), inner.1 + alpha * (outer.1 - inner.1))
+        (
+            inner.0 + alpha * (outer.0 - inner.0),
+            inner.1 + alpha * (outer.1 - inner.1),
+        )
     };
     let (fx, cx) = blend(fit(inner_x, width), fit(outer_x, width));
     let (fy, cy) = blend(fit(inner_y, height), fit(outer_y, height));
-    let k = Intrinsics { fx, fy, skew: 0.0, cx, cy };
+    let k = Intrinsics {
+        fx,
+        fy,
+        skew: 0.0,
+        cx,
+        cy,
+    };
     if [fx, fy, cx, cy].iter().all(|v| v.is_finite()) {
         Ok(k)
     } else {
@@ -314,7 +352,11 @@ fn fit_alpha(camera: &LensCamera, alpha: f64, width: u32, height: u32) -> Result
 /// # Errors
 /// [`WarpError::CameraSize`] when the photo is not `camera.width × camera.height`; as
 /// [`undistorted_intrinsics`]; [`WarpError::OutputSize`], [`WarpError::Threads`].
-pub fn undistort(image: &Image, camera: &LensCamera, options: &UndistortOptions) -> Result<Image, WarpError> {
+pub fn undistort(
+    image: &Image,
+    camera: &LensCamera,
+    options: &UndistortOptions,
+) -> Result<Image, WarpError> {
     if (image.width(), image.height()) != (camera.width, camera.height) {
         return Err(WarpError::CameraSize {
             camera_width: camera.width,
@@ -325,7 +367,10 @@ pub fn undistort(image: &Image, camera: &LensCamera, options: &UndistortOptions)
     }
     let (width, height) = options.size.unwrap_or((image.width(), image.height()));
     let new_k = undistorted_intrinsics(camera, &options.camera, width, height)?;
-    let map = UndistortMap { new_k: InverseK::new(&new_k), lens: Lens::new(camera)? };
+    let map = UndistortMap {
+        new_k: InverseK::new(&new_k),
+        lens: Lens::new(camera)?,
+    };
     let mut dst = Image::new(width, height, image.format())?;
     render(image, &map, &mut dst, &options.warp)?;
     Ok(dst)
@@ -378,7 +423,12 @@ pub fn warp_through_lens(
     Ok(dst)
 }
 
-fn render<M: SourceMap>(src: &Image, map: &M, dst: &mut Image, options: &WarpOptions) -> Result<(), WarpError> {
+fn render<M: SourceMap>(
+    src: &Image,
+    map: &M,
+    dst: &mut Image,
+    options: &WarpOptions,
+) -> Result<(), WarpError> {
     let source = Source {
         data: src.data(),
         width: src.width() as usize,
@@ -409,7 +459,13 @@ fn run<M: SourceMap, const C: usize, const BICUBIC: bool>(
     let band_bytes = BAND_ROWS * stride;
     let bounds = Bounds::of_source(source.width, source.height);
     let band = |(b, chunk): (usize, &mut [u8])| {
-        let renderer = Renderer { source, map, bounds, options, width };
+        let renderer = Renderer {
+            source,
+            map,
+            bounds,
+            options,
+            width,
+        };
         renderer.band::<C, BICUBIC>(b * BAND_ROWS, chunk, stride);
     };
     super::for_each_band(dst.data_mut(), band_bytes, options.threads, band)
@@ -426,18 +482,30 @@ struct Renderer<'a, M> {
 
 impl<M: SourceMap> Renderer<'_, M> {
     /// Rows [v0, v0 + chunk.len() / stride) of the output.
-    fn band<const C: usize, const BICUBIC: bool>(&self, v0: usize, chunk: &mut [u8], stride: usize) {
+    fn band<const C: usize, const BICUBIC: bool>(
+        &self,
+        v0: usize,
+        chunk: &mut [u8],
+        stride: usize,
+    ) {
         let rows = chunk.len() / stride;
         let mut points: Vec<(f64, f64)> = Vec::with_capacity(TILE);
         for u0 in (0..self.width).step_by(TILE) {
             let u1 = (u0 + TILE).min(self.width);
-            let (ku, kv) = if self.options.antialias { self.supersampling(u0, u1, v0, v0 + rows) } else { (1, 1) };
+            let (ku, kv) = if self.options.antialias {
+                self.supersampling(u0, u1, v0, v0 + rows)
+            } else {
+                (1, 1)
+            };
             for (dv, row) in chunk.chunks_exact_mut(stride).enumerate() {
                 let v = (v0 + dv) as f64;
                 let out = &mut row[u0 * C..u1 * C];
                 if ku == 1 && kv == 1 {
                     points.clear();
-                    points.extend((u0..u1).map(|u| self.map.source(u as f64, v).unwrap_or((f64::NAN, f64::NAN))));
+                    points.extend(
+                        (u0..u1)
+                            .map(|u| self.map.source(u as f64, v).unwrap_or((f64::NAN, f64::NAN))),
+                    );
                     for (&(x, y), px) in points.iter().zip(out.chunks_exact_mut(C)) {
                         self.sample::<C, BICUBIC>(x, y, px);
                     }
@@ -463,7 +531,14 @@ impl<M: SourceMap> Renderer<'_, M> {
     }
 
     /// The mean of ku × kv samples on a regular grid inside output pixel (u, v).
-    fn supersampled<const C: usize, const BICUBIC: bool>(&self, u: f64, v: f64, ku: u32, kv: u32, px: &mut [u8]) {
+    fn supersampled<const C: usize, const BICUBIC: bool>(
+        &self,
+        u: f64,
+        v: f64,
+        ku: u32,
+        kv: u32,
+        px: &mut [u8],
+    ) {
         let mut sums = [0u32; C];
         let mut one = [0u8; C];
         for j in 0..kv {
@@ -492,8 +567,14 @@ impl<M: SourceMap> Renderer<'_, M> {
                 (Some(a), Some(b)) => (b.0 - a.0).hypot(b.1 - a.1),
                 _ => 0.0,
             };
-            su = su.max(step(self.map.source(u - 0.5, v), self.map.source(u + 0.5, v)));
-            sv = sv.max(step(self.map.source(u, v - 0.5), self.map.source(u, v + 0.5)));
+            su = su.max(step(
+                self.map.source(u - 0.5, v),
+                self.map.source(u + 0.5, v),
+            ));
+            sv = sv.max(step(
+                self.map.source(u, v - 0.5),
+                self.map.source(u, v + 0.5),
+            ));
         }
         if su.max(sv) <= ANTIALIAS_THRESHOLD {
             return (1, 1);
@@ -519,8 +600,20 @@ mod tests {
     #[test]
     fn the_lens_map_is_the_lens_cameras_distort_pixel() {
         let camera = LensCamera {
-            intrinsics: Intrinsics { fx: 700.0, fy: 690.0, skew: 0.4, cx: 330.0, cy: 250.0 },
-            distortion: Distortion { k1: -0.21, k2: 0.05, p1: 1e-3, p2: -7e-4, k3: 0.01 },
+            intrinsics: Intrinsics {
+                fx: 700.0,
+                fy: 690.0,
+                skew: 0.4,
+                cx: 330.0,
+                cy: 250.0,
+            },
+            distortion: Distortion {
+                k1: -0.21,
+                k2: 0.05,
+                p1: 1e-3,
+                p2: -7e-4,
+                k3: 0.01,
+            },
             width: 640,
             height: 480,
         };

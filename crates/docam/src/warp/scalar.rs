@@ -85,7 +85,9 @@ pub(crate) fn bilinear_row<const C: usize>(
     out: &mut [u8],
 ) {
     debug_assert_eq!(src.data.len(), src.stride * src.height);
-    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| bilinear_at::<C>(src, x, y, px));
+    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| {
+        bilinear_at::<C>(src, x, y, px)
+    });
 }
 
 /// The bilinear value at the source point (x, y) (an inside point: −1 ≤ x, y) into `px` (C
@@ -140,7 +142,9 @@ pub(crate) fn bicubic_row<const C: usize>(
     out: &mut [u8],
 ) {
     debug_assert_eq!(src.data.len(), src.stride * src.height);
-    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| bicubic_at::<C>(src, x, y, px));
+    for_each_pixel::<C>(row, bounds, start, fill, out, |x, y, px| {
+        bicubic_at::<C>(src, x, y, px)
+    });
 }
 
 /// The bicubic value at the source point (x, y) (an inside point) into `px` (C channels), as

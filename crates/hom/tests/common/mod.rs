@@ -85,9 +85,17 @@ pub fn close<R: Dim, C: Dim, S1: RawStorage<f64, R, C>, S2: RawStorage<f64, R, C
         )));
     }
     // scaled by the largest entry so that huge values do not overflow the sum of squares
-    let big = a.iter().zip(b.iter()).fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    let big = a
+        .iter()
+        .zip(b.iter())
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
     let diff = if big > 0.0 {
-        big * a.iter().zip(b.iter()).map(|(x, y)| ((x - y) / big).powi(2)).sum::<f64>().sqrt()
+        big * a
+            .iter()
+            .zip(b.iter())
+            .map(|(x, y)| ((x - y) / big).powi(2))
+            .sum::<f64>()
+            .sqrt()
     } else {
         big
     };
@@ -171,9 +179,8 @@ macro_rules! point_dim {
             /// A well-conditioned (n+1)×(n+1) matrix Q1 · diag(σ) · Q2, |σ_i| in [0.5, 2]: its
             /// singular values are the |σ_i|, so cond M ≤ 4 and ‖M‖ ≤ 2.
             pub fn matrix() -> impl Strategy<Value = M> + Clone {
-                (orthogonal(), vec(sigma(), NH), orthogonal()).prop_map(|(q1, s, q2)| {
-                    q1 * M::from_diagonal(&Hv::from_iterator(s)) * q2
-                })
+                (orthogonal(), vec(sigma(), NH), orthogonal())
+                    .prop_map(|(q1, s, q2)| q1 * M::from_diagonal(&Hv::from_iterator(s)) * q2)
             }
 
             /// An m×(n+1) matrix W with entries in [-10, 10] (P6 needs no conditioning).
@@ -184,9 +191,24 @@ macro_rules! point_dim {
     };
 }
 
-point_dim!(d1, nalgebra::U1, nalgebra::U3, "Points of the line, n = 1 (W of P6 is 3×2).");
-point_dim!(d2, nalgebra::U2, nalgebra::U4, "Points of the plane, n = 2 (W of P6 is 4×3).");
-point_dim!(d3, nalgebra::U3, nalgebra::U2, "Points of space, n = 3 (W of P6 is 2×4).");
+point_dim!(
+    d1,
+    nalgebra::U1,
+    nalgebra::U3,
+    "Points of the line, n = 1 (W of P6 is 3×2)."
+);
+point_dim!(
+    d2,
+    nalgebra::U2,
+    nalgebra::U4,
+    "Points of the plane, n = 2 (W of P6 is 4×3)."
+);
+point_dim!(
+    d3,
+    nalgebra::U3,
+    nalgebra::U2,
+    "Points of space, n = 3 (W of P6 is 2×4)."
+);
 
 /// One law as a property test for n = 1, 2 and 3:
 /// `law! { /// doc \n name(x in point(), …) { body } }` makes the tests `name::n1`, `name::n2`,
@@ -277,8 +299,7 @@ pub mod plane {
     /// A line λ [cos θ, sin θ, c] with c in [-10, 10] (its distance from the origin) and |λ| in
     /// [0.1, 10]: never near the line at infinity.
     pub fn line() -> impl Strategy<Value = hom::Line> + Clone {
-        (angle(), coord(), nonzero())
-            .prop_map(|(t, c, l)| Vector3::new(t.cos(), t.sin(), c) * l)
+        (angle(), coord(), nonzero()).prop_map(|(t, c, l)| Vector3::new(t.cos(), t.sin(), c) * l)
     }
 
     /// |sin| of the angle between two lines (between their normals H_0^-1[l]).

@@ -62,12 +62,17 @@ impl fmt::Display for SyntaxError {
 }
 
 fn error<T>(line: usize, problem: impl Into<String>) -> Result<T, SyntaxError> {
-    Err(SyntaxError { line, problem: problem.into() })
+    Err(SyntaxError {
+        line,
+        problem: problem.into(),
+    })
 }
 
 /// Whether the text opens with a `%YAML` directive (OpenCV writes `%YAML:1.0`).
 pub(crate) fn has_yaml_directive(text: &str) -> bool {
-    text.trim_start_matches('\u{feff}').trim_start().starts_with("%YAML")
+    text.trim_start_matches('\u{feff}')
+        .trim_start()
+        .starts_with("%YAML")
 }
 
 /// One line of content: 1-based number, indentation (spaces) and the text without the
@@ -112,7 +117,10 @@ fn strip_comment(text: &str, number: usize) -> Result<&str, SyntaxError> {
         after_blank = false;
     }
     if quote.is_some() {
-        return error(number, "unclosed quote (a quoted scalar must end on its line)");
+        return error(
+            number,
+            "unclosed quote (a quoted scalar must end on its line)",
+        );
     }
     Ok(text.trim_end())
 }
@@ -132,11 +140,18 @@ fn content_lines(text: &str) -> Result<Vec<Line<'_>>, SyntaxError> {
     let mut in_document = false;
     for (index, raw) in text.lines().enumerate() {
         let number = index + 1;
-        let raw = if index == 0 { raw.trim_start_matches('\u{feff}') } else { raw };
+        let raw = if index == 0 {
+            raw.trim_start_matches('\u{feff}')
+        } else {
+            raw
+        };
         let body = raw.trim_start_matches(' ');
         let indent = raw.len() - body.len();
         if body.starts_with('\t') {
-            return error(number, "a tab in the indentation (YAML indents with spaces)");
+            return error(
+                number,
+                "a tab in the indentation (YAML indents with spaces)",
+            );
         }
         let text = strip_comment(body, number)?;
         if text.is_empty() {
@@ -162,7 +177,11 @@ fn content_lines(text: &str) -> Result<Vec<Line<'_>>, SyntaxError> {
         if indent == 0 && text == "..." {
             break;
         }
-        lines.push(Line { number, indent, text });
+        lines.push(Line {
+            number,
+            indent,
+            text,
+        });
     }
     Ok(lines)
 }
@@ -171,9 +190,17 @@ fn content_lines(text: &str) -> Result<Vec<Line<'_>>, SyntaxError> {
 pub(crate) fn parse(text: &str) -> Result<Node, SyntaxError> {
     let lines = content_lines(text)?;
     let Some(first) = lines.first().copied() else {
-        return Ok(Node { value: Value::Null, tag: None, line: 1 });
+        return Ok(Node {
+            value: Value::Null,
+            tag: None,
+            line: 1,
+        });
     };
-    let mut parser = Parser { lines, pos: 0, depth: 0 };
+    let mut parser = Parser {
+        lines,
+        pos: 0,
+        depth: 0,
+    };
     let node = if is_flow_start(first.text) {
         parser.pos = 1;
         parser.value_after(first.text, first.number, None)?
@@ -181,7 +208,10 @@ pub(crate) fn parse(text: &str) -> Result<Node, SyntaxError> {
         parser.block(first.indent)?
     };
     if let Some(extra) = parser.lines.get(parser.pos) {
-        return error(extra.number, "unexpected indentation or content after the document");
+        return error(
+            extra.number,
+            "unexpected indentation or content after the document",
+        );
     }
     Ok(node)
 }
@@ -252,8 +282,11 @@ fn quoted(text: &str, q: char) -> Result<(String, usize), String> {
                 '0' => out.push('\0'),
                 '"' | '\\' | '/' => out.push(e),
                 'u' => {
-                    let hex: String = (0..4).filter_map(|_| chars.next().map(|(_, h)| h)).collect();
-                    let code = u32::from_str_radix(&hex, 16).map_err(|_| format!("bad escape \\u{hex}"))?;
+                    let hex: String = (0..4)
+                        .filter_map(|_| chars.next().map(|(_, h)| h))
+                        .collect();
+                    let code = u32::from_str_radix(&hex, 16)
+                        .map_err(|_| format!("bad escape \\u{hex}"))?;
                     out.push(char::from_u32(code).unwrap_or('\u{fffd}'));
                 }
                 other => return Err(format!("unknown escape \\{other}")),
@@ -276,13 +309,24 @@ impl Parser<'_> {
     /// The block node whose first line (at `pos`) has indentation `indent`.
     fn block(&mut self, indent: usize) -> Result<Node, SyntaxError> {
         let Some(first) = self.lines.get(self.pos).copied() else {
-            return Ok(Node { value: Value::Null, tag: None, line: 1 });
+            return Ok(Node {
+                value: Value::Null,
+                tag: None,
+                line: 1,
+            });
         };
         if self.depth >= MAX_DEPTH {
-            return error(first.number, format!("nesting deeper than {MAX_DEPTH} levels"));
+            return error(
+                first.number,
+                format!("nesting deeper than {MAX_DEPTH} levels"),
+            );
         }
         self.depth += 1;
-        let node = if is_seq_entry(first.text) { self.sequence(indent) } else { self.mapping(indent) };
+        let node = if is_seq_entry(first.text) {
+            self.sequence(indent)
+        } else {
+            self.mapping(indent)
+        };
         self.depth -= 1;
         node
     }
@@ -298,10 +342,16 @@ impl Parser<'_> {
                 return error(line.number, "unexpected indentation");
             }
             if is_seq_entry(line.text) {
-                return error(line.number, "a sequence entry `- ` among the keys of a mapping");
+                return error(
+                    line.number,
+                    "a sequence entry `- ` among the keys of a mapping",
+                );
             }
             let Some((key, rest)) = split_entry(line.text) else {
-                return error(line.number, format!("expected `key: value`, found `{}`", line.text));
+                return error(
+                    line.number,
+                    format!("expected `key: value`, found `{}`", line.text),
+                );
             };
             if entries.iter().any(|(k, _)| *k == key) {
                 return error(line.number, format!("duplicate key `{key}`"));
@@ -310,7 +360,11 @@ impl Parser<'_> {
             let value = self.value_after(rest, line.number, Some((indent, true)))?;
             entries.push((key, value));
         }
-        Ok(Node { value: Value::Map(entries), tag: None, line: start })
+        Ok(Node {
+            value: Value::Map(entries),
+            tag: None,
+            line: start,
+        })
     }
 
     fn sequence(&mut self, indent: usize) -> Result<Node, SyntaxError> {
@@ -331,7 +385,11 @@ impl Parser<'_> {
                 // `- key: value`: a mapping whose keys are indented to where `key` starts.
                 let offset = line.text.len() - rest.len();
                 if let Some(slot) = self.lines.get_mut(self.pos) {
-                    *slot = Line { number: line.number, indent: indent + offset, text: rest };
+                    *slot = Line {
+                        number: line.number,
+                        indent: indent + offset,
+                        text: rest,
+                    };
                 }
                 items.push(self.block(indent + offset)?);
             } else {
@@ -339,13 +397,22 @@ impl Parser<'_> {
                 items.push(self.value_after(rest, line.number, Some((indent, false)))?);
             }
         }
-        Ok(Node { value: Value::Seq(items), tag: None, line: start })
+        Ok(Node {
+            value: Value::Seq(items),
+            tag: None,
+            line: start,
+        })
     }
 
     /// The value written after `key:` or `- ` (`rest`, on line `number`) and on the lines that
     /// continue it. `parent` is the indentation of the entry and whether it is a mapping's
     /// (`None` for the document itself).
-    fn value_after(&mut self, rest: &str, number: usize, parent: Option<(usize, bool)>) -> Result<Node, SyntaxError> {
+    fn value_after(
+        &mut self,
+        rest: &str,
+        number: usize,
+        parent: Option<(usize, bool)>,
+    ) -> Result<Node, SyntaxError> {
         let (tag, rest) = split_tag(rest);
         if rest.starts_with('&') || rest.starts_with('*') {
             return error(number, "anchors and aliases are not supported");
@@ -362,23 +429,43 @@ impl Parser<'_> {
                         self.flow(next.text, next.number)?
                     } else {
                         // A nested block belongs to its key's line.
-                        Node { line: number, ..self.block(next.indent)? }
+                        Node {
+                            line: number,
+                            ..self.block(next.indent)?
+                        }
                     }
                 }
                 // `key:` followed by `- item` at the key's own indentation (compact sequence).
-                Some(next) if matches!(parent, Some((p, true)) if next.indent == p) && is_seq_entry(next.text) => {
+                Some(next)
+                    if matches!(parent, Some((p, true)) if next.indent == p)
+                        && is_seq_entry(next.text) =>
+                {
                     self.sequence(next.indent)?
                 }
-                _ => Node { value: Value::Null, tag: None, line: number },
+                _ => Node {
+                    value: Value::Null,
+                    tag: None,
+                    line: number,
+                },
             }
         } else if is_flow_start(rest) {
             self.flow(rest, number)?
         } else if let Some(q @ ('"' | '\'')) = rest.chars().next() {
-            let (text, used) = quoted(rest, q).map_err(|problem| SyntaxError { line: number, problem })?;
+            let (text, used) = quoted(rest, q).map_err(|problem| SyntaxError {
+                line: number,
+                problem,
+            })?;
             if !rest[used..].trim().is_empty() {
-                return error(number, format!("unexpected `{}` after a quoted scalar", rest[used..].trim()));
+                return error(
+                    number,
+                    format!("unexpected `{}` after a quoted scalar", rest[used..].trim()),
+                );
             }
-            Node { value: Value::Scalar(text), tag: None, line: number }
+            Node {
+                value: Value::Scalar(text),
+                tag: None,
+                line: number,
+            }
         } else {
             let mut text = rest.to_owned();
             // A plain scalar continues on more indented lines (folded with a space).
@@ -387,15 +474,25 @@ impl Parser<'_> {
                     break;
                 }
                 if looks_like_entry(next.text) || is_seq_entry(next.text) {
-                    return error(next.number, "unexpected indentation (a key or entry under a value)");
+                    return error(
+                        next.number,
+                        "unexpected indentation (a key or entry under a value)",
+                    );
                 }
                 text.push(' ');
                 text.push_str(next.text);
                 self.pos += 1;
             }
-            Node { value: Value::Scalar(text), tag: None, line: number }
+            Node {
+                value: Value::Scalar(text),
+                tag: None,
+                line: number,
+            }
         };
-        Ok(Node { tag: tag.or(node.tag), ..node })
+        Ok(Node {
+            tag: tag.or(node.tag),
+            ..node
+        })
     }
 
     /// A flow node starting with `first` (on line `number`), continued on the following lines
@@ -407,7 +504,10 @@ impl Parser<'_> {
         let mut depth = bracket_depth(first, 0).or_else(|()| stray(number))?;
         while depth > 0 {
             let Some(next) = self.lines.get(self.pos).copied() else {
-                return error(number, "unclosed bracket: the file ends before it is closed");
+                return error(
+                    number,
+                    "unclosed bracket: the file ends before it is closed",
+                );
             };
             depth = bracket_depth(next.text, depth).or_else(|()| stray(next.number))?;
             text.push('\n');
@@ -415,11 +515,22 @@ impl Parser<'_> {
             text.push_str(next.text);
             self.pos += 1;
         }
-        let mut flow = Flow { text: &text, at: 0, starts: &starts, depth: self.depth };
+        let mut flow = Flow {
+            text: &text,
+            at: 0,
+            starts: &starts,
+            depth: self.depth,
+        };
         let node = flow.value()?;
         flow.skip_blanks();
         if flow.at < text.len() {
-            return error(flow.line(), format!("unexpected `{}` after the closing bracket", text[flow.at..].trim()));
+            return error(
+                flow.line(),
+                format!(
+                    "unexpected `{}` after the closing bracket",
+                    text[flow.at..].trim()
+                ),
+            );
         }
         Ok(node)
     }
@@ -462,7 +573,11 @@ fn bracket_depth(line: &str, mut depth: usize) -> Result<usize, ()> {
 }
 
 fn line_at(starts: &[(usize, usize)], offset: usize) -> usize {
-    starts.iter().take_while(|(s, _)| *s <= offset).last().map_or(1, |&(_, n)| n)
+    starts
+        .iter()
+        .take_while(|(s, _)| *s <= offset)
+        .last()
+        .map_or(1, |&(_, n)| n)
 }
 
 /// A reader of one flow node (JSON included).
@@ -497,7 +612,9 @@ impl Flow<'_> {
         let line = self.line();
         let tag = if self.peek() == Some('!') {
             let rest = &self.text[self.at..];
-            let end = rest.find(|c: char| c.is_whitespace() || "[{,]}".contains(c)).unwrap_or(rest.len());
+            let end = rest
+                .find(|c: char| c.is_whitespace() || "[{,]}".contains(c))
+                .unwrap_or(rest.len());
             let tag = rest[..end].trim_start_matches('!').to_owned();
             self.at += end;
             self.skip_blanks();
@@ -564,7 +681,13 @@ impl Flow<'_> {
                 }
                 Value::Map(entries)
             }
-            _ => return Ok(Node { value: self.scalar(false)?, tag, line }),
+            _ => {
+                return Ok(Node {
+                    value: self.scalar(false)?,
+                    tag,
+                    line,
+                });
+            }
         };
         self.depth -= 1;
         Ok(Node { value, tag, line })
@@ -576,7 +699,10 @@ impl Flow<'_> {
     fn scalar(&mut self, key: bool) -> Result<Value, SyntaxError> {
         let rest = &self.text[self.at..];
         if let Some(q @ ('"' | '\'')) = rest.chars().next() {
-            let (text, used) = quoted(rest, q).map_err(|problem| SyntaxError { line: self.line(), problem })?;
+            let (text, used) = quoted(rest, q).map_err(|problem| SyntaxError {
+                line: self.line(),
+                problem,
+            })?;
             self.at += used;
             return Ok(Value::Scalar(text));
         }
@@ -585,7 +711,11 @@ impl Flow<'_> {
         while let Some(&b) = bytes.get(end) {
             let stop = match b {
                 b',' | b'[' | b']' | b'{' | b'}' => true,
-                b':' => key || bytes.get(end + 1).is_none_or(|n| n.is_ascii_whitespace() || b",[]{}".contains(n)),
+                b':' => {
+                    key || bytes
+                        .get(end + 1)
+                        .is_none_or(|n| n.is_ascii_whitespace() || b",[]{}".contains(n))
+                }
                 _ => false,
             };
             if stop {
@@ -595,7 +725,11 @@ impl Flow<'_> {
         }
         let text = rest[..end].split_whitespace().collect::<Vec<_>>().join(" ");
         self.at += end;
-        Ok(if text.is_empty() { Value::Null } else { Value::Scalar(text) })
+        Ok(if text.is_empty() {
+            Value::Null
+        } else {
+            Value::Scalar(text)
+        })
     }
 }
 
@@ -633,11 +767,13 @@ mod tests {
 
     #[test]
     fn flow_mappings_and_json_are_read() {
-        let tree = parse("m: !!opencv-matrix { rows: 1, cols: 2,\n  dt: d, data: [ 1, 2 ] }\n").unwrap();
+        let tree =
+            parse("m: !!opencv-matrix { rows: 1, cols: 2,\n  dt: d, data: [ 1, 2 ] }\n").unwrap();
         let m = tree.get("m").unwrap();
         assert_eq!(m.tag.as_deref(), Some("opencv-matrix"));
         assert_eq!(items(m.get("data").unwrap()), ["1", "2"]);
-        let json = parse("{\n  \"a\": [[1, 2], [3, 4]],\n  \"b\":\"x\\\"y\",\"c\": -1.5e-3\n}").unwrap();
+        let json =
+            parse("{\n  \"a\": [[1, 2], [3, 4]],\n  \"b\":\"x\\\"y\",\"c\": -1.5e-3\n}").unwrap();
         assert_eq!(scalar(json.get("b").unwrap()), "x\"y");
         assert_eq!(scalar(json.get("c").unwrap()), "-1.5e-3");
         assert_eq!(json.get("c").unwrap().line, 3);
@@ -647,7 +783,9 @@ mod tests {
     fn block_sequences_compact_and_nested_are_read() {
         let tree = parse("a:\n- 1\n- 2\nb:\n  - x: 1\n    y: 2\n  - z\nc: it's fine\n").unwrap();
         assert_eq!(items(tree.get("a").unwrap()), ["1", "2"]);
-        let Value::Seq(b) = &tree.get("b").unwrap().value else { panic!() };
+        let Value::Seq(b) = &tree.get("b").unwrap().value else {
+            panic!()
+        };
         assert_eq!(scalar(b[0].get("y").unwrap()), "2");
         assert_eq!(scalar(&b[1]), "z");
         assert_eq!(scalar(tree.get("c").unwrap()), "it's fine");
@@ -680,9 +818,14 @@ mod tests {
         let deep_flow = format!("a: {}1{}\n", "[".repeat(100_000), "]".repeat(100_000));
         let e = parse(&deep_flow).unwrap_err();
         assert!(e.problem.contains("nesting deeper"), "{e}");
-        let deep_block: String = (0..1000).map(|i| format!("{}k{i}:\n", " ".repeat(i))).collect();
+        let deep_block: String = (0..1000)
+            .map(|i| format!("{}k{i}:\n", " ".repeat(i)))
+            .collect();
         let e = parse(&deep_block).unwrap_err();
-        assert!(e.problem.contains("nesting deeper") && e.line == MAX_DEPTH + 1, "{e}");
+        assert!(
+            e.problem.contains("nesting deeper") && e.line == MAX_DEPTH + 1,
+            "{e}"
+        );
     }
 
     #[test]
@@ -690,7 +833,9 @@ mod tests {
         let lines: Vec<String> = (0..50_000).map(|i| format!("    {i}.5,")).collect();
         let text = format!("data: [\n{}\n    -1 ]\nnext: 2\n", lines.join("\n"));
         let tree = parse(&text).unwrap();
-        let Value::Seq(items) = &tree.get("data").unwrap().value else { panic!() };
+        let Value::Seq(items) = &tree.get("data").unwrap().value else {
+            panic!()
+        };
         assert_eq!(items.len(), 50_001);
         assert_eq!(scalar(&items[49_999]), "49999.5");
         assert_eq!(scalar(tree.get("next").unwrap()), "2");
