@@ -19,7 +19,9 @@ import cv2
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import recipe  # noqa: E402
+from geometry import aspect_error, corner_error, jaccard  # noqa: E402
 
 BENCH = Path(__file__).resolve().parent.parent
 OUT = BENCH / "out" / "scan"
@@ -34,88 +36,6 @@ def run(cmd, check=True):
     if check and r.returncode != 0:
         sys.exit(f"failed ({r.returncode}): {' '.join(map(str, cmd))}\n{r.stderr}")
     return r
-
-
-# ---------------------------------------------------------------- geometry
-
-
-def shape(a):
-    """Aspect ratio made orientation-free: long side / short side."""
-    return max(a, 1.0 / a)
-
-
-def aspect_error(measured, true):
-    """Relative error of the page's shape, |measured / true - 1|, orientation-free."""
-    return abs(shape(measured) / shape(true) - 1.0)
-
-
-def poly_area(p):
-    x, y = p[:, 0], p[:, 1]
-    return 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
-
-
-def clip(poly, w, h):
-    """Sutherland-Hodgman clip of a polygon to the rectangle [0, w] x [0, h]."""
-    def edge(pts, inside, cross):
-        out = []
-        for i in range(len(pts)):
-            a, b = pts[i - 1], pts[i]
-            if inside(b):
-                if not inside(a):
-                    out.append(cross(a, b))
-                out.append(b)
-            elif inside(a):
-                out.append(cross(a, b))
-        return out
-
-    def at_x(x0):
-        return lambda a, b: np.array([x0, a[1] + (b[1] - a[1]) * (x0 - a[0]) / (b[0] - a[0])])
-
-    def at_y(y0):
-        return lambda a, b: np.array([a[0] + (b[0] - a[0]) * (y0 - a[1]) / (b[1] - a[1]), y0])
-
-    pts = list(poly)
-    for inside, cross in [
-        (lambda p: p[0] >= 0, at_x(0.0)),
-        (lambda p: p[0] <= w, at_x(w)),
-        (lambda p: p[1] >= 0, at_y(0.0)),
-        (lambda p: p[1] <= h, at_y(h)),
-    ]:
-        pts = edge(pts, inside, cross)
-        if not pts:
-            return np.zeros((0, 2))
-    return np.array(pts)
-
-
-def jaccard(quad, truth):
-    """ICDAR 2015 SmartDoc Jaccard index: the detected quad mapped into the page's frame by the
-    true homography G^-1, then its IoU with the page rectangle (0 when a corner maps beyond the
-    horizon or the mapped quad is not simple)."""
-    g_inv = np.linalg.inv(np.array(truth["homography"]))
-    q = np.c_[np.asarray(quad, float), np.ones(4)] @ g_inv.T
-    if np.any(q[:, 2] <= 0):
-        return 0.0
-    p = q[:, :2] / q[:, 2:3]
-    # order the mapped quad around its centroid (a self-crossing detection scores by its hull order)
-    c = p.mean(axis=0)
-    p = p[np.argsort(np.arctan2(p[:, 1] - c[1], p[:, 0] - c[0]))]
-    w, h = truth["page"]["width_mm"] / 1000.0, truth["page"]["height_mm"] / 1000.0
-    inter = clip(p, w, h)
-    ai = poly_area(inter) if len(inter) >= 3 else 0.0
-    union = poly_area(p) + w * h - ai
-    return ai / union if union > 0 else 0.0
-
-
-def corner_error(quad, truth):
-    """Max distance (px) between detected and true corners, over the best of the 8 matchings
-    that keep the quad's cyclic order."""
-    q = np.asarray(quad, float)
-    t = np.asarray(truth["corners"], float)
-    best = np.inf
-    for order in (q, q[::-1]):
-        for k in range(4):
-            best = min(best, np.max(np.linalg.norm(np.roll(order, k, axis=0) - t, axis=1)))
-    return float(best)
 
 
 # ---------------------------------------------------------------- scenes
