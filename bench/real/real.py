@@ -285,7 +285,9 @@ def page_frame_line(rows):
         sub = [r for r in top if r["source"] == src]
         parts.append(f"{src} {np.mean([r['docam_ji_page'] for r in sub]):.3f} / "
                      f"{np.mean([r['recipe_ji_page'] for r in sub]):.3f}")
-    return ("JI in the page's frame (SmartDoc 2015's own measure, the true corners mapped to a square), "
+    d, c = [r["docam_ji_page"] for r in top], [r["recipe_ji_page"] for r in top]
+    parts.append(f"all {np.mean(d):.3f} ({share(d, 0.95)} ≥ 0.95) / {np.mean(c):.3f} ({share(c, 0.95)})")
+    return ("JI in the page's frame (SmartDoc 2015's own measure: the true corners mapped to a square), "
             "mean, docam / recipe: " + ", ".join(parts))
 
 
