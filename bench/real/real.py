@@ -23,6 +23,7 @@ sys.path.insert(0, str(BENCH))
 sys.path.insert(0, str(BENCH / "scan"))
 import recipe  # noqa: E402
 from geometry import aspect_error, jaccard, jaccard_image  # noqa: E402
+from scan import pct, table  # noqa: E402  (bench/scan/scan.py's markdown table and percentile)
 
 ROOT = BENCH.parent
 DEFAULT_DATA = ROOT.parent / "shared" / "data" / "real-docs"
@@ -37,6 +38,12 @@ CONFIDENCE_BINS = [0.0, 0.3, 0.5, 0.7, 0.9, 1.0001]
 
 def source(name):
     return name.split("_", 1)[0]
+
+
+def sources_of(rows):
+    """The sources of the rows, in the order of SOURCES, then any others by name."""
+    order = list(SOURCES)
+    return sorted({r["source"] for r in rows}, key=lambda s: (order.index(s) if s in order else len(order), s))
 
 
 # ---------------------------------------------------------------- data and split
@@ -183,16 +190,6 @@ def score(photos, entries, recipe_results):
 # ---------------------------------------------------------------- tables
 
 
-def table(header, rows):
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-    lines += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
-    return "\n".join(lines)
-
-
-def pct(xs, q):
-    return float(np.percentile(xs, q)) if xs else float("nan")
-
-
 def share(xs, floor):
     return f"{100 * sum(x >= floor for x in xs) / len(xs):.0f} %" if xs else "—"
 
@@ -214,7 +211,7 @@ def groups(rows):
 def source_table(rows):
     lines = []
     for label, rs in groups(rows):
-        for src in sorted({r["source"] for r in rs}, key=lambda s: (list(SOURCES).index(s) if s in SOURCES else 99, s)) + ["all"]:
+        for src in sources_of(rs) + ["all"]:
             sub = [r for r in rs if src == "all" or r["source"] == src]
             d = [r["docam_ji"] for r in sub]
             c = [r["recipe_ji"] for r in sub]
@@ -281,7 +278,7 @@ def worst_table(rows, n=10):
 def page_frame_line(rows):
     top = [r for r in rows if r["split"] != "hard"]
     parts = []
-    for src in sorted({r["source"] for r in top}, key=lambda s: list(SOURCES).index(s) if s in SOURCES else 99):
+    for src in sources_of(top):
         sub = [r for r in top if r["source"] == src]
         parts.append(f"{src} {np.mean([r['docam_ji_page'] for r in sub]):.3f} / "
                      f"{np.mean([r['recipe_ji_page'] for r in sub]):.3f}")
@@ -342,7 +339,8 @@ def main():
                     help=f"a folder of annotated photos (repeatable; default {DEFAULT_DATA})")
     ap.add_argument("--batch", type=int, default=8, help="photos per docam process (default 8)")
     ap.add_argument("--recipe-runs", type=int, default=3, help="timed runs of the recipe per photo (default 3)")
-    ap.add_argument("--draw", action="store_true", help="write each photo with the three quads to bench/out/real/SET/draw/")
+    ap.add_argument("--draw", action="store_true",
+                    help="write each photo with the three quads to bench/out/real/SET/draw/")
     ap.add_argument("--write-split", action="store_true", help=f"draw the dev/check split of {DEFAULT_DATA.name} "
                     f"anew into {SPLIT.relative_to(ROOT)} and stop")
     args = ap.parse_args()
@@ -365,9 +363,9 @@ def main():
         if args.draw:
             draw(photos, rows, out / "draw")
         top = [r for r in rows if r["split"] != "hard"]
-        headline = (f"{len(top)} photos with all corners visible: docam mean JI {np.mean([r['docam_ji'] for r in top]):.3f}, "
-                    f"{share([r['docam_ji'] for r in top], 0.95)} at JI ≥ 0.95; recipe "
-                    f"{np.mean([r['recipe_ji'] for r in top]):.3f}, {share([r['recipe_ji'] for r in top], 0.95)}")
+        d, c = [r["docam_ji"] for r in top], [r["recipe_ji"] for r in top]
+        headline = (f"{len(top)} photos with all corners visible: docam mean JI {np.mean(d):.3f}, "
+                    f"{share(d, 0.95)} at JI ≥ 0.95; recipe {np.mean(c):.3f}, {share(c, 0.95)}")
         report += [f"## {name} ({folder})\n", headline + "\n",
                    "### Per source: docam against the OpenCV recipe\n", source_table(rows) + "\n",
                    "- JI: Jaccard index of the detected and the true quadrilateral in the image plane; a photo "
