@@ -18,7 +18,7 @@ import numpy as np
 
 BENCH = Path(__file__).resolve().parent.parent
 OUT = BENCH / "out" / "calibrate"
-DATA = BENCH.parent.parent / "shared" / "data"
+DATA = BENCH.parent / "data"
 PARAMS = ["fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"]
 
 # cornerSubPix: winSize (5, 5) is an 11 × 11 px search window — the webcam squares are 20–40 px,
@@ -283,7 +283,7 @@ def webcam(args, camera, model, rows, notes, details):
 
 
 def read_zhang(path):
-    """Zhang's format: 8 numbers a line (one square's four corners), see shared/data/zhang/SOURCE.md."""
+    """Zhang's format: 8 numbers a line (one square's four corners), see data/zhang/SOURCE.md."""
     return np.array([float(t) for t in path.read_text().split()]).reshape(-1, 2)
 
 

@@ -1,5 +1,5 @@
-//! `docam calibrate` run as a user would: on Zhang's data (shared/data/zhang), on the real webcam
-//! chessboard set (shared/data/webcam-7x7), and with bad arguments.
+//! `docam calibrate` run as a user would: on Zhang's data (data/zhang), on the real webcam
+//! chessboard set (data/webcam-7x7), and with bad arguments.
 
 mod common;
 use common::stderr_of;
@@ -9,16 +9,16 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
-const SHARED: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data");
+const DATA: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data");
 
 fn zhang_dir() -> PathBuf {
-    Path::new(SHARED).join("zhang")
+    Path::new(DATA).join("zhang")
 }
 
 fn webcam(camera: &str) -> Vec<String> {
     (0..5)
         .map(|i| {
-            Path::new(SHARED)
+            Path::new(DATA)
                 .join(format!("webcam-7x7/{camera}{i:02}.jpg"))
                 .display()
                 .to_string()

@@ -14,11 +14,8 @@ use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-const ZHANG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/zhang");
-const WEBCAM: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/data/webcam-7x7"
-);
+const ZHANG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/zhang");
+const WEBCAM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/webcam-7x7");
 
 fn zhang_views() -> Vec<PlanarView> {
     let read = |name: &str| std::fs::read_to_string(format!("{ZHANG}/{name}")).unwrap();

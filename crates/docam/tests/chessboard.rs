@@ -1,5 +1,5 @@
 //! Chessboard and square-grid detection: synthetic boards with exact corners
-//! (`docam_scenes::board`), the real webcam set and Zhang's photographs (shared/data).
+//! (`docam_scenes::board`), the real webcam set and Zhang's photographs (the repository's data/).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -285,9 +285,9 @@ fn subpixel_error_scales_with_the_square_and_beats_a_fixed_11x11_window() {
     }
 }
 
-fn shared(path: &str) -> PathBuf {
+fn data(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data")
+        .join("../../data")
         .join(path)
 }
 
@@ -301,7 +301,7 @@ fn every_webcam_board_is_found_and_ordered_consistently() {
     ];
     let mut directions = Vec::new();
     for name in names {
-        let path = shared(&format!("webcam-7x7/{name}.jpg"));
+        let path = data(&format!("webcam-7x7/{name}.jpg"));
         let image = docam::io::read_image(&path, &Default::default())
             .unwrap()
             .image;
@@ -354,7 +354,7 @@ fn read_points(path: &PathBuf) -> Vec<Vector2<f64>> {
 
 #[test]
 fn zhangs_model_is_the_square_grid_of_side_half_an_inch_and_pitch_8_9ths() {
-    let model = read_points(&shared("zhang/Model.txt"));
+    let model = read_points(&data("zhang/Model.txt"));
     let ours = square_grid_points(size(8, 8), 0.5, 0.888889);
     assert!(max_error(&ours, &model) < 1e-5);
 }
@@ -362,11 +362,11 @@ fn zhangs_model_is_the_square_grid_of_side_half_an_inch_and_pitch_8_9ths() {
 #[test]
 fn zhangs_square_corners_are_found_in_the_order_of_his_data_files() {
     for i in 1..=5 {
-        let path = shared(&format!("zhang/images/CalibIm{i}.png"));
+        let path = data(&format!("zhang/images/CalibIm{i}.png"));
         let image = docam::io::read_image(&path, &Default::default())
             .unwrap()
             .image;
-        let truth = read_points(&shared(&format!("zhang/data{i}.txt")));
+        let truth = read_points(&data(&format!("zhang/data{i}.txt")));
         let t = Instant::now();
         let grid =
             find_square_grid(&image, size(8, 8)).unwrap_or_else(|e| panic!("image {i}: {e}"));
@@ -381,7 +381,7 @@ fn zhangs_square_corners_are_found_in_the_order_of_his_data_files() {
 
 #[test]
 fn a_square_grid_of_another_size_or_a_chessboard_is_refused() {
-    let path = shared("zhang/images/CalibIm1.png");
+    let path = data("zhang/images/CalibIm1.png");
     let image = docam::io::read_image(&path, &Default::default())
         .unwrap()
         .image;
