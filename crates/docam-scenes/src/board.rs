@@ -38,7 +38,7 @@ pub struct BoardRender {
     pub width: u32,
     /// Image height (pixels).
     pub height: u32,
-    /// Board units (square = 1) to undistorted image pixels (DESIGN.md pixel convention).
+    /// Board units (square = 1) to undistorted image pixels (CONVENTIONS.md pixel convention).
     pub homography: Matrix3<f64>,
     /// Width of the white margin round the squares (squares; default 0.7).
     pub margin: f64,

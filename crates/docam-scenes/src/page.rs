@@ -54,7 +54,7 @@ impl PageKind {
         }
     }
 
-    /// The aspect ratio height / width of the page as printed (DESIGN.md's `aspect`).
+    /// The aspect ratio height / width of the page as printed (CONVENTIONS.md's `aspect`).
     ///
     /// ```
     /// use docam_scenes::PageKind;

@@ -6,7 +6,7 @@
 //! Frames and units: the page's frame has its origin at the page's top-left corner (as printed),
 //! x along the top edge, y down the left edge, z = x × y into the desk; plane points ρ are in
 //! metres there (page content is laid out in mm). The desk is the plane z = 0 and the camera is on
-//! the side z < 0. Pixels follow DESIGN.md: x right, y down, (0, 0) at the centre of the top-left
+//! the side z < 0. Pixels follow CONVENTIONS.md: x right, y down, (0, 0) at the centre of the top-left
 //! pixel, in the displayed image.
 
 use std::f64::consts::PI;

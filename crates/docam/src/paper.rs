@@ -47,7 +47,7 @@ pub const SEC63_HOMOGRAPHY: [[f64; 3]; 3] = [
 ];
 
 /// W̃ of Eq. 155 (row-major), the SVD solution of Eq. 143 for the camera of App. B.3. Negative
-/// definite: its sign must be normalized before Eq. 147 (see DESIGN.md).
+/// definite: its sign must be normalized before Eq. 147 (CONVENTIONS.md, pitfalls).
 pub const APPB_W: [[f64; 3]; 3] = [
     [-0.1389, 0.0005, -0.0058],
     [0.0005, -0.1378, -0.0008],

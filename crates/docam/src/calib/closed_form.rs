@@ -133,7 +133,7 @@ pub(crate) fn minimum_views(zero_skew: bool) -> (usize, &'static str) {
 
 /// W̃ with the sign that makes it positive definite, as W = K^-T K^-1 is (Eq. 137). An SVD null
 /// vector has an arbitrary sign; the paper's own Eq. 155 is negative definite, and Eq. 147 on it
-/// flips the sign of k12 (DESIGN.md). The sign is chosen by the trace.
+/// flips the sign of k12 (CONVENTIONS.md, pitfalls). The sign is chosen by the trace.
 ///
 /// # Errors
 /// [`CalibError::NotPositiveDefinite`] when W̃ is not definite either way (or not finite).

@@ -11,14 +11,14 @@
 //! | V\[G\] | Eq. 142 | [`closed_form::constraint_matrix`] |
 //! | 𝕍 | Eq. 144 | [`closed_form::stacked_system`] |
 //! | w̃ from 𝕍 w = 0 by SVD | Eq. 143 | [`closed_form::solve_w`] |
-//! | sign of W̃ (DESIGN.md pitfall) | Eq. 145 | [`closed_form::normalize_sign`] |
+//! | sign of W̃ (CONVENTIONS.md, pitfalls) | Eq. 145 | [`closed_form::normalize_sign`] |
 //! | K from W̃ | Eq. 147 | [`closed_form::intrinsics_from_w`], [`closed_form::intrinsics_from_w_as_printed`] |
 //! | all of B.1 | Eq. 138–147 | [`closed_form()`] |
 //! | f, τ from K | Eq. 148–150 | [`crate::camera::focal_from_k`], [`crate::camera::physical_from_k`] |
 //! | R, t of a view | Eq. 151–154 | [`closed_form::pose_from_homography`] |
 //!
 //! Conventions: board points are on the plane Z = 0 in any length unit (the translations are in
-//! that unit); image points are pixels (DESIGN.md: x right, y down, (0, 0) the centre of the
+//! that unit); image points are pixels (CONVENTIONS.md: x right, y down, (0, 0) the centre of the
 //! top-left pixel). A view's pose maps the board to the camera: p_c = R p + t (Zhang's and
 //! OpenCV's convention; [`ViewResult::extrinsics`] gives the paper's camera pose, Eq. 81).
 //!

@@ -1,4 +1,4 @@
-//! Zhang's data files (Microsoft Research's calibration example; see shared/data/zhang/SOURCE.md):
+//! Zhang's data files (Microsoft Research's calibration example; see data/zhang/SOURCE.md):
 //! `Model.txt`, the model plane's points (inches, Z = 0), and `data1.txt` … `data5.txt`, the
 //! image points of each view (pixels), in the same order. Both are whitespace-separated numbers,
 //! read as consecutive (x, y) pairs (Zhang writes one square's four corners, 8 numbers, a line).

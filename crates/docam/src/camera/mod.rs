@@ -3,7 +3,7 @@
 //!
 //! Units: lengths on the sensor and in the scene (pixel size s_x, s_y, principal point τ, focal
 //! length f, positions) are in one length unit of the caller's choice (e.g. mm), used throughout.
-//! Pixel-unit quantities (μ, the usual K) are in pixels with the convention of DESIGN.md (x right,
+//! Pixel-unit quantities (μ, the usual K) are in pixels with the convention of CONVENTIONS.md (x right,
 //! y down, (0, 0) at the centre of the top-left pixel), or in the paper's normalized units (App. B,
 //! Eq. 157: origin at the image centre, unit = half the image width) through [`NormalizedFrame`].
 //! Angles are in radians.

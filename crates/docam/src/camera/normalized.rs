@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Vector2};
 use super::{CameraError, Intrinsics};
 
 /// The normalized frame of a `width` × `height` image (pixels): μ_n = (μ − c) / (W/2), where
-/// c = ((W − 1)/2, (H − 1)/2) is the image centre in the pixel convention of DESIGN.md (pixel
+/// c = ((W − 1)/2, (H − 1)/2) is the image centre in the pixel convention of CONVENTIONS.md (pixel
 /// centres at integers, (0, 0) the top-left pixel). This is the unit of the paper's Eq. 155–156
 /// (App. B.3, Eq. 157). As a matrix, μ_n = P_N\[μ\] with
 /// `N = [[2/W, 0, −(W−1)/W], [0, 2/W, −(H−1)/W], [0, 0, 1]]`, and K_n = N K.

@@ -9,8 +9,8 @@ use crate::camera::{NormalizedFrame, equivalent_focal_to_pixels};
 
 use super::PageCorners;
 
-/// Where the focal length used for a page came from, in the order `docam scan` tries them
-/// (DESIGN.md): a camera file or `--focal` first, then EXIF, then the page's vanishing points,
+/// Where the focal length used for a page came from, in the order `docam scan` tries them: a
+/// camera file or `--focal` first, then EXIF, then the page's vanishing points,
 /// then a prior.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FocalSource {

@@ -2,7 +2,7 @@
 //! (the scanner's page warp with a calibrated camera).
 //!
 //! Both are inverse maps, per output pixel: the **ideal** pixel (the distortion-free camera's,
-//! DESIGN.md's pixel convention) → K⁻¹ → normalized point x → distortion x_d = D(x)
+//! CONVENTIONS.md's pixel convention) → K⁻¹ → normalized point x → distortion x_d = D(x)
 //! ([`Distortion::distort`]) → K x_d, the **observed** pixel of the photo, which is sampled with
 //! the interpolation kernels of [`super::warp`] (bilinear fixed point or Keys bicubic, the same
 //! inside test and fill). For [`undistort`] the ideal pixel is K'⁻¹ of the output pixel for a

@@ -1,5 +1,5 @@
 //! Grids of separate black squares on white, as in Zhang's calibration photographs
-//! (`shared/data/zhang`): [`find_square_grid`] (method and order in its documentation) and
+//! (`data/zhang`): [`find_square_grid`] (method and order in its documentation) and
 //! [`square_grid_points`].
 
 use super::plane::Plane;
