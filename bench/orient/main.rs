@@ -11,8 +11,9 @@
 //! - `flat`: `docam_scenes::render_flat` of the page at its size and `--dpi` (the page as printed,
 //!   no light, blur or noise);
 //! - `photo`: the scene photographed (`SceneSpec::render` at `--size`: light gradient, vignetting,
-//!   blur, noise) and scanned by `docam::scan::scan_page` on the true corners with every default
-//!   (K from the page, paper snapped, 300 dpi, `--mode color`), turned upright by the truth.
+//!   blur, noise) and scanned by `docam::scan::scan` on the true corners with every default but
+//!   `orient` (none: K from the page, paper snapped, 300 dpi, `--mode color`), turned upright by
+//!   the truth.
 //!
 //! Prints a table per kind and true turn: right, wrong, unknown; the median detection time.
 #![deny(missing_docs)]
@@ -24,7 +25,7 @@ use std::time::Instant;
 use clap::{Parser, ValueEnum};
 use docam::image::Image;
 use docam::orient::{OrientOptions, PageOrientation, Rotation, detect_orientation};
-use docam::scan::{ScanOptions, scan_page};
+use docam::scan::{OrientPolicy, Photo, ScanOptions, scan};
 use docam_scenes::{Category, FlatOptions, GenerateOptions, SceneSpec, render_flat};
 use nalgebra::Vector2;
 use serde::Serialize;
@@ -108,11 +109,15 @@ fn upright_page(category: Category, seed: u64, cli: &Cli) -> Result<(Image, Stri
             let photo = spec.render().map_err(|e| e.to_string())?;
             let truth = spec.ground_truth().map_err(|e| e.to_string())?;
             let corners = truth.corners.map(|[x, y]| Vector2::new(x, y));
-            let scan = scan_page(&photo, corners, None, &ScanOptions::default())
+            let as_it_lay = ScanOptions {
+                orient: OrientPolicy::None,
+                ..ScanOptions::default()
+            };
+            let scanned = scan(&Photo::from(photo.clone()), Some(corners), &as_it_lay)
                 .map_err(|e| e.to_string())?;
             // The output's top-left corner is the printed corner nearest to its first corner; the
             // printed corners follow clockwise, so a turn by that many quarters makes it upright.
-            let first = scan.corners[0];
+            let first = scanned.report.corners.report_order()[0];
             let k = (0..4)
                 .min_by(|&a, &b| {
                     (corners[a] - first)
@@ -121,7 +126,7 @@ fn upright_page(category: Category, seed: u64, cli: &Cli) -> Result<(Image, Stri
                 })
                 .unwrap_or(0);
             let turn = Rotation::from_degrees(90 * k as u32).unwrap_or_default();
-            Ok((turn.apply(scan.page).map_err(|e| e.to_string())?, name))
+            Ok((turn.apply(scanned.page).map_err(|e| e.to_string())?, name))
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use docam::camera::{Intrinsics, LensCamera};
+use docam::camera::LensCamera;
 use docam::io;
 
 /// A calibrated camera read from a file.
@@ -32,36 +32,15 @@ impl CameraModel {
         &self.path
     }
 
-    /// The camera for a photo of `width × height` pixels: the calibrated one, with K scaled when
-    /// the photo is the calibrated size resized (same aspect within a pixel); any other size is
-    /// an error. The distortion, a function of normalized coordinates, does not change.
+    /// The camera for a photo of `width × height` pixels ([`LensCamera::for_image`]).
     pub fn for_image(&self, width: u32, height: u32) -> Result<LensCamera, String> {
-        let c = &self.camera;
-        if (width, height) == (c.width, c.height) {
-            return Ok(*c);
-        }
-        let scale = f64::from(width) / f64::from(c.width);
-        if (f64::from(c.height) * scale - f64::from(height)).abs() > 1.0 {
-            return Err(format!(
-                "the camera was calibrated for {}×{} images; this image is {width}×{height}",
-                c.width, c.height
-            ));
-        }
-        // pixel centres: u' + ½ = scale (u + ½)
-        let shift = |p: f64| scale * (p + 0.5) - 0.5;
-        let k = c.intrinsics;
-        let intrinsics = Intrinsics {
-            fx: k.fx * scale,
-            fy: k.fy * scale,
-            skew: k.skew * scale,
-            cx: shift(k.cx),
-            cy: shift(k.cy),
-        };
-        Ok(LensCamera {
-            intrinsics,
-            distortion: c.distortion,
-            width,
-            height,
-        })
+        self.camera
+            .for_image(width, height)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The camera as calibrated.
+    pub fn camera(&self) -> LensCamera {
+        self.camera
     }
 }

@@ -8,6 +8,7 @@ mod camera;
 mod homography;
 mod interpolation;
 mod points;
+mod progress;
 mod scan;
 mod undistort;
 

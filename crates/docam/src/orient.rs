@@ -1,8 +1,9 @@
 //! Text orientation of a flattened page: the quarter turn that makes its text upright.
 //!
 //! Not part of the paper (which ends at the rectified page, Sec. 6): the page comes out of the
-//! warp in the orientation it had in the photo ([`crate::scan::order_corners`]), and a page photographed
-//! sideways or upside down has to be turned. [`detect_orientation`] finds the turn from the print:
+//! warp in the orientation it had in the photo ([`crate::rectify::PageCorners::from_points`]),
+//! and a page photographed sideways or upside down has to be turned. [`detect_orientation`]
+//! finds the turn from the print:
 //!
 //! 1. **Ink.** The page's luma is reduced by an integer box factor (about 1000 px on the short
 //!    side, so a 300 dpi page is read at 150 dpi), and a pixel is ink when it is darker than
@@ -141,7 +142,7 @@ impl Rotation {
 
     /// Which corner of the unturned image (0 TL, 1 TR, 2 BR, 3 BL, clockwise) is the top-left
     /// corner of the turned one: (4 − quarters) mod 4. With the corners of a page in the report
-    /// order TL, TR, BR, BL ([`crate::scan::order_corners`]), the turned page's corners are
+    /// order TL, TR, BR, BL ([`crate::rectify::PageCorners::from_points`]), the turned page's corners are
     /// `corners[(k + i) % 4]` for i = 0..4, k this index.
     ///
     /// ```
@@ -265,7 +266,7 @@ pub struct PageOrientation {
 
 /// The turn that makes the text of a flattened page upright (module docs), or unknown.
 ///
-/// `page` is a flat page (the output of [`crate::scan::scan_page`] or any scan), gray, RGB or
+/// `page` is a flat page (the output of [`crate::scan::scan`] or any scan), gray, RGB or
 /// RGBA; its pixels are read, never changed.
 ///
 /// ```

@@ -10,7 +10,7 @@
 
 use docam::enhance::{self, EnhanceOptions, IntegralImage, Mode};
 use docam::image::{Image, PixelFormat};
-use docam::scan::{FocalPolicy, PaperPolicy, ScanOptions, scan_page};
+use docam::scan::{FocalPolicy, OrientPolicy, PaperPolicy, Photo, ScanOptions, scan};
 use docam_scenes::{Category, FlatOptions, GenerateOptions, PageKind, SceneSpec, render_flat};
 use nalgebra::Vector2;
 use proptest::prelude::*;
@@ -93,24 +93,25 @@ fn scan_and_reference(spec: &SceneSpec, photo: &Image, mode: Mode) -> (Image, Im
         focal: FocalPolicy::Camera(spec.camera.intrinsics()),
         paper: PaperPolicy::None,
         mode,
+        orient: OrientPolicy::None,
         ..ScanOptions::default()
     };
-    let scan = scan_page(photo, corners, None, &options).unwrap();
+    let scanned = scan(&Photo::from(photo.clone()), Some(corners), &options).unwrap();
     let top_corner = corners
         .iter()
-        .position(|c| (c - scan.corners[0]).norm() < 1e-9)
+        .position(|c| (c - scanned.report.corners.report_order()[0]).norm() < 1e-9)
         .unwrap();
     let flat = render_flat(
         &spec.page,
-        scan.page.width(),
-        scan.page.height(),
+        scanned.page.width(),
+        scanned.page.height(),
         &FlatOptions {
             top_corner,
             ..FlatOptions::default()
         },
     )
     .unwrap();
-    (scan.page, flat)
+    (scanned.page, flat)
 }
 
 /// The image without a border of 2 % of each side.

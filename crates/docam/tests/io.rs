@@ -13,7 +13,7 @@ mod common;
 use common::noise;
 use docam::image::{Image, PixelFormat};
 use docam::io::{
-    ChromaSubsampling, Decoded, FocalSource, ImageFormat, IoError, JpegOptions, Orientation,
+    ChromaSubsampling, Decoded, ExifFocalRule, ImageFormat, IoError, JpegOptions, Orientation,
     PageSize, PdfDocument, PngOptions, ReadOptions, decode_image, encode_jpeg, encode_png,
     read_image, write_jpeg, write_png,
 };
@@ -825,7 +825,7 @@ fn the_35mm_equivalent_focal_length_scales_with_the_image_diagonal() {
         ],
     );
     let info = exif_of(400, 300, &exif);
-    assert_eq!(info.focal_source, FocalSource::Equivalent35mm);
+    assert_eq!(info.focal_rule, ExifFocalRule::Equivalent35mm);
     assert_eq!(info.focal_length_35mm, Some(28.0));
     assert_eq!(info.focal_length_mm, Some(4.25));
     let expected = 28.0 * 500.0 / (36.0f64.hypot(24.0));
@@ -863,7 +863,7 @@ fn without_a_35mm_value_the_focal_plane_resolution_gives_the_pixel_pitch() {
         ],
     );
     let info = exif_of(400, 300, &exif);
-    assert_eq!(info.focal_source, FocalSource::FocalPlaneResolution);
+    assert_eq!(info.focal_rule, ExifFocalRule::FocalPlaneResolution);
     assert!((info.focal_px.unwrap() - 425.0).abs() < 1e-9);
 
     // The default unit is the inch: 2540 px/inch = 100 px/mm.
@@ -905,7 +905,7 @@ fn a_35mm_value_of_zero_means_unknown_and_falls_back() {
     );
     let info = exif_of(400, 300, &exif);
     assert_eq!(info.focal_length_35mm, None);
-    assert_eq!(info.focal_source, FocalSource::FocalPlaneResolution);
+    assert_eq!(info.focal_rule, ExifFocalRule::FocalPlaneResolution);
     assert!((info.focal_px.unwrap() - 400.0).abs() < 1e-9);
 }
 
@@ -935,7 +935,7 @@ fn a_focal_length_without_sensor_size_gives_no_pixels() {
     ] {
         let info = exif_of(400, 300, &exif);
         assert_eq!(info.focal_px, None);
-        assert_eq!(info.focal_source, FocalSource::None);
+        assert_eq!(info.focal_rule, ExifFocalRule::None);
     }
 }
 
@@ -1157,7 +1157,7 @@ fn an_exif_block_given_to_the_jpeg_encoder_is_read_back() {
     .unwrap();
     let d = decode(&jpeg).unwrap();
     assert_eq!(d.exif.orientation, Orientation::Rotate270);
-    assert_eq!(d.exif.focal_source, FocalSource::Equivalent35mm);
+    assert_eq!(d.exif.focal_rule, ExifFocalRule::Equivalent35mm);
     assert_eq!((d.image.width(), d.image.height()), (20, 30));
 }
 

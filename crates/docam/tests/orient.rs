@@ -1,11 +1,11 @@
 //! `docam::orient` on pages printed by the scene generator (its own 5×7 font, the text known),
-//! and `scan_page` turning a page photographed sideways upright.
+//! and `scan` turning a page photographed sideways upright.
 
 use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::orient::{OrientOptions, Rotation, detect_orientation};
 use docam::rectify::Paper;
-use docam::scan::{FocalPolicy, OrientPolicy, PaperPolicy, ScanOptions, scan_page};
+use docam::scan::{FocalPolicy, OrientPolicy, PaperPolicy, Photo, ScanOptions, scan};
 use docam_scenes::{Category, FlatOptions, GenerateOptions, SceneSpec, render_flat};
 use nalgebra::Vector2;
 
@@ -74,7 +74,7 @@ fn a_blank_sheet_is_unknown_and_so_is_an_all_ink_one() {
 }
 
 #[test]
-fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
+fn scan_turns_a_sideways_document_upright_and_swaps_the_paper() {
     // A photo that is the printed page seen head-on, lying a quarter turn counter-clockwise.
     let upright = printed(Category::Clean, 31, 150.0);
     let photo = Rotation::Cw270.apply(upright).unwrap();
@@ -92,33 +92,36 @@ fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
         orient: OrientPolicy::Auto,
         ..ScanOptions::default()
     };
-    let scan = scan_page(&photo, corners, None, &options).unwrap();
-    assert_eq!(scan.rotation, Rotation::Cw90);
+    let scanned = scan(&Photo::from(photo.clone()), Some(corners), &options).unwrap();
+    assert_eq!(scanned.report.orientation.rotation, Rotation::Cw90);
     assert_eq!(
-        (scan.page.width(), scan.page.height()),
+        (scanned.page.width(), scanned.page.height()),
         (1240, 1754),
         "portrait A4 at 150 dpi"
     );
-    let paper = scan.paper.unwrap();
+    let paper = scanned.report.paper.unwrap();
     assert_eq!((paper.width_mm, paper.height_mm), (210.0, 297.0));
-    let kept = scan_page(
-        &photo,
-        corners,
-        None,
+    let kept = scan(
+        &Photo::from(photo.clone()),
+        Some(corners),
         &ScanOptions {
             orient: OrientPolicy::None,
-            ..options
+            ..options.clone()
         },
     )
     .unwrap();
     // The aspect is the output's: measured on the landscape page, reported for the portrait one.
-    assert!((scan.measured_aspect * kept.measured_aspect - 1.0).abs() < 1e-12);
-    assert!(kept.measured_aspect < 1.0 && kept.paper.unwrap().width_mm == 297.0);
-    assert_eq!(scan.dpi, Some(150.0));
+    assert!((scanned.report.measured_aspect * kept.report.measured_aspect - 1.0).abs() < 1e-12);
+    assert!(kept.report.measured_aspect < 1.0 && kept.report.paper.unwrap().width_mm == 297.0);
+    assert_eq!(scanned.report.output.dpi, Some(150.0));
     // The corners stay the photo's; the output's top-left is the photo's bottom-left corner.
-    assert_eq!(scan.corners[scan.rotation.top_left_corner()], v(-0.5, h));
+    assert_eq!(
+        scanned.report.corners.report_order()
+            [scanned.report.orientation.rotation.top_left_corner()],
+        v(-0.5, h)
+    );
     // A second pass over the output finds it upright.
-    let again = detect_orientation(&scan.page, &OrientOptions::default());
+    let again = detect_orientation(&scanned.page, &OrientOptions::default());
     assert_eq!(again.rotation, Some(Rotation::None), "{again:?}");
 
     assert_eq!(
@@ -126,7 +129,13 @@ fn scan_page_turns_a_sideways_document_upright_and_swaps_the_paper() {
         (1754, 1240),
         "as it lay: landscape"
     );
-    assert_eq!((kept.rotation, kept.orientation), (Rotation::None, None));
+    assert_eq!(
+        (
+            kept.report.orientation.rotation,
+            kept.report.orientation.detected
+        ),
+        (Rotation::None, None)
+    );
 }
 
 #[test]

@@ -4,7 +4,7 @@ use docam::camera::{EulerZyz, Intrinsics};
 use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::rectify::{FocalSource, Paper};
-use docam::scan::{FocalPolicy, PaperPolicy, ScanOptions, scan_page};
+use docam::scan::{FocalPolicy, PaperPolicy, Photo, ScanOptions, scan};
 use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -104,17 +104,20 @@ fn scan_recovers_the_flat_page_from_exact_corners_and_k() {
     };
     // corners in a scrambled order: the scanner orders them
     let scrambled = [corners[2], corners[0], corners[3], corners[1]];
-    let scan = scan_page(&photo, scrambled, None, &options).unwrap();
+    let scanned = scan(&Photo::from(photo.clone()), Some(scrambled), &options).unwrap();
     assert!(
-        (scan.measured_aspect - f64::from(PAGE_H) / f64::from(PAGE_W)).abs() < 1e-9,
+        (scanned.report.measured_aspect - f64::from(PAGE_H) / f64::from(PAGE_W)).abs() < 1e-9,
         "{}",
-        scan.measured_aspect
+        scanned.report.measured_aspect
     );
-    assert_eq!((scan.page.width(), scan.page.height()), (PAGE_W, PAGE_H));
-    let quality = psnr(&scan.page, &flat_page());
+    assert_eq!(
+        (scanned.page.width(), scanned.page.height()),
+        (PAGE_W, PAGE_H)
+    );
+    let quality = psnr(&scanned.page, &flat_page());
     // two bilinear resamplings of sharp edges: measured 29.0 dB
     assert!(quality > 27.0, "PSNR {quality:.1} dB");
-    assert_eq!(scan.focal.source, FocalSource::CameraFile);
+    assert_eq!(scanned.report.focal.source, FocalSource::CameraFile);
 }
 
 #[test]
@@ -129,15 +132,18 @@ fn a_snapped_paper_size_keeps_the_output_corners_on_the_photo_corners() {
         mode: Mode::Photo,
         ..ScanOptions::default()
     };
-    let scan = scan_page(&photo, corners, None, &options).unwrap();
+    let scanned = scan(&Photo::from(photo.clone()), Some(corners), &options).unwrap();
     let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
     assert!(
-        (scan.measured_aspect / truth - 1.0).abs() > 0.005,
+        (scanned.report.measured_aspect / truth - 1.0).abs() > 0.005,
         "{}",
-        scan.measured_aspect
+        scanned.report.measured_aspect
     );
-    assert_eq!((scan.page.width(), scan.page.height()), (PAGE_W, PAGE_H));
-    let quality = psnr(&scan.page, &flat_page());
+    assert_eq!(
+        (scanned.page.width(), scanned.page.height()),
+        (PAGE_W, PAGE_H)
+    );
+    let quality = psnr(&scanned.page, &flat_page());
     assert!(quality > 24.0, "PSNR {quality:.1} dB");
 }
 
@@ -149,19 +155,22 @@ fn scan_measures_the_true_aspect_and_snaps_to_a4() {
             focal: FocalPolicy::Given(FOCAL),
             ..ScanOptions::default()
         };
-        let scan = scan_page(&photo, corners, None, &options).unwrap();
+        let scanned = scan(&Photo::from(photo.clone()), Some(corners), &options).unwrap();
         let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
         assert!(
-            (scan.measured_aspect / truth - 1.0).abs() < 1e-9,
+            (scanned.report.measured_aspect / truth - 1.0).abs() < 1e-9,
             "tilt {tilt}: {}",
-            scan.measured_aspect
+            scanned.report.measured_aspect
         );
-        let paper = scan.paper.expect("snapped");
+        let paper = scanned.report.paper.expect("snapped");
         assert_eq!(paper.paper, Paper::A4);
         // A4 at 300 dpi
-        assert_eq!((scan.page.width(), scan.page.height()), (2480, 3508));
-        assert_eq!(scan.dpi, Some(300.0));
-        assert!((scan.plane.angles.theta - tilt).abs() < 1e-9, "tilt {tilt}");
+        assert_eq!((scanned.page.width(), scanned.page.height()), (2480, 3508));
+        assert_eq!(scanned.report.output.dpi, Some(300.0));
+        assert!(
+            (scanned.report.plane.angles.theta - tilt).abs() < 1e-9,
+            "tilt {tilt}"
+        );
     }
 }
 
@@ -169,23 +178,44 @@ fn scan_measures_the_true_aspect_and_snaps_to_a4() {
 fn scan_without_k_takes_exif_then_the_page_then_the_prior() {
     // EXIF first
     let (photo, corners, _) = shoot(0.8);
-    let scan = scan_page(&photo, corners, Some(1000.0), &ScanOptions::default()).unwrap();
+    let scanned = scan(
+        &Photo {
+            exif_focal_px: Some(1000.0),
+            ..Photo::from(photo.clone())
+        },
+        Some(corners),
+        &ScanOptions::default(),
+    )
+    .unwrap();
     assert_eq!(
-        (scan.focal.source, scan.focal.px),
+        (scanned.report.focal.source, scanned.report.focal.px),
         (FocalSource::Exif, 1000.0)
     );
     // without EXIF, the page's vanishing points
-    let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
-    assert_eq!(scan.focal.source, FocalSource::PageVanishingPoints);
+    let scanned = scan(
+        &Photo::from(photo.clone()),
+        Some(corners),
+        &ScanOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(
+        scanned.report.focal.source,
+        FocalSource::PageVanishingPoints
+    );
     assert!(
-        (scan.focal.px / FOCAL - 1.0).abs() < 1e-6,
+        (scanned.report.focal.px / FOCAL - 1.0).abs() < 1e-6,
         "{}",
-        scan.focal.px
+        scanned.report.focal.px
     );
     // a frontal page: f is not observable, the prior is next
     let (photo, corners, _) = shoot(0.0);
-    let scan = scan_page(&photo, corners, None, &ScanOptions::default()).unwrap();
-    assert_eq!(scan.focal.source, FocalSource::Prior);
+    let scanned = scan(
+        &Photo::from(photo.clone()),
+        Some(corners),
+        &ScanOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(scanned.report.focal.source, FocalSource::Prior);
 }
 
 #[test]
@@ -196,17 +226,20 @@ fn scan_without_a_paper_size_keeps_the_source_resolution() {
         paper: PaperPolicy::None,
         ..ScanOptions::default()
     };
-    let scan = scan_page(&photo, corners, None, &options).unwrap();
-    assert!(scan.paper.is_none() && scan.dpi.is_none());
-    let [tl, tr, br, bl] = scan.corners;
+    let scanned = scan(&Photo::from(photo.clone()), Some(corners), &options).unwrap();
+    assert!(scanned.report.paper.is_none() && scanned.report.output.dpi.is_none());
+    let [tl, tr, br, bl] = scanned.report.corners.report_order();
     let across = (tr - tl).norm().max((br - bl).norm());
     let down = (bl - tl).norm().max((br - tr).norm());
-    let (w, h) = (f64::from(scan.page.width()), f64::from(scan.page.height()));
+    let (w, h) = (
+        f64::from(scanned.page.width()),
+        f64::from(scanned.page.height()),
+    );
     assert!(
         w >= across.round() && h >= down.round(),
         "{w}×{h} for sides {across:.1}, {down:.1}"
     );
-    assert!((h / w / scan.measured_aspect - 1.0).abs() < 0.01);
+    assert!((h / w / scanned.report.measured_aspect - 1.0).abs() < 0.01);
 }
 
 #[test]
@@ -218,18 +251,18 @@ fn scan_refuses_corners_that_are_no_page() {
     };
     let v = Vector2::new;
     let collinear = [v(0.0, 0.0), v(100.0, 0.0), v(200.0, 0.0), v(50.0, 80.0)];
-    assert!(scan_page(&photo, collinear, None, &options).is_err());
+    assert!(scan(&Photo::from(photo.clone()), Some(collinear), &options).is_err());
     let nan = [
         v(f64::NAN, 0.0),
         v(100.0, 0.0),
         v(100.0, 100.0),
         v(0.0, 100.0),
     ];
-    assert!(scan_page(&photo, nan, None, &options).is_err());
+    assert!(scan(&Photo::from(photo.clone()), Some(nan), &options).is_err());
     let bad_dpi = ScanOptions {
         dpi: 0.0,
         ..options
     };
     let square = [v(0.0, 0.0), v(100.0, 0.0), v(100.0, 100.0), v(0.0, 100.0)];
-    assert!(scan_page(&photo, square, None, &bad_dpi).is_err());
+    assert!(scan(&Photo::from(photo.clone()), Some(square), &bad_dpi).is_err());
 }

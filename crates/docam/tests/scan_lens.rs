@@ -2,11 +2,11 @@
 //! photo rendered by warping a flat page, then distorted in this test by remapping it with the
 //! lens model's inverse), scanned with and without the lens.
 
-use docam::camera::{Distortion, EulerZyz, Intrinsics, LensCamera};
+use docam::camera::{CameraError, Distortion, EulerZyz, Intrinsics, LensCamera};
 use docam::enhance::Mode;
 use docam::image::{Image, PixelFormat};
 use docam::rectify::FocalSource;
-use docam::scan::{FocalPolicy, PageScan, PaperPolicy, ScanError, ScanOptions, scan_page};
+use docam::scan::{FocalPolicy, PaperPolicy, Photo, Scan, ScanError, ScanOptions, scan};
 use docam::warp::{WarpOptions, warp};
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -213,7 +213,7 @@ fn bowing(page: &Image) -> f64 {
     worst
 }
 
-fn scan(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> PageScan {
+fn scan_with(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> Scan {
     // Geometry only: the enhancement would move the grey levels the bowing is measured on.
     let options = ScanOptions {
         focal,
@@ -221,18 +221,18 @@ fn scan(photo: &Image, corners: [Vector2<f64>; 4], focal: FocalPolicy) -> PageSc
         mode: Mode::Photo,
         ..ScanOptions::default()
     };
-    scan_page(photo, corners, None, &options).unwrap()
+    scan(&Photo::from(photo.clone()), Some(corners), &options).unwrap()
 }
 
 #[test]
 fn with_the_lens_the_aspect_is_exact_and_the_page_edges_are_straight_without_it_they_bow() {
     let truth = f64::from(PAGE_H) / f64::from(PAGE_W);
     let (photo, corners, camera) = shoot(0.55);
-    let with = scan(&photo, corners, FocalPolicy::Lens(camera));
-    let without = scan(&photo, corners, FocalPolicy::Camera(camera.intrinsics));
-    assert_eq!(with.focal.source, FocalSource::CameraFile);
-    let with_error = (with.measured_aspect / truth - 1.0).abs();
-    let without_error = (without.measured_aspect / truth - 1.0).abs();
+    let with = scan_with(&photo, corners, FocalPolicy::Lens(camera));
+    let without = scan_with(&photo, corners, FocalPolicy::Camera(camera.intrinsics));
+    assert_eq!(with.report.focal.source, FocalSource::CameraFile);
+    let with_error = (with.report.measured_aspect / truth - 1.0).abs();
+    let without_error = (without.report.measured_aspect / truth - 1.0).abs();
     assert!(
         with_error < 1e-6,
         "aspect error with the lens {with_error:e}"
@@ -249,12 +249,17 @@ fn with_the_lens_the_aspect_is_exact_and_the_page_edges_are_straight_without_it_
         "bowing without the lens {bow_without:.3} px"
     );
     // The corners are reported as seen, and undistorted for the geometry.
-    assert_eq!(with.corners, corners);
-    let ideal = with.undistorted_corners.expect("undistorted with a lens");
-    for (i, c) in ideal.iter().enumerate() {
+    assert_eq!(with.report.corners.report_order(), corners);
+    let camera_used = with.report.camera.expect("the lens camera is reported");
+    for (i, c) in camera_used
+        .undistorted_corners
+        .report_order()
+        .iter()
+        .enumerate()
+    {
         assert!((camera.distort_pixel(c).unwrap() - corners[i]).norm() < 1e-6);
     }
-    assert!(without.undistorted_corners.is_none());
+    assert!(without.report.camera.is_none());
 }
 
 #[test]
@@ -264,29 +269,53 @@ fn a_lens_without_distortion_scans_as_the_pinhole_camera() {
         distortion: Distortion::default(),
         ..camera
     };
-    let a = scan(&photo, corners, FocalPolicy::Lens(pinhole));
-    let b = scan(&photo, corners, FocalPolicy::Camera(camera.intrinsics));
-    assert_eq!(a.measured_aspect, b.measured_aspect);
+    let a = scan_with(&photo, corners, FocalPolicy::Lens(pinhole));
+    let b = scan_with(&photo, corners, FocalPolicy::Camera(camera.intrinsics));
+    assert_eq!(a.report.measured_aspect, b.report.measured_aspect);
     assert_eq!(a.page, b.page);
 }
 
 #[test]
-fn a_lens_for_another_image_size_is_refused() {
+fn a_lens_for_another_aspect_is_refused_and_one_for_the_photo_before_resizing_is_scaled() {
     let (photo, corners, camera) = shoot(0.4);
-    let other = LensCamera {
+    let other_aspect = LensCamera {
         width: 800,
-        height: 600,
+        height: 500,
         ..camera
     };
-    let options = ScanOptions {
-        focal: FocalPolicy::Lens(other),
+    let options = |camera| ScanOptions {
+        focal: FocalPolicy::Lens(camera),
+        paper: PaperPolicy::None,
+        mode: Mode::Photo,
         ..ScanOptions::default()
     };
     assert!(matches!(
-        scan_page(&photo, corners, None, &options),
-        Err(ScanError::CameraSize {
+        scan(
+            &Photo::from(photo.clone()),
+            Some(corners),
+            &options(other_aspect)
+        ),
+        Err(ScanError::Camera(CameraError::ImageSizeMismatch {
             camera_width: 800,
             ..
-        })
+        }))
     ));
+    // The same camera calibrated on photos twice the size: K is scaled to this photo.
+    let double = LensCamera {
+        intrinsics: Intrinsics {
+            fx: 2.0 * camera.intrinsics.fx,
+            fy: 2.0 * camera.intrinsics.fy,
+            skew: 2.0 * camera.intrinsics.skew,
+            cx: 2.0 * camera.intrinsics.cx + 0.5,
+            cy: 2.0 * camera.intrinsics.cy + 0.5,
+        },
+        width: 2 * camera.width,
+        height: 2 * camera.height,
+        ..camera
+    };
+    let scaled = scan(&Photo::from(photo.clone()), Some(corners), &options(double)).unwrap();
+    let exact = scan(&Photo::from(photo), Some(corners), &options(camera)).unwrap();
+    let used = scaled.report.camera.expect("the lens camera is reported");
+    assert_eq!(used.camera, camera);
+    assert_eq!(scaled.report.measured_aspect, exact.report.measured_aspect);
 }

@@ -7,7 +7,6 @@
 //! the camera to `-o` (JSON, OpenCV YAML or ROS YAML, written atomically) and the figures to
 //! `--report` (see [`report`]).
 
-mod progress;
 mod report;
 mod summary;
 
@@ -19,14 +18,15 @@ use docam::calib::{self, CalibrationOptions, DistortionModel, PlanarView};
 use docam::detect::chessboard::{self, BoardSize, ChessboardBuffers, ChessboardOptions};
 use docam::io::camera_file::{self, CameraFileFormat, CameraMetadata};
 use docam::io::{self, ReadOptions};
+use docam::scan::ms_since;
 use nalgebra::Vector2;
 
-use self::progress::Progress;
 use self::report::{Board, Report, Timing};
 use self::summary::Setup;
 use crate::Failure;
+use crate::progress::Progress;
 
-/// The image size of Zhang's data (his PULNiX camera, shared/data/zhang/SOURCE.md), used with
+/// The image size of Zhang's data (his PULNiX camera, data/zhang/SOURCE.md), used with
 /// `--zhang` unless `--image-size` says otherwise.
 const ZHANG_IMAGE_SIZE: (u32, u32) = (640, 480);
 
@@ -488,8 +488,4 @@ fn gather_points(args: &Args, path: &Path) -> Result<Gathered, Failure> {
             ..Timing::default()
         },
     })
-}
-
-fn ms_since(start: Instant) -> f64 {
-    start.elapsed().as_secs_f64() * 1e3
 }

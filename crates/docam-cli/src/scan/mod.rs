@@ -1,28 +1,28 @@
 //! `docam scan`: photos of pages in, flat pages at their true aspect ratio out (PNG, JPEG or PDF).
 
 mod inputs;
-mod report;
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::ValueEnum;
-use docam::detect::{self, DetectOptions};
 use docam::enhance::Mode;
-use docam::image::Image;
-use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions, ReadOptions};
-use docam::rectify::{self, JointFocalOptions, PageCorners, Paper};
-use docam::scan::{self, FocalPolicy, OrientPolicy, PaperPolicy, ScanOptions};
-use docam::warp::{self, Interpolation, UndistortOptions};
+use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions};
+use docam::rectify::Paper;
+use docam::scan::{
+    self, FocalPolicy, Located, OrientPolicy, PaperPolicy, Photo, ScanError, ScanOptions,
+    ScanReport, ScanWarning, ms_since,
+};
+use docam::warp::Interpolation;
 use nalgebra::Vector2;
+use serde::Serialize;
 
 use self::inputs::CornerTable;
-use self::report::{CornersSource, Entry, PageReport, Timing};
 use crate::Failure;
 use crate::camera::CameraModel;
 use crate::interpolation::InterpolationArg;
 use crate::points::parse_points;
+use crate::progress::Progress;
 
 /// The sample photo `docam scan` scans when no input is given: an A4 page photographed by the
 /// project's scene generator (see examples/README.md).
@@ -163,11 +163,6 @@ impl Format {
     }
 }
 
-/// A detection below this confidence is written all the same, with a warning to check its
-/// corners. Of 867 detections on generated scenes (bench/scan's 204 and development sets,
-/// 2026-12-12), 20 of the 34 below it were wrong (JI < 0.95), 11 of the 833 above it.
-const LOW_CONFIDENCE: f64 = 0.5;
-
 /// One photo to scan: its name as given and where its bytes come from.
 struct Input {
     name: String,
@@ -175,24 +170,25 @@ struct Input {
 }
 
 impl Input {
-    fn decode(&self) -> Result<io::Decoded, String> {
-        let options = ReadOptions::default();
-        let decoded = if self.sample {
-            io::decode_image(SAMPLE_PHOTO, &options)
+    fn open(&self) -> Result<Photo, String> {
+        if self.sample {
+            let photo = Photo::decode(SAMPLE_PHOTO).map_err(|e| e.to_string())?;
+            Ok(Photo {
+                name: Some(SAMPLE_NAME.into()),
+                ..photo
+            })
         } else {
-            io::read_image(&self.name, &options)
-        };
-        decoded.map_err(|e| e.to_string())
+            Photo::open(&self.name).map_err(|e| e.to_string())
+        }
     }
 }
 
-/// A decoded photo with its corners, ready to rectify.
-struct Prepared {
-    photo: Image,
-    exif_focal_px: Option<f64>,
-    corners: [Vector2<f64>; 4],
-    source: CornersSource,
-    timing: Timing,
+/// One input's entry in the report.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum Entry {
+    Scanned(Box<ScanReport>),
+    Failed { input: String, error: String },
 }
 
 /// The settings shared by every input of a run.
@@ -221,39 +217,44 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             })
             .collect()
     };
-    let plan = plan(args, inputs.len())?;
+    let mut plan = plan(args, inputs.len())?;
     let targets = targets(args, &inputs, plan.format)?;
-
     let progress = Progress::new(inputs.len());
-    let same_camera_focal = if args.same_camera {
-        Some(joint_focal(&inputs, &plan, &progress)?)
-    } else {
-        None
-    };
+
+    // With --same-camera every photo is decoded and located first, once, and kept for the scan.
+    let mut first_pass: Vec<Option<Result<(Photo, Located), String>>> = Vec::new();
+    if args.same_camera {
+        for (index, input) in inputs.iter().enumerate() {
+            progress.show(index, &input.name);
+            first_pass.push(Some(locate(input, &plan)));
+        }
+        progress.clear();
+        let pages = first_pass.iter().flatten().flatten().map(|(_, l)| l);
+        let focal = scan::joint_focal(pages)
+            .map_err(|e| Failure::Compute(format!("--same-camera: {e}")))?;
+        plan.options.focal = FocalPolicy::SameCamera(focal);
+    }
 
     let mut entries = Vec::with_capacity(inputs.len());
     let mut merged = PdfDocument::new();
     let mut failures = 0;
     for (index, (input, target)) in inputs.iter().zip(&targets).enumerate() {
         progress.show(index, &input.name);
-        let result = scan_one(
-            input,
-            &plan,
-            same_camera_focal,
-            target,
-            args.merge.then_some(&mut merged),
-        );
-        match result {
-            Ok(report) => {
-                if let Some(confidence) = report
-                    .detection_confidence()
-                    .filter(|&c| c < LOW_CONFIDENCE)
-                {
+        let located = match first_pass.get_mut(index) {
+            Some(done) => done.take().unwrap_or_else(|| Err("not located".into())),
+            None => locate(input, &plan),
+        };
+        let merge = args.merge.then_some(&mut merged);
+        match located.and_then(|(photo, l)| scan_one(&photo, &l, &plan, target, merge)) {
+            Ok((report, warnings)) => {
+                for warning in warnings {
+                    let hint = match warning {
+                        ScanWarning::LowConfidence { .. } => {
+                            " (the report's \"corners\") or give them with --corners"
+                        }
+                    };
                     progress.clear();
-                    eprintln!(
-                        "warning: {}: the page was found with a low confidence ({confidence:.2}); check its corners (the report's \"corners\") or give them with --corners",
-                        input.name
-                    );
+                    eprintln!("warning: {}: {warning}{hint}", input.name);
                 }
                 entries.push(Entry::Scanned(Box::new(report)));
             }
@@ -361,6 +362,10 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         None => FocalPolicy::Auto,
     };
     let interpolation = Interpolation::from(args.interpolation);
+    let focal = match &camera {
+        Some(camera) => FocalPolicy::Lens(camera.camera()),
+        None => focal,
+    };
     let options = ScanOptions {
         focal,
         paper,
@@ -408,226 +413,108 @@ fn targets(args: &Args, inputs: &[Input], format: Format) -> Result<Vec<PathBuf>
     }
 }
 
-/// The corners of a photo: given, from the table, or detected.
-fn find_corners(
-    input: &Input,
-    photo: &Image,
-    plan: &Plan,
-) -> Result<([Vector2<f64>; 4], CornersSource), String> {
-    if let Some(c) = plan.corners {
-        return Ok((c, CornersSource::Given));
-    }
-    if let Some(table) = &plan.table {
-        return table
-            .get(&input.name)
-            .map(|c| (c, CornersSource::Given))
-            .ok_or_else(|| "no corners for this input in --corners-from".to_owned());
-    }
-    detect_page(photo, plan)
-}
-
-/// The page detector: the four corners (pixels of the photo as seen) and a confidence, or why no
-/// page was found. With a camera file whose lens distorts, the page is found on the undistorted
-/// photo — where its sides are straight lines, as the detector assumes — and its corners are
-/// mapped back through the lens.
-fn detect_page(photo: &Image, plan: &Plan) -> Result<([Vector2<f64>; 4], CornersSource), String> {
-    let lens = match &plan.camera {
-        Some(camera) => Some(camera.for_image(photo.width(), photo.height())?),
-        None => None,
+/// Decodes a photo and finds its page: the corners given, from the table, or detected.
+fn locate(input: &Input, plan: &Plan) -> Result<(Photo, Located), String> {
+    let photo = input.open()?;
+    let corners = match (&plan.corners, &plan.table) {
+        (Some(corners), _) => Some(*corners),
+        (None, Some(table)) => Some(
+            table
+                .get(&input.name)
+                .ok_or("no corners for this input in --corners-from")?,
+        ),
+        (None, None) => None,
     };
-    let options = DetectOptions {
-        intrinsics: lens.map(|l| l.intrinsics),
-        ..DetectOptions::default()
-    };
-    let not_found = |e: detect::DetectError| format!("{e} (give the corners with --corners)");
-    match lens.filter(|l| !l.distortion.is_zero()) {
-        None => {
-            let found = detect::detect_page(photo, &options).map_err(not_found)?;
-            Ok((found.corners, CornersSource::Detected(found.confidence)))
-        }
-        Some(lens) => {
-            let straight = warp::undistort(photo, &lens, &UndistortOptions::default())
-                .map_err(|e| e.to_string())?;
-            let found = detect::detect_page(&straight, &options).map_err(not_found)?;
-            let mut corners = found.corners;
-            for corner in &mut corners {
-                *corner = lens
-                    .distort_pixel(corner)
-                    .ok_or("the camera file's K is singular")?;
-            }
-            Ok((corners, CornersSource::Detected(found.confidence)))
-        }
-    }
+    let located = scan::locate(&photo, corners, &plan.options).map_err(|e| match e {
+        ScanError::Detect(e) => format!("{e} (give the corners with --corners)"),
+        e => e.to_string(),
+    })?;
+    Ok((photo, located))
 }
 
-/// Decodes a photo and finds its corners.
-fn prepare(input: &Input, plan: &Plan) -> Result<Prepared, String> {
-    let mut timing = Timing::default();
-    let start = Instant::now();
-    let decoded = input.decode()?;
-    timing.decode = ms_since(start);
-    let start = Instant::now();
-    let (corners, source) = find_corners(input, &decoded.image, plan)?;
-    timing.detect = ms_since(start);
-    Ok(Prepared {
-        photo: decoded.image,
-        exif_focal_px: decoded.exif.focal_px,
-        corners,
-        source,
-        timing,
-    })
-}
-
-/// `--same-camera`: one focal length from all pages' vanishing points (robust to bad pages).
-fn joint_focal(inputs: &[Input], plan: &Plan, progress: &Progress) -> Result<f64, Failure> {
-    let mut constraints = Vec::new();
-    for (index, input) in inputs.iter().enumerate() {
-        progress.show(index, &input.name);
-        let Ok(p) = prepare(input, plan) else {
-            continue;
-        }; // reported in the main pass
-        let constraint = scan::order_corners(p.corners)
-            .ok()
-            .and_then(|c| PageCorners::from_report_order(c).ok())
-            .and_then(|c| rectify::focal_constraint(&c, p.photo.width(), p.photo.height()).ok());
-        constraints.extend(constraint);
-    }
-    progress.clear();
-    rectify::focal_from_pages(&constraints, &JointFocalOptions::default())
-        .map(|joint| joint.focal)
-        .map_err(|e| {
-            Failure::Compute(format!(
-                "--same-camera: no focal length from these pages: {e}"
-            ))
-        })
-}
-
-/// Scans one input and writes its page (or adds it to the merged PDF).
+/// Scans one located page and writes it (or adds it to the merged PDF).
 fn scan_one(
-    input: &Input,
+    photo: &Photo,
+    located: &Located,
     plan: &Plan,
-    same_camera_focal: Option<f64>,
     target: &Path,
     merged: Option<&mut PdfDocument>,
-) -> Result<PageReport, String> {
-    let mut prepared = prepare(input, plan)?;
-    let (width, height) = (prepared.photo.width(), prepared.photo.height());
+) -> Result<(ScanReport, Vec<ScanWarning>), String> {
+    let scanned = scan::scan_located(photo, located, &plan.options).map_err(|e| e.to_string())?;
+    let mut report = scanned.report;
+    let page = &scanned.page;
     let start = Instant::now();
-    let mut options = plan.options;
-    if let Some(camera) = &plan.camera {
-        options.focal = FocalPolicy::Lens(camera.for_image(width, height)?);
-    } else if let Some(f) = same_camera_focal {
-        options.focal = FocalPolicy::SameCamera(f);
-    }
-    let scan = scan::scan_page(
-        &prepared.photo,
-        prepared.corners,
-        prepared.exif_focal_px,
-        &options,
-    )
-    .map_err(|e| e.to_string())?;
-    prepared.timing.rectify = ms_since(start);
-
-    let start = Instant::now();
-    let page_size = scan
-        .paper
-        .map_or(PageSize::Dpi(plan.options.dpi), |p| PageSize::Millimetres {
-            width: p.width_mm,
-            height: p.height_mm,
-        });
+    let page_size =
+        report
+            .paper
+            .map_or(PageSize::Dpi(plan.options.dpi), |p| PageSize::Millimetres {
+                width: p.width_mm,
+                height: p.height_mm,
+            });
     let jpeg = JpegOptions {
         quality: plan.quality,
-        dpi: scan.dpi,
+        dpi: report.output.dpi,
         ..JpegOptions::default()
     };
+    let err = |e: io::IoError| e.to_string();
     let written = match (plan.format, merged) {
         (Format::Pdf, Some(doc)) => {
-            let bytes = io::encode_jpeg(&scan.page, &jpeg).map_err(|e| e.to_string())?;
-            doc.add_jpeg(bytes, page_size).map_err(|e| e.to_string())?;
+            let bytes = io::encode_jpeg(page, &jpeg).map_err(err)?;
+            doc.add_jpeg(bytes, page_size).map_err(err)?;
             false
         }
         (Format::Pdf, None) => {
-            let bytes = io::encode_jpeg(&scan.page, &jpeg).map_err(|e| e.to_string())?;
+            let bytes = io::encode_jpeg(page, &jpeg).map_err(err)?;
             let mut doc = PdfDocument::new();
-            doc.add_jpeg(bytes, page_size).map_err(|e| e.to_string())?;
-            doc.write(target).map_err(|e| e.to_string())?;
+            doc.add_jpeg(bytes, page_size).map_err(err)?;
+            doc.write(target).map_err(err)?;
             true
         }
-        (Format::Jpg, _) => io::write_jpeg(target, &scan.page, &jpeg)
+        (Format::Jpg, _) => io::write_jpeg(target, page, &jpeg)
             .map(|()| true)
-            .map_err(|e| e.to_string())?,
-        (Format::Png, _) => io::write_png(target, &scan.page, &PngOptions::default())
+            .map_err(err)?,
+        (Format::Png, _) => io::write_png(target, page, &PngOptions::default())
             .map(|()| true)
-            .map_err(|e| e.to_string())?,
+            .map_err(err)?,
     };
-    prepared.timing.encode = ms_since(start);
+    report.timing_ms.encode = ms_since(start);
+    report.output.path = Some(target.to_string_lossy().into_owned());
+    if let (Some(camera), Some(used)) = (&plan.camera, &mut report.camera) {
+        used.file = Some(camera.path().to_owned());
+    }
     if written {
-        let paper = scan.paper.map_or_else(
-            || "no standard size".to_owned(),
-            |p| p.paper.name().to_owned(),
-        );
-        let lens = if scan.undistorted_corners.is_some() && plan.camera.is_some() {
-            ", lens distortion corrected"
-        } else {
-            ""
-        };
-        let turned = match scan.orientation {
-            Some(found) if found.rotation.is_some() => {
-                format!(", turned {}° clockwise to upright", scan.rotation.degrees())
-            }
-            Some(_) => ", orientation unknown (kept as in the photo)".to_owned(),
-            None => String::new(),
-        };
-        println!(
-            "wrote {} ({}×{} px, {paper}, aspect {:.4}; focal {:.0} px from {}{lens}{turned})",
-            target.display(),
-            scan.page.width(),
-            scan.page.height(),
-            scan.paper.map_or(scan.measured_aspect, |p| p.aspect),
-            scan.focal.px,
-            scan.focal.source.name()
-        );
+        println!("wrote {}", summary(target, &report));
     }
-    let camera = plan.camera.as_ref().map(|c| (c.path(), options.focal));
-    Ok(PageReport::new(
-        &input.name,
-        (width, height),
-        &scan,
-        (plan.options.mode, plan.options.orient),
-        &prepared.source,
-        camera,
-        &target.to_string_lossy(),
-        prepared.timing,
-    ))
+    Ok((report, scanned.warnings))
 }
 
-fn ms_since(start: Instant) -> f64 {
-    start.elapsed().as_secs_f64() * 1e3
-}
-
-/// A one-line progress display on stderr for batches, only when stderr is a terminal.
-struct Progress {
-    total: usize,
-    active: bool,
-}
-
-impl Progress {
-    fn new(total: usize) -> Self {
-        Self {
-            total,
-            active: total > 1 && std::io::stderr().is_terminal(),
-        }
-    }
-
-    fn show(&self, index: usize, name: &str) {
-        if self.active {
-            eprint!("\r\x1b[2K[{}/{}] {name}", index + 1, self.total);
-        }
-    }
-
-    fn clear(&self) {
-        if self.active {
-            eprint!("\r\x1b[2K");
-        }
-    }
+/// The line `docam scan` prints for a written page.
+fn summary(target: &Path, report: &ScanReport) -> String {
+    let paper = report.paper.map_or_else(
+        || "no standard size".to_owned(),
+        |p| p.paper.name().to_owned(),
+    );
+    let lens = if report.camera.is_some() {
+        ", lens distortion corrected"
+    } else {
+        ""
+    };
+    let orientation = &report.orientation;
+    let turned = match orientation.detected {
+        Some(found) if found.rotation.is_some() => format!(
+            ", turned {}° clockwise to upright",
+            orientation.rotation.degrees()
+        ),
+        Some(_) => ", orientation unknown (kept as in the photo)".to_owned(),
+        None => String::new(),
+    };
+    format!(
+        "{} ({}×{} px, {paper}, aspect {:.4}; focal {:.0} px from {}{lens}{turned})",
+        target.display(),
+        report.output.width,
+        report.output.height,
+        report.aspect,
+        report.focal.px,
+        report.focal.source.name()
+    )
 }

@@ -42,6 +42,20 @@ pub enum CameraError {
         height: u32,
     },
     /// The pinhole lies on (or numerically on) the reference plane, so the plane homography
+    /// A camera used for an image of another size that is not the calibrated one resized.
+    #[error(
+        "the camera was calibrated for {camera_width}×{camera_height} images; this image is {width}×{height}"
+    )]
+    ImageSizeMismatch {
+        /// The calibrated image width (pixels).
+        camera_width: u32,
+        /// The calibrated image height (pixels).
+        camera_height: u32,
+        /// The image's width (pixels).
+        width: u32,
+        /// The image's height (pixels).
+        height: u32,
+    },
     /// G = K R^T Π̄ (Eq. 86) is singular and cannot be inverted (Eq. 89).
     #[error("the pinhole lies on the reference plane: the plane homography is singular")]
     PinholeOnPlane,

@@ -2,13 +2,13 @@
 
 use nalgebra::Vector2;
 
-use super::{Distortion, Intrinsics};
+use super::{CameraError, Distortion, Intrinsics};
 
 /// What a calibration produces and a camera file holds: K (pixels), the distortion of the
 /// normalized coordinates (see [`Distortion`]) and the image size (pixels) K refers to.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LensCamera {
-    /// K in pixels (DESIGN.md's pixel convention).
+    /// K in pixels (CONVENTIONS.md's pixel convention).
     pub intrinsics: Intrinsics,
     /// Distortion of normalized image coordinates.
     pub distortion: Distortion,
@@ -19,6 +19,55 @@ pub struct LensCamera {
 }
 
 impl LensCamera {
+    /// The camera for an image of `width × height` pixels: this one for its calibrated size,
+    /// with K scaled for the calibrated image resized (same aspect within a pixel; pixel edges
+    /// scale, CONVENTIONS.md). The distortion, a function of normalized coordinates, is the same.
+    ///
+    /// ```
+    /// use docam::camera::{Distortion, Intrinsics, LensCamera};
+    /// let camera = LensCamera {
+    ///     intrinsics: Intrinsics { fx: 800.0, fy: 800.0, skew: 0.0, cx: 319.5, cy: 239.5 },
+    ///     distortion: Distortion::radial(-0.3, 0.1),
+    ///     width: 640,
+    ///     height: 480,
+    /// };
+    /// let half = camera.for_image(320, 240)?;
+    /// assert_eq!((half.intrinsics.fx, half.intrinsics.cx, half.intrinsics.cy), (400.0, 159.5, 119.5));
+    /// assert!(camera.for_image(640, 360).is_err());
+    /// # Ok::<(), docam::camera::CameraError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`CameraError::ImageSizeMismatch`] for any other size.
+    pub fn for_image(&self, width: u32, height: u32) -> Result<Self, CameraError> {
+        if (width, height) == (self.width, self.height) {
+            return Ok(*self);
+        }
+        let scale = f64::from(width) / f64::from(self.width);
+        if (f64::from(self.height) * scale - f64::from(height)).abs() > 1.0 {
+            return Err(CameraError::ImageSizeMismatch {
+                camera_width: self.width,
+                camera_height: self.height,
+                width,
+                height,
+            });
+        }
+        let edge_scaled = |p: f64| scale * (p + 0.5) - 0.5;
+        let k = self.intrinsics;
+        Ok(Self {
+            intrinsics: Intrinsics {
+                fx: k.fx * scale,
+                fy: k.fy * scale,
+                skew: k.skew * scale,
+                cx: edge_scaled(k.cx),
+                cy: edge_scaled(k.cy),
+            },
+            distortion: self.distortion,
+            width,
+            height,
+        })
+    }
+
     /// The observed (distorted) pixel of a point of the normalized image plane: K x_d.
     #[must_use]
     pub fn normalized_to_pixel(&self, x: &Vector2<f64>) -> Vector2<f64> {

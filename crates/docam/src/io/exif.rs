@@ -5,7 +5,7 @@ use crate::camera::equivalent_focal_to_pixels;
 
 /// Which EXIF fields gave [`ExifInfo::focal_px`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum FocalSource {
+pub enum ExifFocalRule {
     /// FocalLengthIn35mmFilm, by the diagonal rule (rule 1 of [`ExifInfo`]).
     Equivalent35mm,
     /// FocalLength with FocalPlaneXResolution and its unit (rule 2 of [`ExifInfo`]).
@@ -39,7 +39,7 @@ pub enum FocalSource {
 ///    of the image as the camera recorded it, PixelXDimension (0xA002) wide; when that tag is
 ///    present and differs from the stored width, the pitch is scaled by stored width /
 ///    PixelXDimension (the file was resized, the tags not updated). Square pixels are assumed.
-/// 3. Otherwise no focal length ([`FocalSource::None`]); the scanner then falls back to other
+/// 3. Otherwise no focal length ([`ExifFocalRule::None`]); the scanner then falls back to other
 ///    sources (the page's vanishing points, a prior).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ExifInfo {
@@ -49,7 +49,7 @@ pub struct ExifInfo {
     /// image: square pixels), by the rule above; `None` without one.
     pub focal_px: Option<f64>,
     /// Which fields gave `focal_px`.
-    pub focal_source: FocalSource,
+    pub focal_rule: ExifFocalRule,
     /// FocalLength as written (mm), when present and positive.
     pub focal_length_mm: Option<f64>,
     /// FocalLengthIn35mmFilm as written (mm), when present and nonzero.
@@ -96,7 +96,7 @@ impl ExifInfo {
     /// what went wrong.
     ///
     /// ```
-    /// use docam::io::{ExifInfo, FocalSource, Orientation};
+    /// use docam::io::{ExifInfo, ExifFocalRule, Orientation};
     /// // A big-endian TIFF block with one IFD entry: Orientation (0x0112) = 6.
     /// let tiff = [
     ///     b'M', b'M', 0, 42, 0, 0, 0, 8, // header, IFD0 at offset 8
@@ -106,7 +106,7 @@ impl ExifInfo {
     /// ];
     /// let info = ExifInfo::from_tiff(&tiff, 4000, 3000);
     /// assert_eq!(info.orientation, Orientation::Rotate90);
-    /// assert_eq!(info.focal_source, FocalSource::None);
+    /// assert_eq!(info.focal_rule, ExifFocalRule::None);
     /// assert_eq!(info.warning, None);
     /// ```
     #[must_use]
@@ -136,27 +136,27 @@ impl ExifInfo {
             .unwrap_or_default();
         let focal_length_mm = positive(&exif, exif::Tag::FocalLength);
         let focal_length_35mm = positive(&exif, exif::Tag::FocalLengthIn35mmFilm);
-        let (focal_px, focal_source) = if let Some(f35) = focal_length_35mm {
+        let (focal_px, focal_rule) = if let Some(f35) = focal_length_35mm {
             (
                 Some(equivalent_focal_to_pixels(f35, width, height)),
-                FocalSource::Equivalent35mm,
+                ExifFocalRule::Equivalent35mm,
             )
         } else if let Some(px_per_mm) = focal_plane_px_per_mm(&exif, width) {
             match focal_length_mm {
-                Some(f) => (Some(f * px_per_mm), FocalSource::FocalPlaneResolution),
-                None => (None, FocalSource::None),
+                Some(f) => (Some(f * px_per_mm), ExifFocalRule::FocalPlaneResolution),
+                None => (None, ExifFocalRule::None),
             }
         } else {
-            (None, FocalSource::None)
+            (None, ExifFocalRule::None)
         };
         let focal_px = focal_px.filter(|f| f.is_finite() && *f > 0.0);
         ExifInfo {
             orientation,
             focal_px,
-            focal_source: if focal_px.is_some() {
-                focal_source
+            focal_rule: if focal_px.is_some() {
+                focal_rule
             } else {
-                FocalSource::None
+                ExifFocalRule::None
             },
             focal_length_mm,
             focal_length_35mm,

@@ -43,11 +43,11 @@ pub use self::camera_file::{
     read_camera_file_with_metadata, write_camera_file, write_camera_file_with,
 };
 pub use self::error::IoError;
-pub use self::exif::{ExifInfo, FocalSource};
+pub use self::exif::{ExifFocalRule, ExifInfo};
 pub use self::format::{ImageFormat, detect_format};
 pub use self::jpeg::{ChromaSubsampling, JpegOptions};
 pub use self::orientation::Orientation;
-pub use self::pdf::{MM_PER_INCH, PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
+pub use self::pdf::{PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
 pub use self::png::{PngCompression, PngOptions};
 
 use crate::image::Image;

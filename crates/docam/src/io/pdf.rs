@@ -7,12 +7,10 @@ use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
 use super::png::predicted_zlib;
 use super::{ExifInfo, ImageFormat, IoError, Orientation, atomic, jpeg};
 use crate::image::{Image, PixelFormat};
+use crate::rectify::MM_PER_INCH;
 
 /// PDF points per inch (ISO 32000-1 §8.3.2.3: the default user space unit is 1/72 inch).
 pub const POINTS_PER_INCH: f64 = 72.0;
-
-/// Millimetres per inch.
-pub const MM_PER_INCH: f64 = 25.4;
 
 /// The smallest and largest page side a PDF viewer must support (ISO 32000-1, Annex C.2:
 /// 3 to 14 400 units), in points.

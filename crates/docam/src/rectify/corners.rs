@@ -10,13 +10,13 @@ use super::RectifyError;
 pub const COLLINEAR_TOLERANCE: f64 = 1e-9;
 
 /// The four image corners μ_1, …, μ_4 of a rectangular page (pixels, or any image unit; Eq. 93),
-/// numbered as in Sec. 6.2 (Fig. 10, DESIGN.md): the page corners ρ_k satisfy ρ_2 = T ρ_1 and
+/// numbered as in Sec. 6.2 (Fig. 10, CONVENTIONS.md): the page corners ρ_k satisfy ρ_2 = T ρ_1 and
 /// ρ_4 = T ρ_3 (Eq. 91), so μ_1–μ_3 and μ_2–μ_4 are the diagonals, μ_3–μ_4 and μ_1–μ_2 the two
 /// sides along the page's x-axis (their lines meet at μ_a), μ_4–μ_1 and μ_2–μ_3 the two sides
 /// along its y-axis (meeting at μ_b).
 ///
 /// In the page frame of this module (ρ_x to the right and ρ_y downward as the page is displayed,
-/// the raster convention of DESIGN.md), ρ_1 = (a, b) is the bottom-right corner, ρ_2 = (−a, b)
+/// the raster convention of CONVENTIONS.md), ρ_1 = (a, b) is the bottom-right corner, ρ_2 = (−a, b)
 /// bottom-left, ρ_3 = (−a, −b) top-left and ρ_4 = (a, −b) top-right. So in the report order
 /// TL, TR, BR, BL the corners are μ_3, μ_4, μ_1, μ_2 ([`PageCorners::from_report_order`]).
 ///
@@ -73,7 +73,7 @@ impl PageCorners {
         Ok(Self { mu })
     }
 
-    /// The corners in the report order of DESIGN.md — top-left, top-right, bottom-right,
+    /// The corners in the report order of CONVENTIONS.md — top-left, top-right, bottom-right,
     /// bottom-left of the page as it is to appear in the output, going clockwise in the image —
     /// mapped to the Sec. 6.2 numbering as μ_1 = BR, μ_2 = BL, μ_3 = TL, μ_4 = TR. The page's
     /// width is then along TL–TR and BL–BR, its height along TR–BR and TL–BL, and the aspect of
@@ -95,6 +95,39 @@ impl PageCorners {
     pub fn from_report_order(tl_tr_br_bl: [Vector2<f64>; 4]) -> Result<Self, RectifyError> {
         let [tl, tr, br, bl] = tl_tr_br_bl;
         Self::new([br, bl, tl, tr])
+    }
+
+    /// Four corners given in any order, put in the report order (CONVENTIONS.md): clockwise on
+    /// the screen about their centroid, starting at the left end of the side nearest the top of
+    /// the image ([`start_at_topmost_side`]), then validated as by [`PageCorners::new`].
+    ///
+    /// Errors: as [`PageCorners::new`]; a non-finite coordinate names its place in `points`
+    /// (1 to 4).
+    ///
+    /// ```
+    /// use docam::rectify::PageCorners;
+    /// use nalgebra::Vector2;
+    /// let v = Vector2::new;
+    /// // a page rotated a little, corners given in a scrambled order
+    /// let corners = PageCorners::from_points([v(95.0, 210.0), v(10.0, 20.0), v(205.0, 190.0), v(110.0, 5.0)])?;
+    /// assert_eq!(corners.report_order(), [v(10.0, 20.0), v(110.0, 5.0), v(205.0, 190.0), v(95.0, 210.0)]);
+    /// # Ok::<(), docam::rectify::RectifyError>(())
+    /// ```
+    pub fn from_points(points: [Vector2<f64>; 4]) -> Result<Self, RectifyError> {
+        if let Some(i) = points
+            .iter()
+            .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+        {
+            return Err(RectifyError::NonFiniteCorner { index: i + 1 });
+        }
+        let centre = points.iter().sum::<Vector2<f64>>() / 4.0;
+        let mut clockwise = points;
+        // With y down, increasing atan2 runs clockwise on the screen.
+        clockwise.sort_by(|a, b| {
+            let angle = |p: &Vector2<f64>| (p.y - centre.y).atan2(p.x - centre.x);
+            angle(a).total_cmp(&angle(b))
+        });
+        Self::from_report_order(start_at_topmost_side(clockwise).0)
     }
 
     /// μ_1, …, μ_4 in the Sec. 6.2 numbering (image units).
@@ -129,4 +162,22 @@ impl PageCorners {
             1.0,
         )
     }
+}
+
+/// A quadrilateral whose corners run clockwise on the screen, rotated to start at the left end
+/// of its topmost side: the side whose two corners have the smallest mean y (the first on a tie).
+/// Also returns by how many places it was rotated: output corner k is input corner
+/// (k + shift) mod 4. This is the rule of the report order (CONVENTIONS.md).
+#[must_use]
+pub fn start_at_topmost_side(q: [Vector2<f64>; 4]) -> ([Vector2<f64>; 4], usize) {
+    let mut top = 0;
+    let mut top_y = f64::INFINITY;
+    for k in 0..4 {
+        let y = q[k].y + q[(k + 1) % 4].y;
+        if y < top_y {
+            top_y = y;
+            top = k;
+        }
+    }
+    (std::array::from_fn(|i| q[(i + top) % 4]), top)
 }

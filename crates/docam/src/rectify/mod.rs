@@ -25,7 +25,7 @@
 //! | ρ = P_{G^-1}\[μ\] | Eq. 89 | [`PagePose::page_corners`] |
 //!
 //! # Conventions
-//! - Corners are numbered as in Sec. 6.2 (DESIGN.md): 1–3 and 2–4 are the diagonals. The page
+//! - Corners are numbered as in Sec. 6.2 (CONVENTIONS.md): 1–3 and 2–4 are the diagonals. The page
 //!   frame has ρ_x to the right and ρ_y downward as the page is displayed, so ρ_1 is the
 //!   bottom-right corner, ρ_2 bottom-left, ρ_3 top-left and ρ_4 top-right; in the report order
 //!   TL, TR, BR, BL the corners are μ_3, μ_4, μ_1, μ_2 ([`PageCorners::from_report_order`]).
@@ -100,7 +100,7 @@ mod pose;
 mod refine;
 mod sec6;
 
-pub use corners::{COLLINEAR_TOLERANCE, PageCorners};
+pub use corners::{COLLINEAR_TOLERANCE, PageCorners, start_at_topmost_side};
 pub use error::RectifyError;
 pub use focal::{
     DEFAULT_MAX_RELATIVE_SIGMA, FocalConstraint, FocalEstimate, FocalOptions, FocalRejection,
@@ -108,7 +108,7 @@ pub use focal::{
     focal_from_page, focal_from_pages, focal_prior,
 };
 pub use paper_size::{
-    DEFAULT_SNAP_TOLERANCE, Paper, PaperFit, RECEIPT_MIN_ASPECT, UnknownPaper, snap,
+    DEFAULT_SNAP_TOLERANCE, MM_PER_INCH, Paper, PaperFit, RECEIPT_MIN_ASPECT, UnknownPaper, snap,
 };
 pub use pose::PagePose;
 pub use refine::{RefineOptions, RefinedPose, refine_pose};

@@ -4,6 +4,9 @@ use std::cmp::Ordering;
 use std::fmt;
 use std::str::FromStr;
 
+/// Millimetres per inch (exact by definition of the international inch).
+pub const MM_PER_INCH: f64 = 25.4;
+
 /// The default relative tolerance of [`snap`]: 2 %. A4 and Letter are 9 % apart, Legal and the
 /// ID-1 card 4 %, the ID-1 card and Tabloid 2.6 %, so a 2 % window (nearest size wins where two
 /// windows overlap) keeps them apart, while catching pages measured with the accuracy that

@@ -1,50 +1,8 @@
-//! The page's corner order and the output's size in pixels.
+//! The output's size in pixels.
 
 use nalgebra::Vector2;
 
-use crate::rectify::RectifyError;
-
-use super::MM_PER_INCH;
-
-/// Four corners of a page in the report order TL, TR, BR, BL: clockwise as displayed (x right,
-/// y down), starting at the left end of the side nearest the top of the photo (smallest mean y),
-/// so that the page keeps the orientation it had in the photo.
-///
-/// ```
-/// use docam::scan::order_corners;
-/// use nalgebra::Vector2;
-/// let v = Vector2::new;
-/// // a page rotated a little, corners given in a scrambled order
-/// let ordered = order_corners([v(95.0, 210.0), v(10.0, 20.0), v(205.0, 190.0), v(110.0, 5.0)])?;
-/// assert_eq!(ordered, [v(10.0, 20.0), v(110.0, 5.0), v(205.0, 190.0), v(95.0, 210.0)]);
-/// # Ok::<(), docam::rectify::RectifyError>(())
-/// ```
-///
-/// # Errors
-/// [`RectifyError::NonFiniteCorner`] for a NaN or infinite coordinate. Whether the corners form a
-/// convex quadrilateral is checked by [`crate::rectify::PageCorners`].
-pub fn order_corners(corners: [Vector2<f64>; 4]) -> Result<[Vector2<f64>; 4], RectifyError> {
-    if let Some(index) = corners
-        .iter()
-        .position(|c| !(c.x.is_finite() && c.y.is_finite()))
-    {
-        return Err(RectifyError::NonFiniteCorner { index });
-    }
-    let centre = corners.iter().sum::<Vector2<f64>>() / 4.0;
-    let mut sorted = corners;
-    // With y down, increasing atan2 runs clockwise on the screen.
-    sorted.sort_by(|a, b| {
-        let angle = |p: &Vector2<f64>| (p.y - centre.y).atan2(p.x - centre.x);
-        angle(a).total_cmp(&angle(b))
-    });
-    let top = (0..4)
-        .min_by(|&i, &j| {
-            let mean_y = |k: usize| sorted[k].y + sorted[(k + 1) % 4].y;
-            mean_y(i).total_cmp(&mean_y(j))
-        })
-        .unwrap_or(0);
-    Ok(std::array::from_fn(|k| sorted[(top + k) % 4]))
-}
+use crate::rectify::MM_PER_INCH;
 
 /// The output's size in pixels (width, height) for a page of `aspect` (height / width):
 /// - physical size known (`physical_mm` = (width, height) in mm): that size at `dpi`;

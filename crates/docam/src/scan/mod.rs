@@ -1,44 +1,63 @@
-//! The scanner: from a photo of a page and its four corners to the flat page at its true aspect
-//! ratio (the data flow of DESIGN.md: choose K → plane pose by Sec. 6 → output size → warp).
+//! The scanner: from a photo of a page to the flat page at its true aspect ratio, with a report
+//! of what was found and done. [`scan`] is the entry point; the CLI's `docam scan` is this plus
+//! files and printing.
 //!
-//! [`scan_page`] is one page; the `docam scan` command adds decoding, detection, batches, files
-//! and reports around it. Coordinates are pixels of the displayed image (x right, y down, (0, 0) at
-//! the centre of the top-left pixel); corners are TL, TR, BR, BL of the page as it appears in the
-//! output — [`order_corners`] puts four points in that order, the top being the side nearest the
-//! top of the photo.
+//! A scan runs in two stages:
+//! 1. [`locate`]: the page's corners, given or found by the page detector
+//!    ([`crate::detect::detect_page`]), in the report order of [`PageCorners`](crate::rectify::PageCorners) (CONVENTIONS.md).
+//! 2. [`scan_located`]: K by [`FocalPolicy`] → the plane pose by Sec. 6 → the output size from
+//!    the true aspect and the dpi → the warp → the enhancement → the turn upright.
 //!
-//! With [`OrientPolicy::Auto`] the enhanced page is then turned by a quarter turn so that its
-//! text is upright ([`crate::orient`]); the corners stay those of the page as it lay in the photo,
-//! and the turned page's top-left corner is `corners[rotation.top_left_corner()]`
-//! ([`Rotation::top_left_corner`]). A turn of 90° or 270° swaps the output's width and height
-//! and the paper's: an A4 page photographed sideways comes out portrait, 2480 × 3508 at 300 dpi.
+//! Photos from one camera share one focal length: [`locate`] them all, fit it with
+//! [`joint_focal`] and give it as [`FocalPolicy::SameCamera`] to [`scan_located`]; each photo is
+//! decoded once.
 //!
-//! With a calibrated lens ([`FocalPolicy::Lens`]) the corners, found on the distorted photo, are
-//! undistorted ([`LensCamera::undistort_pixel`]) before the geometry of Sec. 6, which holds for
-//! the ideal pinhole image only; the warp then maps each output pixel through the page homography
-//! to the ideal image and on through the distortion to the photo ([`warp::warp_through_lens`]),
-//! so that the page's straight edges come out straight.
+//! With [`OrientPolicy::Auto`] the page is turned by a quarter turn so that its text is upright
+//! ([`crate::orient`]); the corners stay those of the page as it lay in the photo, and the turned
+//! page's top-left corner is `corners[rotation.top_left_corner()]`. A turn of 90° or 270° swaps
+//! the output's width and height and the paper's: an A4 page photographed sideways comes out
+//! portrait, 2480 × 3508 at 300 dpi.
+//!
+//! With a calibrated lens ([`FocalPolicy::Lens`]) the page is found on the undistorted photo (given
+//! corners are undistorted), the geometry of Sec. 6, which holds for the ideal pinhole image only,
+//! is computed there, and the warp maps each output pixel through the page homography to the ideal
+//! image and on through the distortion to the photo ([`crate::warp::warp_through_lens`]), so that the
+//! page's straight edges come out straight.
+//!
+//! ```no_run
+//! use docam::scan::{scan, Photo, ScanOptions};
+//! let scanned = scan(&Photo::open("page.jpg")?, None, &ScanOptions::default())?;
+//! docam::io::write_png("page-scan.png", &scanned.page, &Default::default())?;
+//! println!("{}", serde_json::to_string_pretty(&scanned.report)?);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod geometry;
+mod locate;
+mod page;
+mod photo;
+mod report;
 
-use nalgebra::{Vector2, Vector3};
+use nalgebra::Vector2;
 
-use crate::camera::{EulerZyz, Intrinsics, LensCamera, NormalizedFrame};
-use crate::enhance::{self, EnhanceError, EnhanceOptions, Mode};
-use crate::estimate::{self, EstimateError};
+use crate::camera::{CameraError, Intrinsics, LensCamera};
+use crate::detect::{DetectError, DetectOptions};
+use crate::enhance::{EnhanceError, Mode};
+use crate::estimate::EstimateError;
 use crate::image::{Image, ImageError};
-use crate::orient::{self, OrientOptions, PageOrientation, Rotation};
-use crate::rectify::{
-    self, FocalOptions, FocalSource, PageCorners, Paper, PaperFit, RectifyError, RefineOptions,
+use crate::rectify::{self, FocalRejection, Paper, RectifyError};
+use crate::warp::{Interpolation, WarpError};
+
+pub use geometry::output_size;
+pub use locate::{CornersSource, Located, joint_focal, locate};
+pub use page::scan_located;
+pub use photo::{Photo, ms_since};
+pub use report::{
+    CameraReport, FocalReport, LOW_CONFIDENCE, OrientationReport, OutputReport, PlaneReport,
+    ScanReport, ScanWarning, Timing,
 };
-use crate::warp::{self, Interpolation, WarpError, WarpOptions};
 
-pub use geometry::{order_corners, output_size};
-
-/// Millimetres per inch.
-const MM_PER_INCH: f64 = 25.4;
-
-/// An error of [`scan_page`].
+/// An error of a scan.
 #[derive(Debug, thiserror::Error)]
 pub enum ScanError {
     /// The corners or K do not describe a page that a camera can see.
@@ -56,20 +75,15 @@ pub enum ScanError {
         /// The corner (0 = TL, 1 = TR, 2 = BR, 3 = BL).
         index: usize,
     },
-    /// A lens camera for another image size than the photo's.
-    #[error(
-        "the camera is for {camera_width}×{camera_height} images; the photo is {width}×{height}"
-    )]
-    CameraSize {
-        /// The camera's image width (pixels).
-        camera_width: u32,
-        /// The camera's image height (pixels).
-        camera_height: u32,
-        /// The photo's width (pixels).
-        width: u32,
-        /// The photo's height (pixels).
-        height: u32,
-    },
+    /// No page was found in the photo.
+    #[error("{0}")]
+    Detect(#[from] DetectError),
+    /// The camera does not fit the photo (another image size), or its K is singular.
+    #[error("{0}")]
+    Camera(#[from] CameraError),
+    /// `--same-camera`: the pages do not determine one focal length.
+    #[error("no focal length from these pages: {0}")]
+    JointFocal(FocalRejection),
     /// The enhancement failed.
     #[error("enhance: {0}")]
     Enhance(#[from] EnhanceError),
@@ -93,16 +107,16 @@ pub enum ScanError {
 pub enum FocalPolicy {
     /// A calibrated pinhole camera, in the pixels of the displayed image.
     Camera(Intrinsics),
-    /// A calibrated camera with lens distortion (`--camera FILE`), in the pixels of the displayed
-    /// image: its width and height must be the photo's (scale K for a resized photo first). The
-    /// corners are undistorted and the warp goes through the distortion (module docs).
+    /// A calibrated camera with lens distortion (`--camera FILE`), for the photo's size or for
+    /// the photo's size before it was resized ([`LensCamera::for_image`] scales K). The page is
+    /// found on the undistorted photo and the warp goes through the distortion (module docs).
     Lens(LensCamera),
     /// A focal length in pixels (`--focal PX`), principal point at the image centre, square pixels.
     Given(f64),
     /// A focal length in pixels fitted jointly to a batch of pages from one camera
-    /// (`--same-camera`, [`rectify::focal_from_pages`]).
+    /// (`--same-camera`, [`joint_focal`]).
     SameCamera(f64),
-    /// Try in turn (DESIGN.md): the EXIF focal length, the page's own vanishing points
+    /// Try in turn: the EXIF focal length, the page's own vanishing points
     /// ([`rectify::focal_from_page`], refused when a view is too frontal for f to be observable),
     /// the prior ([`rectify::focal_prior`]). EXIF comes first because on generated scenes its
     /// focal error was p90 1.2 % against 7.3 % from the page (bench/scan/README.md).
@@ -123,17 +137,28 @@ pub enum PaperPolicy {
 /// Whether the page is turned so that its text is upright.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum OrientPolicy {
-    /// Keep the page as it lay in the photo: its top is the side nearest the top of the photo
-    /// ([`order_corners`]).
+    /// Turn the enhanced page by the quarter turn [`crate::orient::detect_orientation`] finds;
+    /// a page without enough text to tell is kept as it lay.
     #[default]
-    None,
-    /// Turn the enhanced page by the quarter turn [`orient::detect_orientation`] finds (with
-    /// [`OrientOptions::default`]); a page without enough text to tell is kept as it lay.
     Auto,
+    /// Keep the page as it lay in the photo: its top is the side nearest the top of the photo
+    /// ([`PageCorners::from_points`](crate::rectify::PageCorners::from_points)).
+    None,
 }
 
-/// The settings of [`scan_page`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+impl OrientPolicy {
+    /// The name in reports: `auto` or `none`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            OrientPolicy::Auto => "auto",
+            OrientPolicy::None => "none",
+        }
+    }
+}
+
+/// The settings of a scan.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ScanOptions {
     /// Where K comes from. Default: [`FocalPolicy::Auto`].
     pub focal: FocalPolicy,
@@ -147,12 +172,14 @@ pub struct ScanOptions {
     pub interpolation: Interpolation,
     /// Worker threads of the warp and the enhancement (0 = all cores). Default: 0.
     pub threads: usize,
-    /// The enhancement of the warped page ([`enhance::enhance`]). Default: [`Mode::Color`], a flat
+    /// The enhancement of the warped page ([`crate::enhance::enhance`]). Default: [`Mode::Color`], a flat
     /// white page.
     pub mode: Mode,
-    /// Turning the page upright. Default: [`OrientPolicy::None`], the page as it lay in the photo
-    /// (`docam scan` defaults to [`OrientPolicy::Auto`]).
+    /// Turning the page upright. Default: [`OrientPolicy::Auto`].
     pub orient: OrientPolicy,
+    /// The page detector's settings ([`locate`]; its K is set from `focal` when that is a
+    /// camera).
+    pub detect: DetectOptions,
 }
 
 impl Default for ScanOptions {
@@ -165,74 +192,30 @@ impl Default for ScanOptions {
             interpolation: Interpolation::Bilinear,
             threads: 0,
             mode: Mode::Color,
-            orient: OrientPolicy::None,
+            orient: OrientPolicy::Auto,
+            detect: DetectOptions::default(),
         }
     }
 }
 
-/// The focal length used, and where it came from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FocalReport {
-    /// The focal length (pixels; for a camera file, f_x).
-    pub px: f64,
-    /// Its source.
-    pub source: FocalSource,
-}
-
-/// The plane of the page in the camera frame (Sec. 6; lengths in units of half the page's
-/// diagonal).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PlaneReport {
-    /// q_3, the unit normal (Eq. 99).
-    pub normal: Vector3<f64>,
-    /// s, the page's centre (Eq. 100–104).
-    pub s: Vector3<f64>,
-    /// φ, θ, γ (Eq. 105, 116), radians.
-    pub angles: EulerZyz,
-}
-
-/// What [`scan_page`] found and made.
+/// A scanned page: the flat page, the report and what to check.
 #[derive(Debug, Clone)]
-pub struct PageScan {
-    /// The flat page.
+pub struct Scan {
+    /// The flat page, enhanced and turned upright as the options say.
     pub page: Image,
-    /// The corners used, TL, TR, BR, BL of the page as it lay in the photo (pixels of the
-    /// displayed photo), before any turn: the output's top-left corner is
-    /// `corners[rotation.top_left_corner()]`.
-    pub corners: [Vector2<f64>; 4],
-    /// With [`FocalPolicy::Lens`], the corners undistorted (pixels of the ideal pinhole image
-    /// with the same K) on which the geometry was computed; `None` otherwise.
-    pub undistorted_corners: Option<[Vector2<f64>; 4]>,
-    /// K's focal length and its source.
-    pub focal: FocalReport,
-    /// The page's aspect ratio (height / width of the output, after any turn) as measured.
-    pub measured_aspect: f64,
-    /// The paper size snapped to, if any (its aspect and its width and height in mm are the
-    /// output's, after any turn).
-    pub paper: Option<PaperFit>,
-    /// The pose of the page.
-    pub plane: PlaneReport,
-    /// The output resolution (dpi) when the physical size is known.
-    pub dpi: Option<f64>,
-    /// What [`orient::detect_orientation`] found ([`OrientPolicy::Auto`]); `None` with
-    /// [`OrientPolicy::None`].
-    pub orientation: Option<PageOrientation>,
-    /// The clockwise turn applied to the page as it lay in the photo ([`Rotation::None`] when the
-    /// orientation was not sought or not found).
-    pub rotation: Rotation,
+    /// What was found and done (serializes to the `docam scan` report).
+    pub report: ScanReport,
+    /// What the caller should look at.
+    pub warnings: Vec<ScanWarning>,
 }
 
-/// Rectifies one page: K by `options.focal` (`exif_focal_px` is the photo's EXIF focal length in
-/// pixels, if any), the page's pose by Sec. 6 refined on the corners ([`rectify::refine_pose`]),
-/// the aspect snapped by `options.paper`, the output size by [`output_size`], the warp, the
-/// enhancement by `options.mode`, and the turn upright by `options.orient`.
-///
-/// `corners` are four points in any order ([`order_corners`] orders them).
+/// Scans the page in `photo`: [`locate`] (the page detector, unless `corners` are given, in any
+/// order), then [`scan_located`].
 ///
 /// ```
-/// use docam::image::{Image, PixelFormat};
 /// use docam::enhance::Mode;
-/// use docam::scan::{scan_page, FocalPolicy, PaperPolicy, ScanOptions};
+/// use docam::image::{Image, PixelFormat};
+/// use docam::scan::{scan, FocalPolicy, PaperPolicy, Photo, ScanOptions};
 /// use nalgebra::Vector2;
 /// // A photo of a page seen head-on: a 300 × 200 px bright rectangle.
 /// let photo = Image::from_fn(400, 300, PixelFormat::Gray, |x, y, p| {
@@ -240,226 +223,26 @@ pub struct PageScan {
 /// })?;
 /// let v = Vector2::new;
 /// let corners = [v(49.5, 49.5), v(349.5, 49.5), v(349.5, 249.5), v(49.5, 249.5)];
-/// let opts = ScanOptions { focal: FocalPolicy::Given(500.0), paper: PaperPolicy::None, mode: Mode::Photo, ..ScanOptions::default() };
-/// let scan = scan_page(&photo, corners, None, &opts)?;
-/// assert!((scan.measured_aspect - 2.0 / 3.0).abs() < 1e-9);
-/// assert_eq!((scan.page.width(), scan.page.height()), (300, 200));
-/// assert!(scan.page.data().iter().all(|&v| v == 230));
+/// let options = ScanOptions {
+///     focal: FocalPolicy::Given(500.0),
+///     paper: PaperPolicy::None,
+///     mode: Mode::Photo,
+///     ..ScanOptions::default()
+/// };
+/// let scanned = scan(&Photo::from(photo), Some(corners), &options)?;
+/// assert!((scanned.report.measured_aspect - 2.0 / 3.0).abs() < 1e-9);
+/// assert_eq!((scanned.page.width(), scanned.page.height()), (300, 200));
+/// assert!(scanned.page.data().iter().all(|&v| v == 230));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 ///
 /// # Errors
-/// [`ScanError::Rectify`] when the corners cannot be a rectangle's (collinear, not convex, seen
-/// edge-on); [`ScanError::InvalidOption`] for a non-positive dpi, focal length or tolerance;
-/// [`ScanError::Warp`] when the output cannot be made; [`ScanError::Enhance`] when the
-/// enhancement fails (its thread pool cannot start); [`ScanError::Rotate`] when the page cannot
-/// be turned (not for a valid page).
-pub fn scan_page(
-    photo: &Image,
-    corners: [Vector2<f64>; 4],
-    exif_focal_px: Option<f64>,
+/// Those of [`locate`] and [`scan_located`].
+pub fn scan(
+    photo: &Photo,
+    corners: Option<[Vector2<f64>; 4]>,
     options: &ScanOptions,
-) -> Result<PageScan, ScanError> {
-    check_positive("dpi", options.dpi)?;
-    check_positive("the snap tolerance", options.snap_tolerance)?;
-    let corners = order_corners(corners)?;
-    let lens = match options.focal {
-        FocalPolicy::Lens(camera) => Some(checked_lens(photo, camera)?),
-        _ => None,
-    };
-    let undistorted_corners = match lens {
-        Some(camera) => Some(undistort_corners(&camera, &corners)?),
-        None => None,
-    };
-    let ideal = undistorted_corners.unwrap_or(corners);
-    let page_corners = PageCorners::from_report_order(ideal)?;
-    let (k, focal) = intrinsics(photo, &page_corners, exif_focal_px, options.focal)?;
-    let sec6 = rectify::estimate_pose(&page_corners, &k.matrix())?;
-    let pose = rectify::refine_pose(
-        &page_corners,
-        &k.matrix(),
-        &sec6.pose,
-        &RefineOptions::default(),
-    )?
-    .pose;
-
-    let paper = match options.paper {
-        PaperPolicy::Auto => rectify::snap(pose.aspect, options.snap_tolerance),
-        PaperPolicy::Fixed(p) => p.fit(pose.aspect, f64::INFINITY),
-        PaperPolicy::None => None,
-    };
-    let aspect = paper.map_or(pose.aspect, |p| p.aspect);
-    let physical_mm = paper.map(|p| (p.width_mm, p.height_mm));
-    let (width, height) = output_size(&ideal, aspect, physical_mm, options.dpi);
-
-    // Output pixel (u, v) → photo μ (the ideal photo, with a lens): the homography taking the
-    // output's pixel edges (−½ and width − ½ are the page's edges) to the page's corners there; K
-    // and the pose set the output's aspect and size. With a K that fits the corners this is
-    // P_G[ρ] after output → ρ; with an inexact K (focal from EXIF or the page, 13 % off on a
-    // generated scene) the pose's G misses the corners by its residual and a snapped size adds the
-    // snap's difference, and the page would come out cropped or bordered.
-    let (w, h) = (f64::from(width) - 0.5, f64::from(height) - 0.5);
-    let edges = [
-        Vector2::new(-0.5, -0.5),
-        Vector2::new(w, -0.5),
-        Vector2::new(w, h),
-        Vector2::new(-0.5, h),
-    ];
-    let out_to_photo = estimate::dlt_normalized(&edges, &ideal)?;
-    let warp_options = WarpOptions {
-        interpolation: options.interpolation,
-        threads: options.threads,
-        ..WarpOptions::default()
-    };
-    let page = match lens {
-        Some(camera) if !camera.distortion.is_zero() => {
-            warp::warp_through_lens(photo, &out_to_photo, &camera, width, height, &warp_options)?
-        }
-        _ => warp::warp(photo, &out_to_photo, width, height, &warp_options)?,
-    };
-    let page = match options.mode {
-        Mode::Photo => page,
-        mode => enhance::enhance(
-            &page,
-            &EnhanceOptions {
-                mode,
-                threads: options.threads,
-                ..EnhanceOptions::default()
-            },
-        )?,
-    };
-    let orientation = match options.orient {
-        OrientPolicy::None => None,
-        OrientPolicy::Auto => Some(orient::detect_orientation(&page, &OrientOptions::default())),
-    };
-    let rotation = orientation.and_then(|o| o.rotation).unwrap_or_default();
-    let page = rotation.apply(page).map_err(ScanError::Rotate)?;
-    let (measured_aspect, paper) = if rotation.swaps_axes() {
-        (1.0 / pose.aspect, paper.map(turned_quarter))
-    } else {
-        (pose.aspect, paper)
-    };
-    Ok(PageScan {
-        page,
-        corners,
-        undistorted_corners,
-        focal,
-        measured_aspect,
-        paper,
-        plane: PlaneReport {
-            normal: pose.normal,
-            s: pose.translation,
-            angles: pose.angles,
-        },
-        dpi: paper.map(|_| options.dpi),
-        orientation,
-        rotation,
-    })
-}
-
-/// The paper fit of a page turned by a quarter: width and height swapped, the aspects inverted.
-fn turned_quarter(fit: PaperFit) -> PaperFit {
-    PaperFit {
-        paper: fit.paper,
-        measured_aspect: 1.0 / fit.measured_aspect,
-        aspect: 1.0 / fit.aspect,
-        width_mm: fit.height_mm,
-        height_mm: fit.width_mm,
-    }
-}
-
-/// K for the photo by `policy` (see [`FocalPolicy`]): pixel units of the displayed image.
-fn intrinsics(
-    photo: &Image,
-    corners: &PageCorners,
-    exif_focal_px: Option<f64>,
-    policy: FocalPolicy,
-) -> Result<(Intrinsics, FocalReport), ScanError> {
-    let (width, height) = (photo.width(), photo.height());
-    let (px, source) = match policy {
-        FocalPolicy::Camera(k) => {
-            return Ok((
-                k,
-                FocalReport {
-                    px: k.fx,
-                    source: FocalSource::CameraFile,
-                },
-            ));
-        }
-        FocalPolicy::Lens(camera) => {
-            let k = camera.intrinsics;
-            return Ok((
-                k,
-                FocalReport {
-                    px: k.fx,
-                    source: FocalSource::CameraFile,
-                },
-            ));
-        }
-        FocalPolicy::Given(f) => (f, FocalSource::Given),
-        FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
-        FocalPolicy::Auto => match exif_focal_px {
-            Some(f) if f.is_finite() && f > 0.0 => (f, FocalSource::Exif),
-            _ => match rectify::focal_from_page(corners, width, height, &FocalOptions::default()) {
-                Ok(estimate) => (estimate.focal, FocalSource::PageVanishingPoints),
-                Err(_) => (rectify::focal_prior(width, height), FocalSource::Prior),
-            },
-        },
-    };
-    check_positive("the focal length", px)?;
-    let centre = NormalizedFrame::new(width, height)
-        .map_err(RectifyError::Camera)?
-        .centre();
-    let k = Intrinsics {
-        fx: px,
-        fy: px,
-        skew: 0.0,
-        cx: centre.x,
-        cy: centre.y,
-    };
-    Ok((k, FocalReport { px, source }))
-}
-
-/// The lens camera, if it is for the photo's size.
-fn checked_lens(photo: &Image, camera: LensCamera) -> Result<LensCamera, ScanError> {
-    if (camera.width, camera.height) == (photo.width(), photo.height()) {
-        Ok(camera)
-    } else {
-        Err(ScanError::CameraSize {
-            camera_width: camera.width,
-            camera_height: camera.height,
-            width: photo.width(),
-            height: photo.height(),
-        })
-    }
-}
-
-/// The corners (TL, TR, BR, BL, observed pixels) moved to the ideal pinhole image (unchanged
-/// without distortion).
-fn undistort_corners(
-    camera: &LensCamera,
-    corners: &[Vector2<f64>; 4],
-) -> Result<[Vector2<f64>; 4], ScanError> {
-    let mut ideal = *corners;
-    if camera.distortion.is_zero() {
-        return Ok(ideal);
-    }
-    for (index, (out, corner)) in ideal.iter_mut().zip(corners).enumerate() {
-        *out = camera
-            .undistort_pixel(corner)
-            .ok_or(ScanError::Undistort { index })?;
-    }
-    Ok(ideal)
-}
-
-fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(ScanError::InvalidOption {
-            name,
-            expected: "a positive number",
-            value,
-        })
-    }
+) -> Result<Scan, ScanError> {
+    let located = locate(photo, corners, options)?;
+    scan_located(photo, &located, options)
 }

@@ -1,5 +1,5 @@
-//! The progress bar of `docam calibrate` over its images: one line on stderr, redrawn in place,
-//! only when stderr is a terminal and there is more than one image.
+//! The progress bar of `docam scan` and `docam calibrate` over their inputs: one line on stderr,
+//! redrawn in place, only when stderr is a terminal and there is more than one input.
 
 use std::io::IsTerminal;
 
