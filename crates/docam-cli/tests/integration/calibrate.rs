@@ -1,8 +1,8 @@
 //! `docam calibrate` run as a user would: on Zhang's data (data/zhang), on the real webcam
 //! chessboard set (data/webcam-7x7), and with bad arguments.
 
-mod common;
-use common::stderr_of;
+use crate::common;
+use crate::common::stderr_of;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

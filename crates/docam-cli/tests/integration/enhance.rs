@@ -1,7 +1,7 @@
 //! `docam scan --mode`: the enhancement chosen on the command line, and named in the report.
 
-mod common;
-use common::docam;
+use crate::common;
+use crate::common::docam;
 
 use std::path::{Path, PathBuf};
 

@@ -4,9 +4,6 @@
 //! Tolerances: see `common` (ROUNDING = 1e-14, PROJ = 1e-13, SOLVE = 1e-12, each relative to the
 //! magnitude named at the comparison).
 
-#[macro_use]
-mod common;
-
 use hom::{
     direction, from_homogeneous, from_homogeneous_into, from_homogeneous_with, is_ideal, project,
     project_into, project_inverse_with, project_iter, project_with, scale_of, to_homogeneous,

@@ -1,7 +1,7 @@
 //! `docam scan` run as a user would, on photos rendered by the test from a known page and camera.
 
-mod common;
-use common::{docam, stderr_of};
+use crate::common;
+use crate::common::{docam, stderr_of};
 
 use std::path::{Path, PathBuf};
 
@@ -337,7 +337,7 @@ fn scan_with_no_input_scans_the_built_in_sample_and_says_where() {
     // the detected corners are the ground truth's (examples/sample-page.json), up to where the
     // cycle starts: the report's TL is the photo's top, the ground truth's is the print's
     let truth: serde_json::Value =
-        serde_json::from_str(include_str!("../../../examples/sample-page.json")).unwrap();
+        serde_json::from_str(include_str!("../../../../examples/sample-page.json")).unwrap();
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
     assert_eq!(report[0]["corners_source"], "detected");

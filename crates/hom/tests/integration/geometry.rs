@@ -14,10 +14,8 @@
 //! Tolerances: see `common` (ROUNDING = 1e-14, PROJ = 1e-13, SOLVE = 1e-12, each relative to the
 //! magnitude named at the comparison).
 
-mod common;
-
-use common::plane::*;
-use common::*;
+use crate::common::plane::*;
+use crate::common::*;
 use hom::{
     LINE_AT_INFINITY, are_parallel, cofactor, direction, from_homogeneous, horizon, ideal_point,
     intersection, is_ideal, join, line_direction, line_through, meet, parallel_line, project,

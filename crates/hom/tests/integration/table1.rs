@@ -16,9 +16,6 @@
 //! Tolerances: see `common` (ROUNDING = 1e-14, PROJ = 1e-13, SOLVE = 1e-12, each relative to the
 //! magnitude named at the comparison).
 
-#[macro_use]
-mod common;
-
 use hom::{
     from_homogeneous, from_homogeneous_with, project, project_inverse_with, project_with, scale_of,
     to_homogeneous, to_homogeneous_with, truncate, xi,

@@ -2,8 +2,8 @@
 //! through a known lens: an ideal image (analytic, or a page rendered by a homography warp) is
 //! distorted by remapping each photo pixel to its undistorted position with the lens model.
 
-mod common;
-use common::{docam, stderr_of};
+use crate::common;
+use crate::common::{docam, stderr_of};
 
 use std::path::{Path, PathBuf};
 
