@@ -9,12 +9,12 @@
 
 use std::process::ExitCode;
 
+use docam::article;
 use docam::calib::closed_form;
 use docam::calib::closed_form::{
     intrinsics_from_w, intrinsics_from_w_as_printed, normalize_sign, solve_w,
 };
 use docam::camera::{Intrinsics, focal_from_k};
-use docam::paper;
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
 /// Eq. 155 is printed to 4 decimals; its entries of about 5e-4 (w12) carry a 10 % rounding error,
@@ -29,8 +29,8 @@ fn print_matrix(name: &str, m: &Matrix3<f64>) {
 }
 
 fn main() -> ExitCode {
-    let w = paper::matrix(&paper::APPB_W);
-    let published_k = paper::matrix(&paper::APPB_K);
+    let w = article::matrix(&article::APPB_W);
+    let published_k = article::matrix(&article::APPB_K);
     let unit_mm = 752.0 / 2.0 * 6e-3; // Eq. 157
     println!("App. B.3: camera parameters from homographies (752x480 px, 6 um pixels, 6 mm lens)");
     println!();
@@ -88,7 +88,7 @@ fn main() -> ExitCode {
     println!("f by Eq. 148 (s_x = s_y = 752/2 * 6e-3 mm = {unit_mm:.3} mm, sigma = 0):");
     println!(
         "  paper (text of B.3)          {:.4} mm",
-        paper::APPB_FOCAL_MM
+        article::APPB_FOCAL_MM
     );
     println!(
         "  from the printed Eq. 156     {f_paper_k:.4} mm  (with sigma = 0 as the paper says: 6.0032 does not follow from the printed K)"

@@ -6,24 +6,24 @@
 
 use std::process::ExitCode;
 
+use docam::article;
 use docam::estimate::{dlt, reprojection_rms};
-use docam::paper;
 use nalgebra::Matrix3;
 
 // Eq. 128, the corners ρ_k of the page, is missing from the text: only "ρ_k = (±1, ±1.2941)" can
 // be read from it. The signs follow from the paper's own G (Eq. 130): mapping the μ_k back to the
 // page by Eq. 89, ρ_k = P_{G⁻¹}[μ_k], gives
 //   (0.9998, 1.2939), (−1.0001, 1.2942), (−0.9999, −1.2939), (1.0000, −1.2943),
-// which round to `paper::FIG12_PAGE_CORNERS` (checked again at run time below). This also agrees
+// which round to `article::FIG12_PAGE_CORNERS` (checked again at run time below). This also agrees
 // with the corner numbering of Sec. 6.2 (Fig. 10): ρ_2 is ρ_1 mirrored about the y axis, ρ_4 is ρ_3
 // mirrored, and 1–3, 2–4 are the diagonals.
 
 const TOLERANCE: f64 = 2e-3;
 
 fn main() -> ExitCode {
-    let mu = paper::points(&paper::FIG12_IMAGE_CORNERS); // Eq. 129
-    let rho = paper::points(&paper::FIG12_PAGE_CORNERS); // Eq. 128, reconstructed
-    let published = paper::matrix(&paper::FIG12_HOMOGRAPHY); // Eq. 130
+    let mu = article::points(&article::FIG12_IMAGE_CORNERS); // Eq. 129
+    let rho = article::points(&article::FIG12_PAGE_CORNERS); // Eq. 128, reconstructed
+    let published = article::matrix(&article::FIG12_HOMOGRAPHY); // Eq. 130
 
     println!("Fig. 12 (App. A): homography of a letter-size page from its four imaged corners");
     println!();

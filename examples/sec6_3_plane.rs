@@ -11,8 +11,8 @@
 use std::error::Error;
 use std::process::ExitCode;
 
+use docam::article;
 use docam::camera::{Camera, EulerZyz, Extrinsics, Intrinsics, NormalizedFrame, focal_from_k};
-use docam::paper;
 use nalgebra::{Matrix3, Vector3};
 
 /// The tolerance of the Π check: Eq. 118 is printed to 4 decimals.
@@ -36,13 +36,13 @@ fn print_side_by_side(title: &str, computed: &Matrix3<f64>, published: &Matrix3<
 }
 
 fn run() -> Result<ExitCode, Box<dyn Error>> {
-    let s = Vector3::from(paper::SEC63_TRANSLATION); // Eq. 117
-    let [phi, theta, gamma] = paper::SEC63_EULER;
+    let s = Vector3::from(article::SEC63_TRANSLATION); // Eq. 117
+    let [phi, theta, gamma] = article::SEC63_EULER;
     let angles = EulerZyz { phi, theta, gamma };
-    let pi_paper = paper::matrix(&paper::SEC63_PLANE); // Eq. 118
-    let g_paper = paper::matrix(&paper::SEC63_HOMOGRAPHY); // Eq. 119
+    let pi_paper = article::matrix(&article::SEC63_PLANE); // Eq. 118
+    let g_paper = article::matrix(&article::SEC63_HOMOGRAPHY); // Eq. 119
     // Eq. 156, in the normalized units of a 752 × 480 image (App. B.3)
-    let k156 = Intrinsics::from_matrix(&paper::matrix(&paper::APPB_K))?;
+    let k156 = Intrinsics::from_matrix(&article::matrix(&article::APPB_K))?;
 
     println!(
         "Sec. 6.3, Eq. 117: s = [{:.4}, {:.4}, {:.4}]^T, φ = {}, θ = {}, γ = {}",
@@ -88,8 +88,8 @@ fn run() -> Result<ExitCode, Box<dyn Error>> {
     let f = focal_from_k(&k156, unit, unit, 0.0)?;
     println!(
         "f (Eq. 148, K of Eq. 156, s_x = s_y = {unit:.4} mm, σ = 0) = {f:.4} mm; paper: {:.4} mm; difference {:+.4} mm",
-        paper::APPB_FOCAL_MM,
-        f - paper::APPB_FOCAL_MM
+        article::APPB_FOCAL_MM,
+        f - article::APPB_FOCAL_MM
     );
     if let Some(m) = implied {
         // Its entries below the diagonal are only rounding-level (~1e-5), not zero, so the upper

@@ -89,8 +89,8 @@ struct Report {
 pub fn run(args: &Args) -> Result<(), Failure> {
     let (src, dst) = if args.sample {
         (
-            docam::paper::points(&docam::paper::FIG12_PAGE_CORNERS).to_vec(),
-            docam::paper::points(&docam::paper::FIG12_IMAGE_CORNERS).to_vec(),
+            docam::article::points(&docam::article::FIG12_PAGE_CORNERS).to_vec(),
+            docam::article::points(&docam::article::FIG12_IMAGE_CORNERS).to_vec(),
         )
     } else {
         (
@@ -190,8 +190,8 @@ fn print_text(r: &Report, sample: bool) {
         println!("warning: the estimate is near-singular; the points may be nearly degenerate");
     }
     if sample {
-        let paper = docam::paper::matrix(&docam::paper::FIG12_HOMOGRAPHY);
-        let ours = docam::paper::matrix(&r.matrix);
+        let paper = docam::article::matrix(&docam::article::FIG12_HOMOGRAPHY);
+        let ours = docam::article::matrix(&r.matrix);
         let (p, o) = (unit_frobenius(&paper), unit_frobenius(&ours));
         println!("paper's G (Eq. 130), and ours, both scaled to unit Frobenius norm with g33 > 0:");
         for i in 0..3 {

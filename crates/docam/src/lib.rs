@@ -9,7 +9,7 @@
 //! - **Calibrate a camera**: [`detect::chessboard::find_chessboard`] in each photo, then
 //!   [`calib::calibrate`] (App. B, then Levenberg–Marquardt with lens distortion).
 //! - **The paper's mathematics**: [`hom`] (the operators, Table 1), [`camera`] (Sec. 5),
-//!   [`estimate`] (App. A), [`rectify`] (Sec. 6), [`paper`] (its numerical examples).
+//!   [`estimate`] (App. A), [`rectify`] (Sec. 6), [`article`] (its numerical examples).
 //!
 //! The conventions (pixel centres, corner order, the two forms of K, normalized units, the
 //! units of report fields) are in the repository's CONVENTIONS.md.
@@ -18,6 +18,7 @@
 //! error value of the module it comes from.
 #![deny(missing_docs, clippy::print_stdout, clippy::print_stderr)]
 
+pub mod article;
 pub mod calib;
 pub mod camera;
 pub mod detect;
@@ -26,7 +27,6 @@ pub mod estimate;
 pub mod image;
 pub mod io;
 pub mod orient;
-pub mod paper;
 pub mod rectify;
 pub mod scan;
 pub mod warp;

@@ -1,6 +1,7 @@
 //! Calibration (docam::calib): the paper's App. B closed form, the refinement on synthetic boards
 //! with known truth, Zhang's published results, σ coverage, warnings, errors and the readers.
 
+use docam::article;
 use docam::calib::closed_form::{
     intrinsics_from_w, intrinsics_from_w_as_printed, pose_from_homography, solve_w,
 };
@@ -9,7 +10,6 @@ use docam::calib::{
     closed_form, points_file, zhang,
 };
 use docam::camera::{Distortion, Intrinsics, LensCamera};
-use docam::paper;
 use nalgebra::{Matrix3, Rotation3, Vector2, Vector3};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -325,8 +325,8 @@ fn fixed_principal_point_and_aspect_ratio_are_held_and_have_no_sigma() {
 
 #[test]
 fn eq147_on_eq155_gives_eq156_and_the_sign_normalization_corrects_k12() {
-    let w = paper::matrix(&paper::APPB_W);
-    let printed = paper::matrix(&paper::APPB_K);
+    let w = article::matrix(&article::APPB_W);
+    let printed = article::matrix(&article::APPB_K);
     let as_printed = intrinsics_from_w_as_printed(&w).unwrap().matrix();
     // Eq. 155 has 4 decimals; w12 = 0.0005 is known to 10 %, so k12 to about 1e-3.
     assert!(
@@ -340,7 +340,7 @@ fn eq147_on_eq155_gives_eq156_and_the_sign_normalization_corrects_k12() {
     let s = 752.0 / 2.0 * 6e-3;
     let f = docam::camera::focal_from_k(&corrected, s, s, 0.0).unwrap();
     assert!(
-        (f - 6.0054).abs() < 1e-4 && (f - paper::APPB_FOCAL_MM).abs() < 3e-3,
+        (f - 6.0054).abs() < 1e-4 && (f - article::APPB_FOCAL_MM).abs() < 3e-3,
         "f = {f}"
     );
 }

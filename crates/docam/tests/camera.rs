@@ -3,12 +3,12 @@
 
 use std::f64::consts::PI;
 
+use docam::article;
 use docam::camera::{
     Camera, CameraError, EulerZyz, Extrinsics, Intrinsics, NormalizedFrame, PhysicalIntrinsics,
     Sampling, focal_from_k, physical_from_k, rodrigues_from_rotation, rotation_from_rodrigues,
     rotation_z,
 };
-use docam::paper;
 use nalgebra::{Rotation3, Vector2, Vector3};
 use proptest::prelude::*;
 
@@ -335,15 +335,15 @@ fn extrinsic_matrix_is_r_transpose_and_minus_r_transpose_t() {
 
 /// Eq. 156, in the normalized units of a 752 × 480 image.
 fn k_eq156() -> Intrinsics {
-    Intrinsics::from_matrix(&paper::matrix(&paper::APPB_K)).unwrap()
+    Intrinsics::from_matrix(&article::matrix(&article::APPB_K)).unwrap()
 }
 
 /// s, and Q = Q_z(φ) Q_y(θ) Q_z(γ), of Eq. 117.
 fn sec63_pose() -> (Rotation3<f64>, Vector3<f64>) {
-    let [phi, theta, gamma] = paper::SEC63_EULER;
+    let [phi, theta, gamma] = article::SEC63_EULER;
     (
         EulerZyz { phi, theta, gamma }.rotation(),
-        Vector3::from(paper::SEC63_TRANSLATION),
+        Vector3::from(article::SEC63_TRANSLATION),
     )
 }
 
@@ -358,7 +358,7 @@ fn focal_of_eq_156_is_six_millimetres_as_in_app_b3() {
     // The paper reports 6.0032 mm. Eq. 156 as printed gives 6.0051 mm: they agree to the three
     // significant figures of "≈ 6.00 mm", not to four decimals (the 4-decimal rounding of K moves f
     // by at most 1e-4 mm, so the gap of 1.9e-3 mm is not rounding of Eq. 156).
-    assert!((f - paper::APPB_FOCAL_MM).abs() < 2.5e-3, "f = {f}");
+    assert!((f - article::APPB_FOCAL_MM).abs() < 2.5e-3, "f = {f}");
     assert!((f - 6.0).abs() < 0.01);
 }
 
@@ -368,7 +368,7 @@ fn sec_6_3_reference_plane_matches_eq_118() {
     let (q, s) = sec63_pose();
     let pi = hom::reference_plane(&q, &s);
     assert!(
-        (pi - paper::matrix(&paper::SEC63_PLANE)).amax() <= 1e-4,
+        (pi - article::matrix(&article::SEC63_PLANE)).amax() <= 1e-4,
         "{pi}"
     );
 }
@@ -382,6 +382,6 @@ fn sec_6_3_homography_of_the_centred_camera_is_k_times_pi() {
     let expected = k_eq156().matrix() * hom::reference_plane(&q, &s);
     assert!((g.matrix() - expected).norm() < 1e-12);
     // Its third row is that of Π (K's third row is [0 0 1]), as in Eq. 119.
-    let eq119 = paper::matrix(&paper::SEC63_HOMOGRAPHY);
+    let eq119 = article::matrix(&article::SEC63_HOMOGRAPHY);
     assert!((g.matrix().row(2) - eq119.row(2)).amax() <= 1e-4);
 }

@@ -199,11 +199,11 @@ fn find_homography_on_exact_data_has_zero_rms_all_inliers_and_is_not_near_singul
 
 #[test]
 fn fig12_corners_give_the_homography_of_eq_130() {
-    // App. A: ρ_k of Eq. 128 (reconstructed, see docam::paper), μ_k of Eq. 129, G of Eq. 130
+    // App. A: ρ_k of Eq. 128 (reconstructed, see docam::article), μ_k of Eq. 129, G of Eq. 130
     // (printed with four decimals, unit Frobenius norm, g33 > 0)
-    let rho = docam::paper::points(&docam::paper::FIG12_PAGE_CORNERS);
-    let mu = docam::paper::points(&docam::paper::FIG12_IMAGE_CORNERS);
-    let paper = docam::paper::matrix(&docam::paper::FIG12_HOMOGRAPHY);
+    let rho = docam::article::points(&docam::article::FIG12_PAGE_CORNERS);
+    let mu = docam::article::points(&docam::article::FIG12_IMAGE_CORNERS);
+    let paper = docam::article::matrix(&docam::article::FIG12_HOMOGRAPHY);
     for g in [
         dlt(&rho, &mu).expect("ok"),
         dlt_normalized(&rho, &mu).expect("ok"),

@@ -7,9 +7,9 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
+use docam::article;
 use docam::camera::{CameraError, EulerZyz, Intrinsics};
 use docam::estimate::dlt_normalized;
-use docam::paper;
 use docam::rectify::{
     DEFAULT_SNAP_TOLERANCE, FocalConstraint, FocalOptions, FocalRejection, JointFocalOptions,
     PageCorners, Paper, RectifyError, RefineOptions, Sec6Pose, estimate_pose, focal_constraint,
@@ -341,11 +341,11 @@ fn sec6_works_head_on_with_an_in_plane_rotation() {
 fn sec6_recovers_the_pose_of_eq117_through_k_of_eq156() {
     // The paper's corners of Sec. 6.3 are not published; its pose (Eq. 117) projected through K
     // of Eq. 156 (normalized units) to four corners is recovered to 1e-9, for any aspect.
-    let k156 = paper::matrix(&paper::APPB_K);
+    let k156 = article::matrix(&article::APPB_K);
     let k = Intrinsics::from_matrix(&k156).unwrap();
-    let [phi, theta, gamma] = paper::SEC63_EULER;
+    let [phi, theta, gamma] = article::SEC63_EULER;
     let angles = EulerZyz { phi, theta, gamma };
-    let s = Vector3::from(paper::SEC63_TRANSLATION);
+    let s = Vector3::from(article::SEC63_TRANSLATION);
     for aspect in [279.4 / 215.9, 1.0, 2.0_f64.sqrt(), 0.5] {
         let truth = scene_with(&k, angles.rotation(), s, aspect);
         let found = estimate_pose(&PageCorners::new(truth.mu).unwrap(), &k156).unwrap();
@@ -356,7 +356,7 @@ fn sec6_recovers_the_pose_of_eq117_through_k_of_eq156() {
         assert!((got.gamma - gamma).abs() < 1e-9);
         assert!((found.pose.translation - s).norm() < 1e-9);
         // Π = [q_1 q_2 s] agrees with the paper's Eq. 118 to its 4 printed decimals.
-        let pi118 = paper::matrix(&paper::SEC63_PLANE);
+        let pi118 = article::matrix(&article::SEC63_PLANE);
         assert!((found.pose.plane - pi118).amax() < 1e-4);
     }
 }

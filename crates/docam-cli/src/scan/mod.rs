@@ -222,14 +222,14 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let progress = Progress::new(inputs.len());
 
     // With --same-camera every photo is decoded and located first, once, and kept for the scan.
-    let mut first_pass: Vec<Option<Result<(Photo, Located), String>>> = Vec::new();
+    let mut first_pass: Vec<Result<(Photo, Located), String>> = Vec::new();
     if args.same_camera {
         for (index, input) in inputs.iter().enumerate() {
             progress.show(index, &input.name);
-            first_pass.push(Some(locate(input, &plan)));
+            first_pass.push(locate(input, &plan));
         }
         progress.clear();
-        let pages = first_pass.iter().flatten().flatten().map(|(_, l)| l);
+        let pages = first_pass.iter().flatten().map(|(_, l)| l);
         let focal = scan::joint_focal(pages)
             .map_err(|e| Failure::Compute(format!("--same-camera: {e}")))?;
         plan.options.focal = FocalPolicy::SameCamera(focal);
@@ -238,12 +238,10 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let mut entries = Vec::with_capacity(inputs.len());
     let mut merged = PdfDocument::new();
     let mut failures = 0;
+    let mut located_first = first_pass.into_iter();
     for (index, (input, target)) in inputs.iter().zip(&targets).enumerate() {
         progress.show(index, &input.name);
-        let located = match first_pass.get_mut(index) {
-            Some(done) => done.take().unwrap_or_else(|| Err("not located".into())),
-            None => locate(input, &plan),
-        };
+        let located = located_first.next().unwrap_or_else(|| locate(input, &plan));
         let merge = args.merge.then_some(&mut merged);
         match located.and_then(|(photo, l)| scan_one(&photo, &l, &plan, target, merge)) {
             Ok((report, warnings)) => {

@@ -44,7 +44,7 @@ fn homography_of_the_fig12_points_is_proportional_to_eq130() {
             "--json",
         ]));
         assert_eq!(g[2][2], 1.0, "scaled so that g33 = 1");
-        let paper = docam::paper::FIG12_HOMOGRAPHY;
+        let paper = docam::article::FIG12_HOMOGRAPHY;
         let norm = |m: &[[f64; 3]; 3]| {
             m.iter().flatten().map(|v| v * v).sum::<f64>().sqrt() * m[2][2].signum()
         };

@@ -140,8 +140,8 @@ pub(crate) fn minimum_views(zero_skew: bool) -> (usize, &'static str) {
 ///
 /// ```
 /// use docam::calib::closed_form::normalize_sign;
-/// use docam::paper;
-/// let w = normalize_sign(&paper::matrix(&paper::APPB_W))?; // Eq. 155 is negative definite
+/// use docam::article;
+/// let w = normalize_sign(&article::matrix(&article::APPB_W))?; // Eq. 155 is negative definite
 /// assert!(w[(0, 0)] > 0.0 && w.cholesky().is_some());
 /// # Ok::<(), docam::calib::CalibError>(())
 /// ```
@@ -180,9 +180,9 @@ pub fn normalize_sign(w: &Matrix3<f64>) -> Result<Matrix3<f64>, CalibError> {
 ///
 /// ```
 /// use docam::calib::closed_form::intrinsics_from_w_as_printed;
-/// use docam::paper;
-/// let k = intrinsics_from_w_as_printed(&paper::matrix(&paper::APPB_W))?; // Eq. 155 → Eq. 156
-/// let printed = paper::APPB_K;
+/// use docam::article;
+/// let k = intrinsics_from_w_as_printed(&article::matrix(&article::APPB_W))?; // Eq. 155 → Eq. 156
+/// let printed = article::APPB_K;
 /// assert!((k.fx - printed[0][0]).abs() < 5e-4 && (k.skew - printed[0][1]).abs() < 1.5e-3);
 /// # Ok::<(), docam::calib::CalibError>(())
 /// ```

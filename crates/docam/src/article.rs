@@ -1,5 +1,5 @@
-//! The numbers the paper publishes, for its examples to be reproduced: the Fig. 12 homography
-//! (App. A, Eq. 128–130), the document-scanning example (Sec. 6.3, Eq. 117–119) and the
+//! The numbers the article (the paper) publishes, for its examples to be reproduced: the Fig. 12
+//! homography (App. A, Eq. 128–130), the document-scanning example (Sec. 6.3, Eq. 117–119) and the
 //! calibration example (App. B.3, Eq. 155–157). Values are as printed (4 decimals); coordinates are
 //! in the paper's normalized image units (App. B, Eq. 157: half the image width = 1).
 
@@ -65,7 +65,7 @@ pub const APPB_FOCAL_MM: f64 = 6.0032;
 /// A row-major 3×3 array as an nalgebra matrix.
 ///
 /// ```
-/// let g = docam::paper::matrix(&docam::paper::FIG12_HOMOGRAPHY);
+/// let g = docam::article::matrix(&docam::article::FIG12_HOMOGRAPHY);
 /// assert_eq!(g[(2, 2)], 0.8497);
 /// ```
 #[must_use]
@@ -76,7 +76,7 @@ pub fn matrix(rows: &[[f64; 3]; 3]) -> nalgebra::Matrix3<f64> {
 /// A list of 2-D points as nalgebra vectors.
 ///
 /// ```
-/// let mu = docam::paper::points(&docam::paper::FIG12_IMAGE_CORNERS);
+/// let mu = docam::article::points(&docam::article::FIG12_IMAGE_CORNERS);
 /// assert_eq!(mu[3].x, -0.8479);
 /// ```
 #[must_use]
