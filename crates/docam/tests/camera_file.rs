@@ -9,9 +9,9 @@ use std::path::{Path, PathBuf};
 
 use docam::camera::{Distortion, Intrinsics, LensCamera};
 use docam::io::{
-    CameraFileError, CameraFileFormat, CameraMetadata, format_camera, format_camera_with,
-    parse_camera, parse_camera_file, read_camera_file, read_camera_file_with_metadata,
-    write_camera_file, write_camera_file_with,
+    CameraFile, CameraFileError, CameraFileFormat, CameraMetadata, format_camera,
+    format_camera_with, parse_camera, parse_camera_file, read_camera_file,
+    read_camera_file_with_metadata, write_camera_file, write_camera_file_with,
 };
 use proptest::prelude::*;
 
@@ -207,6 +207,184 @@ fn the_minimal_json_of_earlier_scan_camera_files_is_read_without_distortion() {
     assert_eq!((file.camera.width, file.camera.height), (2000, 1500));
     assert!(file.camera.distortion.is_zero());
     assert_eq!(file.metadata, CameraMetadata::default());
+}
+
+/// Every fixture reads to exactly these values (the shortest decimals of the `f64`s nearest to
+/// the fixtures' digits): K, distortion, image size, metadata and layout; no fixture is left out.
+#[test]
+fn every_fixture_reads_to_exactly_its_values() {
+    use CameraFileFormat::{Json, OpenCvYaml, RosYaml};
+    let expected = [
+        (
+            "docam_minimal.json",
+            Json,
+            [1200.0, 1200.0, 1000.0, 750.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            (2000, 1500),
+            CameraMetadata::default(),
+        ),
+        (
+            "opencv5_filestorage.json",
+            Json,
+            [3000.0, 3010.0, 1999.5, 1502.25],
+            [-0.25, 0.08, 0.001, -0.0005, 0.01],
+            (4000, 3000),
+            CameraMetadata::default(),
+        ),
+        (
+            "opencv5_filestorage.yml",
+            OpenCvYaml,
+            [3000.0, 3010.0, 1999.5, 1502.25],
+            [-0.25, 0.08, 0.001, -0.0005, 0.01],
+            (4000, 3000),
+            CameraMetadata {
+                rms_px: Some(0.31),
+                ..CameraMetadata::default()
+            },
+        ),
+        (
+            "opencv_calibration_sample.yml",
+            OpenCvYaml,
+            [
+                535.915733961632,
+                535.915733961632,
+                342.28315473308373,
+                235.57082909788173,
+            ],
+            [
+                -0.2663726090966068,
+                -0.03858889892230465,
+                0.0017831947042852964,
+                -0.0002812210044111547,
+                0.23839153080878486,
+            ],
+            (640, 480),
+            CameraMetadata {
+                rms_px: Some(0.3925909801886435),
+                views: Some(3),
+                calibration_time: Some("Sat Dec 12 08:41:07 2026".into()),
+                ..CameraMetadata::default()
+            },
+        ),
+        (
+            "opencv_flow.yml",
+            OpenCvYaml,
+            [
+                461.2033639965803,
+                460.27473208867787,
+                366.070550032711,
+                248.33103823474562,
+            ],
+            [
+                -0.2917883661420984,
+                0.08199035994641958,
+                5.251857862471813e-5,
+                -0.0001396653889739846,
+                0.0,
+            ],
+            (752, 480),
+            CameraMetadata::default(),
+        ),
+        (
+            "opencv_rational_zero.yml",
+            OpenCvYaml,
+            [
+                1390.242667744717,
+                1393.1827331190418,
+                955.8501760202123,
+                497.2057558136638,
+            ],
+            [
+                0.04800744964363127,
+                0.06310486396938818,
+                -0.003911816788715069,
+                -0.006727740708450831,
+                -0.5825298080433478,
+            ],
+            (1920, 1080),
+            CameraMetadata::default(),
+        ),
+        (
+            "opencv_storage.json",
+            Json,
+            [
+                535.915733961632,
+                535.915733961632,
+                342.28315473308373,
+                235.57082909788173,
+            ],
+            [
+                -0.2663726090966068,
+                -0.03858889892230465,
+                0.0017831947042852964,
+                -0.0002812210044111547,
+                0.23839153080878486,
+            ],
+            (640, 480),
+            CameraMetadata::default(),
+        ),
+        (
+            "opencv_tutorial_5x1.yml",
+            OpenCvYaml,
+            [1047.358719676562, 1047.358719676562, 639.5, 359.5],
+            [
+                0.11934391744722385,
+                -0.8061703573445239,
+                0.0,
+                0.0,
+                1.5183620311785222,
+            ],
+            (1280, 720),
+            CameraMetadata {
+                rms_px: Some(0.22917566546427473),
+                views: Some(25),
+                calibration_time: Some("Fri 11 Dec 2026 17:05:12 CET".into()),
+                ..CameraMetadata::default()
+            },
+        ),
+        (
+            "ros_camera_calibration.yaml",
+            RosYaml,
+            [496.29263, 496.09669, 329.05537, 238.01562],
+            [0.087962, -0.174155, 0.000462, 0.000706, 0.0],
+            (640, 480),
+            CameraMetadata {
+                camera_name: Some("narrow_stereo".into()),
+                ..CameraMetadata::default()
+            },
+        ),
+        (
+            "ros_parsers.yaml",
+            RosYaml,
+            [538.63, 539.723, 457.698, 297.003],
+            [-0.30678, 0.0825017, 0.0028784, -0.00015829, 0.0],
+            (800, 600),
+            CameraMetadata {
+                camera_name: Some("00b09d0100990bb6".into()),
+                ..CameraMetadata::default()
+            },
+        ),
+    ];
+    for (name, format, [fx, fy, cx, cy], d, (width, height), metadata) in expected.clone() {
+        let camera = LensCamera {
+            intrinsics: intrinsics(fx, fy, cx, cy),
+            distortion: Distortion::from_slice(&d).unwrap(),
+            width,
+            height,
+        };
+        let file = read_camera_file_with_metadata(&fixture(name)).unwrap();
+        assert_eq!(
+            file,
+            CameraFile {
+                camera,
+                metadata,
+                format
+            },
+            "{name}"
+        );
+    }
+    let fixtures = std::fs::read_dir(fixture("")).unwrap().count();
+    assert_eq!(fixtures, expected.len());
 }
 
 fn sample_camera() -> LensCamera {
