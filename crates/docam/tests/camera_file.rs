@@ -545,6 +545,11 @@ const BROKEN: &[(&str, usize, &str)] = &[
     (
         "{\"image_width\": 640, \"image_height\": 480,\n \"camera_matrix\": [[500, 0, 320], [0, 500, 240], [0, 0, 1]],\n \"distortion_coefficients\": [0.1, .nan]}\n",
         3,
+        "expected value",
+    ),
+    (
+        "image_width: 640\nimage_height: 480\ncamera_matrix: [[500, 0, 320], [0, 500, 240], [0, 0, 1]]\ndistortion_coefficients: [0.1, .nan]\n",
+        4,
         "not a finite number",
     ),
     (

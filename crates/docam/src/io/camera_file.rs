@@ -39,8 +39,9 @@
 //! # Reading
 //! The format is told from the contents, never from the file name ([`CameraFileFormat::sniff`]):
 //! a text starting with `{` is JSON; a `%YAML` directive or an `!!opencv-matrix` camera matrix is
-//! OpenCV; other YAML is ROS. All three are read by one small reader of the YAML subset these
-//! files use (JSON is YAML's flow style), so every error names its line and the problem.
+//! OpenCV; other YAML is ROS. JSON is read by serde_json, YAML by saphyr-parser (maintained,
+//! YAML 1.2, safe Rust), with OpenCV's `%YAML:1.0` line and its flow style's `key:value` handled
+//! on top; every error names its line and the problem.
 //! Distortion: 4 or 5 coefficients (OpenCV's 8, 12 and 14 too when all beyond the fifth are zero —
 //! the rational and thin-prism terms are not modelled and non-zero ones are refused); ROS
 //! `plumb_bob` and `rational_polynomial` (same rule); fisheye (`equidistant`, OpenCV's
@@ -50,7 +51,8 @@
 //! [`format_camera`] gives the text, [`write_camera_file`] writes it atomically
 //! ([`super::write_atomic`]). Numbers are written so they read back to the same `f64`: the
 //! shortest such decimal in JSON and ROS YAML, OpenCV's `%.16e` (and `1.` for whole numbers) in
-//! OpenCV YAML.
+//! OpenCV YAML. The layouts are laid out here (a matrix row a line, OpenCV's tags, header and
+//! line wrapping, which no serializer gives); strings are quoted by serde_json.
 //!
 //! ```
 //! use docam::camera::{Distortion, Intrinsics, LensCamera};
@@ -197,7 +199,7 @@ pub enum CameraFileError {
     /// The file could not be written (nothing was changed).
     #[error(transparent)]
     Write(#[from] IoError),
-    /// The text is not valid JSON or YAML of the subset read (see the module docs).
+    /// The text is not valid JSON (text starting with `{`) or YAML.
     #[error("line {line}: {problem}")]
     Syntax {
         /// Where.
@@ -277,7 +279,7 @@ pub fn read_camera_file_with_metadata(path: &Path) -> Result<CameraFile, CameraF
 /// The camera of a camera file's text (layout sniffed).
 ///
 /// # Errors
-/// [`CameraFileError::Syntax`] for text that is not JSON or YAML of the subset read;
+/// [`CameraFileError::Syntax`] for text that is not valid JSON or YAML;
 /// [`CameraFileError::NotACameraFile`] when it is not a mapping with `camera_matrix`;
 /// [`CameraFileError::Missing`], [`CameraFileError::Invalid`],
 /// [`CameraFileError::TooManyCoefficients`], [`CameraFileError::UnsupportedModel`] as named.
@@ -762,24 +764,9 @@ fn opencv_number(v: f64) -> String {
     }
 }
 
-/// A double-quoted string (JSON and YAML escapes).
+/// A double-quoted string: JSON's escapes, which YAML reads too.
 fn quoted(s: &str) -> String {
-    let mut out = String::with_capacity(s.len() + 2);
-    out.push('"');
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\t' => out.push_str("\\t"),
-            c if u32::from(c) < 0x20 => {
-                let _ = write!(out, "\\u{:04x}", u32::from(c));
-            }
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
+    serde_json::Value::from(s).to_string()
 }
 
 /// A YAML scalar: plain when it is a simple word, else double-quoted.

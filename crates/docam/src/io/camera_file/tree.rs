@@ -1,23 +1,23 @@
-//! A small reader of the YAML subset that camera files use, and of JSON (which YAML 1.2 contains
-//! in its flow style), into a tree of mappings, sequences and scalars with the line of each node.
+//! Camera-file text as a tree of mappings, sequences and scalars with the line of each node.
 //!
-//! Read: block mappings and sequences by indentation (spaces), `key: value` with plain, single-
-//! or double-quoted keys and scalars, multi-line plain scalars (folded with a space), flow
-//! sequences `[...]` and flow mappings `{...}` over any number of lines, tags (`!!opencv-matrix`,
-//! kept on the node), `#` comments, the `%YAML:1.0` (OpenCV) or `%YAML 1.2` directive and the
-//! `---` document marker. Refused with the line and the problem: tabs in indentation, block
-//! scalars (`|`, `>`), anchors and aliases, duplicate keys, a second document, unclosed brackets
-//! and quotes, nesting deeper than [`MAX_DEPTH`]. Scalars stay text; the caller decides what
-//! they mean. Work is linear in the size of the text.
+//! JSON (text starting with `{`) is read by serde_json, YAML by saphyr-parser (YAML 1.2, safe
+//! Rust), with OpenCV FileStorage's two departures from YAML handled on top: its `%YAML:1.0`
+//! first line is read past, and its flow style's `key:value` (no blank after the colon) reads
+//! as `key: value`. Refused with the line: duplicate keys, aliases, a second document and
+//! nesting deeper than [`MAX_DEPTH`]. Scalars stay text; the caller decides what they mean.
 
+use std::borrow::Cow;
 use std::fmt;
 
-/// The deepest nesting of mappings and sequences read (camera files need 3); deeper text is
-/// refused rather than recursed into.
+use saphyr_parser::{Event, Parser, ScalarStyle};
+use serde::de::{Deserialize, Deserializer, MapAccess, Visitor};
+use serde_json::value::RawValue;
+
+/// The deepest nesting of mappings and sequences read (camera files need 3).
 const MAX_DEPTH: usize = 32;
 
-/// A node of the tree: its value, its tag (without the `!`s, e.g. `opencv-matrix`) and the
-/// 1-based line where it starts (`None` for nodes not read from text).
+/// A node of the tree: its value, its tag's suffix (e.g. `opencv-matrix`) and its 1-based line
+/// (a collection under a key has the key's line).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Node {
     pub value: Value,
@@ -28,7 +28,7 @@ pub(crate) struct Node {
 /// What a node holds.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) enum Value {
-    /// An empty value (`key:` with nothing under it).
+    /// No value: `key:` with nothing, `~`, `null`.
     Null,
     /// A scalar's text, unquoted and unescaped.
     Scalar(String),
@@ -55,12 +55,6 @@ pub(crate) struct SyntaxError {
     pub problem: String,
 }
 
-impl fmt::Display for SyntaxError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "line {}: {}", self.line, self.problem)
-    }
-}
-
 fn error<T>(line: usize, problem: impl Into<String>) -> Result<T, SyntaxError> {
     Err(SyntaxError {
         line,
@@ -75,662 +69,352 @@ pub(crate) fn has_yaml_directive(text: &str) -> bool {
         .starts_with("%YAML")
 }
 
-/// One line of content: 1-based number, indentation (spaces) and the text without the
-/// indentation, the comment and trailing blanks.
-#[derive(Debug, Clone, Copy)]
-struct Line<'a> {
-    number: usize,
-    indent: usize,
-    text: &'a str,
-}
-
-/// The text of a line without its comment: `#` at the start or after a blank, outside quotes.
-/// A quote opens a quoted scalar only where a scalar can start (the line start, after `:`, `[`,
-/// `{`, `,`, or after `- `), so an apostrophe inside a plain word is just a character.
-fn strip_comment(text: &str, number: usize) -> Result<&str, SyntaxError> {
-    let mut quote: Option<char> = None;
-    let mut previous: Option<char> = None; // last non-blank character outside quotes
-    let mut after_blank = true;
-    let mut escaped = false;
-    for (i, c) in text.char_indices() {
-        if let Some(q) = quote {
-            if escaped {
-                escaped = false;
-            } else if q == '"' && c == '\\' {
-                escaped = true;
-            } else if c == q {
-                quote = None;
-                previous = Some(c);
-                after_blank = false;
-            }
-            continue;
-        }
-        match c {
-            '#' if after_blank => return Ok(text[..i].trim_end()),
-            ' ' | '\t' => {
-                after_blank = true;
-                continue;
-            }
-            '"' | '\'' if opens_scalar(previous, after_blank) => quote = Some(c),
-            _ => previous = Some(c),
-        }
-        after_blank = false;
-    }
-    if quote.is_some() {
-        return error(
-            number,
-            "unclosed quote (a quoted scalar must end on its line)",
-        );
-    }
-    Ok(text.trim_end())
-}
-
-/// Whether a scalar can start after `previous` (the last non-blank character).
-fn opens_scalar(previous: Option<char>, after_blank: bool) -> bool {
-    match previous {
-        None | Some(':' | '[' | '{' | ',') => true,
-        Some('-') => after_blank,
-        _ => false,
-    }
-}
-
-/// The content lines of `text`: directives, document markers, blank and comment lines left out.
-fn content_lines(text: &str) -> Result<Vec<Line<'_>>, SyntaxError> {
-    let mut lines = Vec::new();
-    let mut in_document = false;
-    for (index, raw) in text.lines().enumerate() {
-        let number = index + 1;
-        let raw = if index == 0 {
-            raw.trim_start_matches('\u{feff}')
-        } else {
-            raw
-        };
-        let body = raw.trim_start_matches(' ');
-        let indent = raw.len() - body.len();
-        if body.starts_with('\t') {
-            return error(
-                number,
-                "a tab in the indentation (YAML indents with spaces)",
-            );
-        }
-        let text = strip_comment(body, number)?;
-        if text.is_empty() {
-            continue;
-        }
-        if indent == 0 && text.starts_with('%') {
-            if in_document || !lines.is_empty() {
-                return error(number, "a directive inside the document");
-            }
-            continue;
-        }
-        if indent == 0 && (text == "---" || text.starts_with("--- ")) {
-            if in_document || !lines.is_empty() {
-                return error(number, "a second document (a camera file holds one)");
-            }
-            in_document = true;
-            let rest = text[3..].trim_start();
-            if !rest.is_empty() {
-                return error(number, "content on the `---` line is not supported");
-            }
-            continue;
-        }
-        if indent == 0 && text == "..." {
-            break;
-        }
-        lines.push(Line {
-            number,
-            indent,
-            text,
-        });
-    }
-    Ok(lines)
-}
-
 /// Reads `text` into a tree. An empty document is [`Value::Null`] at line 1.
 pub(crate) fn parse(text: &str) -> Result<Node, SyntaxError> {
-    let lines = content_lines(text)?;
-    let Some(first) = lines.first().copied() else {
-        return Ok(Node {
-            value: Value::Null,
-            tag: None,
-            line: 1,
-        });
-    };
-    let mut parser = Parser {
-        lines,
-        pos: 0,
-        depth: 0,
-    };
-    let node = if is_flow_start(first.text) {
-        parser.pos = 1;
-        parser.value_after(first.text, first.number, None)?
+    let text = text.trim_start_matches('\u{feff}');
+    if text.trim_start().starts_with('{') {
+        json(text)
     } else {
-        parser.block(first.indent)?
-    };
-    if let Some(extra) = parser.lines.get(parser.pos) {
-        return error(
-            extra.number,
-            "unexpected indentation or content after the document",
-        );
+        yaml(text)
     }
-    Ok(node)
 }
 
-fn is_flow_start(text: &str) -> bool {
-    text.starts_with('[') || text.starts_with('{')
-}
+// ------------------------------------------------------------------------------------------
+// JSON
+// ------------------------------------------------------------------------------------------
 
-/// Whether a line is a sequence entry `- ...` (or a bare `-`).
-fn is_seq_entry(text: &str) -> bool {
-    text == "-" || text.starts_with("- ")
-}
+/// A JSON object's entries in the file's order, duplicates kept (to be refused with a line).
+struct JsonEntries<'a>(Vec<(String, &'a RawValue)>);
 
-/// Whether a line is a `key: value` entry.
-fn looks_like_entry(text: &str) -> bool {
-    split_entry(text).is_some()
-}
-
-/// Splits `key: rest` at the first `:` followed by a blank or the end of the line, outside a
-/// quoted key. Returns the key (unquoted) and the rest (trimmed), or `None` if there is no such
-/// colon.
-fn split_entry(text: &str) -> Option<(String, &str)> {
-    if let Some(q @ ('"' | '\'')) = text.chars().next() {
-        let (key, used) = quoted(text, q).ok()?;
-        let rest = text[used..].trim_start();
-        let rest = rest.strip_prefix(':')?;
-        if !rest.is_empty() && !rest.starts_with(' ') {
-            return None;
-        }
-        return Some((key, rest.trim()));
-    }
-    if is_flow_start(text) {
-        return None;
-    }
-    let bytes = text.as_bytes();
-    for (i, &b) in bytes.iter().enumerate() {
-        if b == b':' && bytes.get(i + 1).is_none_or(|&n| n == b' ') {
-            let key = text[..i].trim_end();
-            if key.is_empty() {
-                return None;
+impl<'de> Deserialize<'de> for JsonEntries<'de> {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Collect;
+        impl<'de> Visitor<'de> for Collect {
+            type Value = JsonEntries<'de>;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a JSON object")
             }
-            return Some((key.to_owned(), text[i + 1..].trim()));
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Self::Value, A::Error> {
+                let mut entries = Vec::new();
+                while let Some(entry) = map.next_entry()? {
+                    entries.push(entry);
+                }
+                Ok(JsonEntries(entries))
+            }
         }
+        deserializer.deserialize_map(Collect)
     }
-    None
 }
 
-/// Reads the quoted scalar at the start of `text` (quote `q`), returning its value and the
-/// number of bytes it used.
-fn quoted(text: &str, q: char) -> Result<(String, usize), String> {
-    let mut out = String::new();
-    let mut chars = text.char_indices().skip(1).peekable();
-    while let Some((i, c)) = chars.next() {
-        if c == q {
-            if q == '\'' && chars.peek().is_some_and(|&(_, n)| n == '\'') {
-                chars.next();
-                out.push('\'');
+/// serde_json's message without its position, at its line.
+fn json_error(e: &serde_json::Error) -> SyntaxError {
+    let message = e.to_string();
+    let position = format!(" at line {} column {}", e.line(), e.column());
+    SyntaxError {
+        line: e.line().max(1),
+        problem: match message.strip_suffix(&position) {
+            Some(problem) => format!("{problem} (column {})", e.column()),
+            None => message,
+        },
+    }
+}
+
+/// Every value is parsed as a [`RawValue`], a slice of the text, so that its offset gives its
+/// line and a number keeps its digits.
+fn json(text: &str) -> Result<Node, SyntaxError> {
+    let raw: &RawValue = serde_json::from_str(text).map_err(|e| json_error(&e))?;
+    let line_starts: Vec<usize> = std::iter::once(0)
+        .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+        .collect();
+    let line = |part: &str| {
+        let offset = part.as_ptr() as usize - text.as_ptr() as usize;
+        line_starts.partition_point(|&start| start <= offset)
+    };
+    json_node(raw.get(), 0, &line)
+}
+
+fn json_node(raw: &str, depth: usize, line: &dyn Fn(&str) -> usize) -> Result<Node, SyntaxError> {
+    let at = line(raw);
+    if depth >= MAX_DEPTH && raw.starts_with(['[', '{']) {
+        return error(at, format!("nesting deeper than {MAX_DEPTH} levels"));
+    }
+    // The text was parsed whole already; a part reads again without error.
+    let reparse = |e: serde_json::Error| SyntaxError {
+        line: at,
+        problem: e.to_string(),
+    };
+    let value = match raw.as_bytes().first() {
+        Some(b'{') => {
+            let JsonEntries(entries) = serde_json::from_str(raw).map_err(reparse)?;
+            let mut map: Vec<(String, Node)> = Vec::with_capacity(entries.len());
+            for (key, value) in entries {
+                if map.iter().any(|(k, _)| *k == key) {
+                    return error(line(value.get()), format!("duplicate key `{key}`"));
+                }
+                let node = json_node(value.get(), depth + 1, line)?;
+                map.push((key, node));
+            }
+            Value::Map(map)
+        }
+        Some(b'[') => {
+            let items: Vec<&RawValue> = serde_json::from_str(raw).map_err(reparse)?;
+            let nodes = items.iter().map(|v| json_node(v.get(), depth + 1, line));
+            Value::Seq(nodes.collect::<Result<_, _>>()?)
+        }
+        Some(b'"') => Value::Scalar(serde_json::from_str(raw).map_err(reparse)?),
+        _ if raw == "null" => Value::Null,
+        _ => Value::Scalar(raw.to_owned()),
+    };
+    Ok(Node {
+        value,
+        tag: None,
+        line: at,
+    })
+}
+
+// ------------------------------------------------------------------------------------------
+// YAML
+// ------------------------------------------------------------------------------------------
+
+/// A collection being read: its entries so far, its tag and its line.
+struct Open {
+    entries: Entries,
+    tag: Option<String>,
+    line: usize,
+}
+
+/// The entries of a collection being read; a mapping holds the key (and its line) whose value
+/// comes next.
+enum Entries {
+    Seq(Vec<Node>),
+    Map(Vec<(String, Node)>, Option<(String, usize)>),
+}
+
+fn yaml(text: &str) -> Result<Node, SyntaxError> {
+    let (text, unclosed) = opencv_flow(opencv_header(text));
+    let mut stack: Vec<Open> = Vec::new();
+    let mut root = None;
+    let mut documents = 0;
+    for event in Parser::new_from_str(&text) {
+        let (event, span) = event.map_err(|e| match unclosed {
+            Some(line) if e.marker().line() >= line => SyntaxError {
+                line,
+                problem: "unclosed bracket: the file ends before it is closed".into(),
+            },
+            _ => SyntaxError {
+                line: e.marker().line(),
+                problem: e.info().to_owned(),
+            },
+        })?;
+        let line = span.start.line();
+        if let Some(Open {
+            entries: Entries::Map(entries, key @ None),
+            ..
+        }) = stack.last_mut()
+        {
+            match &event {
+                Event::Scalar(text, ..) => {
+                    if entries.iter().any(|(k, _)| k == text) {
+                        return error(line, format!("duplicate key `{text}`"));
+                    }
+                    *key = Some((text.to_string(), line));
+                    continue;
+                }
+                Event::SequenceStart(..) | Event::MappingStart(..) => {
+                    return error(line, "a key must be a single value");
+                }
+                _ => {}
+            }
+        }
+        let is_seq = matches!(event, Event::SequenceStart(..));
+        let node = match event {
+            Event::DocumentStart(_) => {
+                documents += 1;
+                if documents > 1 {
+                    return error(line, "a second document (a camera file holds one)");
+                }
                 continue;
             }
-            return Ok((out, i + c.len_utf8()));
-        }
-        if q == '"' && c == '\\' {
-            let Some((_, e)) = chars.next() else { break };
-            match e {
-                'n' => out.push('\n'),
-                't' => out.push('\t'),
-                'r' => out.push('\r'),
-                '0' => out.push('\0'),
-                '"' | '\\' | '/' => out.push(e),
-                'u' => {
-                    let hex: String = (0..4)
-                        .filter_map(|_| chars.next().map(|(_, h)| h))
-                        .collect();
-                    let code = u32::from_str_radix(&hex, 16)
-                        .map_err(|_| format!("bad escape \\u{hex}"))?;
-                    out.push(char::from_u32(code).unwrap_or('\u{fffd}'));
+            Event::Alias(_) => return error(line, "aliases are not supported"),
+            Event::Scalar(text, style, _, tag) => Node {
+                value: if style == ScalarStyle::Plain
+                    && matches!(&*text, "" | "~" | "null" | "Null" | "NULL")
+                {
+                    Value::Null
+                } else {
+                    Value::Scalar(text.into_owned())
+                },
+                tag: tag.map(|t| t.suffix.clone()),
+                line,
+            },
+            Event::SequenceStart(_, tag) | Event::MappingStart(_, tag) => {
+                if stack.len() >= MAX_DEPTH {
+                    return error(line, format!("nesting deeper than {MAX_DEPTH} levels"));
                 }
-                other => return Err(format!("unknown escape \\{other}")),
+                let line = match stack.last() {
+                    Some(Open {
+                        entries: Entries::Map(_, Some((_, key_line))),
+                        ..
+                    }) => *key_line,
+                    _ => line,
+                };
+                let entries = if is_seq {
+                    Entries::Seq(Vec::new())
+                } else {
+                    Entries::Map(Vec::new(), None)
+                };
+                let tag = tag.map(|t| t.suffix.clone());
+                stack.push(Open { entries, tag, line });
+                continue;
             }
-            continue;
+            Event::SequenceEnd | Event::MappingEnd => {
+                let Some(open) = stack.pop() else { continue };
+                Node {
+                    value: match open.entries {
+                        Entries::Seq(items) => Value::Seq(items),
+                        Entries::Map(entries, _) => Value::Map(entries),
+                    },
+                    tag: open.tag,
+                    line: open.line,
+                }
+            }
+            Event::StreamStart | Event::StreamEnd | Event::DocumentEnd | Event::Nothing => continue,
+        };
+        match stack.last_mut() {
+            None => root = Some(node),
+            Some(Open {
+                entries: Entries::Seq(items),
+                ..
+            }) => items.push(node),
+            Some(Open {
+                entries: Entries::Map(entries, key),
+                ..
+            }) => {
+                if let Some((k, _)) = key.take() {
+                    entries.push((k, node));
+                }
+            }
         }
-        out.push(c);
     }
-    Err("unclosed quote".to_owned())
+    Ok(root.unwrap_or(Node {
+        value: Value::Null,
+        tag: None,
+        line: 1,
+    }))
 }
 
-struct Parser<'a> {
-    lines: Vec<Line<'a>>,
-    pos: usize,
-    /// How many block nodes enclose the one being read.
-    depth: usize,
+/// The text without OpenCV's `%YAML:1.0` first line (not a YAML directive), lines kept.
+fn opencv_header(text: &str) -> &str {
+    match text.strip_prefix("%YAML:") {
+        Some(rest) => &rest[rest.find('\n').unwrap_or(rest.len())..],
+        None => text,
+    }
 }
 
-impl Parser<'_> {
-    /// The block node whose first line (at `pos`) has indentation `indent`.
-    fn block(&mut self, indent: usize) -> Result<Node, SyntaxError> {
-        let Some(first) = self.lines.get(self.pos).copied() else {
-            return Ok(Node {
-                value: Value::Null,
-                tag: None,
-                line: 1,
-            });
-        };
-        if self.depth >= MAX_DEPTH {
-            return error(
-                first.number,
-                format!("nesting deeper than {MAX_DEPTH} levels"),
-            );
-        }
-        self.depth += 1;
-        let node = if is_seq_entry(first.text) {
-            self.sequence(indent)
-        } else {
-            self.mapping(indent)
-        };
-        self.depth -= 1;
-        node
-    }
-
-    fn mapping(&mut self, indent: usize) -> Result<Node, SyntaxError> {
-        let start = self.lines.get(self.pos).map_or(1, |l| l.number);
-        let mut entries: Vec<(String, Node)> = Vec::new();
-        while let Some(line) = self.lines.get(self.pos).copied() {
-            if line.indent < indent {
-                break;
-            }
-            if line.indent > indent {
-                return error(line.number, "unexpected indentation");
-            }
-            if is_seq_entry(line.text) {
-                return error(
-                    line.number,
-                    "a sequence entry `- ` among the keys of a mapping",
-                );
-            }
-            let Some((key, rest)) = split_entry(line.text) else {
-                return error(
-                    line.number,
-                    format!("expected `key: value`, found `{}`", line.text),
-                );
-            };
-            if entries.iter().any(|(k, _)| *k == key) {
-                return error(line.number, format!("duplicate key `{key}`"));
-            }
-            self.pos += 1;
-            let value = self.value_after(rest, line.number, Some((indent, true)))?;
-            entries.push((key, value));
-        }
-        Ok(Node {
-            value: Value::Map(entries),
-            tag: None,
-            line: start,
-        })
-    }
-
-    fn sequence(&mut self, indent: usize) -> Result<Node, SyntaxError> {
-        let start = self.lines.get(self.pos).map_or(1, |l| l.number);
-        let mut items = Vec::new();
-        while let Some(line) = self.lines.get(self.pos).copied() {
-            if line.indent < indent {
-                break;
-            }
-            if line.indent > indent {
-                return error(line.number, "unexpected indentation");
-            }
-            if !is_seq_entry(line.text) {
-                break; // a key of the enclosing mapping at the same indentation
-            }
-            let rest = line.text[1..].trim_start();
-            if !rest.is_empty() && looks_like_entry(rest) && !rest.starts_with('!') {
-                // `- key: value`: a mapping whose keys are indented to where `key` starts.
-                let offset = line.text.len() - rest.len();
-                if let Some(slot) = self.lines.get_mut(self.pos) {
-                    *slot = Line {
-                        number: line.number,
-                        indent: indent + offset,
-                        text: rest,
-                    };
+/// The text with a blank after each `key:` of a flow mapping that has none (OpenCV's flow style
+/// writes `{ rows:3, data:[ ... ] }`), and the line of the first bracket still open at the end.
+fn opencv_flow(text: &str) -> (Cow<'_, str>, Option<usize>) {
+    let bytes = text.as_bytes();
+    let mut blanks = Vec::new();
+    // Open brackets: whether a mapping, the line, and (for a mapping) whether at a key.
+    let mut open: Vec<(bool, usize, bool)> = Vec::new();
+    let mut line = 1;
+    let mut at = 0;
+    while at < bytes.len() {
+        if open.is_empty() {
+            // Block context: a flow collection starts a line's value, if any.
+            let end = text[at..].find('\n').map_or(bytes.len(), |i| at + i);
+            match flow_start(&text[at..end]) {
+                Some(start) => at += start,
+                None => {
+                    at = end + 1;
+                    line += 1;
+                    continue;
                 }
-                items.push(self.block(indent + offset)?);
-            } else {
-                self.pos += 1;
-                items.push(self.value_after(rest, line.number, Some((indent, false)))?);
             }
         }
-        Ok(Node {
-            value: Value::Seq(items),
-            tag: None,
-            line: start,
-        })
-    }
-
-    /// The value written after `key:` or `- ` (`rest`, on line `number`) and on the lines that
-    /// continue it. `parent` is the indentation of the entry and whether it is a mapping's
-    /// (`None` for the document itself).
-    fn value_after(
-        &mut self,
-        rest: &str,
-        number: usize,
-        parent: Option<(usize, bool)>,
-    ) -> Result<Node, SyntaxError> {
-        let (tag, rest) = split_tag(rest);
-        if rest.starts_with('&') || rest.starts_with('*') {
-            return error(number, "anchors and aliases are not supported");
-        }
-        if rest.starts_with('|') || rest.starts_with('>') {
-            return error(number, "block scalars (`|`, `>`) are not supported");
-        }
-        let parent_indent = parent.map(|(i, _)| i);
-        let node = if rest.is_empty() {
-            match self.lines.get(self.pos).copied() {
-                Some(next) if parent_indent.is_none_or(|p| next.indent > p) => {
-                    if is_flow_start(next.text) {
-                        self.pos += 1;
-                        self.flow(next.text, next.number)?
-                    } else {
-                        // A nested block belongs to its key's line.
-                        Node {
-                            line: number,
-                            ..self.block(next.indent)?
-                        }
+        match bytes[at] {
+            b'\n' => line += 1,
+            b'#' if bytes[at - 1].is_ascii_whitespace() => {
+                at += text[at..].find('\n').unwrap_or(text.len() - at);
+                continue;
+            }
+            q @ (b'"' | b'\'')
+                if matches!(
+                    text[..at].trim_end().bytes().last(),
+                    Some(b'[' | b'{' | b',' | b':')
+                ) =>
+            {
+                let mut i = at + 1;
+                while i < bytes.len() && bytes[i] != q {
+                    if bytes[i] == b'\\' && q == b'"' {
+                        i += 1;
+                    }
+                    i += 1;
+                }
+                line += text[at..i.min(bytes.len())].matches('\n').count();
+                at = i;
+            }
+            c @ (b'[' | b'{') => open.push((c == b'{', line, true)),
+            b']' | b'}' => {
+                open.pop();
+            }
+            b',' => {
+                if let Some((true, _, key)) = open.last_mut() {
+                    *key = true;
+                }
+            }
+            b':' => {
+                if let Some((true, _, key @ true)) = open.last_mut() {
+                    *key = false;
+                    if bytes.get(at + 1).is_some_and(|c| !c.is_ascii_whitespace()) {
+                        blanks.push(at + 1);
                     }
                 }
-                // `key:` followed by `- item` at the key's own indentation (compact sequence).
-                Some(next)
-                    if matches!(parent, Some((p, true)) if next.indent == p)
-                        && is_seq_entry(next.text) =>
-                {
-                    self.sequence(next.indent)?
-                }
-                _ => Node {
-                    value: Value::Null,
-                    tag: None,
-                    line: number,
-                },
             }
-        } else if is_flow_start(rest) {
-            self.flow(rest, number)?
-        } else if let Some(q @ ('"' | '\'')) = rest.chars().next() {
-            let (text, used) = quoted(rest, q).map_err(|problem| SyntaxError {
-                line: number,
-                problem,
-            })?;
-            if !rest[used..].trim().is_empty() {
-                return error(
-                    number,
-                    format!("unexpected `{}` after a quoted scalar", rest[used..].trim()),
-                );
-            }
-            Node {
-                value: Value::Scalar(text),
-                tag: None,
-                line: number,
-            }
-        } else {
-            let mut text = rest.to_owned();
-            // A plain scalar continues on more indented lines (folded with a space).
-            while let Some(next) = self.lines.get(self.pos).copied() {
-                if parent_indent.is_none_or(|p| next.indent <= p) {
-                    break;
-                }
-                if looks_like_entry(next.text) || is_seq_entry(next.text) {
-                    return error(
-                        next.number,
-                        "unexpected indentation (a key or entry under a value)",
-                    );
-                }
-                text.push(' ');
-                text.push_str(next.text);
-                self.pos += 1;
-            }
-            Node {
-                value: Value::Scalar(text),
-                tag: None,
-                line: number,
-            }
-        };
-        Ok(Node {
-            tag: tag.or(node.tag),
-            ..node
-        })
-    }
-
-    /// A flow node starting with `first` (on line `number`), continued on the following lines
-    /// until its brackets close.
-    fn flow(&mut self, first: &str, number: usize) -> Result<Node, SyntaxError> {
-        let mut text = first.to_owned();
-        let mut starts = vec![(0usize, number)]; // byte offset in `text` → line number
-        let stray = |line: usize| error(line, "a closing bracket without an opening one");
-        let mut depth = bracket_depth(first, 0).or_else(|()| stray(number))?;
-        while depth > 0 {
-            let Some(next) = self.lines.get(self.pos).copied() else {
-                return error(
-                    number,
-                    "unclosed bracket: the file ends before it is closed",
-                );
-            };
-            depth = bracket_depth(next.text, depth).or_else(|()| stray(next.number))?;
-            text.push('\n');
-            starts.push((text.len(), next.number));
-            text.push_str(next.text);
-            self.pos += 1;
-        }
-        let mut flow = Flow {
-            text: &text,
-            at: 0,
-            starts: &starts,
-            depth: self.depth,
-        };
-        let node = flow.value()?;
-        flow.skip_blanks();
-        if flow.at < text.len() {
-            return error(
-                flow.line(),
-                format!(
-                    "unexpected `{}` after the closing bracket",
-                    text[flow.at..].trim()
-                ),
-            );
-        }
-        Ok(node)
-    }
-}
-
-/// Splits a leading tag (`!!opencv-matrix`, `!foo`) off a value.
-fn split_tag(rest: &str) -> (Option<String>, &str) {
-    if !rest.starts_with('!') {
-        return (None, rest);
-    }
-    let end = rest.find([' ', '[', '{']).unwrap_or(rest.len());
-    let tag = rest[..end].trim_start_matches('!');
-    (Some(tag.to_owned()), rest[end..].trim_start())
-}
-
-/// The bracket depth after one line of flow text that starts at `depth` (quotes respected: a
-/// quoted scalar ends on its line); `Err` at a stray closing bracket.
-fn bracket_depth(line: &str, mut depth: usize) -> Result<usize, ()> {
-    let mut quote: Option<char> = None;
-    let mut escaped = false;
-    for c in line.chars() {
-        if let Some(q) = quote {
-            if escaped {
-                escaped = false;
-            } else if q == '"' && c == '\\' {
-                escaped = true;
-            } else if c == q {
-                quote = None;
-            }
-            continue;
-        }
-        match c {
-            '"' | '\'' => quote = Some(c),
-            '[' | '{' => depth += 1,
-            ']' | '}' => depth = depth.checked_sub(1).ok_or(())?,
             _ => {}
         }
+        at += 1;
+        if open.is_empty() {
+            // The rest of the line after the collection closes.
+            let rest = text[at.min(bytes.len())..].find('\n');
+            at = rest.map_or(bytes.len(), |i| at + i + 1);
+            line += usize::from(rest.is_some());
+        }
     }
-    Ok(depth)
+    let unclosed = open.first().map(|&(_, line, _)| line);
+    if blanks.is_empty() {
+        return (Cow::Borrowed(text), unclosed);
+    }
+    let mut out = String::with_capacity(text.len() + blanks.len());
+    let mut from = 0;
+    for at in blanks {
+        out.push_str(&text[from..at]);
+        out.push(' ');
+        from = at;
+    }
+    out.push_str(&text[from..]);
+    (Cow::Owned(out), unclosed)
 }
 
-fn line_at(starts: &[(usize, usize)], offset: usize) -> usize {
-    starts
-        .iter()
-        .take_while(|(s, _)| *s <= offset)
-        .last()
-        .map_or(1, |&(_, n)| n)
-}
-
-/// A reader of one flow node (JSON included).
-struct Flow<'a> {
-    text: &'a str,
-    at: usize,
-    starts: &'a [(usize, usize)],
-    /// How many nodes enclose the one being read.
-    depth: usize,
-}
-
-impl Flow<'_> {
-    fn line(&self) -> usize {
-        line_at(self.starts, self.at)
+/// Where a flow collection starts on a block line: first thing after indentation, `- ` entries,
+/// a `key:` and a tag.
+fn flow_start(line: &str) -> Option<usize> {
+    let mut rest = line.trim_start();
+    while let Some(after) = rest.strip_prefix("- ") {
+        rest = after.trim_start();
     }
-
-    fn peek(&self) -> Option<char> {
-        self.text[self.at..].chars().next()
-    }
-
-    fn skip_blanks(&mut self) {
-        while let Some(c) = self.peek() {
-            if !c.is_whitespace() {
-                break;
-            }
-            self.at += c.len_utf8();
+    if !rest.starts_with(['[', '{', '#']) {
+        let colon = rest
+            .find(": ")
+            .or_else(|| rest.ends_with(':').then(|| rest.len() - 1))?;
+        rest = rest[colon + 1..].trim_start();
+        if rest.starts_with('!') {
+            rest = rest[rest.find(' ')?..].trim_start();
         }
     }
-
-    fn value(&mut self) -> Result<Node, SyntaxError> {
-        self.skip_blanks();
-        let line = self.line();
-        let tag = if self.peek() == Some('!') {
-            let rest = &self.text[self.at..];
-            let end = rest
-                .find(|c: char| c.is_whitespace() || "[{,]}".contains(c))
-                .unwrap_or(rest.len());
-            let tag = rest[..end].trim_start_matches('!').to_owned();
-            self.at += end;
-            self.skip_blanks();
-            Some(tag)
-        } else {
-            None
-        };
-        if matches!(self.peek(), Some('[' | '{')) {
-            if self.depth >= MAX_DEPTH {
-                return error(line, format!("nesting deeper than {MAX_DEPTH} levels"));
-            }
-            self.depth += 1;
-        }
-        let value = match self.peek() {
-            Some('[') => {
-                self.at += 1;
-                let mut items = Vec::new();
-                loop {
-                    self.skip_blanks();
-                    if self.peek() == Some(']') {
-                        self.at += 1;
-                        break;
-                    }
-                    items.push(self.value()?);
-                    self.skip_blanks();
-                    match self.peek() {
-                        Some(',') => self.at += 1,
-                        Some(']') => {}
-                        _ => return error(self.line(), "expected `,` or `]` in a sequence"),
-                    }
-                }
-                Value::Seq(items)
-            }
-            Some('{') => {
-                self.at += 1;
-                let mut entries: Vec<(String, Node)> = Vec::new();
-                loop {
-                    self.skip_blanks();
-                    if self.peek() == Some('}') {
-                        self.at += 1;
-                        break;
-                    }
-                    let key_line = self.line();
-                    let key = match self.scalar(true)? {
-                        Value::Scalar(k) => k,
-                        _ => return error(key_line, "expected a key"),
-                    };
-                    self.skip_blanks();
-                    if self.peek() != Some(':') {
-                        return error(self.line(), format!("expected `:` after the key `{key}`"));
-                    }
-                    self.at += 1;
-                    let value = self.value()?;
-                    if entries.iter().any(|(k, _)| *k == key) {
-                        return error(key_line, format!("duplicate key `{key}`"));
-                    }
-                    entries.push((key, value));
-                    self.skip_blanks();
-                    match self.peek() {
-                        Some(',') => self.at += 1,
-                        Some('}') => {}
-                        _ => return error(self.line(), "expected `,` or `}` in a mapping"),
-                    }
-                }
-                Value::Map(entries)
-            }
-            _ => {
-                return Ok(Node {
-                    value: self.scalar(false)?,
-                    tag,
-                    line,
-                });
-            }
-        };
-        self.depth -= 1;
-        Ok(Node { value, tag, line })
-    }
-
-    /// A quoted or plain scalar in flow context (a plain one ends at `,`, a bracket, or `:`
-    /// followed by a blank or bracket, and folds its line breaks). An empty plain scalar is
-    /// [`Value::Null`].
-    fn scalar(&mut self, key: bool) -> Result<Value, SyntaxError> {
-        let rest = &self.text[self.at..];
-        if let Some(q @ ('"' | '\'')) = rest.chars().next() {
-            let (text, used) = quoted(rest, q).map_err(|problem| SyntaxError {
-                line: self.line(),
-                problem,
-            })?;
-            self.at += used;
-            return Ok(Value::Scalar(text));
-        }
-        let bytes = rest.as_bytes();
-        let mut end = 0;
-        while let Some(&b) = bytes.get(end) {
-            let stop = match b {
-                b',' | b'[' | b']' | b'{' | b'}' => true,
-                b':' => {
-                    key || bytes
-                        .get(end + 1)
-                        .is_none_or(|n| n.is_ascii_whitespace() || b",[]{}".contains(n))
-                }
-                _ => false,
-            };
-            if stop {
-                break;
-            }
-            end += 1;
-        }
-        let text = rest[..end].split_whitespace().collect::<Vec<_>>().join(" ");
-        self.at += end;
-        Ok(if text.is_empty() {
-            Value::Null
-        } else {
-            Value::Scalar(text)
-        })
-    }
+    rest.starts_with(['[', '{'])
+        .then(|| line.len() - rest.len())
 }
 
 #[cfg(test)]
@@ -752,80 +436,89 @@ mod tests {
     }
 
     #[test]
-    fn nested_block_mappings_with_tags_and_multi_line_flow_sequences_are_read() {
-        let text = "%YAML:1.0\n---\nwidth: 640 # pixels\nm: !!opencv-matrix\n   rows: 3\n   data: [ 1., 0.,\n       2.5e+02, # a comment\n       -3 ]\nname: \"a # b\"\n";
+    fn opencv_yaml_is_read_with_its_tags_lines_and_digits() {
+        let text = "%YAML:1.0\n---\nwidth: 640 # pixels\nm: !!opencv-matrix\n   rows: 3\n   data: [ 1., 0.,\n       2.5e+02, # a comment\n       -3 ]\nname: \"a # b\"\nnone:\n";
         let tree = parse(text).unwrap();
         assert_eq!(scalar(tree.get("width").unwrap()), "640");
         let m = tree.get("m").unwrap();
-        assert_eq!(m.tag.as_deref(), Some("opencv-matrix"));
-        assert_eq!(m.line, 4);
+        assert_eq!((m.tag.as_deref(), m.line), (Some("opencv-matrix"), 4));
         assert_eq!(scalar(m.get("rows").unwrap()), "3");
         assert_eq!(items(m.get("data").unwrap()), ["1.", "0.", "2.5e+02", "-3"]);
         assert_eq!(m.get("data").unwrap().line, 6);
         assert_eq!(scalar(tree.get("name").unwrap()), "a # b");
+        assert_eq!(tree.get("none").unwrap().value, Value::Null);
     }
 
     #[test]
-    fn flow_mappings_and_json_are_read() {
-        let tree =
-            parse("m: !!opencv-matrix { rows: 1, cols: 2,\n  dt: d, data: [ 1, 2 ] }\n").unwrap();
+    fn opencv_flow_style_key_value_without_a_blank_is_read() {
+        let text = "m: !!opencv-matrix { rows:1, cols:2,\n  dt:d, data:[ 1, 2 ] }\nn: {url: http://x, 'k':'v'}\n";
+        let tree = parse(text).unwrap();
         let m = tree.get("m").unwrap();
         assert_eq!(m.tag.as_deref(), Some("opencv-matrix"));
+        assert_eq!(scalar(m.get("dt").unwrap()), "d");
         assert_eq!(items(m.get("data").unwrap()), ["1", "2"]);
-        let json =
-            parse("{\n  \"a\": [[1, 2], [3, 4]],\n  \"b\":\"x\\\"y\",\"c\": -1.5e-3\n}").unwrap();
+        assert_eq!(m.get("data").unwrap().line, 2);
+        let n = tree.get("n").unwrap();
+        assert_eq!(scalar(n.get("url").unwrap()), "http://x");
+        assert_eq!(scalar(n.get("k").unwrap()), "v");
+    }
+
+    #[test]
+    fn json_is_read_with_lines_and_the_digits_as_written() {
+        let json = parse(
+            "{\n  \"a\": [[1, 2], [3, 4]],\n  \"b\":\"x\\\"y\",\"c\": -1.5e-3,\n  \"d\": null\n}",
+        )
+        .unwrap();
         assert_eq!(scalar(json.get("b").unwrap()), "x\"y");
         assert_eq!(scalar(json.get("c").unwrap()), "-1.5e-3");
         assert_eq!(json.get("c").unwrap().line, 3);
-    }
-
-    #[test]
-    fn block_sequences_compact_and_nested_are_read() {
-        let tree = parse("a:\n- 1\n- 2\nb:\n  - x: 1\n    y: 2\n  - z\nc: it's fine\n").unwrap();
-        assert_eq!(items(tree.get("a").unwrap()), ["1", "2"]);
-        let Value::Seq(b) = &tree.get("b").unwrap().value else {
+        assert_eq!(json.get("d").unwrap().value, Value::Null);
+        let Value::Seq(rows) = &json.get("a").unwrap().value else {
             panic!()
         };
-        assert_eq!(scalar(b[0].get("y").unwrap()), "2");
-        assert_eq!(scalar(&b[1]), "z");
-        assert_eq!(scalar(tree.get("c").unwrap()), "it's fine");
+        assert_eq!(items(&rows[1]), ["3", "4"]);
     }
 
     #[test]
     fn errors_name_the_line_and_the_problem() {
         let cases = [
-            ("a: 1\n  b: 2\n", 2, "indentation"),
-            ("a: [1, 2\nb: 3\n", 1, "unclosed bracket"),
-            ("a: 1\na: 2\n", 2, "duplicate key"),
-            ("a: 1\n\tb: 2\n", 2, "tab"),
-            ("a: |\n  text\n", 1, "block scalars"),
-            ("a: 1\nb\n", 2, "expected `key: value`"),
-            ("a: \"open\n", 1, "unclosed quote"),
-            ("a: [1, 2]]\n", 1, "closing bracket"),
+            ("a: 1\n  b: 2\n", 2, "mapping values"),
+            ("a: 1\nb: [1, 2,\n  3\n", 2, "unclosed bracket"),
+            ("a: 1\na: 2\n", 2, "duplicate key `a`"),
+            ("{\"a\": 1,\n \"a\": 2}", 2, "duplicate key `a`"),
+            ("{\"a\": 1,\n \"b\": .5}", 2, "expected value (column 7)"),
+            ("a: 1\nb:\n\t- 2\n", 3, "tabs"),
             ("a: 1\n---\nb: 2\n", 2, "second document"),
-            ("a: &x 1\n", 1, "anchors"),
-            ("a: [1 2 : 3]\n", 1, "expected"),
+            ("a: &x 1\nb: *x\n", 2, "aliases"),
+            ("? [1]\n: 2\n", 1, "a key must be a single value"),
         ];
         for (text, line, problem) in cases {
             let e = parse(text).expect_err(text);
-            assert_eq!(e.line, line, "{text:?}: {e}");
-            assert!(e.problem.contains(problem), "{text:?}: {e}");
+            assert_eq!(e.line, line, "{text:?}: {e:?}");
+            assert!(e.problem.contains(problem), "{text:?}: {e:?}");
         }
     }
 
     #[test]
-    fn deep_nesting_is_refused_not_recursed_into() {
-        let deep_flow = format!("a: {}1{}\n", "[".repeat(100_000), "]".repeat(100_000));
-        let e = parse(&deep_flow).unwrap_err();
-        assert!(e.problem.contains("nesting deeper"), "{e}");
+    fn deep_nesting_is_refused() {
+        for open in ["a: ", "{\"a\": "] {
+            let close = if open.starts_with('{') { "}" } else { "" };
+            let deep = format!(
+                "{open}{}1{}{close}",
+                "[".repeat(100_000),
+                "]".repeat(100_000)
+            );
+            let e = parse(&deep).unwrap_err();
+            assert!(
+                e.problem.contains("nesting") || e.problem.contains("recursion"),
+                "{e:?}"
+            );
+        }
         let deep_block: String = (0..1000)
             .map(|i| format!("{}k{i}:\n", " ".repeat(i)))
             .collect();
         let e = parse(&deep_block).unwrap_err();
-        assert!(
-            e.problem.contains("nesting deeper") && e.line == MAX_DEPTH + 1,
-            "{e}"
-        );
+        assert!(e.problem.contains("nesting deeper"), "{e:?}");
     }
 
     #[test]
@@ -848,16 +541,18 @@ mod tests {
         }
 
         #[test]
-        fn camera_like_text_with_random_cuts_is_read_or_refused(cut in 0usize..400, insert in "[\\[\\]{}:,\"'# \n-]{0,3}") {
-            let base = "%YAML:1.0\n---\nm: !!opencv-matrix\n   rows: 3\n   data: [ 1., 2.,\n      3. ]\nn: {a: [1, {b: \"x\"}], c: 'y'}\n- z\n";
-            let at = cut.min(base.len());
+        fn camera_like_text_with_random_cuts_is_read_or_refused(cut in 0usize..400, insert in "[\\[\\]{}:,\"'# \n\u{e9}-]{0,3}") {
+            let base = "%YAML:1.0\n---\nm: !!opencv-matrix { rows:3, dt:d,\n  data:[ 1., 'é', \"x\\\"\" ] }\nn: {a: [1, {b: \"x\"}], c: 'y'}\nj: [\"é#\", {k:v}]\n";
+            let at = (0..=cut.min(base.len())).rev().find(|&i| base.is_char_boundary(i)).unwrap_or(0);
             let text = format!("{}{insert}{}", &base[..at], &base[at..]);
             let _ = parse(&text);
+            let _ = parse(&format!("{{{text}"));
         }
     }
 
     #[test]
     fn an_empty_document_is_null() {
         assert_eq!(parse("# nothing\n\n").unwrap().value, Value::Null);
+        assert_eq!(parse("%YAML:1.0\n---\n").unwrap().value, Value::Null);
     }
 }
