@@ -210,7 +210,8 @@ fn the_minimal_json_of_earlier_scan_camera_files_is_read_without_distortion() {
 }
 
 /// Every fixture reads to exactly these values (the shortest decimals of the `f64`s nearest to
-/// the fixtures' digits): K, distortion, image size, metadata and layout; no fixture is left out.
+/// the fixtures' digits): K, distortion, image size, metadata and layout, also with Windows line
+/// ends and a byte-order mark; no fixture is left out.
 #[test]
 fn every_fixture_reads_to_exactly_its_values() {
     use CameraFileFormat::{Json, OpenCvYaml, RosYaml};
@@ -381,6 +382,13 @@ fn every_fixture_reads_to_exactly_its_values() {
                 format
             },
             "{name}"
+        );
+        let text = std::fs::read_to_string(fixture(name)).unwrap();
+        let windows = format!("\u{feff}{}", text.replace('\n', "\r\n"));
+        assert_eq!(
+            parse_camera_file(&windows).unwrap(),
+            file,
+            "{name} with CRLF and a BOM"
         );
     }
     let fixtures = std::fs::read_dir(fixture("")).unwrap().count();
