@@ -8,9 +8,7 @@
 
 use std::path::PathBuf;
 
-mod common;
-
-use common::noise;
+use crate::common::noise;
 use docam::image::{Image, PixelFormat};
 use docam::io::{
     ChromaSubsampling, Decoded, ExifFocalRule, ImageFormat, IoError, JpegOptions, Orientation,

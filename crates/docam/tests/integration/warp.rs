@@ -1,9 +1,7 @@
 //! Integration and property tests of `docam::warp`: the pixel convention, exactness, edges and
 //! fill, the fast kernels against a plain f64 reference, antialiasing and threads.
 
-mod common;
-
-use common::noise;
+use crate::common::noise;
 use docam::image::{Image, PixelFormat};
 use docam::warp::{Interpolation, WarpError, WarpOptions, warp, warp_forward, warp_into};
 use nalgebra::{Matrix3, Vector3};

@@ -1,0 +1,18 @@
+//! The integration tests of `docam`, one binary: a module per concern.
+
+mod calib;
+mod camera;
+mod camera_file;
+mod chessboard;
+mod common;
+mod detect;
+mod detect_regression;
+mod enhance;
+mod estimate;
+mod io;
+mod orient;
+mod rectify;
+mod scan;
+mod scan_lens;
+mod warp;
+mod warp_lens;
