@@ -314,12 +314,6 @@ impl Image {
     }
 }
 
-/// The BT.601 luma of an sRGB pixel's code values times 256, in 8-bit fixed point:
-/// 77 R' + 150 G' + 29 B' (the weights 0.299, 0.587, 0.114 rounded to 256ths; they sum to 256).
-pub(crate) fn luma_x256(r: u8, g: u8, b: u8) -> u32 {
-    77 * u32::from(r) + 150 * u32::from(g) + 29 * u32::from(b)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

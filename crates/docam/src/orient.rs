@@ -51,8 +51,8 @@
 //! # Ok::<(), docam::image::ImageError>(())
 //! ```
 
-use crate::image::{Image, ImageError, PixelFormat};
-use crate::io::Orientation;
+use crate::image::{Image, ImageError};
+use crate::imgproc::{Dihedral, luma_means};
 
 /// A pixel is ink when darker than this fraction of the local paper level.
 pub const INK_FRACTION: f64 = 0.75;
@@ -171,13 +171,13 @@ impl Rotation {
     /// Only [`ImageError`] from building the output, which has the input's byte count and so
     /// cannot fail for a valid input.
     pub fn apply(self, image: Image) -> Result<Image, ImageError> {
-        let orientation = match self {
-            Rotation::None => Orientation::Normal,
-            Rotation::Cw90 => Orientation::Rotate90,
-            Rotation::Cw180 => Orientation::Rotate180,
-            Rotation::Cw270 => Orientation::Rotate270,
-        };
-        orientation.apply(image)
+        match self {
+            Rotation::None => Dihedral::Identity,
+            Rotation::Cw90 => Dihedral::Rotate90,
+            Rotation::Cw180 => Dihedral::Rotate180,
+            Rotation::Cw270 => Dihedral::Rotate270,
+        }
+        .apply(image)
     }
 
     const fn quarters(self) -> u32 {
@@ -408,7 +408,7 @@ impl InkMap {
     fn of(page: &Image) -> Self {
         let short = page.width().min(page.height());
         let factor = ((short + WORK_SHORT_SIDE / 2) / WORK_SHORT_SIDE).max(1) as usize;
-        let luma = reduced_luma(page, factor);
+        let luma = luma_means(page, factor);
         let (width, height) = (
             page.width() as usize / factor,
             page.height() as usize / factor,
@@ -439,54 +439,6 @@ impl InkMap {
         }
         Self { width, height, ink }
     }
-}
-
-/// The mean luma (0–255) of each `factor × factor` block of `page`, row-major, the partial blocks
-/// at the right and bottom dropped (the page is at least `factor` pixels on each side).
-fn reduced_luma(page: &Image, factor: usize) -> Vec<u16> {
-    let (w, h) = (page.width() as usize, page.height() as usize);
-    let (rw, rh) = (w / factor, h / factor);
-    let channels = page.channels();
-    let mut sums = vec![0u32; rw];
-    let mut out = Vec::with_capacity(rw * rh);
-    let area = (factor * factor) as u32;
-    for ry in 0..rh {
-        sums.fill(0);
-        for row in page
-            .data()
-            .chunks_exact(w * channels)
-            .skip(ry * factor)
-            .take(factor)
-        {
-            match page.format() {
-                PixelFormat::Gray => {
-                    add_blocks(&mut sums, row, factor, |p: &[u8; 1]| u32::from(p[0]))
-                }
-                PixelFormat::Rgb => add_blocks(&mut sums, row, factor, luma_of::<3>),
-                PixelFormat::Rgba => add_blocks(&mut sums, row, factor, luma_of::<4>),
-            }
-        }
-        out.extend(sums.iter().map(|&s| (s / area) as u16));
-    }
-    out
-}
-
-/// Adds the luma of each pixel of `row` to the sum of its block of `factor` columns.
-fn add_blocks<const C: usize>(
-    sums: &mut [u32],
-    row: &[u8],
-    factor: usize,
-    luma: impl Fn(&[u8; C]) -> u32,
-) {
-    let (pixels, _) = row.as_chunks::<C>();
-    for (sum, block) in sums.iter_mut().zip(pixels.chunks_exact(factor)) {
-        *sum += block.iter().map(&luma).sum::<u32>();
-    }
-}
-
-/// The luma of an sRGB pixel, 0–255 (BT.601 weights in 8-bit fixed point).
-fn luma_of<const C: usize>(p: &[u8; C]) -> u32 {
-    crate::image::luma_x256(p[0], p[1], p[2]) >> 8
 }
 
 /// The paper level of each [`BLOCK`]-square block: the brightest luma in it and its eight
@@ -789,6 +741,7 @@ impl Profiles {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::image::PixelFormat;
 
     /// A page of synthetic lines: each line an x-height band of `band` rows with strokes rising
     /// `rise` rows above it and `drop` rows below (every third glyph), lines `pitch` apart.

@@ -129,8 +129,9 @@ fn busy(class: &[u8], w: usize, h: usize, p: &EdgePoint, sign: f32) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::kernels::{blur, gaussian_kernel, gradient};
+    use super::super::kernels::gradient;
     use super::*;
+    use crate::imgproc::gaussian::{blur_in_place, kernel};
 
     #[test]
     fn a_blurred_step_gives_one_thin_line_of_edge_points() {
@@ -139,7 +140,7 @@ mod tests {
             .map(|i| if i % w < 20 { 50.0 } else { 150.0 })
             .collect();
         let mut smooth = step.clone();
-        blur(&mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
+        blur_in_place(&mut smooth, &mut Vec::new(), w, h, &kernel(1.0));
         let g = gradient(&[&smooth], w, h, &[]);
         let pts = edge_points(&g, 2.0, 5.0);
         assert_eq!(pts.len(), h - 2);
@@ -163,7 +164,7 @@ mod tests {
             })
             .collect();
         let mut smooth = image.clone();
-        blur(&mut smooth, &mut Vec::new(), w, h, &gaussian_kernel(1.0));
+        blur_in_place(&mut smooth, &mut Vec::new(), w, h, &kernel(1.0));
         let g = gradient(&[&smooth], w, h, &[]);
         let pts = edge_points(&g, 2.0, 5.0);
         let interior = |p: &&EdgePoint| (3.0..17.0).contains(&p.y);

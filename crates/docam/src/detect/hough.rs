@@ -566,8 +566,8 @@ mod tests {
     /// Asserts that every side of the scenes `seeds` of `category` (rendered at 1600 × 1200) is
     /// among the lines.
     fn assert_sides_among_lines(category: docam_scenes::Category, seeds: &[u64]) {
-        use super::super::kernels::{View, downscale};
         use super::super::{DetectOptions, edge_map};
+        use crate::imgproc::{View, downscale::downscale};
         use docam_scenes::{GenerateOptions, SceneSpec};
         let options = GenerateOptions {
             size: Some((1600, 1200)),

@@ -144,10 +144,13 @@ pub use geometry::convex_iou;
 
 use crate::camera::Intrinsics;
 use crate::image::Image;
+use crate::imgproc::gaussian::{blur_in_place, kernel};
+use crate::imgproc::luma::ycbcr;
+use crate::imgproc::{Planes, View, downscale::downscale};
 use edges::edge_points;
 use geometry::{Line, report_order};
 use hough::find_lines;
-use kernels::{View, blur, downscale, gaussian_kernel, gradient, median, trend};
+use kernels::{gradient, median, trend};
 use quad::{
     Candidate, QuadLimits, candidates, contrast, coverage, extension_likeness, strip_difference,
 };
@@ -514,7 +517,7 @@ fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectErr
 /// Steps 2 to 6 of the method on the working copy `planes` of `view`, downscaled by `factor`.
 fn detect_on(
     view: &View<'_>,
-    planes: &kernels::Planes,
+    planes: &Planes,
     factor: usize,
     o: &DetectOptions,
 ) -> Result<PageDetection, DetectError> {
@@ -753,15 +756,15 @@ struct EdgeMap {
 }
 
 /// Steps 2 and 3 of the method on the working copy `planes`.
-fn edge_map(planes: &kernels::Planes, o: &DetectOptions) -> EdgeMap {
+fn edge_map(planes: &Planes, o: &DetectOptions) -> EdgeMap {
     let (pw, ph) = (planes.width, planes.height);
 
     // Edge channels: Y, Cb, Cr (BT.601) for colour, the grey plane otherwise; blurred.
-    let kernel = gaussian_kernel(o.blur_sigma);
+    let kernel = kernel(o.blur_sigma);
     let mut scratch = Vec::new();
     let mut channels = edge_channels(&planes.planes);
     for c in &mut channels {
-        blur(c, &mut scratch, pw, ph, &kernel);
+        blur_in_place(c, &mut scratch, pw, ph, &kernel);
     }
     drop(scratch);
     let refs: Vec<&[f32]> = channels.iter().map(Vec::as_slice).collect();
@@ -814,12 +817,6 @@ fn edge_channels(planes: &[Vec<f32>]) -> Vec<Vec<f32>> {
         }
         other => other.to_vec(),
     }
-}
-
-/// Y, Cb, Cr (BT.601, Cb and Cr centred on 0) of an RGB colour.
-fn ycbcr([r, g, b]: [f32; 3]) -> [f32; 3] {
-    let y = 0.299 * r + 0.587 * g + 0.114 * b;
-    [y, 0.564 * (b - y), 0.713 * (r - y)]
 }
 
 /// √(s₁ s₂ s₃ s₄): the squared geometric mean of the side supports.

@@ -12,9 +12,9 @@
 //! [`Evidence::paper`]: super::Evidence::paper
 
 use super::geometry::falling_ramp;
-use super::kernels::Planes;
 use super::quad::{Candidate, interior_colour};
-use super::ycbcr;
+use crate::imgproc::Planes;
+use crate::imgproc::luma::ycbcr;
 
 /// The photo's white is this quantile of its luma (a glare spot above it moves it little).
 const WHITE_QUANTILE: f64 = 0.99;

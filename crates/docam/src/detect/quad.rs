@@ -5,7 +5,8 @@
 use nalgebra::Vector2;
 
 use super::geometry::{Line, falling_ramp, is_convex, signed_area};
-use super::kernels::{Gradient, Planes, median};
+use super::kernels::{Gradient, median};
+use crate::imgproc::Planes;
 
 /// A line's edge support, sampled once per working pixel along its whole length: prefix counts
 /// of the samples that lie inside the image and of those with a strong aligned gradient.

@@ -7,7 +7,7 @@
 use nalgebra::Vector2;
 
 use super::geometry::{Line, is_convex, signed_area};
-use super::kernels::View;
+use crate::imgproc::View;
 
 /// Band half-widths (full-resolution pixels): the first pass searches ±(1.5 · factor + 3)
 /// about the coarse side, the second ±[`FINE_BAND`] about the first pass's line.

@@ -148,8 +148,8 @@ pub struct EnhanceOptions {
     /// The side of Sauvola's square window (pixels, odd; an even value is made odd by adding 1)
     /// for [`Mode::Bw`]; `None` takes it from the text ([`text_window`]). Default: `None`.
     pub window: Option<u32>,
-    /// Worker threads: 0 = all cores (rayon's global pool), n = a pool of n threads made for the
-    /// call (1 for one core). Default: 0.
+    /// Worker threads: 0 = all cores (rayon's global pool), n = a pool of n threads, made on
+    /// first use and kept (1 for one core). Default: 0.
     pub threads: usize,
 }
 
@@ -201,14 +201,10 @@ pub fn enhance(page: &Image, options: &EnhanceOptions) -> Result<Image, EnhanceE
             }
         }
     };
-    match options.threads {
-        0 => run(),
-        threads => rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|source| EnhanceError::Threads { threads, source })?
-            .install(run),
-    }
+    crate::threads::install(options.threads, run).map_err(|source| EnhanceError::Threads {
+        threads: options.threads,
+        source,
+    })?
 }
 
 /// The luma of an image as one grey channel: Y' = 0.299 R' + 0.587 G' + 0.114 B' on the sRGB
@@ -233,7 +229,7 @@ pub fn to_gray(image: &Image) -> Result<Image, EnhanceError> {
     let data = image
         .data()
         .chunks_exact(c)
-        .map(|p| ((crate::image::luma_x256(p[0], p[1], p[2]) + 128) >> 8) as u8)
+        .map(crate::imgproc::luma::luma_u8)
         .collect();
     Ok(Image::from_vec(
         image.width(),

@@ -1,6 +1,8 @@
-//! The EXIF orientation (tag 0x0112): how the stored pixel rows relate to the displayed image.
+//! The EXIF orientation (tag 0x0112): how the stored pixel rows relate to the displayed image
+//! (the pixels are turned by `crate::imgproc`).
 
 use crate::image::{Image, ImageError};
+use crate::imgproc::Dihedral;
 
 /// The eight values of the EXIF/TIFF Orientation tag 0x0112 (TIFF 6.0; Exif): how the stored
 /// pixel rows relate to the displayed image.
@@ -11,7 +13,7 @@ use crate::image::{Image, ImageError};
 /// outputs are in the pixels a person sees. The TIFF definition names, for each value, where the
 /// stored 0th row and 0th column appear in the displayed image; the variant documents give that
 /// and the transform that turns the stored pixels into the displayed ones. The point maps are in
-/// the pixel convention of DESIGN.md (x right, y down, (0, 0) at the centre of the top-left
+/// the pixel convention of CONVENTIONS.md (x right, y down, (0, 0) at the centre of the top-left
 /// pixel), so a flip of a w-pixel-wide image is x ↦ w − 1 − x.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum Orientation {
@@ -34,17 +36,6 @@ pub enum Orientation {
     /// 8: row 0 at the left, column 0 at the bottom: displayed after turning 90°
     /// counter-clockwise (270° clockwise).
     Rotate270,
-}
-
-/// The affine pixel map displayed → stored of one orientation: stored (x, y) = origin +
-/// x′ · `along_x` + y′ · `along_y`, every entry in {−1, 0, 1} times a stored side − 1.
-struct DisplayedToStored {
-    /// (x, y) of displayed pixel (0, 0), as (0 or 1, 0 or 1) multiples of (w − 1, h − 1).
-    origin: (bool, bool),
-    /// Stored (dx, dy) per displayed step in x′.
-    along_x: (i8, i8),
-    /// Stored (dx, dy) per displayed step in y′.
-    along_y: (i8, i8),
 }
 
 impl Orientation {
@@ -93,13 +84,7 @@ impl Orientation {
     /// Whether displayed width and height are the stored height and width (values 5–8).
     #[must_use]
     pub const fn swaps_axes(self) -> bool {
-        matches!(
-            self,
-            Orientation::Transpose
-                | Orientation::Rotate90
-                | Orientation::Transverse
-                | Orientation::Rotate270
-        )
+        self.transform().swaps_axes()
     }
 
     /// The orientation that undoes this one: `o.inverse().apply(o.apply(img)) == img`. A stored
@@ -122,15 +107,11 @@ impl Orientation {
     /// The displayed (width, height) of a stored `width × height` image (pixels).
     #[must_use]
     pub const fn displayed_size(self, width: u32, height: u32) -> (u32, u32) {
-        if self.swaps_axes() {
-            (height, width)
-        } else {
-            (width, height)
-        }
+        self.transform().output_size(width, height)
     }
 
     /// The displayed position of the stored point (x, y) of a stored `width × height` image
-    /// (pixels, DESIGN.md convention; any real point, not only pixel centres).
+    /// (pixels, CONVENTIONS.md; any real point, not only pixel centres).
     ///
     /// ```
     /// use docam::io::Orientation;
@@ -139,17 +120,7 @@ impl Orientation {
     /// ```
     #[must_use]
     pub fn stored_to_displayed(self, x: f64, y: f64, width: u32, height: u32) -> (f64, f64) {
-        let (w1, h1) = (f64::from(width) - 1.0, f64::from(height) - 1.0);
-        match self {
-            Orientation::Normal => (x, y),
-            Orientation::FlipHorizontal => (w1 - x, y),
-            Orientation::Rotate180 => (w1 - x, h1 - y),
-            Orientation::FlipVertical => (x, h1 - y),
-            Orientation::Transpose => (y, x),
-            Orientation::Rotate90 => (h1 - y, x),
-            Orientation::Transverse => (h1 - y, w1 - x),
-            Orientation::Rotate270 => (y, w1 - x),
-        }
+        self.transform().forward(x, y, width, height)
     }
 
     /// The stored position of the displayed point (x, y), for a **stored** `width × height` image
@@ -162,32 +133,20 @@ impl Orientation {
     /// ```
     #[must_use]
     pub fn displayed_to_stored(self, x: f64, y: f64, width: u32, height: u32) -> (f64, f64) {
-        let m = self.map();
-        let (w1, h1) = (f64::from(width) - 1.0, f64::from(height) - 1.0);
-        let ox = if m.origin.0 { w1 } else { 0.0 };
-        let oy = if m.origin.1 { h1 } else { 0.0 };
-        (
-            ox + x * f64::from(m.along_x.0) + y * f64::from(m.along_y.0),
-            oy + x * f64::from(m.along_x.1) + y * f64::from(m.along_y.1),
-        )
+        self.transform().backward(x, y, width, height)
     }
 
-    /// The displayed → stored pixel map (the inverse of `stored_to_displayed`, read off it).
-    const fn map(self) -> DisplayedToStored {
-        let (origin, along_x, along_y) = match self {
-            Orientation::Normal => ((false, false), (1, 0), (0, 1)),
-            Orientation::FlipHorizontal => ((true, false), (-1, 0), (0, 1)),
-            Orientation::Rotate180 => ((true, true), (-1, 0), (0, -1)),
-            Orientation::FlipVertical => ((false, true), (1, 0), (0, -1)),
-            Orientation::Transpose => ((false, false), (0, 1), (1, 0)),
-            Orientation::Rotate90 => ((false, true), (0, -1), (1, 0)),
-            Orientation::Transverse => ((true, true), (0, -1), (-1, 0)),
-            Orientation::Rotate270 => ((true, false), (0, 1), (-1, 0)),
-        };
-        DisplayedToStored {
-            origin,
-            along_x,
-            along_y,
+    /// The transform from the stored pixels to the displayed ones.
+    const fn transform(self) -> Dihedral {
+        match self {
+            Orientation::Normal => Dihedral::Identity,
+            Orientation::FlipHorizontal => Dihedral::FlipHorizontal,
+            Orientation::Rotate180 => Dihedral::Rotate180,
+            Orientation::FlipVertical => Dihedral::FlipVertical,
+            Orientation::Transpose => Dihedral::Transpose,
+            Orientation::Rotate90 => Dihedral::Rotate90,
+            Orientation::Transverse => Dihedral::Transverse,
+            Orientation::Rotate270 => Dihedral::Rotate270,
         }
     }
 
@@ -209,109 +168,7 @@ impl Orientation {
     /// Only [`ImageError`] from building the output, which has the input's byte count and so
     /// cannot fail for a valid input.
     pub fn apply(self, image: Image) -> Result<Image, ImageError> {
-        match self {
-            Orientation::Normal => return Ok(image),
-            Orientation::FlipHorizontal | Orientation::Rotate180 | Orientation::FlipVertical => {
-                return Ok(self.flip_in_place(image));
-            }
-            _ => {}
-        }
-        let (w, h) = (image.width() as usize, image.height() as usize);
-        let (dw, dh) = self.displayed_size(image.width(), image.height());
-        let m = self.map();
-        // Stored pixel index of displayed (x′, y′) = start + x′ · step_x + y′ · step_y.
-        let start = if m.origin.1 { (h - 1) * w } else { 0 } + if m.origin.0 { w - 1 } else { 0 };
-        let w_i = w as isize;
-        let walk = Walk {
-            width: dw as usize,
-            height: dh as usize,
-            start: start as isize,
-            step_x: isize::from(m.along_x.0) + isize::from(m.along_x.1) * w_i,
-            step_y: isize::from(m.along_y.0) + isize::from(m.along_y.1) * w_i,
-        };
-        let src = image.data();
-        let mut out = vec![0u8; src.len()];
-        match image.channels() {
-            1 => walk.copy::<1>(src, &mut out),
-            3 => walk.copy::<3>(src, &mut out),
-            _ => walk.copy::<4>(src, &mut out),
-        }
-        Image::from_vec(dw, dh, image.format(), out)
-    }
-}
-
-impl Orientation {
-    /// Orientations 2–4, which keep the size, done in place without a second buffer.
-    fn flip_in_place(self, mut image: Image) -> Image {
-        let c = image.channels();
-        let stride = image.stride();
-        let data = image.data_mut();
-        match self {
-            Orientation::FlipHorizontal => {
-                for row in data.chunks_exact_mut(stride) {
-                    reverse_pixels(row, c);
-                }
-            }
-            Orientation::Rotate180 => reverse_pixels(data, c),
-            _ => {
-                // FlipVertical: swap row y with row h − 1 − y.
-                let rows = data.len() / stride;
-                let (top, bottom) = data.split_at_mut(rows / 2 * stride);
-                let bottom_rows = bottom.len() / stride;
-                for (i, upper) in top.chunks_exact_mut(stride).enumerate() {
-                    let j = bottom_rows - 1 - i; // row rows − 1 − i, counted within `bottom`
-                    upper.swap_with_slice(&mut bottom[j * stride..(j + 1) * stride]);
-                }
-            }
-        }
-        image
-    }
-}
-
-/// Reverses the order of the `c`-byte pixels of `data`, keeping each pixel's bytes in order.
-fn reverse_pixels(data: &mut [u8], c: usize) {
-    match c {
-        1 => data.reverse(),
-        3 => data.as_chunks_mut::<3>().0.reverse(),
-        _ => data.as_chunks_mut::<4>().0.reverse(),
-    }
-}
-
-/// A walk over the displayed pixels in the stored image: displayed pixel (x′, y′) is stored
-/// pixel `start + x′ · step_x + y′ · step_y` (indices in pixels, row-major).
-struct Walk {
-    /// Displayed width (pixels).
-    width: usize,
-    /// Displayed height (pixels).
-    height: usize,
-    start: isize,
-    step_x: isize,
-    step_y: isize,
-}
-
-/// The side of the square tiles the copy goes through, so that a turn (which reads the stored
-/// image by columns) touches a cache-sized block at a time.
-const TILE: usize = 32;
-
-impl Walk {
-    /// Copies every displayed pixel of `C` bytes from `src` (stored) into `out` (displayed).
-    fn copy<const C: usize>(&self, src: &[u8], out: &mut [u8]) {
-        let (src, _) = src.as_chunks::<C>();
-        let (out, _) = out.as_chunks_mut::<C>();
-        for ty in (0..self.height).step_by(TILE) {
-            for tx in (0..self.width).step_by(TILE) {
-                let x_end = (tx + TILE).min(self.width);
-                for y in ty..(ty + TILE).min(self.height) {
-                    let row = y * self.width;
-                    let mut p = self.start + y as isize * self.step_y + tx as isize * self.step_x;
-                    for px in &mut out[row + tx..row + x_end] {
-                        // 0 ≤ p < w · h by construction of the map: a stored pixel.
-                        *px = src[p as usize];
-                        p += self.step_x;
-                    }
-                }
-            }
-        }
+        self.transform().apply(image)
     }
 }
 

@@ -126,7 +126,7 @@ pub struct WarpOptions {
     /// Supersample where the map shrinks by more than [`ANTIALIAS_THRESHOLD`]. Default: on.
     pub antialias: bool,
     /// Worker threads: 0 = all cores (rayon's global pool), 1 = the calling thread only (no
-    /// rayon), n = a pool of n threads made for this call. Default: 0.
+    /// rayon), n = a pool of n threads, made on first use and kept. Default: 0.
     pub threads: usize,
     /// Use the CPU's vector instructions when it has them (AVX2 + FMA on x86-64, detected at run
     /// time). Off forces the portable kernels. Default: on.
@@ -451,7 +451,7 @@ struct Scratch {
 }
 
 /// Runs `band` on every (index, chunk) of `data` cut into chunks of `band_bytes`: in order on
-/// this thread when `threads` is 1, on rayon's global pool when 0, else on a pool of `threads`.
+/// this thread when `threads` is 1, else on the workers of [`crate::threads::install`].
 pub(crate) fn for_each_band(
     data: &mut [u8],
     band_bytes: usize,
@@ -460,12 +460,10 @@ pub(crate) fn for_each_band(
 ) -> Result<(), WarpError> {
     match threads {
         1 => data.chunks_mut(band_bytes).enumerate().for_each(band),
-        0 => data.par_chunks_mut(band_bytes).enumerate().for_each(band),
-        threads => rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .map_err(|source| WarpError::Threads { threads, source })?
-            .install(|| data.par_chunks_mut(band_bytes).enumerate().for_each(band)),
+        threads => crate::threads::install(threads, || {
+            data.par_chunks_mut(band_bytes).enumerate().for_each(band);
+        })
+        .map_err(|source| WarpError::Threads { threads, source })?,
     }
     Ok(())
 }

@@ -1,9 +1,9 @@
 //! Growing a grid of x-corners from a seed (see the module documentation of
 //! [`super`], steps 3–4).
 
-use super::plane::Plane;
 use super::response::Response;
 use crate::estimate::dlt_normalized;
+use crate::imgproc::Plane;
 use nalgebra::{Matrix3, Vector2};
 
 /// A rectangular grid of corners found so far, row-major, with the colour of its cells: cell

@@ -75,8 +75,6 @@
 
 mod error;
 mod grow;
-mod lanes;
-mod plane;
 mod response;
 mod squares;
 mod subpix;
@@ -91,8 +89,8 @@ pub use error::ChessboardError;
 pub use squares::{SquareGrid, find_square_grid, square_grid_points};
 
 use crate::image::Image;
+use crate::imgproc::Plane;
 use grow::{Finder, Grid};
-use plane::Plane;
 use response::Response;
 
 /// A board's size: the number of inner corners along a row (`columns`) and of rows. "9x6" is 9

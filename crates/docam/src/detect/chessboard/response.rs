@@ -3,8 +3,8 @@
 //! (black C below white) R = C / π whatever σ, so the response is in grey levels; at an L-corner
 //! (one dark quadrant) it is about half that, on an edge or in a flat area 0.
 
-use super::lanes;
-use super::plane::Plane;
+use crate::imgproc::Plane;
+use crate::imgproc::lanes;
 use nalgebra::Vector2;
 
 /// A response map with its scale.

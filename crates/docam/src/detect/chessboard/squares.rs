@@ -2,10 +2,10 @@
 //! (`shared/data/zhang`): [`find_square_grid`] (method and order in its documentation) and
 //! [`square_grid_points`].
 
-use super::plane::Plane;
 use super::{BoardSize, ChessboardError};
 use crate::estimate::dlt_normalized;
 use crate::image::Image;
+use crate::imgproc::Plane;
 use nalgebra::{Matrix3, Vector2};
 
 /// A detected grid of squares.

@@ -13,8 +13,8 @@
 //! gradient odd, so the fixed point is exactly p for a window centred on p: the blur does not
 //! bias it.
 
-use super::lanes;
-use super::plane::Plane;
+use crate::imgproc::Plane;
+use crate::imgproc::lanes;
 use nalgebra::{Matrix2, Vector2};
 
 /// The refinement works on the image blurred by this σ (pixels): the gradient of a sharp edge

@@ -1,7 +1,9 @@
-//! The grey planes the detector works on: luma in f32, an area-average downscale, a separable
-//! Gaussian blur and bilinear sampling (pixel centres at integer coordinates, DESIGN.md).
+//! One-channel f32 images: luma, an area-average downscale, the Gaussian blur of
+//! [`super::gaussian`] and bilinear sampling (pixel centres at integer coordinates,
+//! CONVENTIONS.md).
 
-use super::lanes;
+use super::gaussian;
+use super::luma::luma_row;
 use crate::image::Image;
 use nalgebra::Vector2;
 
@@ -34,9 +36,14 @@ impl Plane {
     /// a time, in the buffer `into` (its contents replaced).
     pub fn luma_blurred(image: &Image, sigma: f32, scratch: &mut Vec<f32>, into: Vec<f32>) -> Self {
         let (width, height) = (image.width() as usize, image.height() as usize);
-        blur_rows(width, height, sigma, scratch, into, |y, row| {
+        let data = gaussian::blur_rows(width, height, sigma, scratch, into, |y, row| {
             luma_row(image, y, row)
-        })
+        });
+        Self {
+            width,
+            height,
+            data,
+        }
     }
 
     /// The value at integer pixel (x, y), 0 outside.
@@ -99,9 +106,14 @@ impl Plane {
     /// successive blurs of one image reuse one buffer.
     pub fn blur_with(&self, sigma: f32, scratch: &mut Vec<f32>) -> Self {
         let w = self.width;
-        blur_rows(w, self.height, sigma, scratch, Vec::new(), |y, row| {
+        let data = gaussian::blur_rows(w, self.height, sigma, scratch, Vec::new(), |y, row| {
             row.copy_from_slice(&self.data[y * w..(y + 1) * w]);
-        })
+        });
+        Self {
+            width: w,
+            height: self.height,
+            data,
+        }
     }
 }
 
@@ -116,7 +128,7 @@ impl Plane {
         (y0, y1): (usize, usize),
     ) -> Vec<f32> {
         let (w, h) = (self.width, self.height);
-        let kernel = gaussian_kernel(sigma);
+        let kernel = gaussian::kernel(sigma);
         let r = kernel.len() / 2;
         let (x1, y1) = (x1.min(w.saturating_sub(1)), y1.min(h.saturating_sub(1)));
         if w == 0 || h == 0 || x0 > x1 || y0 > y1 {
@@ -163,145 +175,6 @@ impl Plane {
     }
 }
 
-/// Row `y` of the luma (BT.601) of `image` into `out` (its width long; 0 for a layout without
-/// one). One loop per layout: a slice pattern matched per pixel does not vectorize.
-fn luma_row(image: &Image, y: usize, out: &mut [f32]) {
-    let c = image.channels();
-    let w = out.len();
-    let Some(line) = image.data().get(y * w * c..(y + 1) * w * c) else {
-        out.fill(0.0);
-        return;
-    };
-    match c {
-        1 => {
-            for (o, &g) in out.iter_mut().zip(line) {
-                *o = f32::from(g);
-            }
-        }
-        3 | 4 => {
-            for (o, p) in out.iter_mut().zip(line.chunks_exact(c)) {
-                let (r, g, b) = (usize::from(p[0]), usize::from(p[1]), usize::from(p[2]));
-                *o = LUMA_R[r] + LUMA_G[g] + LUMA_B[b];
-            }
-        }
-        _ => out.fill(0.0),
-    }
-}
-
-/// The BT.601 luma weights times each 8-bit value, made at compile time: the products a pixel
-/// would compute, without its three integer-to-float conversions.
-static LUMA_R: [f32; 256] = weighted(0.299);
-static LUMA_G: [f32; 256] = weighted(0.587);
-static LUMA_B: [f32; 256] = weighted(0.114);
-
-const fn weighted(k: f32) -> [f32; 256] {
-    let mut t = [0.0; 256];
-    let mut v = 0;
-    while v < 256 {
-        t[v] = k * v as f32;
-        v += 1;
-    }
-    t
-}
-
-/// The separable Gaussian blur (standard deviation `sigma`, pixels, edges clamped) of the
-/// `width` × `height` plane whose row y `fill(y, row)` writes, in the buffer `into` (its
-/// contents replaced). The horizontal pass goes to a
-/// ring of 2 r + 1 rows in `scratch` (r the kernel's radius), each output row made as soon as
-/// the rows it needs are there, so the intermediate plane is never stored whole. Each output
-/// value is written once, the taps symmetric about it summed in pairs.
-fn blur_rows(
-    width: usize,
-    height: usize,
-    sigma: f32,
-    scratch: &mut Vec<f32>,
-    into: Vec<f32>,
-    mut fill: impl FnMut(usize, &mut [f32]),
-) -> Plane {
-    let (w, h) = (width, height);
-    let mut data = into;
-    data.clear();
-    data.resize(w * h, 0.0);
-    if w == 0 || h == 0 {
-        return Plane {
-            width,
-            height,
-            data,
-        };
-    }
-    let kernel = gaussian_kernel(sigma);
-    let r = kernel.len() / 2;
-    let span = 2 * r + 1;
-    scratch.resize((span + 1) * w, 0.0);
-    let (ring, line) = scratch.split_at_mut(span * w);
-    let kc = kernel[r];
-    let mut next = 0;
-    for (y, out) in data.chunks_exact_mut(w).enumerate() {
-        // Rows max(y − r, 0) ..= min(y + r, h − 1) are needed; the ring holds the last `span`.
-        while next <= (y + r).min(h - 1) {
-            fill(next, line);
-            blur_line(
-                line,
-                &kernel,
-                &mut ring[(next % span) * w..(next % span + 1) * w],
-            );
-            next += 1;
-        }
-        let row = |yy: usize| &ring[(yy % span) * w..(yy % span + 1) * w];
-        lanes::scale(out, row(y), kc);
-        for (j, &kj) in kernel[r + 1..].iter().enumerate() {
-            let d = j + 1;
-            lanes::add_pair(out, row(y.saturating_sub(d)), row((y + d).min(h - 1)), kj);
-        }
-    }
-    Plane {
-        width,
-        height,
-        data,
-    }
-}
-
-/// One row blurred by a symmetric `kernel` (odd length), edges clamped, into `out`.
-fn blur_line(line: &[f32], kernel: &[f32], out: &mut [f32]) {
-    let w = line.len();
-    let r = kernel.len() / 2;
-    let clamped = |x: usize| {
-        kernel
-            .iter()
-            .enumerate()
-            .map(|(k, kv)| kv * line[(x + k).saturating_sub(r).min(w - 1)])
-            .sum::<f32>()
-    };
-    if w <= 2 * r {
-        for (x, o) in out.iter_mut().enumerate() {
-            *o = clamped(x);
-        }
-        return;
-    }
-    for x in (0..r).chain(w - r..w) {
-        out[x] = clamped(x);
-    }
-    // Tap pair by tap pair over the whole row (vectorizes, unlike a dot product per pixel).
-    let n = w - 2 * r;
-    let inner = &mut out[r..w - r];
-    lanes::scale(inner, &line[r..r + n], kernel[r]);
-    for (j, &kj) in kernel[r + 1..].iter().enumerate() {
-        let d = j + 1;
-        lanes::add_pair(inner, &line[r - d..r - d + n], &line[r + d..r + d + n], kj);
-    }
-}
-
-/// A normalized Gaussian kernel of radius ⌈3σ⌉.
-fn gaussian_kernel(sigma: f32) -> Vec<f32> {
-    let r = (3.0 * sigma).ceil().max(1.0) as i32;
-    let mut k: Vec<f32> = (-r..=r)
-        .map(|i| (-(i * i) as f32 / (2.0 * sigma * sigma)).exp())
-        .collect();
-    let s: f32 = k.iter().sum();
-    k.iter_mut().for_each(|v| *v /= s);
-    k
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -330,7 +203,7 @@ mod tests {
                     .map(|i| ((i * 37 + i / w * 11) % 23) as f32)
                     .collect(),
             };
-            let k = gaussian_kernel(1.5);
+            let k = gaussian::kernel(1.5);
             let r = (k.len() / 2) as isize;
             let clamp = |v: isize, n: usize| v.clamp(0, n as isize - 1) as usize;
             let blurred = p.blur(1.5);

@@ -1,4 +1,4 @@
-//! The detector's per-row loops over whole images (blur taps, saddle response, candidate test),
+//! Per-row loops over whole images (blur taps, the chessboard saddle response and candidate test),
 //! each compiled twice: for the baseline target and — chosen at run time on x86-64 — with AVX2,
 //! eight f32 lanes instead of four. The operations are the same (no FMA contraction), so the
 //! results are bit for bit the same.
