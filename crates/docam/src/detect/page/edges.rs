@@ -1,7 +1,7 @@
 //! Edge points: non-maximum suppression across the gradient and hysteresis (after Canny, "A
 //! computational approach to edge detection", IEEE PAMI 8(6), 1986).
 
-use super::kernels::Gradient;
+use super::gradient::Gradient;
 
 /// An edge pixel of the working image: its position, the unit normal of the edge there (the
 /// gradient direction, up to sign), the gradient magnitude (grey levels per pixel) and its weight
@@ -129,7 +129,7 @@ fn busy(class: &[u8], w: usize, h: usize, p: &EdgePoint, sign: f32) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::kernels::gradient;
+    use super::super::gradient::gradient;
     use super::*;
     use crate::imgproc::gaussian::{blur_in_place, kernel};
 

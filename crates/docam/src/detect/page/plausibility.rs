@@ -16,7 +16,7 @@ use nalgebra::{Matrix3, Vector2};
 use crate::camera::Intrinsics;
 use crate::rectify::{PageCorners, estimate_pose};
 
-use super::geometry::falling_ramp;
+use crate::detect::geometry::falling_ramp;
 
 /// |cos| up to this counts as a perfect rectangle (coarse corners are a pixel or two off).
 const ORTHOGONALITY_OK: f64 = 0.1;
@@ -115,7 +115,7 @@ mod tests {
         let g = k.matrix() * hom::reference_plane(&q, &Vector3::new(0.0, 0.0, 2.5));
         let rect = [(-w, -h), (w, -h), (w, h), (-w, h)].map(|(x, y)| v(x / 2.0, y / 2.0));
         let mu = rect.map(|r| hom::project(&g, &r).unwrap());
-        (k, super::super::geometry::clockwise(mu))
+        (k, crate::detect::geometry::clockwise(mu))
     }
 
     #[test]
@@ -151,7 +151,7 @@ mod tests {
             v(1000.0, 2600.0),
             v(600.0, 1500.0),
         ];
-        let kite = super::super::geometry::clockwise(kite);
+        let kite = crate::detect::geometry::clockwise(kite);
         assert_eq!(plausibility(&kite, 4000, 3000, None), 0.0);
     }
 }

@@ -1,18 +1,16 @@
-//! How much an outline's interior looks like paper: light and nearly grey ([`Evidence::paper`]).
+//! Whiteness: how much an outline's interior looks like paper, light and nearly grey
+//! ([`Evidence::paper`]).
 //!
 //! Among clutter, a dark phone, a blue folder or a card's red band has four straight, well
-//! contrasted sides too, and can outscore the page beside or under it. Pages, receipts and
-//! cards are paper: over the development scene sets (1674 scenes) every true page's interior
-//! has a median luma of at least 0.6 of the photo's white (shadows and a light gradient
-//! included) and a median chroma of at most 6 grey levels, while the dark or coloured outlines
-//! chosen instead measured 0.19–0.42 of the white or a chroma of 16–68. The factor is a soft
-//! one, at least [`MIN_PAPER`]: a dark card alone on a desk is still found, with a lower
+//! contrasted sides too, and can outscore the page beside or under it; pages, receipts and cards
+//! are paper (the measurements behind the thresholds are in bench/scan/TUNING.md). The factor is
+//! a soft one, at least [`MIN_PAPER`]: a dark card alone on a desk is still found, with a lower
 //! confidence; it loses only to a light outline of comparable evidence.
 //!
 //! [`Evidence::paper`]: super::Evidence::paper
 
-use super::geometry::falling_ramp;
 use super::quad::{Candidate, interior_colour};
+use crate::detect::geometry::falling_ramp;
 use crate::imgproc::Planes;
 use crate::imgproc::luma::ycbcr;
 

@@ -6,8 +6,8 @@
 use nalgebra::Vector2;
 
 use super::edges::EdgePoint;
-use super::geometry::Line;
-use super::kernels::median;
+use super::gradient::median;
+use crate::detect::geometry::Line;
 
 /// Angular resolution of the accumulator: bins over [0, π) (1°; the refit does the rest).
 const THETA_BINS: usize = 180;
@@ -53,9 +53,7 @@ const SIMILAR_OVERLAP: f64 = 0.5;
 /// At most this many lines beyond `max_lines`: those turned away by the orientation bound
 /// alone although they lie end to end with the lines of their orientation (see [`similar`]).
 /// They are taken by run from every orientation, and a desk's grain, broken into pieces end to
-/// end, offers many: with 4 the short side of a receipt past a notebook's ruled lines, or a
-/// card's side beyond a scrap's stripes, was often left out (1794 development scenes: 8 gave
-/// 9 better, 3 worse; 16 gave 17 better, 9 worse).
+/// end, offers many (bench/scan/TUNING.md).
 const MAX_END_TO_END: usize = 8;
 
 /// The largest gap between consecutive points of a run (working pixels).
@@ -65,10 +63,9 @@ const MAX_GAP: f64 = 3.0;
 /// edge across a faint side — a dash of a scrap under a white page's side, the end of a ruled
 /// line — leaves no point of the side within a couple of pixels of it: its gradient dominates
 /// there, and the side's is no maximum. The side's run then breaks at every dash. Text rows
-/// are as strong as the strokes across them, and do not bridge their gaps. On 1794
-/// development scenes gaps of 6 or 8 px with ratios of 3 or 4 each gave 9–10 better, none
-/// worse; 4.5 px with 2, 9 better; bridging every gap of up to 4.5 px, 21 better and 18 worse.
+/// are as strong as the strokes across them, and do not bridge their gaps (bench/scan/TUNING.md).
 const MAX_CROSSING_GAP: f64 = 6.0;
+/// See [`MAX_CROSSING_GAP`].
 const CROSSING_RATIO: f32 = 4.0;
 
 /// At most this many accumulator peaks per line asked for are refitted.
@@ -566,7 +563,8 @@ mod tests {
     /// Asserts that every side of the scenes `seeds` of `category` (rendered at 1600 × 1200) is
     /// among the lines.
     fn assert_sides_among_lines(category: docam_scenes::Category, seeds: &[u64]) {
-        use super::super::{DetectOptions, edge_map};
+        use super::super::DetectOptions;
+        use super::super::lines::edge_map;
         use crate::imgproc::{View, downscale::downscale};
         use docam_scenes::{GenerateOptions, SceneSpec};
         let options = GenerateOptions {

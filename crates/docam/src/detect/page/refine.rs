@@ -6,7 +6,7 @@
 
 use nalgebra::Vector2;
 
-use super::geometry::{Line, is_convex, signed_area};
+use crate::detect::geometry::{Line, is_convex, signed_area};
 use crate::imgproc::View;
 
 /// Band half-widths (full-resolution pixels): the first pass searches ±(1.5 · factor + 3)

@@ -4,8 +4,8 @@
 
 use nalgebra::Vector2;
 
-use super::geometry::{Line, falling_ramp, is_convex, signed_area};
-use super::kernels::{Gradient, median};
+use super::gradient::{Gradient, median};
+use crate::detect::geometry::{Line, falling_ramp, is_convex, signed_area};
 use crate::imgproc::Planes;
 
 /// A line's edge support, sampled once per working pixel along its whole length: prefix counts
@@ -369,9 +369,8 @@ impl Contrast {
 
 /// The line-ness ([`Contrast::lineness`]) up to which a side counts as an edge, and the one at
 /// which its factor would reach 0; the factor falls linearly between them but stays at least
-/// [`MIN_LINE_FACTOR`] (a page's side on a white desk can show as a thin shadow line). Over
-/// the development scene sets, 99.5 % of the true pages' sides measure at most 0.36, the lines
-/// of print and rules that cut a page short 0.75 and more.
+/// [`MIN_LINE_FACTOR`] (a page's side on a white desk can show as a thin shadow line; the
+/// measurements behind them are in bench/scan/TUNING.md).
 const EDGE_LINENESS: f64 = 0.5;
 const LINE_LINENESS: f64 = 0.9;
 const MIN_LINE_FACTOR: f64 = 0.1;
