@@ -1,7 +1,7 @@
 //! A minimal owned 8-bit image: interleaved channels (gray, RGB or RGBA), rows stored top to
 //! bottom without padding (stride = width · channels bytes).
 //!
-//! Pixel coordinates follow DESIGN.md: x right, y down, (0, 0) at the centre of the top-left pixel,
+//! Pixel coordinates follow CONVENTIONS.md: x right, y down, (0, 0) at the centre of the top-left pixel,
 //! so pixel (x, y) covers [x − ½, x + ½] × [y − ½, y + ½]. Decoding and encoding files belong to a
 //! later module; here images are made in code.
 //!

@@ -9,7 +9,7 @@
 //! of Sec. 5.3 (page → image, Eq. 85) that matrix is G composed with the map from output pixels
 //! to page units. [`warp_forward`] takes the source → output map instead and inverts it.
 //!
-//! Pixel coordinates are those of DESIGN.md in both images: x right, y down, (0, 0) at the centre
+//! Pixel coordinates are those of CONVENTIONS.md in both images: x right, y down, (0, 0) at the centre
 //! of the top-left pixel, units of pixels. Any nonzero multiple of H is the same map; H is scaled
 //! so that h₃·p > 0 at the centre of the output, and output pixels with h₃·p ≤ 0 (on or beyond the
 //! vanishing line — in a photograph, points behind the camera) get the fill value.

@@ -56,7 +56,7 @@
 //!   camera; it flips when the board turns through about ±45° (where the two are level), and a
 //!   half turn of the board is not seen.
 //!
-//! Corners are in pixels of the image as given (DESIGN.md: x right, y down, (0, 0) the centre
+//! Corners are in pixels of the image as given (CONVENTIONS.md: x right, y down, (0, 0) the centre
 //! of the top-left pixel).
 //!
 //! # Accuracy (tests/chessboard.rs)

@@ -123,7 +123,7 @@ impl<'a> Ranking<'a> {
             .into_iter()
             .map(|candidate| {
                 let contrast = quad::contrast(&candidate, planes);
-                let paper = white.paper(&candidate, planes);
+                let paper = white.whiteness(&candidate, planes);
                 let partial = edge_term(&candidate.support)
                     * candidate.in_frame
                     * contrast.term(contrast_full)

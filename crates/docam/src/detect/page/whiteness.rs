@@ -4,7 +4,7 @@
 //! Among clutter, a dark phone, a blue folder or a card's red band has four straight, well
 //! contrasted sides too, and can outscore the page beside or under it; pages, receipts and cards
 //! are paper (the measurements behind the thresholds are in bench/scan/TUNING.md). The factor is
-//! a soft one, at least [`MIN_PAPER`]: a dark card alone on a desk is still found, with a lower
+//! a soft one, at least [`MIN_WHITENESS`]: a dark card alone on a desk is still found, with a lower
 //! confidence; it loses only to a light outline of comparable evidence.
 //!
 //! [`Evidence::paper`]: super::Evidence::paper
@@ -12,24 +12,24 @@
 use super::quad::{Candidate, interior_colour};
 use crate::detect::geometry::falling_ramp;
 use crate::imgproc::Planes;
-use crate::imgproc::luma::ycbcr;
+use crate::imgproc::luma::{luma, ycbcr};
 
 /// The photo's white is this quantile of its luma (a glare spot above it moves it little).
 const WHITE_QUANTILE: f64 = 0.99;
 /// The white is taken over every this many pixels of every this many rows of the working copy.
 const WHITE_STRIDE: usize = 4;
 /// The interior's median luma counts as paper from this fraction of the photo's white, and
-/// the factor reaches [`MIN_PAPER`] at the lower one.
+/// the factor reaches [`MIN_WHITENESS`] at the lower one.
 const LUMA_FULL: f64 = 0.5;
 const LUMA_LOW: f64 = 0.25;
 /// The interior's median chroma (grey levels, √(Cb² + Cr²)) counts as paper up to this, and
-/// the factor reaches [`MIN_PAPER`] at the higher one. Absolute, not relative to the white: a
+/// the factor reaches [`MIN_WHITENESS`] at the higher one. Absolute, not relative to the white: a
 /// bright coloured desk would pull the white off grey, while a camera's white balance keeps
 /// paper near grey.
 const CHROMA_FULL: f64 = 15.0;
 const CHROMA_LOW: f64 = 40.0;
-/// The smallest paper factor.
-pub(crate) const MIN_PAPER: f64 = 0.5;
+/// The smallest whiteness.
+pub(crate) const MIN_WHITENESS: f64 = 0.5;
 
 /// The photo's white: the [`WHITE_QUANTILE`] of the working copy's luma.
 pub(crate) struct White {
@@ -44,7 +44,7 @@ impl White {
             .step_by(WHITE_STRIDE)
             .flat_map(|y| (0..w).step_by(WHITE_STRIDE).map(move |x| y * w + x))
             .map(|i| match &planes.planes[..] {
-                [r, g, b] => ycbcr([r[i], g[i], b[i]])[0],
+                [r, g, b] => luma([r[i], g[i], b[i]]),
                 grey => grey[0][i],
             })
             .collect();
@@ -53,10 +53,10 @@ impl White {
         White { luma }
     }
 
-    /// The paper factor of an outline, in [[`MIN_PAPER`], 1]: the smaller of a luma term and a
+    /// The whiteness of an outline, in [[`MIN_WHITENESS`], 1]: the smaller of a luma term and a
     /// chroma term of its interior's median colour ([`interior_colour`]), each 1 while it looks
-    /// like paper and falling linearly to [`MIN_PAPER`]; 1 when the interior cannot be sampled.
-    pub(crate) fn paper(&self, c: &Candidate, planes: &Planes) -> f64 {
+    /// like paper and falling linearly to [`MIN_WHITENESS`]; 1 when the interior cannot be sampled.
+    pub(crate) fn whiteness(&self, c: &Candidate, planes: &Planes) -> f64 {
         let Some(colour) = interior_colour(c, planes) else {
             return 1.0;
         };
@@ -66,7 +66,7 @@ impl White {
         // Rising in the luma: the ramp from LUMA_LOW (0) to LUMA_FULL (1).
         let luma_term = falling_ramp(relative, LUMA_FULL, LUMA_LOW);
         let chroma_term = falling_ramp(chroma, CHROMA_FULL, CHROMA_LOW);
-        MIN_PAPER + (1.0 - MIN_PAPER) * luma_term.min(chroma_term)
+        MIN_WHITENESS + (1.0 - MIN_WHITENESS) * luma_term.min(chroma_term)
     }
 }
 
@@ -113,24 +113,27 @@ mod tests {
     fn factors(planes: &Planes) -> [f64; 3] {
         let white = White::of(planes);
         [(5.0, 30.0), (35.0, 60.0), (65.0, 95.0)]
-            .map(|(x0, x1)| white.paper(&Candidate::rectangle(x0, 10.0, x1, 90.0), planes))
+            .map(|(x0, x1)| white.whiteness(&Candidate::rectangle(x0, 10.0, x1, 90.0), planes))
     }
 
     #[test]
-    fn paper_in_light_or_shadow_is_paper_and_dark_or_coloured_objects_are_not() {
+    fn pages_in_light_or_shadow_are_white_and_dark_or_coloured_objects_are_not() {
         // A blue folder (luma 71, 0.31 of the white; chroma 55) and a black phone (0.17).
         assert_eq!(
             factors(&desk_with([40.0, 70.0, 160.0], false)),
-            [1.0, 1.0, MIN_PAPER]
+            [1.0, 1.0, MIN_WHITENESS]
         );
         assert_eq!(
             factors(&desk_with([40.0, 40.0, 40.0], false)),
-            [1.0, 1.0, MIN_PAPER]
+            [1.0, 1.0, MIN_WHITENESS]
         );
         // A pale yellow note (luma 224, chroma 21): a quarter of the way down the chroma ramp.
         let yellow = factors(&desk_with([235.0, 225.0, 190.0], false))[2];
         assert!((yellow - (1.0 - 0.5 * 0.23)).abs() < 0.02, "{yellow}");
         // Grey photos have luma only.
-        assert_eq!(factors(&desk_with([40.0; 3], true)), [1.0, 1.0, MIN_PAPER]);
+        assert_eq!(
+            factors(&desk_with([40.0; 3], true)),
+            [1.0, 1.0, MIN_WHITENESS]
+        );
     }
 }
