@@ -1,4 +1,8 @@
-//! The separable Gaussian blur: one kernel, and its convolution over f32 planes.
+//! The separable Gaussian blur: one kernel ([`kernel`]) and two convolutions over f32 planes
+//! that differ only in the order of their sums, and so in the last bits of a result:
+//! [`blur_rows`] (a ring of rows, symmetric taps paired; chessboards and [`super::Plane`]) and
+//! [`blur_in_place`] (taps in order; the page detector's working copy). Each detector keeps its
+//! own, so that its results stay bit for bit what they are.
 
 use super::lanes;
 

@@ -253,6 +253,7 @@ pub fn detect_page(image: &Image, options: &DetectOptions) -> Result<PageDetecti
     detect(&view, options)
 }
 
+/// The working copy (step 1) and up to three looks at it ([`detect_on`], step 7).
 fn detect(view: &View<'_>, o: &DetectOptions) -> Result<PageDetection, DetectError> {
     let (w, h) = (view.width, view.height);
     let factor = w.max(h).div_ceil(o.working_size as usize).max(1);
