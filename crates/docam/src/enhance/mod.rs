@@ -207,9 +207,8 @@ pub fn enhance(page: &Image, options: &EnhanceOptions) -> Result<Image, EnhanceE
     })?
 }
 
-/// The luma of an image as one grey channel: Y' = 0.299 R' + 0.587 G' + 0.114 B' on the sRGB
-/// code values (ITU-R BT.601 weights, in fixed point 77/150/29 ÷ 256, rounded). Grey is copied;
-/// alpha is dropped.
+/// The luma of an image as one grey channel: the ITU-R BT.601 weighting of the sRGB code values,
+/// in 8-bit fixed point, rounded. Grey is copied; alpha is dropped.
 ///
 /// ```
 /// use docam::enhance::to_gray;
