@@ -56,7 +56,7 @@
 //!   camera; it flips when the board turns through about ±45° (where the two are level), and a
 //!   half turn of the board is not seen.
 //!
-//! Corners are in pixels of the image as given (DESIGN.md: x right, y down, (0, 0) the centre
+//! Corners are in pixels of the image as given (CONVENTIONS.md: x right, y down, (0, 0) the centre
 //! of the top-left pixel).
 //!
 //! # Accuracy (tests/chessboard.rs)
@@ -75,8 +75,6 @@
 
 mod error;
 mod grow;
-mod lanes;
-mod plane;
 mod response;
 mod squares;
 mod subpix;
@@ -91,8 +89,8 @@ pub use error::ChessboardError;
 pub use squares::{SquareGrid, find_square_grid, square_grid_points};
 
 use crate::image::Image;
+use crate::imgproc::Plane;
 use grow::{Finder, Grid};
-use plane::Plane;
 use response::Response;
 
 /// A board's size: the number of inner corners along a row (`columns`) and of rows. "9x6" is 9
