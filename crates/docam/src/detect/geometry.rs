@@ -135,23 +135,6 @@ pub(crate) fn is_convex(q: &[Vector2<f64>; 4]) -> bool {
     turns.iter().all(|t| *t > 0.0) || turns.iter().all(|t| *t < 0.0)
 }
 
-/// The corners of a convex quadrilateral in the report order of DESIGN.md: clockwise on the
-/// screen, starting with the top-left corner of the side nearest the top of the image (the side
-/// whose midpoint has the smallest y; the first such side on a tie). Also returns by how many
-/// places the (clockwise) input was rotated: output corner k is input corner (k + shift) mod 4.
-pub(crate) fn report_order(q: [Vector2<f64>; 4]) -> ([Vector2<f64>; 4], usize) {
-    let mut best = 0;
-    let mut best_y = f64::INFINITY;
-    for k in 0..4 {
-        let y = q[k].y + q[(k + 1) % 4].y;
-        if y < best_y {
-            best_y = y;
-            best = k;
-        }
-    }
-    ([0, 1, 2, 3].map(|i| q[(i + best) % 4]), best)
-}
-
 /// The quadrilateral with its corners running clockwise on the screen: `q` itself, or `q`
 /// reversed (keeping the first corner) when it runs counter-clockwise.
 #[cfg(test)]
@@ -256,24 +239,6 @@ mod tests {
         assert!((fit.n - truth.n).norm() < 1e-12 && (fit.c - truth.c).abs() < 1e-9);
         assert!(Line::fit(&pts[..1], &[1.0]).is_none());
         assert!(Line::fit(&[pts[0], pts[0]], &[1.0, 1.0]).is_none());
-    }
-
-    #[test]
-    fn report_order_starts_at_the_top_left_of_the_topmost_side() {
-        // A square turned by 30° clockwise on the screen.
-        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
-        let rot = |x: f64, y: f64| v(c * x - s * y, s * x + c * y);
-        let tl = rot(-1.0, -1.0);
-        let tr = rot(1.0, -1.0);
-        let br = rot(1.0, 1.0);
-        let bl = rot(-1.0, 1.0);
-        for start in 0..4 {
-            let q = [tl, tr, br, bl];
-            let q = [0, 1, 2, 3].map(|i| q[(i + start) % 4]);
-            assert_eq!(report_order(clockwise(q)).0, [tl, tr, br, bl]);
-            let reversed = [q[3], q[2], q[1], q[0]];
-            assert_eq!(report_order(clockwise(reversed)).0, [tl, tr, br, bl]);
-        }
     }
 
     #[test]

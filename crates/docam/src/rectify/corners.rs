@@ -181,3 +181,28 @@ pub fn start_at_topmost_side(q: [Vector2<f64>; 4]) -> ([Vector2<f64>; 4], usize)
     }
     (std::array::from_fn(|i| q[(i + top) % 4]), top)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_report_order_starts_at_the_top_left_of_the_topmost_side() {
+        // A square turned by 30° clockwise on the screen.
+        let (c, s) = (30f64.to_radians().cos(), 30f64.to_radians().sin());
+        let rot = |x: f64, y: f64| Vector2::new(c * x - s * y, s * x + c * y);
+        let ordered = [
+            rot(-1.0, -1.0),
+            rot(1.0, -1.0),
+            rot(1.0, 1.0),
+            rot(-1.0, 1.0),
+        ];
+        for start in 0..4 {
+            let q: [Vector2<f64>; 4] = std::array::from_fn(|i| ordered[(i + start) % 4]);
+            assert_eq!(start_at_topmost_side(q), (ordered, (4 - start) % 4));
+            let reversed = [q[3], q[2], q[1], q[0]];
+            let corners = PageCorners::from_points(reversed).unwrap();
+            assert_eq!(corners.report_order(), ordered);
+        }
+    }
+}

@@ -24,8 +24,8 @@ use super::quad::{self, Candidate, extension_likeness, strip_difference};
 use super::refine::{Polarity, refine};
 use super::{DetectOptions, Evidence, PageDetection, plausibility, whiteness};
 use crate::detect::DetectError;
-use crate::detect::geometry::report_order;
 use crate::imgproc::{Planes, View};
+use crate::rectify::start_at_topmost_side;
 
 /// Outlines kept after the ranking by edge support alone (before contrast and plausibility).
 pub(super) const TOP_CANDIDATES: usize = 64;
@@ -299,7 +299,7 @@ impl<'a> Ranking<'a> {
         }
         let chosen = &self.scored[index];
         let cand = &chosen.candidate;
-        let (corners, shift) = report_order(corners);
+        let (corners, shift) = start_at_topmost_side(corners);
         let side = |a: [f64; 4]| [0, 1, 2, 3].map(|k| a[(k + shift) % 4]);
         Ok(PageDetection {
             corners,
