@@ -11,6 +11,7 @@ mod enhance;
 mod estimate;
 mod io;
 mod orient;
+mod real_photos;
 mod rectify;
 mod scan;
 mod scan_lens;

@@ -69,8 +69,9 @@ pub struct DetectOptions {
     /// 60; the work grows with the number of 4-cycles among them), and up to 8 more that lie
     /// end to end with lines of their orientation ([method](crate::detect), step 3).
     pub max_lines: usize,
-    /// The smallest and largest page area as a fraction of the frame (defaults 0.15 and 0.95;
-    /// 0 ≤ min < max ≤ 1).
+    /// The smallest and largest page area as a fraction of the frame (defaults 0.05 and 0.95;
+    /// 0 ≤ min < max ≤ 1). Pages in real video frames fill as little as 9 % of them
+    /// (data/real-docs).
     pub min_area_fraction: f64,
     /// See [`DetectOptions::min_area_fraction`].
     pub max_area_fraction: f64,
@@ -106,7 +107,7 @@ impl Default for DetectOptions {
             low_threshold: 2.0,
             high_threshold: 5.0,
             max_lines: 40,
-            min_area_fraction: 0.15,
+            min_area_fraction: 0.05,
             max_area_fraction: 0.95,
             min_confidence: 0.15,
             retry_below: 0.5,
