@@ -182,7 +182,7 @@ pub struct FocalEstimate {
 
 /// The vanishing points μ_a ∝ m_3 × m_4 and μ_b ∝ m_5 × m_6 (Eq. 94–95) of homogeneous corners,
 /// and, given perturbations `dh` of the corners, their first-order perturbations.
-fn vanishing_points(h: &[Vector3<f64>; 4], dh: &[Vector3<f64>; 4]) -> [Vector3<f64>; 4] {
+pub(super) fn vanishing_points(h: &[Vector3<f64>; 4], dh: &[Vector3<f64>; 4]) -> [Vector3<f64>; 4] {
     let line = |i: usize, j: usize| (h[i].cross(&h[j]), dh[i].cross(&h[j]) + h[i].cross(&dh[j]));
     let (m3, dm3) = line(2, 3);
     let (m4, dm4) = line(0, 1);

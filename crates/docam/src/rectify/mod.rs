@@ -95,6 +95,7 @@
 mod corners;
 mod error;
 mod focal;
+mod focal_fit;
 mod paper_size;
 mod pose;
 mod refine;
@@ -106,6 +107,10 @@ pub use focal::{
     DEFAULT_MAX_RELATIVE_SIGMA, FocalConstraint, FocalEstimate, FocalOptions, FocalRejection,
     FocalSource, JointFocal, JointFocalOptions, PRIOR_FOCAL_35MM, focal_constraint,
     focal_from_page, focal_from_pages, focal_prior,
+};
+pub use focal_fit::{
+    CORNER_SIGMA_1080P, FocalFitOptions, FocalPrior, PHOTO_FOCAL_PRIOR, PageFocal, PageView,
+    SharedCamera, VIDEO_FOCAL_PRIOR, corner_sigma, fit_page_focal, fit_same_camera,
 };
 pub use paper_size::{
     DEFAULT_SNAP_TOLERANCE, MM_PER_INCH, Paper, PaperFit, RECEIPT_MIN_ASPECT, UnknownPaper, snap,
