@@ -9,7 +9,7 @@ use super::photo::ms_since;
 use super::{FocalPolicy, Photo, ScanError, ScanOptions};
 use crate::camera::{CameraError, LensCamera};
 use crate::detect::{self, DetectOptions};
-use crate::rectify::{self, JointFocalOptions, PageCorners};
+use crate::rectify::{self, FocalFitOptions, PageCorners, PageView, SharedCamera};
 use crate::warp::{self, UndistortOptions};
 
 /// Where a page's corners came from.
@@ -155,19 +155,24 @@ pub fn locate(
     })
 }
 
-/// One focal length (pixels) for pages photographed by one camera, from all their vanishing
-/// points jointly ([`rectify::focal_from_pages`], robust to bad pages).
+/// One camera for pages photographed by it: f, and the principal point when the pages determine
+/// it, from all their vanishing points jointly ([`rectify::fit_same_camera`], robust to bad
+/// pages), for the first page's image size.
 ///
 /// # Errors
 /// [`ScanError::JointFocal`] when the pages do not determine f.
-pub fn joint_focal<'a>(pages: impl IntoIterator<Item = &'a Located>) -> Result<f64, ScanError> {
-    let constraints: Vec<_> = pages
+pub fn joint_focal<'a>(
+    pages: impl IntoIterator<Item = &'a Located>,
+) -> Result<SharedCamera, ScanError> {
+    let views: Vec<PageView> = pages
         .into_iter()
-        .filter_map(|p| rectify::focal_constraint(p.geometry_corners(), p.width, p.height).ok())
+        .map(|p| PageView {
+            corners: *p.geometry_corners(),
+            width: p.width,
+            height: p.height,
+        })
         .collect();
-    rectify::focal_from_pages(&constraints, &JointFocalOptions::default())
-        .map(|joint| joint.focal)
-        .map_err(ScanError::JointFocal)
+    rectify::fit_same_camera(&views, &FocalFitOptions::default()).map_err(ScanError::JointFocal)
 }
 
 /// The corners moved from the photo to the ideal pinhole image (unchanged without distortion).

@@ -113,13 +113,14 @@ pub enum FocalPolicy {
     Lens(LensCamera),
     /// A focal length in pixels (`--focal PX`), principal point at the image centre, square pixels.
     Given(f64),
-    /// A focal length in pixels fitted jointly to a batch of pages from one camera
-    /// (`--same-camera`, [`joint_focal`]).
-    SameCamera(f64),
-    /// Try in turn: the EXIF focal length, the page's own vanishing points
-    /// ([`rectify::focal_from_page`], refused when a view is too frontal for f to be observable),
-    /// the prior ([`rectify::focal_prior`]). EXIF comes first because on generated scenes its
-    /// focal error was p90 1.2 % against 7.3 % from the page (bench/scan/README.md).
+    /// The camera fitted jointly to a batch of pages from one camera (`--same-camera`,
+    /// [`joint_focal`]): f, and the principal point when the batch determined it, for the photos'
+    /// size ([`rectify::SharedCamera::intrinsics_for`] adapts it to another size).
+    SameCamera(rectify::SharedCamera),
+    /// Try in turn: the EXIF focal length, then the page's own vanishing points under the prior
+    /// for the image's kind ([`rectify::fit_page_focal`]: a frontal page leaves f at the prior,
+    /// which the report then names). EXIF comes first because on generated scenes its focal
+    /// error was p90 1.2 % against 7.3 % from the page (bench/scan/README.md).
     Auto,
 }
 

@@ -16,7 +16,7 @@ use crate::enhance::{self, EnhanceOptions, Mode};
 use crate::estimate;
 use crate::orient::{self, OrientOptions};
 use crate::rectify::{
-    self, FocalOptions, FocalSource, PageCorners, PaperFit, RectifyError, RefineOptions,
+    self, FocalFitOptions, FocalSource, PageCorners, PaperFit, RectifyError, RefineOptions,
 };
 use crate::warp::{self, WarpOptions};
 
@@ -200,11 +200,23 @@ fn intrinsics(
             ));
         }
         FocalPolicy::Given(f) => (f, FocalSource::Given),
-        FocalPolicy::SameCamera(f) => (f, FocalSource::SameCamera),
+        FocalPolicy::SameCamera(camera) => {
+            let k = camera.intrinsics_for(width, height);
+            check_positive("the focal length", k.fx)?;
+            return Ok((
+                k,
+                FocalReport {
+                    px: k.fx,
+                    source: FocalSource::SameCamera,
+                },
+            ));
+        }
         FocalPolicy::Auto => match exif_focal_px {
             Some(f) if f.is_finite() && f > 0.0 => (f, FocalSource::Exif),
-            _ => match rectify::focal_from_page(corners, width, height, &FocalOptions::default()) {
-                Ok(estimate) => (estimate.focal, FocalSource::PageVanishingPoints),
+            _ => match rectify::fit_page_focal(corners, width, height, &FocalFitOptions::default())
+            {
+                Ok(page) if page.from_page => (page.focal, FocalSource::PageVanishingPoints),
+                Ok(page) => (page.focal, FocalSource::Prior),
                 Err(_) => (rectify::focal_prior(width, height), FocalSource::Prior),
             },
         },
