@@ -55,7 +55,8 @@ pub struct Args {
     /// resampled through the lens.
     #[arg(long)]
     camera: Option<PathBuf>,
-    /// All photos are from one camera: fit one focal length to all pages jointly.
+    /// All photos are from one camera: fit one focal length (and the principal point, when the
+    /// pages determine it) to all pages jointly.
     #[arg(long, conflicts_with_all = ["focal", "camera"])]
     same_camera: bool,
     /// Snap the aspect ratio to a paper size: auto, none, or a size (a4, a5, letter, legal,
@@ -230,9 +231,9 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         }
         progress.clear();
         let pages = first_pass.iter().flatten().map(|(_, l)| l);
-        let focal = scan::joint_focal(pages)
+        let camera = scan::joint_focal(pages)
             .map_err(|e| Failure::Compute(format!("--same-camera: {e}")))?;
-        plan.options.focal = FocalPolicy::SameCamera(focal);
+        plan.options.focal = FocalPolicy::SameCamera(camera);
     }
 
     let mut entries = Vec::with_capacity(inputs.len());

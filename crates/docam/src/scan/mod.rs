@@ -8,9 +8,9 @@
 //! 2. [`scan_located`]: K by [`FocalPolicy`] → the plane pose by Sec. 6 → the output size from
 //!    the true aspect and the dpi → the warp → the enhancement → the turn upright.
 //!
-//! Photos from one camera share one focal length: [`locate`] them all, fit it with
-//! [`joint_focal`] and give it as [`FocalPolicy::SameCamera`] to [`scan_located`]; each photo is
-//! decoded once.
+//! Photos from one camera share one K: [`locate`] them all, fit its focal length (and its
+//! principal point, when the pages determine it) with [`joint_focal`] and give it as
+//! [`FocalPolicy::SameCamera`] to [`scan_located`]; each photo is decoded once.
 //!
 //! With [`OrientPolicy::Auto`] the page is turned by a quarter turn so that its text is upright
 //! ([`crate::orient`]); the corners stay those of the page as it lay in the photo, and the turned
