@@ -20,12 +20,14 @@ pub enum FocalSource {
     CameraFile,
     /// From the image's EXIF focal length.
     Exif,
-    /// From the page's own vanishing points ([`focal_from_page`]).
+    /// From the page's own vanishing points ([`super::fit_page_focal`], the page outweighing
+    /// the prior).
     PageVanishingPoints,
     /// Fitted jointly from the vanishing points of all pages of a batch from one camera
-    /// (`--same-camera`, [`focal_from_pages`]).
+    /// (`--same-camera`, [`super::fit_same_camera`]).
     SameCamera,
-    /// The documented prior of [`focal_prior`].
+    /// The prior ([`super::FocalPrior`]), or [`super::fit_page_focal`] with the prior outweighing
+    /// the page.
     Prior,
 }
 

@@ -6,8 +6,8 @@
 //! For a rectangle, the back-projected vanishing directions d_a = K⁻¹ μ_a, d_b = K⁻¹ μ_b are
 //! perpendicular (Zhang & He, "Whiteboard scanning and image enhancement", MSR-TR-2003-39, 2003;
 //! the paper's Eq. 94–95 give μ_a, μ_b). The residual of one page is r = cos ∠(d_a, d_b). Four
-//! corners (8 numbers) against a rectangle's image under a known K (pose 6, aspect 1, less the
-//! scale: 7 unknowns) leave this one constraint, so the first-order maximum-likelihood cost of
+//! corners (8 numbers) against a rectangle's image under a known K (pose 6 and aspect 1, its size
+//! lost to the depth: 7 unknowns) leave this one constraint, so the first-order maximum-likelihood cost of
 //! corners with isotropic noise σ is Sampson's, e = r / (σ ‖∂r/∂μ‖) (Hartley & Zisserman,
 //! "Multiple View Geometry", 2nd ed., Sec. 4.2.6): each page counts as much as its corners
 //! determine f, and a frontal page, whose r barely moves with f, counts for little without being
@@ -22,7 +22,7 @@ use crate::camera::{Intrinsics, NormalizedFrame, equivalent_focal_to_pixels};
 
 /// The standard deviation of a page corner assumed by the fits (pixels of a 1080-line image,
 /// default 2): the middle of the 1–3 px of detected and hand-annotated corners of 1080p frames
-/// (SmartDoc 2015's official corners are stated to about 2 px). It scales with the image's
+/// (the real-docs set states its SmartDoc 2015 corners to about 2 px). It scales with the image's
 /// short side ([`corner_sigma`]).
 pub const CORNER_SIGMA_1080P: f64 = 2.0;
 
@@ -50,8 +50,8 @@ pub struct FocalPrior {
 }
 
 /// The prior for a photo (not 16:9): a phone's main camera, 26 mm ([`PRIOR_FOCAL_35MM`]; current
-/// phones' main cameras span 23–28 mm), with ln σ = 0.15, so that 23–28 mm lie within ±0.8 σ and a
-/// tablet's or an older phone's 30 mm within 1 σ.
+/// phones' main cameras span 23–28 mm), with ln σ = 0.15, so that 23–28 mm lie within ±0.8 σ and
+/// 30 mm within 1 σ.
 pub const PHOTO_FOCAL_PRIOR: FocalPrior = FocalPrior {
     median_35mm: PRIOR_FOCAL_35MM,
     log_sigma: 0.15,
@@ -106,7 +106,8 @@ pub struct FocalFitOptions {
     /// Gaussian noise).
     pub cauchy: f64,
     /// σ of the principal point about the image centre, as a fraction of the long side (default
-    /// 0.015: an assumption, calibrated phone cameras put it within 1–2 % of the centre).
+    /// 0.015: an assumption, that a camera's principal point lies within about 1–2 % of the long
+    /// side from the centre).
     pub principal_point_sigma: f64,
     /// Whether [`fit_same_camera`] may estimate the principal point (default true). It does so
     /// only when all images have one size and the pages alone pin the principal point more
@@ -822,6 +823,53 @@ mod tests {
         assert!(page.residual(&truth).unwrap().abs() < 1e-9);
         let off = [truth[0] + 0.1, truth[1], truth[2]];
         assert!(page.residual(&off).unwrap().abs() > 0.5);
+    }
+
+    #[test]
+    fn same_camera_is_not_spoiled_by_bad_pages() {
+        // Batches of 10 pages (σ = 1 px) of which two are bad: a corner 80 px off, and a page seen
+        // by a camera of twice the focal length. Against the fit to the 8 good pages alone, the
+        // fit moves by 0.7 % (median) and 2 % (p90); with ½ e² instead of the Cauchy loss, by 7 %
+        // and 34 %.
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let (mut robust, mut plain) = (Vec::new(), Vec::new());
+        for _ in 0..40 {
+            let k = device(&mut rng, 0.0);
+            let mut views: Vec<PageView> = (0..10)
+                .map(|_| PageView {
+                    corners: shot(&mut rng, &k, 1.0, false).0,
+                    width: W,
+                    height: H,
+                })
+                .collect();
+            let fit = |views: &[PageView], cauchy: f64| {
+                let options = FocalFitOptions {
+                    cauchy,
+                    ..FocalFitOptions::default()
+                };
+                fit_same_camera(views, &options).unwrap().intrinsics.fx
+            };
+            let cauchy = FocalFitOptions::default().cauchy;
+            let clean = fit(&views[2..], cauchy);
+            let mut mu = *views[0].corners.sec6();
+            mu[2] += Vector2::new(80.0, -60.0);
+            views[0].corners = PageCorners::new(mu).unwrap();
+            views[1].corners = shot(&mut rng, &k_of(2.0 * k.fx, centre()), 1.0, false).0;
+            robust.push((fit(&views, cauchy) / clean - 1.0).abs());
+            plain.push((fit(&views, 1e9) / clean - 1.0).abs());
+        }
+        assert!(
+            percentile(&robust, 0.5) < 0.01,
+            "{}",
+            percentile(&robust, 0.5)
+        );
+        assert!(
+            percentile(&robust, 0.9) < 0.03,
+            "{}",
+            percentile(&robust, 0.9)
+        );
+        assert!(percentile(&plain, 0.5) > 5.0 * percentile(&robust, 0.5));
+        assert!(percentile(&plain, 0.9) > 5.0 * percentile(&robust, 0.9));
     }
 
     #[test]

@@ -70,6 +70,11 @@
 //! [`focal_from_pages`] fits one f to many pages from one camera, robustly. [`FocalSource`] names
 //! where f came from; [`focal_prior`] is the last resort.
 //!
+//! With corners that carry noise (1–3 px at 1080p), [`fit_page_focal`] and [`fit_same_camera`]
+//! weigh each page by how well its corners determine f (the Sampson residual of the same
+//! perpendicularity), under a log-normal prior on f for photos or for 16:9 crops ([`FocalPrior`]);
+//! the batch fit is robust and estimates the principal point when the pages determine it.
+//!
 //! ```
 //! use docam::camera::{EulerZyz, Intrinsics};
 //! use docam::rectify::{estimate_pose, refine_pose, snap, PageCorners, Paper, RefineOptions, DEFAULT_SNAP_TOLERANCE};
