@@ -20,12 +20,14 @@ pub enum FocalSource {
     CameraFile,
     /// From the image's EXIF focal length.
     Exif,
-    /// From the page's own vanishing points ([`focal_from_page`]).
+    /// From the page's own vanishing points ([`super::fit_page_focal`], the page outweighing
+    /// the prior).
     PageVanishingPoints,
     /// Fitted jointly from the vanishing points of all pages of a batch from one camera
-    /// (`--same-camera`, [`focal_from_pages`]).
+    /// (`--same-camera`, [`super::fit_same_camera`]).
     SameCamera,
-    /// The documented prior of [`focal_prior`].
+    /// The prior ([`super::FocalPrior`]), or [`super::fit_page_focal`] with the prior outweighing
+    /// the page.
     Prior,
 }
 
@@ -182,7 +184,7 @@ pub struct FocalEstimate {
 
 /// The vanishing points μ_a ∝ m_3 × m_4 and μ_b ∝ m_5 × m_6 (Eq. 94–95) of homogeneous corners,
 /// and, given perturbations `dh` of the corners, their first-order perturbations.
-fn vanishing_points(h: &[Vector3<f64>; 4], dh: &[Vector3<f64>; 4]) -> [Vector3<f64>; 4] {
+pub(super) fn vanishing_points(h: &[Vector3<f64>; 4], dh: &[Vector3<f64>; 4]) -> [Vector3<f64>; 4] {
     let line = |i: usize, j: usize| (h[i].cross(&h[j]), dh[i].cross(&h[j]) + h[i].cross(&dh[j]));
     let (m3, dm3) = line(2, 3);
     let (m4, dm4) = line(0, 1);

@@ -70,6 +70,11 @@
 //! [`focal_from_pages`] fits one f to many pages from one camera, robustly. [`FocalSource`] names
 //! where f came from; [`focal_prior`] is the last resort.
 //!
+//! With corners that carry noise (1–3 px at 1080p), [`fit_page_focal`] and [`fit_same_camera`]
+//! weigh each page by how well its corners determine f (the Sampson residual of the same
+//! perpendicularity), under a log-normal prior on f for photos or for 16:9 crops ([`FocalPrior`]);
+//! the batch fit is robust and estimates the principal point when the pages determine it.
+//!
 //! ```
 //! use docam::camera::{EulerZyz, Intrinsics};
 //! use docam::rectify::{estimate_pose, refine_pose, snap, PageCorners, Paper, RefineOptions, DEFAULT_SNAP_TOLERANCE};
@@ -95,6 +100,7 @@
 mod corners;
 mod error;
 mod focal;
+mod focal_fit;
 mod paper_size;
 mod pose;
 mod refine;
@@ -106,6 +112,10 @@ pub use focal::{
     DEFAULT_MAX_RELATIVE_SIGMA, FocalConstraint, FocalEstimate, FocalOptions, FocalRejection,
     FocalSource, JointFocal, JointFocalOptions, PRIOR_FOCAL_35MM, focal_constraint,
     focal_from_page, focal_from_pages, focal_prior,
+};
+pub use focal_fit::{
+    CORNER_SIGMA_1080P, FocalFitOptions, FocalPrior, PHOTO_FOCAL_PRIOR, PageFocal, PageView,
+    SharedCamera, VIDEO_FOCAL_PRIOR, corner_sigma, fit_page_focal, fit_same_camera,
 };
 pub use paper_size::{
     DEFAULT_SNAP_TOLERANCE, MM_PER_INCH, Paper, PaperFit, RECEIPT_MIN_ASPECT, UnknownPaper, snap,
