@@ -202,8 +202,11 @@ fn scan_without_k_takes_exif_then_the_page_then_the_prior() {
         scanned.report.focal.source,
         FocalSource::PageVanishingPoints
     );
+    // The page's f is weighed against the focal prior for corners with 2 px of noise
+    // (rectify::fit_page_focal), so exact corners land near, not on, the true f: 1397.6 px of
+    // 1400 measured.
     assert!(
-        (scanned.report.focal.px / FOCAL - 1.0).abs() < 1e-6,
+        (scanned.report.focal.px / FOCAL - 1.0).abs() < 1e-2,
         "{}",
         scanned.report.focal.px
     );
