@@ -500,10 +500,10 @@ fn summary(target: &Path, report: &ScanReport) -> String {
     };
     let orientation = &report.orientation;
     let turned = match orientation.detected {
-        Some(found) if found.rotation.is_some() => format!(
-            ", turned {}° clockwise to upright",
-            orientation.rotation.degrees()
-        ),
+        Some(found) if found.rotation.is_some() => match orientation.rotation.degrees() {
+            0 => ", upright as it lay".to_owned(),
+            degrees => format!(", turned {degrees}° clockwise to upright"),
+        },
         Some(_) => ", orientation unknown (kept as in the photo)".to_owned(),
         None => String::new(),
     };
