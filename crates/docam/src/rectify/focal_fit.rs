@@ -367,7 +367,9 @@ pub struct PageFocal {
 /// cannot.
 ///
 /// Errors: [`FocalRejection::InvalidImageSize`]; [`FocalRejection::NoPages`] when the residual is
-/// undefined everywhere (degenerate corners).
+/// undefined everywhere (degenerate corners); [`FocalRejection::OutOfRange`] when the most likely
+/// f lies outside [`FocalFitOptions::range`] (corners no rectangle seen by a plausible camera
+/// can give, so that neither they nor the prior say anything).
 ///
 /// ```
 /// use docam::camera::EulerZyz;
@@ -415,10 +417,15 @@ pub fn fit_page_focal(
         .grid_start(options.range)
         .ok_or(FocalRejection::NoPages)?;
     let p = problem.minimize(start);
+    let focal = long * p[0].exp();
+    let (min, max) = (options.range.0 * long, options.range.1 * long);
+    if !(min..=max).contains(&focal) {
+        return Err(FocalRejection::OutOfRange { focal, min, max });
+    }
     let information = problem.data_information(&p).map_or(0.0, |m| m[(0, 0)]);
     let prior_information = prior.log_sigma.powi(-2);
     Ok(PageFocal {
-        focal: long * p[0].exp(),
+        focal,
         relative_sigma: (information + prior_information).sqrt().recip(),
         from_page: information >= prior_information,
     })

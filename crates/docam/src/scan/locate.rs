@@ -6,7 +6,7 @@ use std::time::Instant;
 use nalgebra::Vector2;
 
 use super::photo::ms_since;
-use super::{FocalPolicy, Photo, ScanError, ScanOptions};
+use super::{FocalPolicy, LOW_CONFIDENCE, Photo, ScanError, ScanOptions};
 use crate::camera::{CameraError, LensCamera};
 use crate::detect::{self, DetectOptions};
 use crate::rectify::{self, FocalFitOptions, PageCorners, PageView, SharedCamera};
@@ -157,15 +157,24 @@ pub fn locate(
 
 /// One camera for pages photographed by it: f, and the principal point when the pages determine
 /// it, from all their vanishing points jointly ([`rectify::fit_same_camera`], robust to bad
-/// pages), for the first page's image size.
+/// pages), for the first page's image size. It is fitted on the pages whose corners were given
+/// or found with a confidence of at least [`LOW_CONFIDENCE`] when there are two or more of
+/// them: a page found wrongly can determine f well, and wrongly.
 ///
 /// # Errors
 /// [`ScanError::JointFocal`] when the pages do not determine f.
 pub fn joint_focal<'a>(
     pages: impl IntoIterator<Item = &'a Located>,
 ) -> Result<SharedCamera, ScanError> {
-    let views: Vec<PageView> = pages
-        .into_iter()
+    let pages: Vec<&Located> = pages.into_iter().collect();
+    let trusted = |p: &&&Located| p.source.confidence().is_none_or(|c| c >= LOW_CONFIDENCE);
+    let fitted: Vec<&Located> = if pages.iter().filter(trusted).count() >= 2 {
+        pages.iter().filter(trusted).copied().collect()
+    } else {
+        pages
+    };
+    let views: Vec<PageView> = fitted
+        .iter()
         .map(|p| PageView {
             corners: *p.geometry_corners(),
             width: p.width,
