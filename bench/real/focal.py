@@ -69,6 +69,9 @@ def main():
     ap.add_argument("--docam", type=Path, default=DEFAULT_DOCAM)
     ap.add_argument("--flat", action="store_true", help="only pages whose flatness class is flat")
     args = ap.parse_args()
+    if not args.data.is_dir():
+        sys.exit(f"{args.data}: no such folder (the development set lives beside the repository, "
+                 "not in it; give --data DIR, e.g. --data data/real-docs)")
 
     photos = []
     for j in sorted(args.data.glob("*.json")):

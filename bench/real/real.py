@@ -60,7 +60,10 @@ def load_set(folder):
             photos.append({"name": j.stem, "path": sub / t["image"], "truth": t, "hard": hard,
                            "source": source(j.stem)})
     if not photos:
-        sys.exit(f"{folder}: no annotated photos (NAME.json with image and corners)")
+        hint = (" (the development set lives beside the repository, not in it; give --data DIR, "
+                "e.g. --data data/real-docs for the two frames the repository holds)"
+                if not folder.is_dir() else "")
+        sys.exit(f"{folder}: no annotated photos (NAME.json with image and corners){hint}")
     return photos
 
 
