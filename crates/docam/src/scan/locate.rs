@@ -167,12 +167,12 @@ pub fn joint_focal<'a>(
     pages: impl IntoIterator<Item = &'a Located>,
 ) -> Result<SharedCamera, ScanError> {
     let pages: Vec<&Located> = pages.into_iter().collect();
-    let trusted = |p: &&&Located| p.source.confidence().is_none_or(|c| c >= LOW_CONFIDENCE);
-    let fitted: Vec<&Located> = if pages.iter().filter(trusted).count() >= 2 {
-        pages.iter().filter(trusted).copied().collect()
-    } else {
-        pages
-    };
+    let trusted: Vec<&Located> = pages
+        .iter()
+        .copied()
+        .filter(|p| p.source.confidence().is_none_or(|c| c >= LOW_CONFIDENCE))
+        .collect();
+    let fitted = if trusted.len() >= 2 { trusted } else { pages };
     let views: Vec<PageView> = fitted
         .iter()
         .map(|p| PageView {
