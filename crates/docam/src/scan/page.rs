@@ -11,7 +11,7 @@ use super::report::{
     ScanReport, ScanWarning, Timing,
 };
 use super::{FocalPolicy, Located, OrientPolicy, PaperPolicy, Photo, Scan, ScanError, ScanOptions};
-use crate::camera::{Intrinsics, NormalizedFrame};
+use crate::camera::{Intrinsics, LensCamera, NormalizedFrame};
 use crate::enhance::{self, EnhanceOptions, Mode};
 use crate::estimate;
 use crate::orient::{self, OrientOptions};
@@ -180,17 +180,7 @@ fn intrinsics(
     policy: FocalPolicy,
 ) -> Result<(Intrinsics, FocalReport), ScanError> {
     let (px, source) = match policy {
-        FocalPolicy::Camera(k) => {
-            return Ok((
-                k,
-                FocalReport {
-                    px: k.fx,
-                    source: FocalSource::CameraFile,
-                },
-            ));
-        }
-        FocalPolicy::Lens(camera) => {
-            let k = camera.intrinsics;
+        FocalPolicy::Camera(k) | FocalPolicy::Lens(LensCamera { intrinsics: k, .. }) => {
             return Ok((
                 k,
                 FocalReport {
@@ -235,7 +225,7 @@ fn intrinsics(
     Ok((k, FocalReport { px, source }))
 }
 
-pub(super) fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
+fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
