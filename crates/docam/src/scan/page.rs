@@ -16,7 +16,8 @@ use crate::enhance::{self, EnhanceOptions, Mode};
 use crate::estimate;
 use crate::orient::{self, OrientOptions};
 use crate::rectify::{
-    self, FocalFitOptions, FocalSource, PageCorners, PaperFit, RectifyError, RefineOptions,
+    self, FocalFitOptions, FocalPrior, FocalSource, PageCorners, PaperFit, RectifyError,
+    RefineOptions,
 };
 use crate::warp::{self, WarpOptions};
 
@@ -207,7 +208,10 @@ fn intrinsics(
             {
                 Ok(page) if page.from_page => (page.focal, FocalSource::PageVanishingPoints),
                 Ok(page) => (page.focal, FocalSource::Prior),
-                Err(_) => (rectify::focal_prior(width, height), FocalSource::Prior),
+                Err(_) => (
+                    FocalPrior::for_image(width, height).median_px(width, height),
+                    FocalSource::Prior,
+                ),
             },
         },
     };
