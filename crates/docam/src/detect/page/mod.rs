@@ -192,7 +192,8 @@ pub struct Evidence {
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
     /// Per side, the fraction of the refinement's sample positions whose edge point lies within
-    /// 1 pixel of the refined side (1 each without refinement).
+    /// 1 pixel, or 0.1 % of the side's length when that is more, of the refined side (1 each
+    /// without refinement).
     pub refined_inliers: [f64; 4],
 }
 

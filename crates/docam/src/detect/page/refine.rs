@@ -25,8 +25,13 @@ const MIN_SPACING: f64 = 2.0;
 const END_SKIP: f64 = 0.04;
 /// Fewer edge points than this on a side and its line is not refitted.
 const MIN_POINTS: usize = 8;
-/// A point counts as an inlier of the fitted line within this distance (pixels).
-const INLIER_DISTANCE: f64 = 1.0;
+/// A point counts as an inlier of the fitted line within this fraction of the side's length, and
+/// at least [`MIN_INLIER_DISTANCE`]: the side of a real page is straight only to about 0.1 % of
+/// its length (lens distortion, paper that does not lie quite flat), a few pixels on a phone
+/// photo (bench/scan/TUNING.md).
+const INLIER_PER_LENGTH: f64 = 0.001;
+/// See [`INLIER_PER_LENGTH`] (pixels).
+const MIN_INLIER_DISTANCE: f64 = 1.0;
 /// The colour difference between the ends of a profile (per pixel averaged along the side, in
 /// the refinement's units) from which it gives the polarity at that position.
 const LOCAL_POLARITY: f32 = 8.0;
@@ -64,7 +69,7 @@ pub(crate) struct Polarity {
 
 /// The refined quadrilateral (full-resolution pixels, the input's corner order) and, per side,
 /// the fraction of its sample positions inside the image whose edge point lies within
-/// [`INLIER_DISTANCE`] of the final line.
+/// [`INLIER_PER_LENGTH`] of its length of the final line.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Refined {
     pub corners: [Vector2<f64>; 4],
@@ -280,10 +285,11 @@ fn fit_side(
         .map(|&s| if s >= WEAK_PEAK * median { 1.0 } else { 0.0 })
         .collect();
     let line = robust_fit(&points, &mut weights)?;
+    let tolerance = (INLIER_PER_LENGTH * len).max(MIN_INLIER_DISTANCE);
     let inside = points
         .iter()
         .zip(&strengths)
-        .filter(|(p, s)| **s >= WEAK_PEAK * median && line.distance(p).abs() <= INLIER_DISTANCE)
+        .filter(|(p, s)| **s >= WEAK_PEAK * median && line.distance(p).abs() <= tolerance)
         .count();
     Some((line, inside as f64 / positions_inside.max(1) as f64))
 }
