@@ -140,9 +140,24 @@ def docam_report(args, paths, pages, report):
     return json.loads(report.read_text()) if report.exists() else None
 
 
+def run_detect_timing(args, photos, out):
+    """docam-bench-detect on each photo: docam's detect_page alone (default options, one thread,
+    decoding excluded), --runs timed runs after one untimed run; the median thread CPU time and
+    wall time per photo (milliseconds), and its size (megapixels)."""
+    listing = out / "timing-list.txt"
+    listing.write_text("".join(f"{p['path']}\n" for p in photos))
+    result = out / "timing.json"
+    r = subprocess.run([str(args.detect), "--list", str(listing), "--output", str(result), "--repeat",
+                        str(args.runs)], capture_output=True, text=True, env={**os.environ, "RAYON_NUM_THREADS": "1"})
+    if r.returncode != 0:
+        sys.exit(f"docam-bench-detect failed: {r.stderr.strip()[-300:]}")
+    return [(statistics.median(e["cpu_ms"]), statistics.median(e["times_ms"]), e["width"] * e["height"] / 1e6)
+            for e in json.loads(result.read_text())]
+
+
 def run_recipe(args, photos):
-    """The tutorial recipe on each photo (cv2.setNumThreads(1)): corners, and the median time of
-    --recipe-runs runs after one untimed run (decoding excluded)."""
+    """The tutorial recipe on each photo (cv2.setNumThreads(1)): corners, and the median thread CPU
+    time of --runs runs after one untimed run (decoding excluded)."""
     cv2.setNumThreads(1)
     results = []
     t0 = time.time()
@@ -150,10 +165,10 @@ def run_recipe(args, photos):
         img = cv2.imread(str(p["path"]), cv2.IMREAD_COLOR)
         quad = recipe.detect(img)
         times = []
-        for _ in range(args.recipe_runs):
-            s = time.perf_counter()
+        for _ in range(args.runs):
+            s = time.thread_time()
             recipe.detect(img)
-            times.append(1000 * (time.perf_counter() - s))
+            times.append(1000 * (time.thread_time() - s))
         results.append((quad, statistics.median(times)))
     print(f"  OpenCV recipe: {len(photos)} photos, {time.time() - t0:.0f} s", flush=True)
     return results
@@ -165,22 +180,23 @@ def page_frame_ji(quad, corners):
     return jaccard(quad, {"homography": g, "page": {"width_mm": 1000.0, "height_mm": 1000.0}})
 
 
-def score(photos, entries, recipe_results):
+def score(photos, entries, timings, recipe_results):
     rows = []
-    for p, e, (quad, cv_ms) in zip(photos, entries, recipe_results):
+    for p, e, (cpu_ms, wall_ms, megapixels), (quad, cv_ms) in zip(photos, entries, timings, recipe_results):
         t = p["truth"]
         paper = t.get("paper")
         r = {"name": p["name"], "split": p["split"], "source": p["source"], "paper": paper,
              "docam_found": "corners" in e, "docam_ji": 0.0, "docam_ji_page": 0.0, "confidence": 0.0,
-             "docam_detect_ms": None, "aspect_err": None, "measured_aspect_err": None,
+             "docam_detect_ms": cpu_ms, "docam_detect_wall_ms": wall_ms,
+             "megapixels": megapixels,
+             "aspect_err": None, "measured_aspect_err": None,
              "docam_corners": e.get("corners"), "docam_error": e.get("error"),
              "recipe_found": quad is not None, "recipe_ji": 0.0, "recipe_ji_page": 0.0, "recipe_ms": cv_ms,
              "recipe_corners": None if quad is None else quad.tolist()}
         if r["docam_found"]:
             r.update(docam_ji=jaccard_image(e["corners"], t["corners"]),
                      docam_ji_page=page_frame_ji(e["corners"], t["corners"]),
-                     confidence=(e.get("detection") or {}).get("confidence") or 0.0,
-                     docam_detect_ms=e["timing_ms"]["detect"])
+                     confidence=(e.get("detection") or {}).get("confidence") or 0.0)
             if paper in PAPER_ASPECT:
                 r.update(aspect_err=aspect_error(e["aspect"], PAPER_ASPECT[paper]),
                          measured_aspect_err=aspect_error(e["measured_aspect"], PAPER_ASPECT[paper]))
@@ -218,16 +234,34 @@ def source_table(rows):
             sub = [r for r in rs if src == "all" or r["source"] == src]
             d = [r["docam_ji"] for r in sub]
             c = [r["recipe_ji"] for r in sub]
-            d_ms = [r["docam_detect_ms"] for r in sub if r["docam_detect_ms"] is not None]
+            d_ms = [r["docam_detect_ms"] for r in sub]
             c_ms = [r["recipe_ms"] for r in sub]
-            ratio = f"{statistics.median(d_ms) / statistics.median(c_ms):.2f}" if d_ms else "—"
+            ratio = f"{statistics.median(d_ms) / statistics.median(c_ms):.2f}"
             lines.append([label, f"**{src}**" if src == "all" else src, len(sub),
                           f"{sum(r['docam_found'] for r in sub)}", f"{np.mean(d):.3f}", share(d, 0.95),
                           f"{sum(r['recipe_found'] for r in sub)}", f"{np.mean(c):.3f}", share(c, 0.95),
-                          f"{statistics.median(d_ms):.1f}" if d_ms else "—", f"{statistics.median(c_ms):.1f}", ratio])
+                          f"{statistics.median(d_ms):.1f}", f"{statistics.median(c_ms):.1f}", ratio])
     return table(["photos", "source", "n", "docam found", "docam JI mean", "docam JI ≥ 0.95", "recipe found",
-                  "recipe JI mean", "recipe JI ≥ 0.95", "docam detect ms (median)", "recipe ms (median)",
+                  "recipe JI mean", "recipe JI ≥ 0.95", "docam detect CPU ms (median)", "recipe CPU ms (median)",
                   "docam / recipe"], lines)
+
+
+def time_table(rows):
+    """Detection time by photo size: docam's CPU and wall time, the recipe's CPU time."""
+    lines = []
+    sizes = [("12 MP and more", lambda mp: mp >= 12), ("2–12 MP", lambda mp: 2 <= mp < 12),
+             ("under 2 MP", lambda mp: mp < 2)]
+    for label, within in sizes:
+        sub = [r for r in rows if within(r["megapixels"])]
+        if not sub:
+            continue
+        d = [r["docam_detect_ms"] for r in sub]
+        w = [r["docam_detect_wall_ms"] for r in sub]
+        c = [r["recipe_ms"] for r in sub]
+        lines.append([label, len(sub), f"{statistics.median(d):.1f}", f"{max(d):.1f}", f"{statistics.median(w):.1f}",
+                      f"{statistics.median(c):.1f}", f"{statistics.median(d) / statistics.median(c):.2f}"])
+    return table(["photos (hard/ included)", "n", "docam CPU ms (median)", "docam CPU ms (max)",
+                  "docam wall ms (median)", "recipe CPU ms (median)", "docam / recipe (CPU)"], lines)
 
 
 def confidence_table(rows):
@@ -314,7 +348,7 @@ def draw(photos, rows, folder):
 
 def write_rows(rows, path):
     keys = ["name", "split", "source", "paper", "docam_found", "docam_ji", "confidence", "recipe_found",
-            "recipe_ji", "docam_ji_page", "recipe_ji_page", "docam_detect_ms", "recipe_ms", "aspect_err",
+            "recipe_ji", "docam_ji_page", "recipe_ji_page", "docam_detect_ms", "docam_detect_wall_ms", "recipe_ms", "megapixels", "aspect_err",
             "measured_aspect_err", "docam_error"]
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
@@ -330,8 +364,8 @@ def environment(args):
     dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
                            capture_output=True, text=True).stdout.strip()
     return (f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, commit {commit}{' (modified)' if dirty else ''}; "
-            f"docam scan with default options, {args.batch} photos per process; recipe with cv2.setNumThreads(1), "
-            f"median of {args.recipe_runs} runs; OpenCV {cv2.__version__}, numpy {np.__version__}, "
+            f"docam scan with default options, {args.batch} photos per process; detection timed alone, "
+            f"docam-bench-detect (one thread) and the recipe with cv2.setNumThreads(1), median of {args.runs} runs; OpenCV {cv2.__version__}, numpy {np.__version__}, "
             f"Python {platform.python_version()}, {os.cpu_count()} logical CPUs, load average {os.getloadavg()[0]:.1f}")
 
 
@@ -341,7 +375,9 @@ def main():
     ap.add_argument("--data", type=Path, action="append",
                     help=f"a folder of annotated photos (repeatable; default {DEFAULT_DATA})")
     ap.add_argument("--batch", type=int, default=8, help="photos per docam process (default 8)")
-    ap.add_argument("--recipe-runs", type=int, default=3, help="timed runs of the recipe per photo (default 3)")
+    ap.add_argument("--detect", type=Path, required=True, help="the docam-bench-detect binary")
+    ap.add_argument("--runs", type=int, default=3,
+                    help="timed runs of each detector per photo, after one untimed run (default 3)")
     ap.add_argument("--draw", action="store_true",
                     help="write each photo with the three quads to bench/out/real/SET/draw/")
     ap.add_argument("--write-split", action="store_true", help=f"draw the dev/check split of {DEFAULT_DATA.name} "
@@ -361,7 +397,7 @@ def main():
         assign_split(photos, folder)
         print(f"{folder}: {len(photos)} photos ({sum(p['hard'] for p in photos)} in hard/)", flush=True)
         entries = run_docam(args, photos, out)
-        rows = score(photos, entries, run_recipe(args, photos))
+        rows = score(photos, entries, run_detect_timing(args, photos, out), run_recipe(args, photos))
         write_rows(rows, out / "photos.csv")
         if args.draw:
             draw(photos, rows, out / "draw")
@@ -373,9 +409,11 @@ def main():
                    "### Per source: docam against the OpenCV recipe\n", source_table(rows) + "\n",
                    "- JI: Jaccard index of the detected and the true quadrilateral in the image plane; a photo "
                    "where the tool finds no page counts as 0.",
-                   "- time: docam's detection (the report's timing_ms.detect, one run, photos where a page was "
-                   "found) and the recipe's (decoded image to corners), median over the photos; decoding excluded.",
+                   "- time: the detection alone, decoded image to corners, in the thread's CPU time (what a shared "
+                   "machine's load changes least), median over the photos: docam's detect_page (docam-bench-detect) "
+                   "and the recipe's; decoding excluded.",
                    "- " + page_frame_line(rows) + "\n",
+                   "### Detection time on one thread\n", time_table(rows) + "\n",
                    "### docam: JI against confidence\n", confidence_table(rows) + "\n", confidence_target(rows) + "\n",
                    "### docam: aspect error on a4 / letter pages\n", aspect_table(rows) + "\n",
                    "- aspect: the report's `aspect` (as written, snapped to a paper size within 2 %); measured: "

@@ -1,8 +1,9 @@
 //! `docam-bench-detect`: docam's page detector on a list of photos, for `bench/run scan`'s
 //! detection table and its detection timing. Each photo is decoded once by `docam::io`
 //! (EXIF orientation applied: the displayed image); then `docam::detect::detect_page` with the
-//! default options runs once untimed and `--repeat` times timed with `Instant` (decoding, file
-//! I/O and the warm-up excluded). With `--ppm-dir` the decoded pixels are also written as binary
+//! default options runs once untimed and `--repeat` times timed, in wall time (`Instant`) and in
+//! the thread's CPU time (decoding, file I/O and the warm-up excluded). The CPU time is what a
+//! shared, loaded machine changes least. With `--ppm-dir` the decoded pixels are also written as binary
 //! PPM (P6), so the OpenCV recipe can be timed on exactly the same pixels.
 //!
 //! On main the detector runs on one thread (no rayon in `docam::detect`); the driver sets
@@ -55,6 +56,22 @@ struct Entry {
     error: Option<String>,
     /// Wall time of each timed run (milliseconds).
     times_ms: Vec<f64>,
+    /// The thread's CPU time of each timed run (milliseconds).
+    cpu_ms: Vec<f64>,
+}
+
+/// The calling thread's CPU time (milliseconds; `CLOCK_THREAD_CPUTIME_ID`).
+fn thread_cpu_ms() -> f64 {
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `t` is a valid, writable timespec; the clock id is a constant Linux defines.
+    let status = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+    if status != 0 {
+        return f64::NAN;
+    }
+    t.tv_sec as f64 * 1e3 + t.tv_nsec as f64 / 1e6
 }
 
 /// Binary PPM (P6) of an 8-bit RGB image.
@@ -92,11 +109,12 @@ fn run(cli: &Cli) -> Result<(), String> {
             write_ppm(&dir.join(format!("{stem}.ppm")), &image)?;
         }
         let first = detect_page(&image, &options);
-        let mut times_ms = Vec::new();
+        let (mut times_ms, mut cpu_ms) = (Vec::new(), Vec::new());
         for _ in 0..cli.repeat {
-            let start = Instant::now();
+            let (start, cpu_start) = (Instant::now(), thread_cpu_ms());
             let again = detect_page(&image, &options);
             times_ms.push(start.elapsed().as_secs_f64() * 1e3);
+            cpu_ms.push(thread_cpu_ms() - cpu_start);
             if again != first {
                 return Err(format!(
                     "{path}: detect_page gave a different answer on a rerun"
@@ -125,6 +143,7 @@ fn run(cli: &Cli) -> Result<(), String> {
             confidence,
             error,
             times_ms,
+            cpu_ms,
         });
     }
     let json = serde_json::to_string_pretty(&entries).map_err(|e| e.to_string())?;
