@@ -1,5 +1,5 @@
 //! The page detector on the real photos kept in data/real-docs (its SOURCE.md): each page is
-//! found whole, JI ≥ 0.95 against the dataset's official corners.
+//! found whole, JI ≥ 0.95 against the annotated corners.
 
 use docam::detect::{DetectOptions, convex_iou, detect_page};
 use docam::io::{ReadOptions, read_image};
@@ -35,4 +35,19 @@ fn pages_at_a_tenth_of_a_video_frame_are_found_whole_not_with_a_strip_of_desk() 
         let ji = convex_iou(&found.corners, &truth);
         assert!(ji >= 0.95, "{name}: JI {ji:.3}");
     }
+}
+
+#[test]
+fn a_phone_photos_bent_sides_do_not_lose_the_page_to_a_part_cut_at_a_line_of_text() {
+    // 12 MP; before, the answer was the page below a line of text (JI 0.44, confidence 0.43).
+    let name = "txl_a4-on-white-background";
+    let (photo, truth) = real(name);
+    let found = detect_page(&photo, &DetectOptions::default()).unwrap();
+    let ji = convex_iou(&found.corners, &truth);
+    assert!(ji >= 0.95, "{name}: JI {ji:.3}");
+    assert!(
+        found.confidence >= 0.5,
+        "{name}: confidence {}",
+        found.confidence
+    );
 }

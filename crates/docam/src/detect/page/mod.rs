@@ -191,9 +191,9 @@ pub struct Evidence {
     pub paper: f64,
     /// The quadrilateral's area over the frame's.
     pub area_fraction: f64,
-    /// Per side, the fraction of the refinement's sample positions whose edge point lies within
-    /// 1 pixel, or 0.1 % of the side's length when that is more, of the refined side (1 each
-    /// without refinement).
+    /// Per side, the fraction of the refinement's first (wide) pass's sample positions whose edge
+    /// point lies within 2 pixels of the parabola fitted robustly through them: the side's edge is
+    /// continuous along it, straight or gently bent (1 each without refinement).
     pub refined_inliers: [f64; 4],
 }
 

@@ -25,13 +25,18 @@ const MIN_SPACING: f64 = 2.0;
 const END_SKIP: f64 = 0.04;
 /// Fewer edge points than this on a side and its line is not refitted.
 const MIN_POINTS: usize = 8;
-/// A point counts as an inlier of the fitted line within this fraction of the side's length, and
-/// at least [`MIN_INLIER_DISTANCE`]: the side of a real page is straight only to about 0.1 % of
-/// its length (lens distortion, paper that does not lie quite flat), a few pixels on a phone
-/// photo (bench/scan/TUNING.md).
-const INLIER_PER_LENGTH: f64 = 0.001;
-/// See [`INLIER_PER_LENGTH`] (pixels).
-const MIN_INLIER_DISTANCE: f64 = 1.0;
+/// An edge point of the first (wide) pass counts as an inlier of its side within this distance
+/// of the parabola fitted through the side's points (pixels). A real page's side is smooth but
+/// not straight: lens distortion and paper that does not lie flat bend it by up to about 0.5 %
+/// of its length, more than the second pass's band (bench/scan/TUNING.md).
+const INLIER_DISTANCE: f64 = 2.0;
+/// Tukey's biweight constant (95 % efficiency under Gaussian noise), and the factor from the
+/// median absolute residual to the noise's standard deviation.
+const TUKEY_C: f64 = 4.685;
+/// See [`TUKEY_C`].
+const MAD_TO_SIGMA: f64 = 1.4826;
+/// The robust fits' scale is at least this (pixels).
+const MIN_SCALE: f64 = 0.1;
 /// The colour difference between the ends of a profile (per pixel averaged along the side, in
 /// the refinement's units) from which it gives the polarity at that position.
 const LOCAL_POLARITY: f32 = 8.0;
@@ -68,8 +73,8 @@ pub(crate) struct Polarity {
 }
 
 /// The refined quadrilateral (full-resolution pixels, the input's corner order) and, per side,
-/// the fraction of its sample positions inside the image whose edge point lies within
-/// [`INLIER_PER_LENGTH`] of its length of the final line.
+/// the fraction of the first pass's sample positions inside the image whose edge point lies
+/// within [`INLIER_DISTANCE`] of the parabola through the side's edge points.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Refined {
     pub corners: [Vector2<f64>; 4],
@@ -112,15 +117,16 @@ pub(crate) fn refine(
             spread: ALONG,
         },
     ];
-    for pass in &passes {
+    for (i, pass) in passes.iter().enumerate() {
         let mut next = lines;
         for k in 0..4 {
             let (a, b) = (current[k], current[(k + 1) % 4]);
-            if let Some((line, frac)) = fit_side(view, &table, &a, &b, &polarities[k], pass) {
-                next[k] = Some(line);
-                inliers[k] = frac;
-            } else {
-                inliers[k] = 0.0;
+            let fit = fit_side(view, &table, &a, &b, &polarities[k], pass);
+            if i == 0 {
+                inliers[k] = fit.as_ref().map_or(0.0, |f| f.inliers);
+            }
+            if let Some(f) = fit {
+                next[k] = Some(f.line);
             }
         }
         let mut moved = current;
@@ -156,7 +162,15 @@ struct Pass {
     spread: i32,
 }
 
-/// The line of one side from edge points found by `pass` about a→b, and the inlier fraction; `None` when too few edge points are found.
+/// A side's refined line, and the fraction of its sample positions inside the image whose edge
+/// point lies within [`INLIER_DISTANCE`] of the parabola through its edge points.
+struct SideFit {
+    line: Line,
+    inliers: f64,
+}
+
+/// The line of one side from edge points found by `pass` about a→b; `None` when too few edge
+/// points are found.
 fn fit_side(
     view: &View<'_>,
     table: &[f32; 256],
@@ -164,7 +178,7 @@ fn fit_side(
     b: &Vector2<f64>,
     polarity: &Polarity,
     pass: &Pass,
-) -> Option<(Line, f64)> {
+) -> Option<SideFit> {
     let Pass {
         band,
         max_samples,
@@ -284,42 +298,90 @@ fn fit_side(
         .iter()
         .map(|&s| if s >= WEAK_PEAK * median { 1.0 } else { 0.0 })
         .collect();
+    let prior = weights.clone();
     let line = robust_fit(&points, &mut weights)?;
-    let tolerance = (INLIER_PER_LENGTH * len).max(MIN_INLIER_DISTANCE);
-    let inside = points
+    // The side's own frame: position along it (in lengths) and offset across it (pixels).
+    let along_offset: Vec<(f64, f64)> = points
         .iter()
-        .zip(&strengths)
-        .filter(|(p, s)| **s >= WEAK_PEAK * median && line.distance(p).abs() <= tolerance)
-        .count();
-    Some((line, inside as f64 / positions_inside.max(1) as f64))
+        .map(|p| ((p - a).dot(&along) / len, (p - a).dot(&inward)))
+        .collect();
+    let inside = robust_parabola(&along_offset, &prior).map_or(0, |c| {
+        along_offset
+            .iter()
+            .zip(&prior)
+            .filter(|((t, s), w)| **w > 0.0 && (parabola(&c, *t) - s).abs() <= INLIER_DISTANCE)
+            .count()
+    });
+    Some(SideFit {
+        line,
+        inliers: inside as f64 / positions_inside.max(1) as f64,
+    })
 }
 
-/// Iteratively reweighted total least squares with Tukey's biweight, the scale from the median
-/// absolute residual (at least 0.1 px). `weights` start as the prior weights (0 excludes).
+/// c₀ + c₁ t + c₂ t².
+fn parabola(c: &[f64; 3], t: f64) -> f64 {
+    c[0] + t * (c[1] + t * c[2])
+}
+
+/// The parabola s = c₀ + c₁ t + c₂ t² through the points (t, s) by iteratively reweighted least
+/// squares with Tukey's biweight ([`tukey_reweight`]); `prior` weights start it (0 excludes).
+fn robust_parabola(points: &[(f64, f64)], prior: &[f64]) -> Option<[f64; 3]> {
+    let fit = |weights: &[f64]| {
+        let mut normal = nalgebra::Matrix3::<f64>::zeros();
+        let mut rhs = nalgebra::Vector3::<f64>::zeros();
+        for (&(t, s), &w) in points.iter().zip(weights) {
+            let v = nalgebra::Vector3::new(1.0, t, t * t);
+            normal += v * v.transpose() * w;
+            rhs += v * (s * w);
+        }
+        normal.lu().solve(&rhs).map(|c| [c[0], c[1], c[2]])
+    };
+    let mut weights = prior.to_vec();
+    let mut c = fit(&weights)?;
+    let mut residuals = vec![0.0; points.len()];
+    for _ in 0..4 {
+        for (r, &(t, s)) in residuals.iter_mut().zip(points) {
+            *r = s - parabola(&c, t);
+        }
+        tukey_reweight(&residuals, prior, &mut weights);
+        c = fit(&weights)?;
+    }
+    Some(c)
+}
+
+/// Tukey's biweight of each residual, times its prior weight, the scale from the median
+/// absolute residual of the points with a prior weight (at least [`MIN_SCALE`]).
+fn tukey_reweight(residuals: &[f64], prior: &[f64], weights: &mut [f64]) {
+    let mut magnitudes: Vec<f64> = residuals
+        .iter()
+        .zip(prior)
+        .filter(|(_, w)| **w > 0.0)
+        .map(|(r, _)| r.abs())
+        .collect();
+    magnitudes.sort_by(f64::total_cmp);
+    let mad = magnitudes.get(magnitudes.len() / 2).copied().unwrap_or(0.0);
+    let c = TUKEY_C * (MAD_TO_SIGMA * mad).max(MIN_SCALE);
+    for ((w, r), w0) in weights.iter_mut().zip(residuals).zip(prior) {
+        let u = r / c;
+        *w = if u.abs() < 1.0 {
+            w0 * (1.0 - u * u).powi(2)
+        } else {
+            0.0
+        };
+    }
+}
+
+/// Iteratively reweighted total least squares with Tukey's biweight ([`tukey_reweight`]).
+/// `weights` start as the prior weights (0 excludes).
 fn robust_fit(points: &[Vector2<f64>], weights: &mut [f64]) -> Option<Line> {
     let prior: Vec<f64> = weights.to_vec();
     let mut line = Line::fit(points, weights)?;
-    let mut residuals = Vec::with_capacity(points.len());
+    let mut residuals = vec![0.0; points.len()];
     for _ in 0..4 {
-        residuals.clear();
-        residuals.extend(
-            points
-                .iter()
-                .zip(&prior)
-                .filter(|(_, w)| **w > 0.0)
-                .map(|(p, _)| line.distance(p).abs()),
-        );
-        residuals.sort_by(f64::total_cmp);
-        let mad = residuals.get(residuals.len() / 2).copied().unwrap_or(0.0);
-        let c = 4.685 * (1.4826 * mad).max(0.1);
-        for ((w, p), w0) in weights.iter_mut().zip(points).zip(&prior) {
-            let u = line.distance(p) / c;
-            *w = if u.abs() < 1.0 {
-                w0 * (1.0 - u * u).powi(2)
-            } else {
-                0.0
-            };
+        for (r, p) in residuals.iter_mut().zip(points) {
+            *r = line.distance(p);
         }
+        tukey_reweight(&residuals, &prior, weights);
         line = Line::fit(points, weights)?;
     }
     Some(line)
@@ -360,4 +422,47 @@ fn sample(view: &View<'_>, table: &[f32; 256], x: f64, y: f64) -> Option<[f32; 3
         out[k] = top + (bottom - top) * fy;
     }
     Some(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_robust_parabola_follows_a_bent_side_past_outliers() {
+        // A side bent by 12 px at its middle (s = 48 t (1 − t)), every fifth point 30 px off.
+        let truth = |t: f64| 3.0 + 48.0 * t * (1.0 - t);
+        let points: Vec<(f64, f64)> = (0..100)
+            .map(|i| {
+                let t = f64::from(i) / 99.0;
+                (t, truth(t) + if i % 5 == 0 { 30.0 } else { 0.0 })
+            })
+            .collect();
+        let c = robust_parabola(&points, &[1.0; 100]).unwrap();
+        for t in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            assert!((parabola(&c, t) - truth(t)).abs() < 1e-6, "at {t}");
+        }
+        // A line through the same points misses the middle by a quarter of the bend or more.
+        let line = robust_fit(
+            &points
+                .iter()
+                .map(|&(t, s)| Vector2::new(1000.0 * t, s))
+                .collect::<Vec<_>>(),
+            &mut [1.0; 100],
+        )
+        .unwrap();
+        assert!(line.distance(&Vector2::new(500.0, truth(0.5))).abs() > 3.0);
+    }
+
+    #[test]
+    fn points_without_prior_weight_do_not_move_the_parabola() {
+        let points: Vec<(f64, f64)> = (0..20)
+            .map(|i| (f64::from(i) / 19.0, if i < 10 { 1.0 } else { 50.0 }))
+            .collect();
+        let prior: Vec<f64> = (0..20).map(|i| if i < 10 { 1.0 } else { 0.0 }).collect();
+        let c = robust_parabola(&points, &prior);
+        // Ten points on t in [0, 0.47]: the constant 1 fits them exactly.
+        let c = c.unwrap();
+        assert!((parabola(&c, 0.2) - 1.0).abs() < 1e-9);
+    }
 }
