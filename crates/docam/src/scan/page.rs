@@ -180,41 +180,48 @@ fn intrinsics(
     exif_focal_px: Option<f64>,
     policy: FocalPolicy,
 ) -> Result<(Intrinsics, FocalReport), ScanError> {
-    let (px, source) = match policy {
+    let (k, source) = match policy {
         FocalPolicy::Camera(k) | FocalPolicy::Lens(LensCamera { intrinsics: k, .. }) => {
-            return Ok((
-                k,
-                FocalReport {
-                    px: k.fx,
-                    source: FocalSource::CameraFile,
-                },
-            ));
+            (k, FocalSource::CameraFile)
         }
-        FocalPolicy::Given(f) => (f, FocalSource::Given),
         FocalPolicy::SameCamera(camera) => {
             let k = camera.intrinsics_for(width, height);
             check_positive("the focal length", k.fx)?;
-            return Ok((
-                k,
-                FocalReport {
-                    px: k.fx,
-                    source: FocalSource::SameCamera,
-                },
-            ));
+            (k, FocalSource::SameCamera)
         }
+        FocalPolicy::Given(f) => centred((width, height), f, FocalSource::Given)?,
         FocalPolicy::Auto => match exif_focal_px {
-            Some(f) if f.is_finite() && f > 0.0 => (f, FocalSource::Exif),
+            Some(f) if f.is_finite() && f > 0.0 => centred((width, height), f, FocalSource::Exif)?,
             _ => match rectify::fit_page_focal(corners, width, height, &FocalFitOptions::default())
             {
-                Ok(page) if page.from_page => (page.focal, FocalSource::PageVanishingPoints),
-                Ok(page) => (page.focal, FocalSource::Prior),
-                Err(_) => (
+                Ok(page) if page.from_page => centred(
+                    (width, height),
+                    page.focal,
+                    FocalSource::PageVanishingPoints,
+                )?,
+                Ok(page) => centred((width, height), page.focal, FocalSource::Prior)?,
+                Err(_) => centred(
+                    (width, height),
                     FocalPrior::for_image(width, height).median_px(width, height),
                     FocalSource::Prior,
-                ),
+                )?,
             },
         },
     };
+    let report = FocalReport {
+        px: k.fx,
+        principal_point: [k.cx, k.cy],
+        source,
+    };
+    Ok((k, report))
+}
+
+/// K of focal length `px` with the principal point at the image centre, square pixels.
+fn centred(
+    (width, height): (u32, u32),
+    px: f64,
+    source: FocalSource,
+) -> Result<(Intrinsics, FocalSource), ScanError> {
     check_positive("the focal length", px)?;
     let centre = NormalizedFrame::new(width, height)
         .map_err(RectifyError::Camera)?
@@ -226,7 +233,7 @@ fn intrinsics(
         cx: centre.x,
         cy: centre.y,
     };
-    Ok((k, FocalReport { px, source }))
+    Ok((k, source))
 }
 
 fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {

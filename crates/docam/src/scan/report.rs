@@ -56,6 +56,9 @@ pub struct ScanReport {
 pub struct FocalReport {
     /// The focal length (pixels; for a camera, f_x).
     pub px: f64,
+    /// The principal point (pixels, CONVENTIONS.md): the image centre, or the camera file's, or
+    /// the one a same-camera batch estimated.
+    pub principal_point: [f64; 2],
     /// Its source.
     pub source: FocalSource,
 }
@@ -153,6 +156,7 @@ struct Detection {
 #[derive(serde::Serialize)]
 struct Focal {
     px: f64,
+    principal_point: [f64; 2],
     source: &'static str,
 }
 
@@ -229,6 +233,7 @@ impl Serialize for ScanReport {
             "focal",
             &Focal {
                 px: self.focal.px,
+                principal_point: self.focal.principal_point,
                 source: self.focal.source.name(),
             },
         )?;

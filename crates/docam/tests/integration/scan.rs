@@ -118,6 +118,7 @@ fn scan_recovers_the_flat_page_from_exact_corners_and_k() {
     // two bilinear resamplings of sharp edges: measured 29.0 dB
     assert!(quality > 27.0, "PSNR {quality:.1} dB");
     assert_eq!(scanned.report.focal.source, FocalSource::CameraFile);
+    assert_eq!(scanned.report.focal.principal_point, [k.cx, k.cy]);
 }
 
 #[test]
@@ -191,6 +192,12 @@ fn scan_without_k_takes_exif_then_the_page_then_the_prior() {
         (scanned.report.focal.source, scanned.report.focal.px),
         (FocalSource::Exif, 1000.0)
     );
+    // without a camera, the principal point is the image centre (CONVENTIONS.md)
+    let centre = [
+        (f64::from(photo.width()) - 1.0) / 2.0,
+        (f64::from(photo.height()) - 1.0) / 2.0,
+    ];
+    assert_eq!(scanned.report.focal.principal_point, centre);
     // without EXIF, the page's vanishing points
     let scanned = scan(
         &Photo::from(photo.clone()),
