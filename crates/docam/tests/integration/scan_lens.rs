@@ -319,3 +319,22 @@ fn a_lens_for_another_aspect_is_refused_and_one_for_the_photo_before_resizing_is
     assert_eq!(used.camera, camera);
     assert_eq!(scaled.report.measured_aspect, exact.report.measured_aspect);
 }
+
+#[test]
+fn a_page_whose_sides_bow_through_the_lens_is_found_with_confidence() {
+    // The detector without the camera: the sides bow by a few pixels, as on real phone photos.
+    // Their edges counted within 1 px of a straight line gave confidences of 0.42 and 0.53.
+    use docam::detect::{DetectOptions, convex_iou, detect_page};
+    for tilt in [0.3, 0.6] {
+        let (photo, corners, _) = shoot(tilt);
+        let found = detect_page(&photo, &DetectOptions::default()).unwrap();
+        assert!(
+            found.confidence >= 0.8,
+            "tilt {tilt}: confidence {}",
+            found.confidence
+        );
+        // Straight lines through bowed sides meet beyond the true corners: measured 0.957, 0.946.
+        let ji = convex_iou(&found.corners, &corners);
+        assert!(ji >= 0.94, "tilt {tilt}: JI {ji:.4}");
+    }
+}
