@@ -23,7 +23,7 @@ use crate::errors::{
     calib_error, camera_error, camera_file_error, chessboard_error, failed, io_error, value_error,
     warp_error,
 };
-use crate::scan::interpolation_of;
+use crate::scan::{interpolation_of, threads_of};
 
 /// What a calibration found besides the camera.
 #[derive(Clone)]
@@ -507,7 +507,7 @@ fn undistort<'py>(
     camera: &Bound<'py, PyAny>,
     alpha: Option<f64>,
     interpolation: &str,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<(Bound<'py, PyAny>, Camera)> {
     let photo = match path_of(image)? {
         Some(path) => py
@@ -527,7 +527,7 @@ fn undistort<'py>(
         size: None,
         warp: WarpOptions {
             interpolation: interpolation_of(interpolation)?,
-            threads,
+            threads: threads_of(threads)?,
             ..WarpOptions::default()
         },
     };

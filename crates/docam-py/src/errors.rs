@@ -85,7 +85,8 @@ pub fn estimate_error(e: &EstimateError) -> PyErr {
     match e {
         EstimateError::TooFewPoints { .. }
         | EstimateError::LengthMismatch { .. }
-        | EstimateError::NonFinite { .. } => value_error(e),
+        | EstimateError::NonFinite { .. }
+        | EstimateError::InvalidOption { .. } => value_error(e),
         _ => failed(e),
     }
 }

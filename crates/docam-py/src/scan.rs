@@ -67,7 +67,7 @@ fn settings(
     mode: &str,
     orient: &str,
     interpolation: &str,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<Settings> {
     let paper = match paper.to_ascii_lowercase().as_str() {
         "auto" => PaperPolicy::Auto,
@@ -93,6 +93,7 @@ fn settings(
         }
     };
     let interpolation = interpolation_of(interpolation)?;
+    let threads = threads_of(threads)?;
     let (focal, camera_file) = match (focal, camera) {
         (Some(_), Some(_)) => {
             return Err(value_error("give focal or camera, not both"));
@@ -122,6 +123,12 @@ fn settings(
         },
         camera_file,
     })
+}
+
+/// A number of worker threads: 0 (all cores) or more.
+pub fn threads_of(threads: i64) -> PyResult<usize> {
+    usize::try_from(threads)
+        .map_err(|_| value_error(format!("threads must be 0 (all cores) or more, got {threads}")))
 }
 
 /// `bilinear` or `bicubic`.
@@ -295,7 +302,7 @@ fn scan(
     mode: &str,
     orient: &str,
     interpolation: &str,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<Scan> {
     let source = Source::of(photo, "photo")?;
     let given = corners.map(|c| self::corners(c, "corners")).transpose()?;
@@ -327,7 +334,7 @@ fn scan_batch(
     mode: &str,
     orient: &str,
     interpolation: &str,
-    threads: usize,
+    threads: i64,
 ) -> PyResult<Vec<Scan>> {
     let photos: Vec<Bound<'_, PyAny>> = photos.try_iter()?.collect::<PyResult<_>>()?;
     let sources = photos
@@ -443,7 +450,18 @@ fn detect(py: Python<'_>, image: &Bound<'_, PyAny>) -> PyResult<Detection> {
     })
 }
 
+/// Reads a JPEG or PNG file as `docam scan` does (EXIF orientation applied): an HxWx3 uint8 RGB
+/// array (HxW for a grey file, HxWx4 with alpha).
+#[pyfunction]
+fn read_image(py: Python<'_>, path: PathBuf) -> PyResult<Bound<'_, PyAny>> {
+    let decoded = py
+        .detach(|| io::read_image(&path, &io::ReadOptions::default()))
+        .map_err(|e| io_error(&e))?;
+    image_to_array(py, decoded.image)
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(read_image, m)?)?;
     m.add_class::<Scan>()?;
     m.add_class::<Detection>()?;
     m.add_function(wrap_pyfunction!(scan, m)?)?;

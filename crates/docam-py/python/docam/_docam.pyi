@@ -139,6 +139,10 @@ def scan_batch(
     """Scans photos with the same options; `same_camera` fits one camera to all pages
     (`docam scan --same-camera`). The first input that fails raises, naming it."""
 
+def read_image(path: PathLike) -> ImageArray:
+    """Reads a JPEG or PNG file as `docam scan` does (EXIF orientation applied): HxWx3 RGB
+    (HxW grey, HxWx4 with alpha)."""
+
 def detect(image: Photo) -> Detection:
     """Finds the page in a photo: its corners TL, TR, BR, BL and a confidence."""
 
