@@ -22,7 +22,10 @@ fn rotation_zyz(py: Python<'_>, phi: f64, theta: f64, gamma: f64) -> Bound<'_, P
 /// K from W̃ = λ K⁻ᵀ K⁻¹ (Eq. 147), after normalizing the sign of W̃ (CONVENTIONS.md).
 #[pyfunction]
 #[allow(non_snake_case)]
-fn intrinsics_from_w<'py>(py: Python<'py>, W: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn intrinsics_from_w<'py>(
+    py: Python<'py>,
+    W: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let w = matrix3(W, "W")?;
     let k = closed_form::intrinsics_from_w(&w).map_err(|e| calib_error(&e))?;
     Ok(matrix3_to_array(py, &k.matrix()))
@@ -77,13 +80,19 @@ pub fn register(parent: &Bound<'_, PyModule>) -> PyResult<()> {
         "The numbers the paper publishes (4 decimals; normalized image units of App. B, Eq. 157).",
     )?;
     m.add("FIG12_PAGE_CORNERS", points(py, &paper::FIG12_PAGE_CORNERS))?;
-    m.add("FIG12_IMAGE_CORNERS", points(py, &paper::FIG12_IMAGE_CORNERS))?;
+    m.add(
+        "FIG12_IMAGE_CORNERS",
+        points(py, &paper::FIG12_IMAGE_CORNERS),
+    )?;
     m.add("FIG12_HOMOGRAPHY", rows3(py, &paper::FIG12_HOMOGRAPHY))?;
     m.add(
         "SEC63_TRANSLATION",
         Array1::from(paper::SEC63_TRANSLATION.to_vec()).into_pyarray(py),
     )?;
-    m.add("SEC63_EULER", Array1::from(paper::SEC63_EULER.to_vec()).into_pyarray(py))?;
+    m.add(
+        "SEC63_EULER",
+        Array1::from(paper::SEC63_EULER.to_vec()).into_pyarray(py),
+    )?;
     m.add("SEC63_PLANE", rows3(py, &paper::SEC63_PLANE))?;
     m.add("SEC63_HOMOGRAPHY", rows3(py, &paper::SEC63_HOMOGRAPHY))?;
     m.add("APPB_W", rows3(py, &paper::APPB_W))?;

@@ -10,9 +10,9 @@ use docam::detect::chessboard::{self, BoardSize, ChessboardBuffers, ChessboardOp
 use docam::io::{self, CameraFileFormat, CameraMetadata, ReadOptions};
 use docam::warp::{self, NewCamera, UndistortOptions, WarpOptions};
 use nalgebra::Vector2;
+use numpy::IntoPyArray;
 use numpy::PyArray1;
 use numpy::ndarray::Array1;
-use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -241,7 +241,9 @@ impl Camera {
     /// The photos left out, (input, why): no board found, or another image size.
     #[getter]
     fn skipped(&self) -> Vec<(String, String)> {
-        self.fit.as_ref().map_or_else(Vec::new, |f| f.skipped.clone())
+        self.fit
+            .as_ref()
+            .map_or_else(Vec::new, |f| f.skipped.clone())
     }
 
     /// The split-half cross-validation figure (pixels), when the views allowed it.
@@ -253,7 +255,9 @@ impl Camera {
     /// What the views leave uncertain, in plain words.
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.fit.as_ref().map_or_else(Vec::new, |f| f.warnings.clone())
+        self.fit
+            .as_ref()
+            .map_or_else(Vec::new, |f| f.warnings.clone())
     }
 
     fn __repr__(&self) -> String {
@@ -294,7 +298,10 @@ fn board_points(value: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f6
                     "{name}: a planar target's points must have z = 0"
                 )));
             }
-            Ok(data.chunks_exact(3).map(|p| Vector2::new(p[0], p[1])).collect())
+            Ok(data
+                .chunks_exact(3)
+                .map(|p| Vector2::new(p[0], p[1]))
+                .collect())
         }
         _ => points(value, name),
     }
@@ -339,8 +346,8 @@ fn calibrate(
         (None, Some(image_points)) => {
             let size = image_size
                 .ok_or_else(|| value_error("image_points need image_size=(width, height)"))?;
-            let object_points = object_points
-                .ok_or_else(|| value_error("image_points need object_points"))?;
+            let object_points =
+                object_points.ok_or_else(|| value_error("image_points need object_points"))?;
             let (views, names) = from_points(image_points, object_points)?;
             (views, names, size, Vec::new())
         }
@@ -385,7 +392,12 @@ fn calibrate(
     })
 }
 
-type Gathered = (Vec<PlanarView>, Vec<String>, (u32, u32), Vec<(String, String)>);
+type Gathered = (
+    Vec<PlanarView>,
+    Vec<String>,
+    (u32, u32),
+    Vec<(String, String)>,
+);
 
 /// The views of the chessboard photos that show it (the others skipped, with the reason).
 fn from_photos(
@@ -396,7 +408,9 @@ fn from_photos(
     image_size: Option<(u32, u32)>,
 ) -> PyResult<Gathered> {
     if !(square.is_finite() && square > 0.0) {
-        return Err(value_error(format!("square must be a positive length, got {square}")));
+        return Err(value_error(format!(
+            "square must be a positive length, got {square}"
+        )));
     }
     enum Input {
         Path(PathBuf),
@@ -492,7 +506,9 @@ fn from_points(
             image: points(image, &format!("image_points[{k}]"))?,
         });
     }
-    let names = (0..views.len()).map(|k| format!("image_points[{k}]")).collect();
+    let names = (0..views.len())
+        .map(|k| format!("image_points[{k}]"))
+        .collect();
     Ok((views, names))
 }
 
@@ -510,17 +526,22 @@ fn undistort<'py>(
     threads: i64,
 ) -> PyResult<(Bound<'py, PyAny>, Camera)> {
     let photo = match path_of(image)? {
-        Some(path) => py
-            .detach(|| io::read_image(&path, &ReadOptions::default()))
-            .map_err(|e| io_error(&e))?
-            .image,
+        Some(path) => {
+            py.detach(|| io::read_image(&path, &ReadOptions::default()))
+                .map_err(|e| io_error(&e))?
+                .image
+        }
         None => image_from_array(image, "image")?,
     };
     let camera = Camera::of(camera)?;
     let new_camera = match alpha {
         None => NewCamera::Same,
         Some(a) if (0.0..=1.0).contains(&a) => NewCamera::Alpha(a),
-        Some(a) => return Err(value_error(format!("alpha must be between 0 and 1, got {a}"))),
+        Some(a) => {
+            return Err(value_error(format!(
+                "alpha must be between 0 and 1, got {a}"
+            )));
+        }
     };
     let options = UndistortOptions {
         camera: new_camera,

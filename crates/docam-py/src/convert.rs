@@ -4,7 +4,9 @@
 use docam::image::{Image, PixelFormat};
 use nalgebra::{Matrix3, Vector2};
 use numpy::ndarray::{Array2, Array3};
-use numpy::{IntoPyArray, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    IntoPyArray, PyArray2, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyString;
 
@@ -36,7 +38,8 @@ pub fn image_from_array(array: &Bound<'_, PyAny>, name: &str) -> PyResult<Image>
         }
     };
     let side = |n: usize, what: &str| {
-        u32::try_from(n).map_err(|_| value_error(format!("{name}: a {what} of {n} pixels is too large")))
+        u32::try_from(n)
+            .map_err(|_| value_error(format!("{name}: a {what} of {n} pixels is too large")))
     };
     let (height, width) = (side(shape[0], "height")?, side(shape[1], "width")?);
     let readonly = pixels.try_readonly().map_err(value_error)?;
@@ -56,8 +59,7 @@ pub fn image_to_array<'py>(py: Python<'py>, image: Image) -> PyResult<Bound<'py,
         let array = Array2::from_shape_vec((height, width), data).map_err(value_error)?;
         Ok(array.into_pyarray(py).into_any())
     } else {
-        let array =
-            Array3::from_shape_vec((height, width, channels), data).map_err(value_error)?;
+        let array = Array3::from_shape_vec((height, width, channels), data).map_err(value_error)?;
         Ok(array.into_pyarray(py).into_any())
     }
 }
@@ -78,7 +80,10 @@ pub fn float_array(value: &Bound<'_, PyAny>, name: &str) -> PyResult<(Vec<f64>, 
 pub fn points(value: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f64>>> {
     let (data, shape) = float_array(value, name)?;
     match shape.as_slice() {
-        [_, 2] | [_, 1, 2] => Ok(data.chunks_exact(2).map(|p| Vector2::new(p[0], p[1])).collect()),
+        [_, 2] | [_, 1, 2] => Ok(data
+            .chunks_exact(2)
+            .map(|p| Vector2::new(p[0], p[1]))
+            .collect()),
         _ => Err(value_error(format!(
             "{name} must have the shape (N, 2) or (N, 1, 2), got {shape:?}"
         ))),
@@ -89,7 +94,9 @@ pub fn points(value: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Vector2<f64>
 pub fn corners(value: &Bound<'_, PyAny>, name: &str) -> PyResult<[Vector2<f64>; 4]> {
     let points = points(value, name)?;
     if points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
-        return Err(value_error(format!("{name} must be finite, got {points:?}")));
+        return Err(value_error(format!(
+            "{name} must be finite, got {points:?}"
+        )));
     }
     let count = points.len();
     points

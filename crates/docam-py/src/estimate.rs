@@ -84,7 +84,9 @@ fn find_homography<'py>(
     let found = py
         .detach(|| estimate::find_homography(&src, &dst, &options))
         .map_err(|e| estimate_error(&e))?;
-    let mask = Array2::from_shape_fn((found.inliers.len(), 1), |(k, _)| u8::from(found.inliers[k]));
+    let mask = Array2::from_shape_fn((found.inliers.len(), 1), |(k, _)| {
+        u8::from(found.inliers[k])
+    });
     Ok((
         matrix3_to_array(py, &g33_scaled(&found.matrix)),
         mask.into_pyarray(py),

@@ -3,8 +3,8 @@
 //! operator has no value (an ideal point, a point sent to infinity) the row is NaN.
 
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector2, Vector3};
-use numpy::ndarray::{Array1, Array2};
 use numpy::IntoPyArray;
+use numpy::ndarray::{Array1, Array2};
 use pyo3::prelude::*;
 
 use crate::convert::{float_array, matrix3, matrix3_to_array};
@@ -21,8 +21,16 @@ impl Rows {
     fn of(value: &Bound<'_, PyAny>, name: &str) -> PyResult<Self> {
         let (data, shape) = float_array(value, name)?;
         match shape.as_slice() {
-            [w] if *w > 0 => Ok(Rows { data, width: *w, batch: None }),
-            [n, w] if *w > 0 => Ok(Rows { data, width: *w, batch: Some(*n) }),
+            [w] if *w > 0 => Ok(Rows {
+                data,
+                width: *w,
+                batch: None,
+            }),
+            [n, w] if *w > 0 => Ok(Rows {
+                data,
+                width: *w,
+                batch: Some(*n),
+            }),
             _ => Err(value_error(format!(
                 "{name} must be one point (shape (n,)) or a batch (shape (N, n)), got {shape:?}"
             ))),
@@ -89,7 +97,11 @@ fn output<'py>(
         (Some(n), _) => {
             let array = Array2::from_shape_vec((n, entries), data).map_err(value_error)?;
             if width == 0 {
-                Ok(array.into_shape_with_order(n).map_err(value_error)?.into_pyarray(py).into_any())
+                Ok(array
+                    .into_shape_with_order(n)
+                    .map_err(value_error)?
+                    .into_pyarray(py)
+                    .into_any())
             } else {
                 Ok(array.into_pyarray(py).into_any())
             }
@@ -288,7 +300,13 @@ fn line_through<'py>(
     x2: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     binary(py, x1, x2, ("x1", "x2"), 2, 3, |a, b, row| {
-        put(row, &hom::line_through(&Vector2::from_column_slice(a), &Vector2::from_column_slice(b)));
+        put(
+            row,
+            &hom::line_through(
+                &Vector2::from_column_slice(a),
+                &Vector2::from_column_slice(b),
+            ),
+        );
     })
 }
 
@@ -300,7 +318,13 @@ fn join<'py>(
     y2: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     binary(py, y1, y2, ("y1", "y2"), 3, 3, |a, b, row| {
-        put(row, &hom::join(&Vector3::from_column_slice(a), &Vector3::from_column_slice(b)));
+        put(
+            row,
+            &hom::join(
+                &Vector3::from_column_slice(a),
+                &Vector3::from_column_slice(b),
+            ),
+        );
     })
 }
 
@@ -312,7 +336,13 @@ fn meet<'py>(
     l2: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     binary(py, l1, l2, ("l1", "l2"), 3, 3, |a, b, row| {
-        put(row, &hom::meet(&Vector3::from_column_slice(a), &Vector3::from_column_slice(b)));
+        put(
+            row,
+            &hom::meet(
+                &Vector3::from_column_slice(a),
+                &Vector3::from_column_slice(b),
+            ),
+        );
     })
 }
 
@@ -324,9 +354,10 @@ fn intersection<'py>(
     l2: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
     binary(py, l1, l2, ("l1", "l2"), 3, 2, |a, b, row| {
-        if let Some(x) =
-            hom::intersection(&Vector3::from_column_slice(a), &Vector3::from_column_slice(b))
-        {
+        if let Some(x) = hom::intersection(
+            &Vector3::from_column_slice(a),
+            &Vector3::from_column_slice(b),
+        ) {
             put(row, &x);
         }
     })
@@ -365,7 +396,9 @@ fn parallel_line<'py>(
     l: &Bound<'py, PyAny>,
     delta: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    unary(py, l, "l", 3, |v, row| put(row, &hom::parallel_line(&v, delta)))
+    unary(py, l, "l", 3, |v, row| {
+        put(row, &hom::parallel_line(&v, delta))
+    })
 }
 
 /// The ideal point of a line (Eq. 44, 47): [−l2, l1, 0] = l × l_∞.
@@ -409,14 +442,19 @@ fn reference_plane<'py>(
 ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
     let q = matrix3(q, "q")?;
     if !((q.transpose() * q - Matrix3::identity()).amax() < 1e-9 && q.determinant() > 0.0) {
-        return Err(value_error("q must be a rotation matrix (orthonormal, det 1)"));
+        return Err(value_error(
+            "q must be a rotation matrix (orthonormal, det 1)",
+        ));
     }
     let s = Rows::of_width(s, "s", 3)?;
     if s.batch.is_some() {
         return Err(value_error("s must be one point, shape (3,)"));
     }
     let q = Rotation3::from_matrix_unchecked(q);
-    Ok(matrix3_to_array(py, &hom::reference_plane(&q, &s.vector::<3>(0))))
+    Ok(matrix3_to_array(
+        py,
+        &hom::reference_plane(&q, &s.vector::<3>(0)),
+    ))
 }
 
 /// m_∞ = Π⁻ᵀ l_∞ (Eq. 67), the horizon of the plane Π; NaN for a singular Π.
@@ -453,9 +491,14 @@ fn binary<'py>(
     width: usize,
     f: impl Fn(&[f64], &[f64], &mut [f64]),
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (a, b) = (Rows::of_width(a, names.0, input)?, Rows::of_width(b, names.1, input)?);
+    let (a, b) = (
+        Rows::of_width(a, names.0, input)?,
+        Rows::of_width(b, names.1, input)?,
+    );
     let batch = common_batch(&a, &b)?;
-    output(py, batch, width, |k, row| f(a.row(pick(&a, k)), b.row(pick(&b, k)), row))
+    output(py, batch, width, |k, row| {
+        f(a.row(pick(&a, k)), b.row(pick(&b, k)), row)
+    })
 }
 
 pub fn register(parent: &Bound<'_, PyModule>) -> PyResult<()> {

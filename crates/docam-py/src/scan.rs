@@ -78,7 +78,9 @@ fn settings(
         ),
     };
     if !(dpi.is_finite() && dpi > 0.0) {
-        return Err(value_error(format!("dpi must be a positive number, got {dpi}")));
+        return Err(value_error(format!(
+            "dpi must be a positive number, got {dpi}"
+        )));
     }
     let mode: Mode = mode
         .parse()
@@ -127,8 +129,11 @@ fn settings(
 
 /// A number of worker threads: 0 (all cores) or more.
 pub fn threads_of(threads: i64) -> PyResult<usize> {
-    usize::try_from(threads)
-        .map_err(|_| value_error(format!("threads must be 0 (all cores) or more, got {threads}")))
+    usize::try_from(threads).map_err(|_| {
+        value_error(format!(
+            "threads must be 0 (all cores) or more, got {threads}"
+        ))
+    })
 }
 
 /// `bilinear` or `bicubic`.
@@ -306,7 +311,16 @@ fn scan(
 ) -> PyResult<Scan> {
     let source = Source::of(photo, "photo")?;
     let given = corners.map(|c| self::corners(c, "corners")).transpose()?;
-    let settings = settings(focal, camera, paper, dpi, mode, orient, interpolation, threads)?;
+    let settings = settings(
+        focal,
+        camera,
+        paper,
+        dpi,
+        mode,
+        orient,
+        interpolation,
+        threads,
+    )?;
     let options = &settings.options;
     let scanned = py.detach(|| {
         let photo = source.open()?;
@@ -366,9 +380,20 @@ fn scan_batch(
         }
     };
     if same_camera && (focal.is_some() || camera.is_some()) {
-        return Err(value_error("same_camera fits the camera: give no focal or camera"));
+        return Err(value_error(
+            "same_camera fits the camera: give no focal or camera",
+        ));
     }
-    let settings = settings(focal, camera, paper, dpi, mode, orient, interpolation, threads)?;
+    let settings = settings(
+        focal,
+        camera,
+        paper,
+        dpi,
+        mode,
+        orient,
+        interpolation,
+        threads,
+    )?;
     let names: Vec<String> = photos
         .iter()
         .zip(&sources)
@@ -404,7 +429,8 @@ fn scan_batch(
             .iter()
             .enumerate()
             .map(|(k, (photo, page))| {
-                pipeline::scan_located(photo, page, &options).map_err(|e| in_input(k, scan_error(&e)))
+                pipeline::scan_located(photo, page, &options)
+                    .map_err(|e| in_input(k, scan_error(&e)))
             })
             .collect::<PyResult<Vec<_>>>()
     })?;
