@@ -559,7 +559,7 @@ fn undistort<'py>(
             .map_err(|e| camera_error(&e))?;
         let flat = warp::undistort(&photo, &lens, &options).map_err(|e| warp_error(&e))?;
         let k = warp::undistorted_intrinsics(&lens, &options.camera, flat.width(), flat.height())
-            .map_err(|e| failed(e))?;
+            .map_err(failed)?;
         Ok::<_, PyErr>((flat, k))
     })?;
     let undistorted = Camera {

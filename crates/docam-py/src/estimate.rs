@@ -10,6 +10,9 @@ use pyo3::prelude::*;
 use crate::convert::{matrix3_to_array, points};
 use crate::errors::{estimate_error, value_error};
 
+/// G (3 × 3) and the inlier mask (N × 1, uint8), as cv2.findHomography returns them.
+type GAndMask<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<u8>>);
+
 /// G scaled so that g33 = 1 (as OpenCV's), or to unit Frobenius norm when g33 is (relatively)
 /// zero.
 fn g33_scaled(g: &Matrix3<f64>) -> Matrix3<f64> {
@@ -35,7 +38,7 @@ fn find_homography<'py>(
     ransac_threshold: Option<f64>,
     refine: Option<&str>,
     seed: u64,
-) -> PyResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray2<u8>>)> {
+) -> PyResult<GAndMask<'py>> {
     let method = match method.to_ascii_lowercase().as_str() {
         "dlt" => Method::Dlt,
         "normalized" => Method::Normalized,
