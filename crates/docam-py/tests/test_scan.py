@@ -3,6 +3,7 @@ inputs; two threads scanning at once."""
 
 import json
 import threading
+import time
 
 import cv2
 import numpy as np
@@ -134,6 +135,32 @@ def test_bad_options(sample):
             docam.scan(sample, **options)
     with pytest.raises(ValueError, match="threads"):
         docam.scan(sample, threads=-1)
+
+
+def test_scan_releases_the_gil(sample):
+    # A Python thread notes the time while this one scans. Were the GIL held through the scan,
+    # it could run only after the scan returned (and within one switch interval, 5 ms, of it):
+    # a note well inside the scan shows docam ran without the GIL.
+    photo = sample.read_bytes()
+    notes, stop = [], threading.Event()
+
+    def note():
+        while not stop.is_set():
+            notes.append(time.perf_counter())
+            time.sleep(0.001)
+
+    worker = threading.Thread(target=note)
+    worker.start()
+    try:
+        start = time.perf_counter()
+        docam.scan(photo, threads=1)
+        end = time.perf_counter()
+    finally:
+        stop.set()
+        worker.join()
+    margin = 0.05  # s, ten switch intervals
+    assert end - start > 2 * margin
+    assert any(start < t < end - margin for t in notes)
 
 
 def test_two_threads_scan_at_once(sample):
