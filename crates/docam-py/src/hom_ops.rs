@@ -239,13 +239,14 @@ fn square(m: &Bound<'_, PyAny>) -> PyResult<(Vec<f64>, usize)> {
 /// P_{M,s} (Eq. 15): H_s⁻¹[M H_s[x]]; NaN where x is sent to infinity.
 #[pyfunction]
 #[pyo3(name = "P_s")]
+#[allow(non_snake_case)]
 fn p_s<'py>(
     py: Python<'py>,
-    m: &Bound<'py, PyAny>,
+    M: &Bound<'py, PyAny>,
     x: &Bound<'py, PyAny>,
     s: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, n) = square(m)?;
+    let (m, n) = square(M)?;
     let x = Rows::of_width(x, "x", n)?;
     with_dim!(n, N => {
         let m = SMatrix::<f64, { N + 1 }, { N + 1 }>::from_row_slice(&m);
@@ -260,24 +261,26 @@ fn p_s<'py>(
 /// P_M (Eq. 14): H⁻¹[M H[x]]; NaN where x is sent to infinity.
 #[pyfunction]
 #[pyo3(name = "P")]
+#[allow(non_snake_case)]
 fn p<'py>(
     py: Python<'py>,
-    m: &Bound<'py, PyAny>,
+    M: &Bound<'py, PyAny>,
     x: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    p_s(py, m, x, 1.0)
+    p_s(py, M, x, 1.0)
 }
 
 /// P_{M,s}⁻¹ = P_{M⁻¹,s} (Eq. 17); DocamError for a singular M.
 #[pyfunction]
 #[pyo3(name = "P_s_inv")]
+#[allow(non_snake_case)]
 fn p_s_inv<'py>(
     py: Python<'py>,
-    m: &Bound<'py, PyAny>,
+    M: &Bound<'py, PyAny>,
     x: &Bound<'py, PyAny>,
     s: f64,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, n) = square(m)?;
+    let (m, n) = square(M)?;
     let x = Rows::of_width(x, "x", n)?;
     with_dim!(n, N => {
         let m = SMatrix::<f64, { N + 1 }, { N + 1 }>::from_row_slice(&m);

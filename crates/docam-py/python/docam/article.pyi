@@ -3,15 +3,15 @@
 import numpy as np
 import numpy.typing as npt
 
-FloatArray = npt.NDArray[np.float64]
+_FloatArray = npt.NDArray[np.float64]
 
-FIG12_PAGE_CORNERS: FloatArray
-FIG12_IMAGE_CORNERS: FloatArray
-FIG12_HOMOGRAPHY: FloatArray
-SEC63_TRANSLATION: FloatArray
-SEC63_EULER: FloatArray
-SEC63_PLANE: FloatArray
-SEC63_HOMOGRAPHY: FloatArray
-APPB_W: FloatArray
-APPB_K: FloatArray
+FIG12_PAGE_CORNERS: _FloatArray
+FIG12_IMAGE_CORNERS: _FloatArray
+FIG12_HOMOGRAPHY: _FloatArray
+SEC63_TRANSLATION: _FloatArray
+SEC63_EULER: _FloatArray
+SEC63_PLANE: _FloatArray
+SEC63_HOMOGRAPHY: _FloatArray
+APPB_W: _FloatArray
+APPB_K: _FloatArray
 APPB_FOCAL_MM: float
