@@ -2,6 +2,7 @@
 inputs; two threads scanning at once."""
 
 import json
+import subprocess
 import threading
 import time
 
@@ -44,6 +45,36 @@ def test_sample_path_gives_the_page_and_the_report(sample):
     assert_same_corners(scanned.corners, truth_corners(sample), 1.0)
     # a flat white page: the paper is bright, the ink dark
     assert np.median(page) > 200 and page.min() < 100
+
+
+@pytest.fixture(scope="module")
+def cli(repo):
+    """The docam command line tool, as `cargo test --workspace` builds it (./test has built it)."""
+    out = subprocess.run(
+        ["cargo", "test", "--workspace", "--locked", "--no-run", "--message-format", "json"],
+        cwd=repo, check=True, capture_output=True, text=True,
+    ).stdout
+    for line in out.splitlines():
+        message = json.loads(line)
+        target = message.get("target", {})
+        is_binary = target.get("kind") == ["bin"] and not message["profile"]["test"]
+        if target.get("name") == "docam" and is_binary:
+            return message["executable"]
+    raise AssertionError("cargo built no docam binary")
+
+
+def test_the_report_is_the_clis(sample, cli, tmp_path):
+    report = tmp_path / "report.json"
+    subprocess.run([cli, "scan", str(sample), "-o", str(tmp_path / "cli.png"), "--report", str(report)],
+                   check=True, capture_output=True)
+    theirs = json.loads(report.read_text())[0]
+    scanned = docam.scan(str(sample))
+    scanned.save(tmp_path / "python.png")
+    ours = scanned.report
+    for report in (theirs, ours):
+        del report["timing_ms"], report["output"]["path"]
+    assert ours == theirs
+    assert np.array_equal(docam.read_image(tmp_path / "cli.png"), scanned.page)
 
 
 def test_an_rgb_array_gives_the_same(sample):
