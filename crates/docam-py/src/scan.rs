@@ -153,10 +153,13 @@ pub struct Scan {
     page: Py<PyAny>,
     report: ScanReport,
     warnings: Vec<String>,
+    /// The dpi asked for: a PDF's page size when the page has no paper size.
+    dpi: f64,
 }
 
 impl Scan {
-    fn new(py: Python<'_>, scanned: pipeline::Scan, camera_file: Option<&str>) -> PyResult<Self> {
+    fn new(py: Python<'_>, scanned: pipeline::Scan, settings: &Settings) -> PyResult<Self> {
+        let camera_file = settings.camera_file.as_deref();
         let mut report = scanned.report;
         if let (Some(file), Some(camera)) = (camera_file, &mut report.camera) {
             camera.file = Some(file.to_owned());
@@ -165,6 +168,7 @@ impl Scan {
             page: image_to_array(py, scanned.page)?.unbind(),
             report,
             warnings: scanned.warnings.iter().map(ToString::to_string).collect(),
+            dpi: settings.options.dpi,
         })
     }
 }
@@ -251,13 +255,12 @@ impl Scan {
         }
         let page = image_from_array(self.page.bind(py), "page")?;
         let report = &self.report;
-        let page_size = report.paper.map_or(
-            PageSize::Dpi(report.output.dpi.unwrap_or(ScanOptions::default().dpi)),
-            |p| PageSize::Millimetres {
+        let page_size = report
+            .paper
+            .map_or(PageSize::Dpi(self.dpi), |p| PageSize::Millimetres {
                 width: p.width_mm,
                 height: p.height_mm,
-            },
-        );
+            });
         let jpeg = JpegOptions {
             quality,
             dpi: report.output.dpi,
@@ -326,7 +329,7 @@ fn scan(
         let photo = source.open()?;
         pipeline::scan(&photo, given, options).map_err(|e| scan_error(&e))
     })?;
-    Scan::new(py, scanned, settings.camera_file.as_deref())
+    Scan::new(py, scanned, &settings)
 }
 
 /// Scans a batch of photos with the same options; with `same_camera`, one camera fitted to all
@@ -403,7 +406,7 @@ fn scan_batch(
             _ => format!("photos[{k}] ({})", crate::convert::type_name(p)),
         })
         .collect();
-    let mut options = settings.options;
+    let mut options = settings.options.clone();
     let scanned = py.detach(|| {
         let in_input = |k: usize, e: PyErr| {
             Python::attach(|py| {
@@ -436,7 +439,7 @@ fn scan_batch(
     })?;
     scanned
         .into_iter()
-        .map(|s| Scan::new(py, s, settings.camera_file.as_deref()))
+        .map(|s| Scan::new(py, s, &settings))
         .collect()
 }
 
