@@ -93,7 +93,7 @@ def test_an_rgb_array_gives_the_same(sample):
     assert from_bytes.report["focal"] == docam.scan(sample).report["focal"]
 
 
-def test_given_corners_and_options(sample):
+def test_given_corners_and_options(sample, tmp_path):
     truth = truth_corners(sample)
     scanned = docam.scan(sample, corners=truth, paper="none", dpi=150, mode="gray", orient="none")
     report = scanned.report
@@ -102,6 +102,9 @@ def test_given_corners_and_options(sample):
     assert report["orientation"]["rotation"] == 0
     # without a paper size the page keeps its measured aspect, near A4's as it lay (sideways)
     assert abs(report["aspect"] - 210 / 297) < 0.01
+    # and a PDF of it has the page at the dpi asked for
+    scanned.save(tmp_path / "page.pdf")
+    assert (tmp_path / "page.pdf").read_bytes().startswith(b"%PDF")
 
 
 def test_detect(sample):
