@@ -33,6 +33,7 @@
 //! ```
 
 mod geometry;
+mod limits;
 mod locate;
 mod page;
 mod photo;
@@ -49,6 +50,9 @@ use crate::rectify::{self, FocalRejection, Paper, RectifyError};
 use crate::warp::{Interpolation, WarpError};
 
 pub use geometry::output_size;
+pub use limits::{
+    DEFAULT_MAX_OUTPUT_PIXELS, DEFAULT_MAX_PAGE_BYTES, MAX_THREADS, ScanLimits, page_bytes,
+};
 pub use locate::{CornersSource, Located, joint_focal, locate};
 pub use page::scan_located;
 pub use photo::{Photo, ms_since};
@@ -90,6 +94,21 @@ pub enum ScanError {
     /// The page could not be turned upright (its pixels could not be copied).
     #[error("turning the page upright: {0}")]
     Rotate(ImageError),
+    /// The output page would exceed a [`ScanLimits`] ceiling; nothing was allocated.
+    #[error("the page would be {width}×{height} px, {exceeded}{}", lower_hint(*.max_dpi))]
+    OutputTooLarge {
+        /// The output's width (pixels).
+        width: u32,
+        /// The output's height (pixels).
+        height: u32,
+        /// Which ceiling, by how much.
+        exceeded: LimitExceeded,
+        /// The highest dpi within every ceiling, when the size comes from a dpi (a paper size).
+        max_dpi: Option<f64>,
+    },
+    /// More worker threads than [`MAX_THREADS`].
+    #[error("{0} worker threads asked for; at most {MAX_THREADS}")]
+    TooManyThreads(usize),
     /// An option has a value that cannot work.
     #[error("{name} must be {expected}, got {value}")]
     InvalidOption {
@@ -100,6 +119,44 @@ pub enum ScanError {
         /// The value given.
         value: f64,
     },
+}
+
+/// The [`ScanLimits`] ceiling an output page exceeds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum LimitExceeded {
+    /// [`ScanLimits::max_output_pixels`].
+    #[error("{:.1} Mpx, above the limit of {:.1} Mpx", mega(*pixels), mega(*limit))]
+    Pixels {
+        /// The output's pixel count.
+        pixels: u64,
+        /// The ceiling.
+        limit: u64,
+    },
+    /// [`ScanLimits::max_page_bytes`] ([`page_bytes`]).
+    #[error("needing {:.1} GiB at once, above the limit of {:.1} GiB", gib(*bytes), gib(*limit))]
+    Memory {
+        /// The page stage's peak bytes.
+        bytes: u64,
+        /// The ceiling.
+        limit: u64,
+    },
+}
+
+fn mega(n: u64) -> f64 {
+    n as f64 / 1e6
+}
+
+fn gib(n: u64) -> f64 {
+    n as f64 / f64::from(1u32 << 30)
+}
+
+/// How to lower a request that exceeds a limit.
+fn lower_hint(max_dpi: Option<f64>) -> String {
+    match max_dpi {
+        Some(dpi) => format!(": lower the dpi to at most {}", dpi.floor()),
+        None => ": its size comes from the corners (no paper size); give corners within the photo"
+            .to_owned(),
+    }
 }
 
 /// Where the intrinsic matrix K comes from.
@@ -171,7 +228,8 @@ pub struct ScanOptions {
     pub dpi: f64,
     /// The warp's interpolation. Default: bilinear.
     pub interpolation: Interpolation,
-    /// Worker threads of the warp and the enhancement (0 = all cores). Default: 0.
+    /// Worker threads of the warp and the enhancement (0 = all cores; at most [`MAX_THREADS`]).
+    /// Default: 0.
     pub threads: usize,
     /// The enhancement of the warped page ([`crate::enhance::enhance`]). Default: [`Mode::Color`], a flat
     /// white page.
@@ -181,6 +239,8 @@ pub struct ScanOptions {
     /// The page detector's settings ([`locate`]; its K is set from `focal` when that is a
     /// camera).
     pub detect: DetectOptions,
+    /// The ceilings of the output page, checked before it is allocated. Default: [`ScanLimits`]'s.
+    pub limits: ScanLimits,
 }
 
 impl Default for ScanOptions {
@@ -195,6 +255,7 @@ impl Default for ScanOptions {
             mode: Mode::Color,
             orient: OrientPolicy::Auto,
             detect: DetectOptions::default(),
+            limits: ScanLimits::default(),
         }
     }
 }

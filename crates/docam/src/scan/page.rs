@@ -22,6 +22,7 @@ use crate::rectify::{
 use crate::warp::{self, WarpOptions};
 
 use super::geometry::output_size;
+use super::limits::{self, MAX_THREADS};
 
 /// Rectifies a located page of `photo`: K by `options.focal`, the page's pose by Sec. 6 refined
 /// on the corners ([`rectify::refine_pose`]), the aspect snapped by `options.paper`, the output
@@ -31,6 +32,8 @@ use super::geometry::output_size;
 /// # Errors
 /// [`ScanError::Rectify`] when the corners cannot be a rectangle's seen by a camera (e.g. seen
 /// edge-on); [`ScanError::InvalidOption`] for a non-positive dpi, focal length or tolerance;
+/// [`ScanError::TooManyThreads`] above [`MAX_THREADS`]; [`ScanError::OutputTooLarge`] for an
+/// output above [`ScanOptions::limits`](super::ScanOptions::limits) (checked before the warp);
 /// [`ScanError::Camera`] for a lens camera of another image size; [`ScanError::Warp`] when the
 /// output cannot be made; [`ScanError::Enhance`] when the enhancement fails;
 /// [`ScanError::Rotate`] when the page cannot be turned (not for a valid page).
@@ -42,6 +45,7 @@ pub fn scan_located(
     let start = Instant::now();
     check_positive("dpi", options.dpi)?;
     check_positive("the snap tolerance", options.snap_tolerance)?;
+    check_threads(options.threads)?;
     let image = &photo.image;
     let size = (image.width(), image.height());
     let lens = lens_for(photo, options.focal)?;
@@ -61,6 +65,13 @@ pub fn scan_located(
     let physical_mm = paper.map(|p| (p.width_mm, p.height_mm));
     let ideal_corners = ideal.report_order();
     let (width, height) = output_size(&ideal_corners, aspect, physical_mm, options.dpi);
+    limits::check_output(
+        (width, height),
+        image.format(),
+        options.mode,
+        &options.limits,
+        physical_mm.map(|_| options.dpi),
+    )?;
 
     // Output pixel (u, v) → photo μ (the ideal photo, with a lens): the homography taking the
     // output's pixel edges (−½ and width − ½ are the page's edges) to the page's corners there; K
@@ -234,6 +245,14 @@ fn centred(
         cy: centre.y,
     };
     Ok((k, source))
+}
+
+fn check_threads(threads: usize) -> Result<(), ScanError> {
+    if threads <= MAX_THREADS {
+        Ok(())
+    } else {
+        Err(ScanError::TooManyThreads(threads))
+    }
 }
 
 fn check_positive(name: &'static str, value: f64) -> Result<(), ScanError> {
