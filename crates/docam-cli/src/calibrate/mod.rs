@@ -353,7 +353,7 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
     }
     let what = |e: String| Failure::Compute(format!("{}: {e}", model_path.display()));
     let start = Instant::now();
-    let text = std::fs::read_to_string(model_path).map_err(|e| what(e.to_string()))?;
+    let text = docam::io::read_text(model_path).map_err(|e| what(e.to_string()))?;
     let board = calib::zhang::read_model(&text).map_err(|e| what(e.to_string()))?;
     let mut timing = Timing {
         read: ms_since(start),
@@ -372,7 +372,7 @@ fn gather_zhang(args: &Args, model_path: &Path) -> Result<Gathered, Failure> {
             }
             _ => {
                 let start = Instant::now();
-                let data = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"));
+                let data = docam::io::read_text(path).map_err(|e| format!("cannot read: {e}"));
                 timing.read += ms_since(start);
                 data.and_then(|t| calib::zhang::read_data(&t).map_err(|e| e.to_string()))
             }
@@ -465,7 +465,7 @@ fn gather_points(args: &Args, path: &Path) -> Result<Gathered, Failure> {
     };
     let start = Instant::now();
     let what = |e: String| Failure::Compute(format!("{}: {e}", path.display()));
-    let text = std::fs::read_to_string(path).map_err(|e| what(e.to_string()))?;
+    let text = docam::io::read_text(path).map_err(|e| what(e.to_string()))?;
     let views = calib::points_file::read_views(&text).map_err(|e| what(e.to_string()))?;
     let inputs = views
         .iter()

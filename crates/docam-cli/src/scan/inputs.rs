@@ -13,7 +13,7 @@ impl CornerTable {
     /// Reads a JSON object `{ "path": [[x, y], [x, y], [x, y], [x, y]], ... }` or CSV lines
     /// `path,x1,y1,x2,y2,x3,y3,x4,y4` (a header line and `#` comments are skipped).
     pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = docam::io::read_text(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let what = |e: String| format!("{}: {e}", path.display());
         if text.trim_start().starts_with('{') {
             let raw: HashMap<String, [[f64; 2]; 4]> = serde_json::from_str(&text).map_err(|e| {

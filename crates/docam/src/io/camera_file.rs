@@ -269,7 +269,7 @@ pub fn read_camera_file(path: &Path) -> Result<LensCamera, CameraFileError> {
 /// # Errors
 /// [`CameraFileError::Read`], and as [`parse_camera`].
 pub fn read_camera_file_with_metadata(path: &Path) -> Result<CameraFile, CameraFileError> {
-    let text = std::fs::read_to_string(path).map_err(|source| CameraFileError::Read {
+    let text = super::read_text(path).map_err(|source| CameraFileError::Read {
         path: path.to_path_buf(),
         source,
     })?;

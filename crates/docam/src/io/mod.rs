@@ -30,6 +30,7 @@ mod error;
 mod exif;
 mod format;
 mod jpeg;
+mod limited;
 mod orientation;
 mod pdf;
 mod png;
@@ -46,6 +47,7 @@ pub use self::error::IoError;
 pub use self::exif::{ExifFocalRule, ExifInfo};
 pub use self::format::{ImageFormat, detect_format};
 pub use self::jpeg::{ChromaSubsampling, JpegOptions};
+pub use self::limited::{MAX_IMAGE_FILE_BYTES, MAX_TEXT_FILE_BYTES, read_limited, read_text};
 pub use self::orientation::Orientation;
 pub use self::pdf::{PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
 pub use self::png::{PngCompression, PngOptions};
@@ -139,10 +141,11 @@ pub fn decode_image(bytes: &[u8], options: &ReadOptions) -> Result<Decoded, IoEr
 /// Reads and decodes the JPEG or PNG file at `path` (see [`decode_image`]).
 ///
 /// # Errors
-/// [`IoError::Read`] when the file cannot be read, else as [`decode_image`].
+/// [`IoError::Read`] when the file cannot be read or is larger than [`MAX_IMAGE_FILE_BYTES`],
+/// else as [`decode_image`].
 pub fn read_image(path: impl AsRef<Path>, options: &ReadOptions) -> Result<Decoded, IoError> {
     let path = path.as_ref();
-    let bytes = std::fs::read(path).map_err(|source| IoError::Read {
+    let bytes = read_limited(path, MAX_IMAGE_FILE_BYTES).map_err(|source| IoError::Read {
         path: path.to_path_buf(),
         source,
     })?;
