@@ -10,6 +10,7 @@ mod interpolation;
 mod points;
 mod progress;
 mod scan;
+mod threads;
 mod undistort;
 
 use std::process::ExitCode;

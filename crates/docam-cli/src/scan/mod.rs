@@ -82,7 +82,7 @@ pub struct Args {
     #[arg(long, value_enum, default_value_t = InterpolationArg::Bilinear)]
     interpolation: InterpolationArg,
     /// Worker threads (0 = all cores).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = crate::threads::parse)]
     threads: usize,
     /// The look of the page: color (white paper, flattened light, ink colours kept), gray, bw
     /// (black and white), photo (geometry only).
