@@ -1,7 +1,8 @@
 //! Writing a file atomically: the bytes go to a new temporary file in the destination's
-//! directory, which is flushed to disk and then renamed over the destination. A reader sees the
-//! old file or the complete new one, never a part; a failure at any step removes the temporary
-//! file and leaves an existing destination untouched.
+//! directory, which is flushed to disk and then renamed over the destination ([`write_atomic`])
+//! or linked to a destination that must not exist yet ([`write_new`]). A reader sees the old
+//! file or the complete new one, never a part; a failure at any step removes the temporary file
+//! and leaves an existing destination untouched.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{BufWriter, Write};
@@ -50,6 +51,15 @@ fn create_temp(path: &Path) -> Result<(File, PathBuf), IoError> {
     })))
 }
 
+/// How the finished temporary file becomes the destination.
+#[derive(Clone, Copy)]
+enum Commit {
+    /// Renamed over the destination, replacing it.
+    Replace,
+    /// Linked to the destination, which must not exist.
+    New,
+}
+
 /// Writes the file `path` atomically with what `write` puts into the writer it is given.
 ///
 /// The writer is buffered; `write`'s error (an encoder's, or an [`IoError::Write`] made from a
@@ -81,7 +91,14 @@ pub fn write_atomic_with<F>(path: impl AsRef<Path>, write: F) -> Result<(), IoEr
 where
     F: FnOnce(&mut dyn Write) -> Result<(), IoError>,
 {
-    let path = path.as_ref();
+    write_committed(path.as_ref(), write, Commit::Replace)
+}
+
+/// [`write_atomic_with`] committed as `commit` says.
+fn write_committed<F>(path: &Path, write: F, commit: Commit) -> Result<(), IoError>
+where
+    F: FnOnce(&mut dyn Write) -> Result<(), IoError>,
+{
     let (file, temp) = create_temp(path)?;
     let write_error = |source| IoError::Write {
         path: path.to_path_buf(),
@@ -93,14 +110,65 @@ where
         let file = out.into_inner().map_err(|e| write_error(e.into_error()))?;
         file.sync_all().map_err(write_error)?;
         drop(file);
-        fs::rename(&temp, path).map_err(write_error)
+        match commit {
+            Commit::Replace => fs::rename(&temp, path).map_err(write_error),
+            Commit::New => link_new(&temp, path).map_err(write_error),
+        }
     })();
-    if result.is_err() {
-        // Best effort: the temporary file may already be gone; the error that matters is the
-        // one being returned.
+    if result.is_err() || matches!(commit, Commit::New) {
+        // The temporary name is an extra link after `link_new`, and junk after a failure. Best
+        // effort: it may be gone (renamed); the error that matters is the one being returned.
         let _ = fs::remove_file(&temp);
     }
     result
+}
+
+/// Makes the complete file `temp` appear as `path`, failing with
+/// [`std::io::ErrorKind::AlreadyExists`] if `path` exists: a hard link, which the file system
+/// refuses atomically when the name is taken; where links are not supported (e.g. FAT), the
+/// name is taken by creating it exclusively and `temp` is renamed over it.
+fn link_new(temp: &Path, path: &Path) -> std::io::Result<()> {
+    match fs::hard_link(temp, path) {
+        Ok(()) => Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Err(e),
+        Err(_) => {
+            OpenOptions::new().write(true).create_new(true).open(path)?;
+            fs::rename(temp, path)
+        }
+    }
+}
+
+/// Writes `bytes` to the new file `path` atomically, as [`write_atomic`] does, but never
+/// replaces a file: when `path` exists (made by anyone, up to the moment of writing) the result
+/// is [`IoError::Write`] with [`std::io::ErrorKind::AlreadyExists`] and nothing is changed. Two
+/// processes writing one name: one wins, the other is told.
+///
+/// ```
+/// let path = std::env::temp_dir().join(format!("docam-doc-new-{}.txt", std::process::id()));
+/// docam::io::write_new(&path, b"first")?;
+/// let Err(docam::io::IoError::Write { source, .. }) = docam::io::write_new(&path, b"second") else {
+///     panic!("the name is taken");
+/// };
+/// assert_eq!(source.kind(), std::io::ErrorKind::AlreadyExists);
+/// assert_eq!(std::fs::read(&path)?, b"first");
+/// # std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`IoError::Write`] as above, and as for [`write_atomic`].
+pub fn write_new(path: impl AsRef<Path>, bytes: &[u8]) -> Result<(), IoError> {
+    let path = path.as_ref();
+    write_committed(
+        path,
+        |w| {
+            w.write_all(bytes).map_err(|source| IoError::Write {
+                path: path.to_path_buf(),
+                source,
+            })
+        },
+        Commit::New,
+    )
 }
 
 /// Writes `bytes` to the file `path` atomically (see [`write_atomic_with`]).
@@ -173,6 +241,34 @@ mod tests {
         fs::write(&path, b"old").unwrap();
         write_atomic(&path, b"new contents").unwrap();
         assert_eq!(fs::read(&path).unwrap(), b"new contents");
+        assert_eq!(entries(&dir), ["page.png"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn of_threads_racing_for_one_new_name_one_writes_it_whole_and_the_others_are_told() {
+        let dir = scratch("race");
+        let path = dir.join("page.png");
+        let contents: Vec<Vec<u8>> = (0..8u8).map(|k| vec![k; 200_000]).collect();
+        let results: Vec<Result<(), IoError>> = std::thread::scope(|scope| {
+            let handles: Vec<_> = contents
+                .iter()
+                .map(|bytes| scope.spawn(|| write_new(&path, bytes)))
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        let winners: Vec<usize> = (0..results.len()).filter(|&k| results[k].is_ok()).collect();
+        assert_eq!(winners.len(), 1);
+        for result in &results {
+            match result {
+                Ok(()) => {}
+                Err(IoError::Write { source, .. }) => {
+                    assert_eq!(source.kind(), std::io::ErrorKind::AlreadyExists);
+                }
+                Err(e) => panic!("{e}"),
+            }
+        }
+        assert_eq!(fs::read(&path).unwrap(), contents[winners[0]]);
         assert_eq!(entries(&dir), ["page.png"]);
         fs::remove_dir_all(&dir).unwrap();
     }

@@ -37,7 +37,7 @@ mod png;
 
 use std::path::Path;
 
-pub use self::atomic::{write_atomic, write_atomic_with};
+pub use self::atomic::{write_atomic, write_atomic_with, write_new};
 pub use self::camera_file::{
     CameraFile, CameraFileError, CameraFileFormat, CameraMetadata, format_camera,
     format_camera_with, parse_camera, parse_camera_file, read_camera_file,
