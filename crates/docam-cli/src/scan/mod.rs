@@ -1,6 +1,7 @@
 //! `docam scan`: photos of pages in, flat pages at their true aspect ratio out (PNG, JPEG or PDF).
 
 mod inputs;
+mod output;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -18,6 +19,7 @@ use nalgebra::Vector2;
 use serde::Serialize;
 
 use self::inputs::CornerTable;
+use self::output::{Existing, Names};
 use crate::Failure;
 use crate::camera::CameraModel;
 use crate::interpolation::InterpolationArg;
@@ -36,9 +38,18 @@ pub struct Args {
     /// Photos of pages (JPEG or PNG). With none, the built-in sample photo is scanned.
     inputs: Vec<String>,
     /// Output file (one input, or --merge), or directory (several inputs). Default: INPUT-scan.EXT
-    /// in the current directory.
+    /// in the current directory. Inputs of one name (a/p.jpg b/p.jpg) give p-scan.png,
+    /// p-scan-2.png, ... in input order; a file that exists is kept and the page numbered the same
+    /// way (the report says which input went where).
     #[arg(short, long)]
     output: Option<PathBuf>,
+    /// Replace files that exist instead of numbering the new pages.
+    #[arg(long, conflicts_with = "skip_existing")]
+    overwrite: bool,
+    /// Skip inputs whose page exists (the page the --report file names, else INPUT-scan.EXT), so
+    /// that an interrupted batch run again resumes.
+    #[arg(long, conflicts_with = "merge")]
+    skip_existing: bool,
     /// The page's corners in the photo, "x,y x,y x,y x,y" (pixels of the displayed image, any
     /// order); skips detection. One input only.
     #[arg(long, allow_hyphen_values = true)]
@@ -189,7 +200,24 @@ impl Input {
 #[serde(untagged)]
 enum Entry {
     Scanned(Box<ScanReport>),
-    Failed { input: String, error: String },
+    Failed {
+        input: String,
+        error: String,
+    },
+    /// `--skip-existing`: the entry of the earlier report, as it was.
+    Kept(serde_json::Value),
+    /// `--skip-existing` without an earlier entry: where the page is.
+    Skipped {
+        input: String,
+        skipped: &'static str,
+        output: SkippedOutput,
+    },
+}
+
+/// The `output` of a skipped input's entry.
+#[derive(Serialize)]
+struct SkippedOutput {
+    path: String,
 }
 
 /// The settings shared by every input of a run.
@@ -200,6 +228,7 @@ struct Plan {
     corners: Option<[Vector2<f64>; 4]>,
     table: Option<CornerTable>,
     quality: u8,
+    existing: Existing,
 }
 
 /// Runs `docam scan`.
@@ -219,7 +248,11 @@ pub fn run(args: &Args) -> Result<(), Failure> {
             .collect()
     };
     let mut plan = plan(args, inputs.len())?;
-    let targets = targets(args, &inputs, plan.format)?;
+    let (mut names, targets) = targets(args, &inputs, plan.format)?;
+    let earlier = match (&args.report, args.skip_existing) {
+        (Some(path), true) => earlier_report(path)?,
+        _ => Vec::new(),
+    };
     let progress = Progress::new(inputs.len());
 
     // With --same-camera every photo is decoded and located first, once, and kept for the scan.
@@ -242,9 +275,21 @@ pub fn run(args: &Args) -> Result<(), Failure> {
     let mut located_first = first_pass.into_iter();
     for (index, (input, target)) in inputs.iter().zip(&targets).enumerate() {
         progress.show(index, &input.name);
-        let located = located_first.next().unwrap_or_else(|| locate(input, &plan));
+        let first = located_first.next();
+        if args.skip_existing
+            && let Some(entry) = existing_page(&input.name, target, &earlier)
+        {
+            entries.push(entry);
+            continue;
+        }
+        let located = first.unwrap_or_else(|| locate(input, &plan));
         let merge = args.merge.then_some(&mut merged);
-        match located.and_then(|(photo, l)| scan_one(&photo, &l, &plan, target, merge)) {
+        let mut out = Out {
+            names: &mut names,
+            existing: plan.existing,
+            input: &input.name,
+        };
+        match located.and_then(|(photo, l)| scan_one(&photo, &l, &plan, target, merge, &mut out)) {
             Ok((report, warnings)) => {
                 for warning in warnings {
                     let hint = match warning {
@@ -274,10 +319,19 @@ pub fn run(args: &Args) -> Result<(), Failure> {
         if merged.page_count() == 0 {
             eprintln!("error: no page was scanned; {} not written", path.display());
         } else {
-            merged
-                .write(path)
-                .map_err(|e| Failure::Compute(format!("{}: {e}", path.display())))?;
-            println!("wrote {} ({} pages)", path.display(), merged.page_count());
+            let fail = |e: io::IoError| Failure::Compute(format!("{}: {e}", path.display()));
+            let bytes = merged.to_bytes().map_err(fail)?;
+            let mut out = Out {
+                names: &mut names,
+                existing: plan.existing,
+                input: "the merged pages",
+            };
+            let written = out.write(path, &bytes).map_err(fail)?;
+            println!(
+                "wrote {} ({} pages)",
+                written.display(),
+                merged.page_count()
+            );
         }
     }
     if let Some(path) = &args.report {
@@ -382,11 +436,23 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         corners,
         table,
         quality: args.quality,
+        existing: if args.overwrite {
+            Existing::Overwrite
+        } else if args.skip_existing {
+            Existing::Skip
+        } else {
+            Existing::Keep
+        },
     })
 }
 
-/// The output path of each input (with --merge, the PDF's path for all).
-fn targets(args: &Args, inputs: &[Input], format: Format) -> Result<Vec<PathBuf>, Failure> {
+/// The output path of each input (with --merge, the PDF's path for all), numbered where inputs
+/// share a name ([`Names::plan`]).
+fn targets(
+    args: &Args,
+    inputs: &[Input],
+    format: Format,
+) -> Result<(Names, Vec<PathBuf>), Failure> {
     let default_name = |input: &Input| {
         let stem = Path::new(&input.name)
             .file_stem()
@@ -399,16 +465,79 @@ fn targets(args: &Args, inputs: &[Input], format: Format) -> Result<Vec<PathBuf>
             .output
             .clone()
             .unwrap_or_else(|| PathBuf::from("scan.pdf"));
-        return Ok(vec![path; inputs.len()]);
+        let (names, _) = Names::plan(std::slice::from_ref(&path));
+        return Ok((names, vec![path; inputs.len()]));
     }
-    match &args.output {
-        Some(out) if inputs.len() == 1 && !out.is_dir() => Ok(vec![out.clone()]),
+    let wanted = match &args.output {
+        Some(out) if inputs.len() == 1 && !out.is_dir() => vec![out.clone()],
         Some(dir) => {
             std::fs::create_dir_all(dir)
                 .map_err(|e| Failure::Usage(format!("-o {}: {e}", dir.display())))?;
-            Ok(inputs.iter().map(|i| dir.join(default_name(i))).collect())
+            inputs.iter().map(|i| dir.join(default_name(i))).collect()
         }
-        None => Ok(inputs.iter().map(default_name).collect()),
+        None => inputs.iter().map(default_name).collect(),
+    };
+    Ok(Names::plan(&wanted))
+}
+
+/// The entries of the `--report` file of an earlier run (none when it does not exist).
+fn earlier_report(path: &Path) -> Result<Vec<serde_json::Value>, Failure> {
+    let text = match io::read_text(path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => return Err(Failure::Usage(format!("--report {}: {e}", path.display()))),
+    };
+    serde_json::from_str(&text).map_err(|e| {
+        Failure::Usage(format!(
+            "--report {}: not a docam scan report ({e}); --skip-existing reads it",
+            path.display()
+        ))
+    })
+}
+
+/// `--skip-existing`: the entry of `input` when its page exists: the earlier report's entry
+/// when that names a page that exists, else a skipped entry when `target` exists.
+fn existing_page(input: &str, target: &Path, earlier: &[serde_json::Value]) -> Option<Entry> {
+    let reported = earlier.iter().find(|e| {
+        e["input"] == input
+            && e["output"]["path"]
+                .as_str()
+                .is_some_and(|p| Path::new(p).exists())
+    });
+    match reported {
+        Some(entry) => Some(Entry::Kept(entry.clone())),
+        None if target.exists() => Some(Entry::Skipped {
+            input: input.to_owned(),
+            skipped: "the output exists",
+            output: SkippedOutput {
+                path: target.to_string_lossy().into_owned(),
+            },
+        }),
+        None => None,
+    }
+}
+
+/// Where a page is written: the run's names, the policy for files that exist, and the input it
+/// comes from (named when its page does not get the planned name).
+struct Out<'a> {
+    names: &'a mut Names,
+    existing: Existing,
+    input: &'a str,
+}
+
+impl Out<'_> {
+    /// Writes `bytes` as `target` ([`Names::write`]) and says on stderr when the name was taken.
+    fn write(&mut self, target: &Path, bytes: &[u8]) -> Result<PathBuf, io::IoError> {
+        let written = self.names.write(target, bytes, self.existing)?;
+        if written != target {
+            eprintln!(
+                "note: {} exists; {} went to {} (--overwrite replaces, --skip-existing skips)",
+                target.display(),
+                self.input,
+                written.display()
+            );
+        }
+        Ok(written)
     }
 }
 
@@ -438,6 +567,7 @@ fn scan_one(
     plan: &Plan,
     target: &Path,
     merged: Option<&mut PdfDocument>,
+    out: &mut Out,
 ) -> Result<(ScanReport, Vec<ScanWarning>), String> {
     let scanned = scan::scan_located(photo, located, &plan.options).map_err(|e| e.to_string())?;
     let mut report = scanned.report;
@@ -456,33 +586,38 @@ fn scan_one(
         ..JpegOptions::default()
     };
     let err = |e: io::IoError| e.to_string();
-    let written = match (plan.format, merged) {
+    let bytes = match (plan.format, merged) {
         (Format::Pdf, Some(doc)) => {
             let bytes = io::encode_jpeg(page, &jpeg).map_err(err)?;
             doc.add_jpeg(bytes, page_size).map_err(err)?;
-            false
+            None
         }
         (Format::Pdf, None) => {
             let bytes = io::encode_jpeg(page, &jpeg).map_err(err)?;
             let mut doc = PdfDocument::new();
             doc.add_jpeg(bytes, page_size).map_err(err)?;
-            doc.write(target).map_err(err)?;
-            true
+            Some(doc.to_bytes().map_err(err)?)
         }
-        (Format::Jpg, _) => io::write_jpeg(target, page, &jpeg)
-            .map(|()| true)
-            .map_err(err)?,
-        (Format::Png, _) => io::write_png(target, page, &PngOptions::default())
-            .map(|()| true)
-            .map_err(err)?,
+        (Format::Jpg, _) => Some(io::encode_jpeg(page, &jpeg).map_err(err)?),
+        (Format::Png, _) => Some(io::encode_png(page, &PngOptions::default()).map_err(err)?),
+    };
+    let written = match bytes {
+        Some(bytes) => Some(out.write(target, &bytes).map_err(err)?),
+        None => None,
     };
     report.timing_ms.encode = ms_since(start);
-    report.output.path = Some(target.to_string_lossy().into_owned());
+    report.output.path = Some(
+        written
+            .as_deref()
+            .unwrap_or(target)
+            .to_string_lossy()
+            .into_owned(),
+    );
     if let (Some(camera), Some(used)) = (&plan.camera, &mut report.camera) {
         used.file = Some(camera.path().to_owned());
     }
-    if written {
-        println!("wrote {}", summary(target, &report));
+    if let Some(written) = written {
+        println!("wrote {}", summary(&written, &report));
     }
     Ok((report, scanned.warnings))
 }
