@@ -7,4 +7,5 @@ mod enhance;
 mod lens;
 mod library;
 mod limits;
+mod outputs;
 mod scan;
