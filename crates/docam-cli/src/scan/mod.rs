@@ -31,6 +31,9 @@ use crate::progress::Progress;
 const SAMPLE_PHOTO: &[u8] = include_bytes!("../../../../examples/sample-page.jpg");
 /// The name the sample is reported under.
 const SAMPLE_NAME: &str = "sample-page.jpg";
+/// The most pages `--merge` puts into one PDF: the document is held in memory until written
+/// (about 1 MB a page at 300 dpi).
+const MAX_MERGED_PAGES: usize = 5000;
 
 /// Arguments of `docam scan`.
 #[derive(clap::Args)]
@@ -361,6 +364,12 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         (None, None) if args.merge => Format::Pdf,
         (None, None) => Format::Png,
     };
+    if args.merge && count > MAX_MERGED_PAGES {
+        return Err(usage(format!(
+            "--merge puts at most {MAX_MERGED_PAGES} pages into one PDF, got {count} inputs: \
+             split the batch"
+        )));
+    }
     if args.merge && format != Format::Pdf {
         return Err(usage(
             "--merge writes one PDF: use --format pdf (or an output ending in .pdf)".into(),

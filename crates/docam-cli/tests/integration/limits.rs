@@ -146,3 +146,14 @@ fn camera_files_with_absurd_values_are_refused_in_one_line() {
         assert!(!dir.join("page.png").exists(), "{name}");
     }
 }
+
+#[test]
+fn merging_more_pages_than_one_pdf_holds_is_a_usage_error_before_any_scan() {
+    let dir = workdir("merge");
+    let inputs: Vec<String> = (0..5001).map(|k| format!("missing-{k}.jpg")).collect();
+    let mut args = vec!["scan", "--merge"];
+    args.extend(inputs.iter().map(String::as_str));
+    let out = docam(&dir, &args);
+    assert_clean_failure(&out, 2, "at most 5000 pages into one PDF");
+    assert!(!dir.join("scan.pdf").exists());
+}
