@@ -167,6 +167,8 @@ pub(crate) fn orient<'a>(
     g: &Matrix3<f64>,
     points: impl IntoIterator<Item = &'a Vector2<f64>>,
 ) -> Matrix3<f64> {
+    // Scaled by the largest entry first: the norm of a G with entries beyond 1e154 overflows.
+    let g = g / g.amax();
     let g = g / g.norm();
     let third = g.row(2);
     let (sum, abs_sum) = points.into_iter().fold((0.0, 0.0), |(s, a), p| {

@@ -9,6 +9,7 @@ mod detect;
 mod detect_regression;
 mod enhance;
 mod estimate;
+mod fuzz_regressions;
 mod io;
 mod limits;
 mod orient;
