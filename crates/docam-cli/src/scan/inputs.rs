@@ -13,14 +13,16 @@ impl CornerTable {
     /// Reads a JSON object `{ "path": [[x, y], [x, y], [x, y], [x, y]], ... }` or CSV lines
     /// `path,x1,y1,x2,y2,x3,y3,x4,y4` (a header line and `#` comments are skipped).
     pub fn read(path: &Path) -> Result<Self, String> {
-        let text = docam::io::read_text(path).map_err(|e| format!("{}: {e}", path.display()))?;
         let what = |e: String| format!("{}: {e}", path.display());
+        let text = docam::io::read_text(path).map_err(|e| what(e.to_string()))?;
+        Self::parse(&text).map_err(what)
+    }
+
+    /// The table of a corner file's text (see [`CornerTable::read`]).
+    pub fn parse(text: &str) -> Result<Self, String> {
         if text.trim_start().starts_with('{') {
-            let raw: HashMap<String, [[f64; 2]; 4]> = serde_json::from_str(&text).map_err(|e| {
-                what(format!(
-                    "not a JSON object of input → four [x, y] corners: {e}"
-                ))
-            })?;
+            let raw: HashMap<String, [[f64; 2]; 4]> = serde_json::from_str(text)
+                .map_err(|e| format!("not a JSON object of input → four [x, y] corners: {e}"))?;
             Ok(Self(
                 raw.into_iter()
                     .map(|(k, c)| (k, c.map(|[x, y]| Vector2::new(x, y))))
@@ -44,10 +46,10 @@ impl CornerTable {
                     }
                     _ if number == 0 => {} // a header
                     _ => {
-                        return Err(what(format!(
+                        return Err(format!(
                             "line {}: expected path,x1,y1,x2,y2,x3,y3,x4,y4",
                             number + 1
-                        )));
+                        ));
                     }
                 }
             }
