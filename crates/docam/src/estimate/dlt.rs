@@ -167,8 +167,10 @@ pub(crate) fn orient<'a>(
     g: &Matrix3<f64>,
     points: impl IntoIterator<Item = &'a Vector2<f64>>,
 ) -> Matrix3<f64> {
-    // Scaled by the largest entry first: the norm of a G with entries beyond 1e154 overflows.
-    let g = g / g.amax();
+    // Divided by the largest entry first, entry by entry: the norm of a G with entries beyond
+    // 1e154 overflows, and the reciprocal of a subnormal one does.
+    let largest = g.amax();
+    let g = g.map(|v| v / largest);
     let g = g / g.norm();
     let third = g.row(2);
     let (sum, abs_sum) = points.into_iter().fold((0.0, 0.0), |(s, a), p| {

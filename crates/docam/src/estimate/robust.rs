@@ -356,7 +356,8 @@ impl<'a> Sampler<'a> {
         }
     }
 
-    /// The exact homography of the next sample, `None` if the sample is degenerate.
+    /// The exact homography of the next sample, `None` if the sample is degenerate or its
+    /// homography not representable (an entry overflows, or every entry underflows to 0).
     fn draw(&mut self) -> Option<Matrix3<f64>> {
         self.drawn += 1;
         let n = self.order.len();
@@ -371,7 +372,7 @@ impl<'a> Sampler<'a> {
         if !(general_position4(&s) && general_position4(&d)) {
             return None;
         }
-        four_point(&s, &d)
+        four_point(&s, &d).filter(|g| g.iter().all(|v| v.is_finite()) && g.amax() > 0.0)
     }
 }
 
