@@ -215,3 +215,77 @@ fn two_processes_writing_one_folder_keep_every_page() {
         .collect();
     assert_eq!(reported, visible(&out));
 }
+
+/// A PNG header declaring 20000 × 20000 pixels (above the 100 Mpx photo limit).
+fn too_large_png() -> Vec<u8> {
+    let mut png = b"\x89PNG\r\n\x1a\n".to_vec();
+    let mut ihdr = b"IHDR".to_vec();
+    ihdr.extend(20000u32.to_be_bytes());
+    ihdr.extend(20000u32.to_be_bytes());
+    ihdr.extend([8, 2, 0, 0, 0]);
+    png.extend(13u32.to_be_bytes());
+    png.extend(&ihdr);
+    png.extend(crc32(&ihdr).to_be_bytes());
+    png
+}
+
+/// The CRC-32 of PNG chunks (ISO 3309).
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut crc = !0u32;
+    for &b in bytes {
+        crc ^= u32::from(b);
+        for _ in 0..8 {
+            crc = if crc & 1 == 1 {
+                0xEDB8_8320 ^ (crc >> 1)
+            } else {
+                crc >> 1
+            };
+        }
+    }
+    !crc
+}
+
+#[test]
+fn a_mixed_batch_accounts_for_every_input_and_resumes_to_the_same_report() {
+    let dir = workdir("mixed");
+    let good: Vec<String> = (0..6).map(|k| format!("IMG_{k:04}.jpg")).collect();
+    photos(&dir.join("photos"), &good);
+    let sample = std::fs::read(dir.join("photos/IMG_0000.jpg")).unwrap();
+    std::fs::write(dir.join("photos/cut.jpg"), &sample[..sample.len() / 3]).unwrap();
+    std::fs::write(dir.join("photos/text.jpg"), b"not a photo").unwrap();
+    std::fs::write(dir.join("photos/huge.png"), too_large_png()).unwrap();
+    let mut inputs: Vec<String> = good.iter().map(|n| format!("photos/{n}")).collect();
+    inputs.insert(2, "photos/cut.jpg".into());
+    inputs.insert(4, "photos/huge.png".into());
+    inputs.push("photos/text.jpg".into());
+    let command = args(&inputs, &["-o", "out", "--report", "r.json"]);
+    let run = docam(&dir, &command);
+    assert_eq!(run.status.code(), Some(1), "{}", stderr_of(&run));
+    assert!(stderr_of(&run).contains("3 of 9 inputs failed"));
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    let entries = report.as_array().unwrap();
+    assert_eq!(entries.len(), inputs.len());
+    for (entry, input) in entries.iter().zip(&inputs) {
+        assert_eq!(entry["input"], input.as_str());
+        let bad = ["cut", "huge", "text"].iter().any(|b| input.contains(b));
+        assert_eq!(entry["error"].is_string(), bad, "{entry}");
+        assert_eq!(entry["output"]["path"].is_string(), !bad, "{entry}");
+    }
+    assert!(
+        entries[4]["error"].as_str().unwrap().contains("too large"),
+        "{}",
+        entries[4]
+    );
+    assert_eq!(visible(&dir.join("out")).len(), good.len());
+
+    // Resumed: the pages are kept, the bad inputs fail again, the report is the same.
+    let mut resume = command.clone();
+    resume.push("--skip-existing");
+    let again = docam(&dir, &resume);
+    assert_eq!(again.status.code(), Some(1));
+    let resumed: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("r.json")).unwrap()).unwrap();
+    assert_eq!(resumed, report);
+    assert_eq!(visible(&dir.join("out")).len(), good.len());
+}
