@@ -119,7 +119,7 @@ def main():
             out_png = os.path.join(work, f"{stem}.{name}.png")
             report = os.path.join(work, f"{stem}.{name}.report.json")
             try:
-                run([a.docam, "scan", photo, "-o", out_png, "--mode", mode, "--report", report])
+                run([a.docam, "scan", photo, "-o", out_png, "--mode", mode, "--report", report, "--overwrite"])
                 with open(report) as f:
                     rep = json.load(f)[0]
                 # The output's top-left corner (the page may have been turned upright: --orient).

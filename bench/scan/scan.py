@@ -482,9 +482,10 @@ def end_to_end(args):
     py = sys.executable
     script = Path(__file__).resolve().parent / "opencv_pdf.py"
     cases = [
-        ("docam scan (all threads)", [args.docam, "scan", photo, "-o", d / "docam.pdf"]),
+        ("docam scan (all threads)", [args.docam, "scan", photo, "-o", d / "docam.pdf", "--overwrite"]),
         ("OpenCV pipeline (all threads)", [py, script, photo, d / "opencv.pdf"]),
-        ("docam scan --threads 1", [args.docam, "scan", photo, "-o", d / "docam1.pdf", "--threads", "1"]),
+        ("docam scan --threads 1", [args.docam, "scan", photo, "-o", d / "docam1.pdf", "--threads", "1",
+                                     "--overwrite"]),
         ("OpenCV pipeline, cv2.setNumThreads(1)", [py, script, photo, d / "opencv1.pdf", "--threads", "1"]),
     ]
     for _, cmd in cases:  # warm-up: page cache, first-run costs
