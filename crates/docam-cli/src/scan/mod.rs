@@ -32,7 +32,7 @@ const SAMPLE_PHOTO: &[u8] = include_bytes!("../../../../examples/sample-page.jpg
 /// The name the sample is reported under.
 const SAMPLE_NAME: &str = "sample-page.jpg";
 /// The most pages `--merge` puts into one PDF: the document is held in memory until written
-/// (about 1 MB a page at 300 dpi).
+/// (the sample page at 300 dpi is 0.5 MB).
 const MAX_MERGED_PAGES: usize = 5000;
 
 /// Arguments of `docam scan`.
