@@ -27,6 +27,7 @@ pub mod estimate;
 pub mod image;
 mod imgproc;
 pub mod io;
+pub mod ocr;
 pub mod orient;
 pub mod rectify;
 pub mod scan;

@@ -110,6 +110,17 @@ pub enum IoError {
     /// A PDF with no pages was to be written.
     #[error("a PDF document needs at least one page")]
     EmptyDocument,
+    /// A bilevel page ([`super::PdfDocument::add_bilevel`]) was given a colour image.
+    #[error("a bilevel page needs a grey image")]
+    NotGray,
+    /// No JPEG quality gives a file within the size asked for.
+    #[error("no JPEG quality fits {max_bytes} bytes: quality 1 takes {smallest}")]
+    SizeLimit {
+        /// The limit (bytes).
+        max_bytes: usize,
+        /// The size at quality 1 (bytes).
+        smallest: usize,
+    },
     /// The encoder failed.
     #[error("cannot encode {format}: {detail}")]
     Encode {

@@ -25,6 +25,7 @@
 //! `kamadak-exif` (the TIFF structure of EXIF), `pdf-writer`.
 
 mod atomic;
+mod ccitt;
 pub mod camera_file;
 mod error;
 mod exif;
@@ -47,10 +48,12 @@ pub use self::exif::{ExifFocalRule, ExifInfo};
 pub use self::format::{ImageFormat, detect_format};
 pub use self::jpeg::{ChromaSubsampling, JpegOptions};
 pub use self::orientation::Orientation;
-pub use self::pdf::{PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument};
+pub use self::pdf::{
+    BILEVEL_THRESHOLD, PAGE_SIDE_RANGE_PT, POINTS_PER_INCH, PageSize, PdfDocument, PdfInfo,
+};
 pub use self::png::{PngCompression, PngOptions};
 
-use crate::image::Image;
+use crate::image::{Image, PixelFormat};
 
 /// The default [`ReadOptions::max_pixels`]: 100 megapixels.
 pub const DEFAULT_MAX_PIXELS: u64 = 100_000_000;
@@ -177,6 +180,77 @@ pub fn encode_png(image: &Image, options: &PngOptions) -> Result<Vec<u8>, IoErro
 /// [`IoError::Encode`] for an EXIF block too large for one APP1 segment.
 pub fn encode_jpeg(image: &Image, options: &JpegOptions) -> Result<Vec<u8>, IoError> {
     jpeg::encode(image, options)
+}
+
+/// The JPEG file of `image` at the highest quality, at most [`JpegOptions::quality`], whose size
+/// is at most `max_bytes`, and that quality: a bisection over the quality, about seven
+/// encodings.
+///
+/// ```
+/// use docam::image::{Image, PixelFormat};
+/// use docam::io::{encode_jpeg_within, JpegOptions};
+/// let noise = Image::from_fn(64, 64, PixelFormat::Gray, |x, y, p| p[0] = ((x * 7919 + y * 104_729) % 251) as u8)?;
+/// let (jpeg, quality) = encode_jpeg_within(&noise, &JpegOptions::default(), 2000)?;
+/// assert!(jpeg.len() <= 2000 && quality < 90);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+///
+/// # Errors
+/// [`IoError::SizeLimit`] when even quality 1 is larger; else as [`encode_jpeg`].
+pub fn encode_jpeg_within(
+    image: &Image,
+    options: &JpegOptions,
+    max_bytes: usize,
+) -> Result<(Vec<u8>, u8), IoError> {
+    let at = |quality: u8| {
+        encode_jpeg(
+            image,
+            &JpegOptions {
+                quality,
+                ..options.clone()
+            },
+        )
+    };
+    let best = at(options.quality)?;
+    if best.len() <= max_bytes {
+        return Ok((best, options.quality));
+    }
+    let smallest = at(1)?;
+    if smallest.len() > max_bytes {
+        return Err(IoError::SizeLimit {
+            max_bytes,
+            smallest: smallest.len(),
+        });
+    }
+    // Invariant: quality `lo` fits, `hi` does not.
+    let (mut lo, mut hi, mut fit) = (1u8, options.quality, smallest);
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        let bytes = at(mid)?;
+        if bytes.len() <= max_bytes {
+            (lo, fit) = (mid, bytes);
+        } else {
+            hi = mid;
+        }
+    }
+    Ok((fit, lo))
+}
+
+/// The CCITT Group 4 data (ITU-T T.6, as PDF's CCITTFaxDecode reads it with `/K -1` and the
+/// other parameters at their defaults but `/Columns` and `/Rows`, ending with EOFB) of a grey
+/// image made bilevel: black below [`BILEVEL_THRESHOLD`].
+///
+/// # Errors
+/// [`IoError::NotGray`] for a colour image.
+pub fn encode_ccitt_g4(image: &Image) -> Result<Vec<u8>, IoError> {
+    if image.format() != PixelFormat::Gray {
+        return Err(IoError::NotGray);
+    }
+    let w = image.width() as usize;
+    let data = image.data();
+    Ok(ccitt::encode_g4(w, image.height() as usize, |x, y| {
+        data[y * w + x] < BILEVEL_THRESHOLD
+    }))
 }
 
 /// Writes `image` as a PNG file at `path`, atomically.

@@ -2,12 +2,27 @@
 
 use std::path::Path;
 
-use pdf_writer::{Content, Filter, Finish, Name, Pdf, Rect, Ref, TextStr};
+use std::time::SystemTime;
+
+use pdf_writer::types::TextRenderingMode;
+use pdf_writer::types::{SystemInfo, UnicodeCmap};
+use pdf_writer::{Content, Date, Filter, Finish, Name, Pdf, Rect, Ref, Str, TextStr};
 
 use super::png::predicted_zlib;
 use super::{ExifInfo, ImageFormat, IoError, Orientation, atomic, jpeg};
 use crate::image::{Image, PixelFormat};
+use crate::ocr::Word;
 use crate::rectify::MM_PER_INCH;
+
+/// The producer written in the information dictionary.
+const PRODUCER: &str = concat!("docam ", env!("CARGO_PKG_VERSION"));
+/// Grey levels below this are black on a bilevel page ([`PdfDocument::add_bilevel`]).
+pub const BILEVEL_THRESHOLD: u8 = 128;
+/// The character codes of one simple font (one byte each).
+const CODES_PER_FONT: usize = 256;
+/// The advance of every glyph of the text layer's font, in its text space units (the font
+/// matrix maps 1000 glyph units to one).
+const GLYPH_ADVANCE: f32 = 1000.0;
 
 /// PDF points per inch (ISO 32000-1 §8.3.2.3: the default user space unit is 1/72 inch).
 pub const POINTS_PER_INCH: f64 = 72.0;
@@ -92,6 +107,12 @@ enum PageImage {
         /// Its EXIF orientation, applied by the placement on the page.
         orientation: Orientation,
     },
+    /// One bit per pixel, CCITT Group 4 (CCITTFaxDecode, /K −1), 0 black.
+    Bilevel {
+        data: Vec<u8>,
+        width: u32,
+        height: u32,
+    },
     /// PNG-predicted zlib streams (FlateDecode) of the colour and, if any, the alpha samples.
     Flate {
         data: Vec<u8>,
@@ -106,7 +127,21 @@ enum PageImage {
 struct Page {
     /// The page's (width, height) in points.
     size_pt: (f64, f64),
+    /// The image's displayed (width, height) in pixels.
+    size_px: (u32, u32),
     image: PageImage,
+    /// The invisible words over the image.
+    words: Vec<Word>,
+}
+
+/// What the document's information dictionary says besides its producer (`docam` and its
+/// version, always written).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PdfInfo {
+    /// The document's title.
+    pub title: Option<String>,
+    /// When the document was made (written as UTC).
+    pub created: Option<SystemTime>,
 }
 
 /// A multi-page PDF document, built page by page in order and written at once.
@@ -134,6 +169,7 @@ struct Page {
 #[derive(Debug, Clone, Default)]
 pub struct PdfDocument {
     pages: Vec<Page>,
+    info: PdfInfo,
 }
 
 /// The content-stream matrix [a b c d e f] that draws an image XObject (its unit square, row 0
@@ -191,6 +227,8 @@ impl PdfDocument {
         };
         self.pages.push(Page {
             size_pt,
+            size_px: (image.width(), image.height()),
+            words: Vec::new(),
             image: PageImage::Flate {
                 data,
                 width: image.width(),
@@ -237,6 +275,8 @@ impl PdfDocument {
         let size_pt = size.points(dw, dh)?;
         self.pages.push(Page {
             size_pt,
+            size_px: (dw, dh),
+            words: Vec::new(),
             image: PageImage::Jpeg {
                 data: jpeg,
                 width: header.width,
@@ -248,6 +288,62 @@ impl PdfDocument {
         Ok(self)
     }
 
+    /// Adds a page showing the grey `image` in one bit per pixel (CCITT Group 4,
+    /// [`super::encode_ccitt_g4`]: black below [`BILEVEL_THRESHOLD`]), sized by `size`: for
+    /// pages that are black and white already, such as [`crate::enhance::Mode::Bw`]'s.
+    ///
+    /// # Errors
+    /// [`IoError::NotGray`] for a colour image; the errors of [`PageSize::points`].
+    pub fn add_bilevel(&mut self, image: &Image, size: PageSize) -> Result<&mut Self, IoError> {
+        let size_pt = size.points(image.width(), image.height())?;
+        let data = super::encode_ccitt_g4(image)?;
+        self.pages.push(Page {
+            size_pt,
+            size_px: (image.width(), image.height()),
+            words: Vec::new(),
+            image: PageImage::Bilevel {
+                data,
+                width: image.width(),
+                height: image.height(),
+            },
+        });
+        Ok(self)
+    }
+
+    /// Lays `words` over the last page added as invisible text (rendering mode 3, ISO 32000-1
+    /// §9.3.6), each word on its box: its baseline the box's bottom edge, its font size the
+    /// box's height and its horizontal scaling such that it spans the box's width, so that text
+    /// extraction, search and selection find it where it is printed. The boxes are in the
+    /// pixels of the page's image as displayed (as [`crate::ocr::recognize`] gives them).
+    ///
+    /// # Errors
+    /// [`IoError::EmptyDocument`] before any page; [`IoError::InvalidPageSize`] for a box that
+    /// is empty or reaches outside the image.
+    pub fn add_text_layer(&mut self, words: &[Word]) -> Result<&mut Self, IoError> {
+        let page = self.pages.last_mut().ok_or(IoError::EmptyDocument)?;
+        let (w, h) = page.size_px;
+        if let Some(bad) = words.iter().find(|x| {
+            x.width == 0
+                || x.height == 0
+                || u64::from(x.left) + u64::from(x.width) > u64::from(w)
+                || u64::from(x.top) + u64::from(x.height) > u64::from(h)
+        }) {
+            return Err(IoError::InvalidPageSize(format!(
+                "the box of the word {:?} ({}×{} px at {}, {}) is empty or outside the {w}×{h} image",
+                bad.text, bad.width, bad.height, bad.left, bad.top
+            )));
+        }
+        page.words
+            .extend(words.iter().filter(|x| !x.text.is_empty()).cloned());
+        Ok(self)
+    }
+
+    /// Sets the information dictionary's title and creation date.
+    pub fn set_info(&mut self, info: PdfInfo) -> &mut Self {
+        self.info = info;
+        self
+    }
+
     /// The PDF file.
     ///
     /// # Errors
@@ -256,97 +352,58 @@ impl PdfDocument {
         if self.pages.is_empty() {
             return Err(IoError::EmptyDocument);
         }
+        let mut next_id = 0;
+        let mut alloc = || {
+            next_id += 1;
+            Ref::new(next_id)
+        };
         let mut pdf = Pdf::new();
-        let catalog = Ref::new(1);
-        let tree = Ref::new(2);
-        let info = Ref::new(3);
-        // Page i uses the ids 4 + 4i (page), +1 (content), +2 (image), +3 (soft mask).
-        let ids = |i: usize, k: i32| Ref::new(4 + 4 * i as i32 + k);
+        let (catalog, tree, info) = (alloc(), alloc(), alloc());
+        let page_ids: Vec<Ref> = self.pages.iter().map(|_| alloc()).collect();
+        let font = TextFont::new(&self.pages);
+        let font_ids: Vec<(Ref, Ref)> = (0..font.count()).map(|_| (alloc(), alloc())).collect();
+        let glyph_id = alloc();
         pdf.catalog(catalog).pages(tree);
         pdf.pages(tree)
-            .kids((0..self.pages.len()).map(|i| ids(i, 0)))
+            .kids(page_ids.iter().copied())
             .count(self.pages.len() as i32);
-        pdf.document_info(info).producer(TextStr("docam"));
+        let mut doc_info = pdf.document_info(info);
+        doc_info.producer(TextStr(PRODUCER));
+        if let Some(title) = &self.info.title {
+            doc_info.title(TextStr(title));
+        }
+        if let Some(created) = self.info.created {
+            doc_info.creation_date(pdf_date(created));
+        }
+        doc_info.finish();
+        font.write(&mut pdf, &font_ids, glyph_id);
+
         let image_name = Name(b"Im0");
-        for (i, page) in self.pages.iter().enumerate() {
+        for (page, &page_id) in self.pages.iter().zip(&page_ids) {
             let (w, h) = (page.size_pt.0 as f32, page.size_pt.1 as f32);
-            let (page_id, content_id, image_id, mask_id) =
-                (ids(i, 0), ids(i, 1), ids(i, 2), ids(i, 3));
+            let (content_id, image_id, mask_id) = (alloc(), alloc(), alloc());
             let mut p = pdf.page(page_id);
             p.parent(tree)
                 .media_box(Rect::new(0.0, 0.0, w, h))
                 .contents(content_id);
-            p.resources().x_objects().pair(image_name, image_id);
+            let mut resources = p.resources();
+            resources.x_objects().pair(image_name, image_id);
+            if !page.words.is_empty() {
+                let mut fonts = resources.fonts();
+                for (k, (id, _)) in font_ids.iter().enumerate() {
+                    fonts.pair(Name(font_name(k).as_bytes()), *id);
+                }
+            }
+            resources.finish();
             p.finish();
-
-            let orientation = match &page.image {
-                PageImage::Jpeg {
-                    data,
-                    width,
-                    height,
-                    gray,
-                    orientation,
-                } => {
-                    let mut x = pdf.image_xobject(image_id, data);
-                    x.filter(Filter::DctDecode);
-                    x.width(*width as i32)
-                        .height(*height as i32)
-                        .bits_per_component(8);
-                    if *gray {
-                        x.color_space().device_gray();
-                    } else {
-                        x.color_space().device_rgb();
-                    }
-                    *orientation
-                }
-                PageImage::Flate {
-                    data,
-                    width,
-                    height,
-                    gray,
-                    alpha,
-                } => {
-                    let mut x = pdf.image_xobject(image_id, data);
-                    x.filter(Filter::FlateDecode);
-                    x.width(*width as i32)
-                        .height(*height as i32)
-                        .bits_per_component(8);
-                    x.decode_parms()
-                        .predictor(pdf_writer::types::Predictor::PngOptimum)
-                        .colors(if *gray { 1 } else { 3 })
-                        .bits_per_component(8)
-                        .columns(*width as i32);
-                    if *gray {
-                        x.color_space().device_gray();
-                    } else {
-                        x.color_space().device_rgb();
-                    }
-                    if alpha.is_some() {
-                        x.s_mask(mask_id);
-                    }
-                    x.finish();
-                    if let Some(alpha) = alpha {
-                        let mut m = pdf.image_xobject(mask_id, alpha);
-                        m.filter(Filter::FlateDecode);
-                        m.width(*width as i32)
-                            .height(*height as i32)
-                            .bits_per_component(8);
-                        m.decode_parms()
-                            .predictor(pdf_writer::types::Predictor::PngOptimum)
-                            .colors(1)
-                            .bits_per_component(8)
-                            .columns(*width as i32);
-                        m.color_space().device_gray();
-                    }
-                    Orientation::Normal
-                }
-            };
+            let orientation = write_image(&mut pdf, &page.image, image_id, mask_id);
             let mut content = Content::new();
             content
                 .save_state()
                 .transform(placement(orientation, w, h))
                 .x_object(image_name)
                 .restore_state();
+            font.show_words(&mut content, page);
             pdf.stream(content_id, &content.finish());
         }
         Ok(pdf.finish())
@@ -360,4 +417,217 @@ impl PdfDocument {
         let bytes = self.to_bytes()?;
         atomic::write_atomic(path, &bytes)
     }
+}
+
+/// Writes a page's image XObject (and its soft mask, if any); returns the orientation in which
+/// it is to be placed.
+fn write_image(pdf: &mut Pdf, image: &PageImage, image_id: Ref, mask_id: Ref) -> Orientation {
+    match image {
+        PageImage::Jpeg {
+            data,
+            width,
+            height,
+            gray,
+            orientation,
+        } => {
+            let mut x = pdf.image_xobject(image_id, data);
+            x.filter(Filter::DctDecode);
+            x.width(*width as i32)
+                .height(*height as i32)
+                .bits_per_component(8);
+            if *gray {
+                x.color_space().device_gray();
+            } else {
+                x.color_space().device_rgb();
+            }
+            *orientation
+        }
+        PageImage::Bilevel {
+            data,
+            width,
+            height,
+        } => {
+            let mut x = pdf.image_xobject(image_id, data);
+            x.filter(Filter::CcittFaxDecode);
+            x.width(*width as i32)
+                .height(*height as i32)
+                .bits_per_component(1);
+            x.decode_parms()
+                .k(-1)
+                .columns(*width as i32)
+                .rows(*height as i32);
+            x.color_space().device_gray();
+            Orientation::Normal
+        }
+        PageImage::Flate {
+            data,
+            width,
+            height,
+            gray,
+            alpha,
+        } => {
+            let mut x = pdf.image_xobject(image_id, data);
+            x.filter(Filter::FlateDecode);
+            x.width(*width as i32)
+                .height(*height as i32)
+                .bits_per_component(8);
+            x.decode_parms()
+                .predictor(pdf_writer::types::Predictor::PngOptimum)
+                .colors(if *gray { 1 } else { 3 })
+                .bits_per_component(8)
+                .columns(*width as i32);
+            if *gray {
+                x.color_space().device_gray();
+            } else {
+                x.color_space().device_rgb();
+            }
+            if alpha.is_some() {
+                x.s_mask(mask_id);
+            }
+            x.finish();
+            if let Some(alpha) = alpha {
+                let mut m = pdf.image_xobject(mask_id, alpha);
+                m.filter(Filter::FlateDecode);
+                m.width(*width as i32)
+                    .height(*height as i32)
+                    .bits_per_component(8);
+                m.decode_parms()
+                    .predictor(pdf_writer::types::Predictor::PngOptimum)
+                    .colors(1)
+                    .bits_per_component(8)
+                    .columns(*width as i32);
+                m.color_space().device_gray();
+            }
+            Orientation::Normal
+        }
+    }
+}
+
+/// The resource name of the text layer's font `k`.
+fn font_name(k: usize) -> String {
+    format!("T{k}")
+}
+
+/// The text layer's fonts: Type 3 fonts (ISO 32000-1 §9.6.5) whose every code shows one empty
+/// glyph of advance 1 em, with a ToUnicode map giving each code its character; the characters
+/// of the document's words in order of first appearance, 256 to a font.
+struct TextFont {
+    chars: Vec<char>,
+    index: std::collections::HashMap<char, usize>,
+}
+
+impl TextFont {
+    fn new(pages: &[Page]) -> Self {
+        let mut font = TextFont {
+            chars: Vec::new(),
+            index: std::collections::HashMap::new(),
+        };
+        for c in pages.iter().flat_map(|p| &p.words).flat_map(|w| w.text.chars()) {
+            font.index.entry(c).or_insert_with(|| {
+                font.chars.push(c);
+                font.chars.len() - 1
+            });
+        }
+        font
+    }
+
+    fn count(&self) -> usize {
+        self.chars.len().div_ceil(CODES_PER_FONT)
+    }
+
+    /// Writes each font (its dictionary and ToUnicode map at `ids[k]`) and the empty glyph.
+    fn write(&self, pdf: &mut Pdf, ids: &[(Ref, Ref)], glyph_id: Ref) {
+        if ids.is_empty() {
+            return;
+        }
+        let mut glyph = Content::new();
+        glyph.start_color_glyph(GLYPH_ADVANCE);
+        pdf.stream(glyph_id, &glyph.finish());
+        let glyph_name = Name(b"g");
+        for (chars, &(font_id, cmap_id)) in self.chars.chunks(CODES_PER_FONT).zip(ids) {
+            let last = (chars.len() - 1) as u8;
+            let mut font = pdf.type3_font(font_id);
+            font.bbox(Rect::new(0.0, 0.0, GLYPH_ADVANCE, GLYPH_ADVANCE))
+                .matrix([1.0 / GLYPH_ADVANCE, 0.0, 0.0, 1.0 / GLYPH_ADVANCE, 0.0, 0.0])
+                .first_char(0)
+                .last_char(last)
+                .widths(chars.iter().map(|_| GLYPH_ADVANCE))
+                .to_unicode(cmap_id);
+            font.char_procs().pair(glyph_name, glyph_id);
+            font.encoding_custom()
+                .differences()
+                .consecutive(0, chars.iter().map(|_| glyph_name));
+            font.resources();
+            font.finish();
+            let mut cmap = UnicodeCmap::<u8>::new(
+                Name(b"docam-text"),
+                SystemInfo {
+                    registry: Str(b"Adobe"),
+                    ordering: Str(b"Identity"),
+                    supplement: 0,
+                },
+            );
+            for (code, &c) in chars.iter().enumerate() {
+                cmap.pair(code as u8, c);
+            }
+            pdf.cmap(cmap_id, &cmap.finish());
+        }
+    }
+
+    /// The content that shows the page's words, invisible, each on its box.
+    fn show_words(&self, content: &mut Content, page: &Page) {
+        if page.words.is_empty() {
+            return;
+        }
+        let sx = page.size_pt.0 / f64::from(page.size_px.0);
+        let sy = page.size_pt.1 / f64::from(page.size_px.1);
+        content
+            .begin_text()
+            .set_text_rendering_mode(TextRenderingMode::Invisible);
+        for word in &page.words {
+            let size = f64::from(word.height) * sy;
+            let width = f64::from(word.width) * sx;
+            let n = word.text.chars().count() as f64;
+            let x = f64::from(word.left) * sx;
+            let baseline = page.size_pt.1 - f64::from(word.top + word.height) * sy;
+            content
+                .set_horizontal_scaling((100.0 * width / (n * size)) as f32)
+                .set_text_matrix([1.0, 0.0, 0.0, 1.0, x as f32, baseline as f32]);
+            let codes: Vec<usize> = word.text.chars().map(|c| self.index[&c]).collect();
+            for run in codes.chunk_by(|a, b| a / CODES_PER_FONT == b / CODES_PER_FONT) {
+                let bytes: Vec<u8> = run.iter().map(|i| (i % CODES_PER_FONT) as u8).collect();
+                content
+                    .set_font(Name(font_name(run[0] / CODES_PER_FONT).as_bytes()), size as f32)
+                    .show(Str(&bytes));
+            }
+        }
+        content.end_text();
+    }
+}
+
+/// The PDF date of a time, in UTC (the civil date from days since 1970-01-01: H. Hinnant's
+/// `civil_from_days`).
+fn pdf_date(time: SystemTime) -> Date {
+    let secs = time
+        .duration_since(SystemTime::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let days = (secs / 86_400) as i64;
+    let rem = secs % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    Date::new(year.clamp(0, 9999) as u16)
+        .month(month as u8)
+        .day(day as u8)
+        .hour((rem / 3600) as u8)
+        .minute((rem % 3600 / 60) as u8)
+        .second((rem % 60) as u8)
+        .utc_offset_hour(0)
+        .utc_offset_minute(0)
 }
