@@ -26,6 +26,9 @@ use crate::image::{Image, PixelFormat};
 
 /// The language [`OcrOptions::default`] asks for.
 pub const DEFAULT_LANGUAGE: &str = "eng";
+/// The least contrast (grey levels between a box's darkest and lightest pixel) for which
+/// [`OcrPage::fit_to_ink`] takes the box's ink for a word's.
+const MIN_INK_CONTRAST: u8 = 64;
 /// The Debian package of the `tesseract` command.
 pub const TESSERACT_PACKAGE: &str = "tesseract-ocr";
 
@@ -133,6 +136,31 @@ impl OcrPage {
         (n > 0).then(|| self.words.iter().map(|w| w.confidence).sum::<f64>() / n as f64)
     }
 
+    /// Fits each word's box to its ink. Tesseract's boxes (from its LSTM's character positions)
+    /// overshoot by several pixels, often over the gap to the next word and into it: the facing
+    /// edges of two words of a line whose boxes touch or overlap are first moved to the widest
+    /// blank gap between them, then each box shrinks to the ink in it. Ink is a pixel darker (in
+    /// luma) than halfway between the darkest and the lightest of the box; a box of less contrast
+    /// than [`MIN_INK_CONTRAST`] is kept as it is. The boxes must lie in `page`, the image the
+    /// words were read from.
+    pub fn fit_to_ink(&mut self, page: &Image) {
+        let Ok(gray) = crate::enhance::to_gray(page) else {
+            return;
+        };
+        for i in 1..self.words.len() {
+            let (before, after) = self.words.split_at_mut(i);
+            let (a, b) = (&mut before[i - 1], &mut after[0]);
+            if a.line == b.line {
+                part(&gray, a, b);
+            }
+        }
+        for word in &mut self.words {
+            if let Some((left, top, width, height)) = ink_box(&gray, word) {
+                (word.left, word.top, word.width, word.height) = (left, top, width, height);
+            }
+        }
+    }
+
     /// The plain text: a line's words joined by a space, lines by a newline, paragraphs by an
     /// empty line; a newline at the end unless there are no words.
     ///
@@ -166,13 +194,130 @@ impl OcrPage {
     }
 }
 
+/// The pixels of a box of a grey page, row by row.
+struct Region<'a> {
+    page: &'a Image,
+    left: usize,
+    top: usize,
+    width: usize,
+    height: usize,
+}
+
+impl<'a> Region<'a> {
+    /// The box of `word`, `None` when it leaves the page or is empty.
+    fn of(page: &'a Image, left: u32, top: u32, width: u32, height: u32) -> Option<Self> {
+        let r = Region {
+            page,
+            left: left as usize,
+            top: top as usize,
+            width: width as usize,
+            height: height as usize,
+        };
+        let inside =
+            r.left + r.width <= page.width() as usize && r.top + r.height <= page.height() as usize;
+        (inside && r.width > 0 && r.height > 0).then_some(r)
+    }
+
+    fn rows(&self) -> impl Iterator<Item = &'a [u8]> + '_ {
+        let stride = self.page.width() as usize;
+        (self.top..self.top + self.height)
+            .map(move |y| &self.page.data()[y * stride + self.left..][..self.width])
+    }
+
+    /// The grey level below which a pixel is ink: halfway between the darkest and the lightest;
+    /// `None` below [`MIN_INK_CONTRAST`].
+    fn ink_threshold(&self) -> Option<u8> {
+        let (lo, hi) = self
+            .rows()
+            .flatten()
+            .fold((u8::MAX, 0), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+        (hi.saturating_sub(lo) >= MIN_INK_CONTRAST).then(|| lo + (hi - lo) / 2)
+    }
+
+    /// Whether each column holds ink.
+    fn ink_columns(&self, threshold: u8) -> Vec<bool> {
+        let mut ink = vec![false; self.width];
+        for row in self.rows() {
+            for (c, &v) in ink.iter_mut().zip(row) {
+                *c |= v < threshold;
+            }
+        }
+        ink
+    }
+}
+
+/// Moves the facing edges of two neighbouring words of a line whose boxes touch or overlap
+/// to the widest blank gap between the two words' centres, if there is one.
+fn part(page: &Image, a: &mut Word, b: &mut Word) {
+    if a.left + a.width < b.left || b.left <= a.left {
+        return;
+    }
+    let top = a.top.min(b.top);
+    let bottom = (a.top + a.height).max(b.top + b.height);
+    let right = (b.left + b.width).max(a.left + a.width);
+    let Some(region) = Region::of(page, a.left, top, right - a.left, bottom - top) else {
+        return;
+    };
+    let Some(threshold) = region.ink_threshold() else {
+        return;
+    };
+    let ink = region.ink_columns(threshold);
+    let (from, to) = (
+        (a.width / 2) as usize,
+        (b.left - a.left + b.width / 2) as usize,
+    );
+    let mut widest: Option<(usize, usize)> = None;
+    let mut x = from;
+    while x < to {
+        if ink[x] {
+            x += 1;
+            continue;
+        }
+        let start = x;
+        while x < to && !ink[x] {
+            x += 1;
+        }
+        if widest.is_none_or(|(s, e)| x - start > e - s) {
+            widest = Some((start, x));
+        }
+    }
+    if let Some((start, end)) = widest {
+        let (a_right, b_left) = (a.left + start as u32, a.left + end as u32);
+        let b_right = b.left + b.width;
+        a.width = a_right - a.left;
+        (b.left, b.width) = (b_left, b_right - b_left);
+    }
+}
+
+/// The box of the ink of `word` in the grey `page` (left, top, width, height), or `None` to keep
+/// its box ([`OcrPage::fit_to_ink`]).
+fn ink_box(page: &Image, word: &Word) -> Option<(u32, u32, u32, u32)> {
+    let region = Region::of(page, word.left, word.top, word.width, word.height)?;
+    let threshold = region.ink_threshold()?;
+    let ink = region.ink_columns(threshold);
+    let left = ink.iter().position(|&c| c)?;
+    let right = ink.iter().rposition(|&c| c)? + 1;
+    let ink_rows: Vec<usize> = region
+        .rows()
+        .enumerate()
+        .filter(|(_, row)| row[left..right].iter().any(|&v| v < threshold))
+        .map(|(y, _)| y)
+        .collect();
+    let (top, bottom) = (*ink_rows.first()?, *ink_rows.last()? + 1);
+    Some((
+        word.left + left as u32,
+        word.top + top as u32,
+        (right - left) as u32,
+        (bottom - top) as u32,
+    ))
+}
+
 /// The languages of `options`, each checked to be a Tesseract code.
 fn languages(options: &OcrOptions) -> Result<Vec<&str>, OcrError> {
     let codes: Vec<&str> = options.languages.split('+').collect();
     let valid = |c: &str| {
         !c.is_empty()
-            && c
-                .chars()
+            && c.chars()
                 .all(|ch| ch.is_ascii_alphanumeric() || ch == '_' || ch == '-')
     };
     if codes.iter().all(|c| valid(c)) {
@@ -315,7 +460,7 @@ pub fn parse_tsv(tsv: &str) -> Result<OcrPage, OcrError> {
 }
 
 /// Recognises the words of `page` (printed at `dpi` dots per inch, which Tesseract uses to size
-/// its text) with Tesseract.
+/// its text) with Tesseract, their boxes fitted to their ink ([`OcrPage::fit_to_ink`]).
 ///
 /// # Errors
 /// [`OcrError::InvalidLanguage`]; [`OcrError::NotInstalled`] when the command is not there;
@@ -339,8 +484,12 @@ pub fn recognize(page: &Image, dpi: f64, options: &OcrOptions) -> Result<OcrPage
     })?;
     // Fed from a thread: Tesseract may print before it has read everything.
     let feeder = std::thread::spawn(move || stdin.write_all(&input));
-    let output = child.wait_with_output().map_err(|e| run_error(options, e))?;
-    let fed = feeder.join().unwrap_or_else(|_| Err(std::io::Error::other("feeder panicked")));
+    let output = child
+        .wait_with_output()
+        .map_err(|e| run_error(options, e))?;
+    let fed = feeder
+        .join()
+        .unwrap_or_else(|_| Err(std::io::Error::other("feeder panicked")));
     if !output.status.success() {
         return Err(OcrError::Failed {
             status: output.status.to_string(),
@@ -351,7 +500,9 @@ pub fn recognize(page: &Image, dpi: f64, options: &OcrOptions) -> Result<OcrPage
         binary: options.tesseract.clone(),
         source,
     })?;
-    parse_tsv(&String::from_utf8_lossy(&output.stdout))
+    let mut words = parse_tsv(&String::from_utf8_lossy(&output.stdout))?;
+    words.fit_to_ink(page);
+    Ok(words)
 }
 
 #[cfg(test)]
@@ -380,8 +531,51 @@ mod tests {
     }
 
     #[test]
+    fn boxes_shrink_to_their_ink_without_a_neighbours_glyph() {
+        // Paper 250; a word's ink (30) in columns 20..60, rows 12..30; the next word's first
+        // stroke from column 75.
+        let page = Image::from_fn(120, 50, PixelFormat::Gray, |x, y, p| {
+            let word = (20..60).contains(&x) && (12..30).contains(&y) && x % 6 != 5;
+            let next = (75..80).contains(&x) && (14..30).contains(&y);
+            p[0] = if word || next { 30 } else { 250 };
+        })
+        .unwrap();
+        let word = |left, top, width, height, line| Word {
+            text: "word".into(),
+            left,
+            top,
+            width,
+            height,
+            confidence: 90.0,
+            line,
+            paragraph: 0,
+        };
+        // The first box reaches into the next word's; the third is on another line.
+        let mut ocr = OcrPage {
+            words: vec![
+                word(15, 8, 63, 26, 0),
+                word(78, 9, 30, 24, 0),
+                word(2, 2, 10, 10, 1),
+            ],
+        };
+        ocr.fit_to_ink(&page);
+        let boxes: Vec<_> = ocr
+            .words
+            .iter()
+            .map(|w| (w.left, w.top, w.width, w.height))
+            .collect();
+        assert_eq!(boxes[0], (20, 12, 40, 18));
+        assert_eq!(boxes[1], (75, 14, 5, 16));
+        // A blank box has nothing to fit to.
+        assert_eq!(boxes[2], (2, 2, 10, 10));
+    }
+
+    #[test]
     fn tsv_refuses_other_output() {
-        assert!(matches!(parse_tsv("Hello world\n"), Err(OcrError::Output(_))));
+        assert!(matches!(
+            parse_tsv("Hello world\n"),
+            Err(OcrError::Output(_))
+        ));
         let short = "level\tpage_num\tblock_num\tpar_num\tline_num\tword_num\tleft\ttop\twidth\theight\tconf\ttext\n5\t1\n";
         assert!(matches!(parse_tsv(short), Err(OcrError::Output(_))));
     }
@@ -393,8 +587,14 @@ mod tests {
             ..OcrOptions::default()
         };
         assert_eq!(languages(&with("deu+eng")).unwrap(), ["deu", "eng"]);
-        assert!(matches!(languages(&with("eng; rm")), Err(OcrError::InvalidLanguage(_))));
-        assert!(matches!(languages(&with("eng+")), Err(OcrError::InvalidLanguage(_))));
+        assert!(matches!(
+            languages(&with("eng; rm")),
+            Err(OcrError::InvalidLanguage(_))
+        ));
+        assert!(matches!(
+            languages(&with("eng+")),
+            Err(OcrError::InvalidLanguage(_))
+        ));
         assert_eq!(language_package("chi_sim"), "tesseract-ocr-chi-sim");
     }
 

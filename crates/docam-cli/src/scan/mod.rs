@@ -7,11 +7,12 @@ use std::time::Instant;
 
 use clap::ValueEnum;
 use docam::enhance::Mode;
-use docam::io::{self, JpegOptions, PageSize, PdfDocument, PngOptions};
+use docam::io::{self, JpegOptions, PageSize, PdfDocument, PdfInfo, PngOptions};
+use docam::ocr::{self, OcrOptions, OcrPage};
 use docam::rectify::Paper;
 use docam::scan::{
-    self, FocalPolicy, Located, OrientPolicy, PaperPolicy, Photo, ScanError, ScanOptions,
-    ScanReport, ScanWarning, ms_since,
+    self, FocalPolicy, Located, OcrReport, OrientPolicy, PaperPolicy, Photo, ScanError,
+    ScanOptions, ScanReport, ScanWarning, ms_since,
 };
 use docam::warp::Interpolation;
 use nalgebra::Vector2;
@@ -93,7 +94,23 @@ pub struct Args {
     /// kept as it lay.
     #[arg(long, value_enum, default_value_t = OrientArg::Auto)]
     orient: OrientArg,
+    /// Recognise the text with Tesseract (LANG: its language codes, e.g. deu+eng; default eng):
+    /// laid invisibly over each PDF page, searchable and selectable, or written beside a PNG or
+    /// JPEG page as INPUT-scan.txt. The environment variable DOCAM_TESSERACT names the command
+    /// (default: tesseract on PATH).
+    #[arg(long, value_name = "LANG", num_args = 0..=1, require_equals = true,
+          default_missing_value = ocr::DEFAULT_LANGUAGE)]
+    ocr: Option<String>,
+    /// Colour and grey pages of jpg and pdf output: the highest JPEG quality, at most --quality,
+    /// whose page takes at most this many kilobytes (1000 bytes).
+    #[arg(long, value_name = "KB", value_parser = clap::value_parser!(u32).range(1..))]
+    max_page_kb: Option<u32>,
 }
+
+/// The environment variable that names the Tesseract command.
+const TESSERACT_VARIABLE: &str = "DOCAM_TESSERACT";
+/// Bytes per kilobyte of --max-page-kb.
+const BYTES_PER_KB: usize = 1000;
 
 /// The page's orientation (docam::scan::OrientPolicy).
 #[derive(Clone, Copy, ValueEnum)]
@@ -200,6 +217,8 @@ struct Plan {
     corners: Option<[Vector2<f64>; 4]>,
     table: Option<CornerTable>,
     quality: u8,
+    ocr: Option<OcrOptions>,
+    max_page_bytes: Option<usize>,
 }
 
 /// Runs `docam scan`.
@@ -238,6 +257,7 @@ pub fn run(args: &Args) -> Result<(), Failure> {
 
     let mut entries = Vec::with_capacity(inputs.len());
     let mut merged = PdfDocument::new();
+    merged.set_info(pdf_info(&targets[0]));
     let mut failures = 0;
     let mut located_first = first_pass.into_iter();
     for (index, (input, target)) in inputs.iter().zip(&targets).enumerate() {
@@ -375,6 +395,18 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         orient: args.orient.policy(),
         ..ScanOptions::default()
     };
+    let ocr = match &args.ocr {
+        None => None,
+        Some(languages) => {
+            let options = OcrOptions {
+                tesseract: std::env::var_os(TESSERACT_VARIABLE)
+                    .map_or_else(|| OcrOptions::default().tesseract, PathBuf::from),
+                languages: languages.clone(),
+            };
+            ocr::check(&options).map_err(|e| usage(format!("--ocr: {e}")))?;
+            Some(options)
+        }
+    };
     Ok(Plan {
         format,
         options,
@@ -382,6 +414,8 @@ fn plan(args: &Args, count: usize) -> Result<Plan, Failure> {
         corners,
         table,
         quality: args.quality,
+        ocr,
+        max_page_bytes: args.max_page_kb.map(|kb| kb as usize * BYTES_PER_KB),
     })
 }
 
@@ -440,8 +474,20 @@ fn scan_one(
     merged: Option<&mut PdfDocument>,
 ) -> Result<(ScanReport, Vec<ScanWarning>), String> {
     let scanned = scan::scan_located(photo, located, &plan.options).map_err(|e| e.to_string())?;
-    let mut report = scanned.report;
+    let mut report = scanned.report.clone();
     let page = &scanned.page;
+    let words = match &plan.ocr {
+        Some(options) => {
+            let start = Instant::now();
+            let dpi = report.output.dpi.unwrap_or(plan.options.dpi);
+            let words =
+                ocr::recognize(scanned.ocr_page(), dpi, options).map_err(|e| e.to_string())?;
+            report.timing_ms.ocr = ms_since(start);
+            report.ocr = Some(OcrReport::of(&options.languages, &words));
+            Some(words)
+        }
+        None => None,
+    };
     let start = Instant::now();
     let page_size =
         report
@@ -458,24 +504,28 @@ fn scan_one(
     let err = |e: io::IoError| e.to_string();
     let written = match (plan.format, merged) {
         (Format::Pdf, Some(doc)) => {
-            let bytes = io::encode_jpeg(page, &jpeg).map_err(err)?;
-            doc.add_jpeg(bytes, page_size).map_err(err)?;
+            add_pdf_page(doc, page, plan, page_size, &jpeg, words.as_ref()).map_err(err)?;
             false
         }
         (Format::Pdf, None) => {
-            let bytes = io::encode_jpeg(page, &jpeg).map_err(err)?;
             let mut doc = PdfDocument::new();
-            doc.add_jpeg(bytes, page_size).map_err(err)?;
+            doc.set_info(pdf_info(target));
+            add_pdf_page(&mut doc, page, plan, page_size, &jpeg, words.as_ref()).map_err(err)?;
             doc.write(target).map_err(err)?;
             true
         }
-        (Format::Jpg, _) => io::write_jpeg(target, page, &jpeg)
-            .map(|()| true)
-            .map_err(err)?,
+        (Format::Jpg, _) => {
+            let bytes = encode_jpeg(page, &jpeg, plan.max_page_bytes).map_err(err)?;
+            io::write_atomic(target, &bytes).map_err(err)?;
+            true
+        }
         (Format::Png, _) => io::write_png(target, page, &PngOptions::default())
             .map(|()| true)
             .map_err(err)?,
     };
+    if let (Some(words), Format::Png | Format::Jpg) = (&words, plan.format) {
+        io::write_atomic(target.with_extension("txt"), words.text().as_bytes()).map_err(err)?;
+    }
     report.timing_ms.encode = ms_since(start);
     report.output.path = Some(target.to_string_lossy().into_owned());
     if let (Some(camera), Some(used)) = (&plan.camera, &mut report.camera) {
@@ -485,6 +535,47 @@ fn scan_one(
         println!("wrote {}", summary(target, &report));
     }
     Ok((report, scanned.warnings))
+}
+
+/// A page's JPEG: at --quality, or the highest quality within --max-page-kb.
+fn encode_jpeg(
+    page: &docam::image::Image,
+    jpeg: &JpegOptions,
+    max_bytes: Option<usize>,
+) -> Result<Vec<u8>, io::IoError> {
+    match max_bytes {
+        Some(max) => io::encode_jpeg_within(page, jpeg, max).map(|(bytes, _)| bytes),
+        None => io::encode_jpeg(page, jpeg),
+    }
+}
+
+/// Adds a scanned page to a PDF: one bit per pixel (CCITT G4) in bw mode, else a JPEG; its
+/// recognised words as an invisible text layer.
+fn add_pdf_page(
+    doc: &mut PdfDocument,
+    page: &docam::image::Image,
+    plan: &Plan,
+    page_size: PageSize,
+    jpeg: &JpegOptions,
+    words: Option<&OcrPage>,
+) -> Result<(), io::IoError> {
+    if plan.options.mode == Mode::Bw {
+        doc.add_bilevel(page, page_size)?;
+    } else {
+        doc.add_jpeg(encode_jpeg(page, jpeg, plan.max_page_bytes)?, page_size)?;
+    }
+    if let Some(words) = words {
+        doc.add_text_layer(&words.words)?;
+    }
+    Ok(())
+}
+
+/// A PDF's title (its file name without the extension) and creation date (now).
+fn pdf_info(path: &Path) -> PdfInfo {
+    PdfInfo {
+        title: path.file_stem().map(|s| s.to_string_lossy().into_owned()),
+        created: Some(std::time::SystemTime::now()),
+    }
 }
 
 /// The line `docam scan` prints for a written page.

@@ -173,38 +173,61 @@ impl Default for EnhanceOptions {
 /// [`EnhanceError::Threads`] when the thread pool cannot be made.
 pub fn enhance(page: &Image, options: &EnhanceOptions) -> Result<Image, EnhanceError> {
     if options.mode == Mode::Bw {
-        let k = options.sauvola_k;
-        if !(k.is_finite() && k > 0.0 && k < 1.0) {
-            return Err(EnhanceError::InvalidOption {
-                name: "sauvola k",
-                expected: "in (0, 1)",
-                value: k,
-            });
-        }
-        if options.window == Some(0) {
-            return Err(EnhanceError::InvalidOption {
-                name: "the window",
-                expected: "at least 1 pixel",
-                value: 0.0,
-            });
-        }
+        check_bw(options)?;
     }
     let run = || -> Result<Image, EnhanceError> {
         match options.mode {
             Mode::Photo => Ok(page.clone()),
             Mode::Color => flatten(page),
             Mode::Gray => flatten(&to_gray(page)?),
-            Mode::Bw => {
-                let flat = flatten(&to_gray(page)?)?;
-                let window = options.window.unwrap_or_else(|| text_window(&flat));
-                sauvola(&flat, window, options.sauvola_k)
-            }
+            Mode::Bw => sauvola_flat(&flatten(&to_gray(page)?)?, options),
         }
     };
     crate::threads::install(options.threads, run).map_err(|source| EnhanceError::Threads {
         threads: options.threads,
         source,
     })?
+}
+
+/// [`Mode::Bw`]'s second half: the black and white of a page that [`Mode::Gray`] made
+/// (Sauvola's threshold with `options.sauvola_k` and `options.window`, else [`text_window`]), so
+/// that a caller can keep both; `enhance(page, Bw)` is `binarize(enhance(page, Gray))`.
+///
+/// # Errors
+/// As [`enhance`] for [`Mode::Bw`]; [`EnhanceError::NotGray`] for a colour image.
+pub fn binarize(flat: &Image, options: &EnhanceOptions) -> Result<Image, EnhanceError> {
+    check_bw(options)?;
+    crate::threads::install(options.threads, || sauvola_flat(flat, options)).map_err(|source| {
+        EnhanceError::Threads {
+            threads: options.threads,
+            source,
+        }
+    })?
+}
+
+fn sauvola_flat(flat: &Image, options: &EnhanceOptions) -> Result<Image, EnhanceError> {
+    let window = options.window.unwrap_or_else(|| text_window(flat));
+    sauvola(flat, window, options.sauvola_k)
+}
+
+/// Refuses a Sauvola k outside (0, 1) and a window of 0.
+fn check_bw(options: &EnhanceOptions) -> Result<(), EnhanceError> {
+    let k = options.sauvola_k;
+    if !(k.is_finite() && k > 0.0 && k < 1.0) {
+        return Err(EnhanceError::InvalidOption {
+            name: "sauvola k",
+            expected: "in (0, 1)",
+            value: k,
+        });
+    }
+    if options.window == Some(0) {
+        return Err(EnhanceError::InvalidOption {
+            name: "the window",
+            expected: "at least 1 pixel",
+            value: 0.0,
+        });
+    }
+    Ok(())
 }
 
 /// The luma of an image as one grey channel: the ITU-R BT.601 weighting of the sRGB code values,

@@ -25,8 +25,8 @@
 //! `kamadak-exif` (the TIFF structure of EXIF), `pdf-writer`.
 
 mod atomic;
-mod ccitt;
 pub mod camera_file;
+mod ccitt;
 mod error;
 mod exif;
 mod format;

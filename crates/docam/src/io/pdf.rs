@@ -5,7 +5,7 @@ use std::path::Path;
 use std::time::SystemTime;
 
 use pdf_writer::types::TextRenderingMode;
-use pdf_writer::types::{SystemInfo, UnicodeCmap};
+use pdf_writer::types::{FontFlags, SystemInfo, UnicodeCmap};
 use pdf_writer::{Content, Date, Filter, Finish, Name, Pdf, Rect, Ref, Str, TextStr};
 
 use super::png::predicted_zlib;
@@ -18,11 +18,19 @@ use crate::rectify::MM_PER_INCH;
 const PRODUCER: &str = concat!("docam ", env!("CARGO_PKG_VERSION"));
 /// Grey levels below this are black on a bilevel page ([`PdfDocument::add_bilevel`]).
 pub const BILEVEL_THRESHOLD: u8 = 128;
+/// What separates the words of a line in the text layer.
+const WORD_SPACE: char = ' ';
 /// The character codes of one simple font (one byte each).
 const CODES_PER_FONT: usize = 256;
-/// The advance of every glyph of the text layer's font, in its text space units (the font
-/// matrix maps 1000 glyph units to one).
-const GLYPH_ADVANCE: f32 = 1000.0;
+/// The text layer's glyph space units per em (its font matrix maps them to one text space unit).
+const UNITS_PER_EM: f32 = 1000.0;
+/// The advance of every glyph of the text layer's font (glyph units): half an em, the width
+/// Poppler assumes for a Type 3 font without an `m`, so that it keeps the font size as set.
+const GLYPH_ADVANCE: f32 = 500.0;
+/// The text layer font's ascent and descent (glyph units): a word's box spans
+/// [baseline − 0.8 em, baseline + 0.2 em], its font size the box's height.
+const ASCENT: f32 = 800.0;
+const DESCENT: f32 = -200.0;
 
 /// PDF points per inch (ISO 32000-1 §8.3.2.3: the default user space unit is 1/72 inch).
 pub const POINTS_PER_INCH: f64 = 72.0;
@@ -311,8 +319,9 @@ impl PdfDocument {
     }
 
     /// Lays `words` over the last page added as invisible text (rendering mode 3, ISO 32000-1
-    /// §9.3.6), each word on its box: its baseline the box's bottom edge, its font size the
-    /// box's height and its horizontal scaling such that it spans the box's width, so that text
+    /// §9.3.6), each word on its box: its font size the box's height, the font's ascent
+    /// (0.8 em) above its baseline and its descent (0.2 em) below spanning the box from top to
+    /// bottom, and its horizontal scaling such that it spans the box's width, so that text
     /// extraction, search and selection find it where it is printed. The boxes are in the
     /// pixels of the page's image as displayed (as [`crate::ocr::recognize`] gives them).
     ///
@@ -361,7 +370,9 @@ impl PdfDocument {
         let (catalog, tree, info) = (alloc(), alloc(), alloc());
         let page_ids: Vec<Ref> = self.pages.iter().map(|_| alloc()).collect();
         let font = TextFont::new(&self.pages);
-        let font_ids: Vec<(Ref, Ref)> = (0..font.count()).map(|_| (alloc(), alloc())).collect();
+        let font_ids: Vec<[Ref; 3]> = (0..font.count())
+            .map(|_| [alloc(), alloc(), alloc()])
+            .collect();
         let glyph_id = alloc();
         pdf.catalog(catalog).pages(tree);
         pdf.pages(tree)
@@ -390,7 +401,7 @@ impl PdfDocument {
             resources.x_objects().pair(image_name, image_id);
             if !page.words.is_empty() {
                 let mut fonts = resources.fonts();
-                for (k, (id, _)) in font_ids.iter().enumerate() {
+                for (k, [id, ..]) in font_ids.iter().enumerate() {
                     fonts.pair(Name(font_name(k).as_bytes()), *id);
                 }
             }
@@ -522,7 +533,8 @@ impl TextFont {
             chars: Vec::new(),
             index: std::collections::HashMap::new(),
         };
-        for c in pages.iter().flat_map(|p| &p.words).flat_map(|w| w.text.chars()) {
+        let words = pages.iter().flat_map(|p| &p.words);
+        for c in words.flat_map(|w| w.text.chars()).chain([WORD_SPACE]) {
             font.index.entry(c).or_insert_with(|| {
                 font.chars.push(c);
                 font.chars.len() - 1
@@ -535,8 +547,9 @@ impl TextFont {
         self.chars.len().div_ceil(CODES_PER_FONT)
     }
 
-    /// Writes each font (its dictionary and ToUnicode map at `ids[k]`) and the empty glyph.
-    fn write(&self, pdf: &mut Pdf, ids: &[(Ref, Ref)], glyph_id: Ref) {
+    /// Writes each font (its dictionary, ToUnicode map and descriptor at `ids[k]`) and the
+    /// empty glyph.
+    fn write(&self, pdf: &mut Pdf, ids: &[[Ref; 3]], glyph_id: Ref) {
         if ids.is_empty() {
             return;
         }
@@ -544,21 +557,35 @@ impl TextFont {
         glyph.start_color_glyph(GLYPH_ADVANCE);
         pdf.stream(glyph_id, &glyph.finish());
         let glyph_name = Name(b"g");
-        for (chars, &(font_id, cmap_id)) in self.chars.chunks(CODES_PER_FONT).zip(ids) {
+        let bbox = Rect::new(0.0, DESCENT, GLYPH_ADVANCE, ASCENT);
+        for (k, (chars, &[font_id, cmap_id, descriptor_id])) in
+            self.chars.chunks(CODES_PER_FONT).zip(ids).enumerate()
+        {
             let last = (chars.len() - 1) as u8;
             let mut font = pdf.type3_font(font_id);
-            font.bbox(Rect::new(0.0, 0.0, GLYPH_ADVANCE, GLYPH_ADVANCE))
-                .matrix([1.0 / GLYPH_ADVANCE, 0.0, 0.0, 1.0 / GLYPH_ADVANCE, 0.0, 0.0])
+            font.bbox(bbox)
+                .matrix([1.0 / UNITS_PER_EM, 0.0, 0.0, 1.0 / UNITS_PER_EM, 0.0, 0.0])
                 .first_char(0)
                 .last_char(last)
                 .widths(chars.iter().map(|_| GLYPH_ADVANCE))
-                .to_unicode(cmap_id);
+                .to_unicode(cmap_id)
+                .font_descriptor(descriptor_id);
             font.char_procs().pair(glyph_name, glyph_id);
             font.encoding_custom()
                 .differences()
                 .consecutive(0, chars.iter().map(|_| glyph_name));
             font.resources();
             font.finish();
+            let font_name = format!("DocamText{k}");
+            pdf.font_descriptor(descriptor_id)
+                .name(Name(font_name.as_bytes()))
+                .flags(FontFlags::NON_SYMBOLIC)
+                .bbox(bbox)
+                .italic_angle(0.0)
+                .ascent(ASCENT)
+                .descent(DESCENT)
+                .cap_height(ASCENT)
+                .stem_v(0.0);
             let mut cmap = UnicodeCmap::<u8>::new(
                 Name(b"docam-text"),
                 SystemInfo {
@@ -584,20 +611,37 @@ impl TextFont {
         content
             .begin_text()
             .set_text_rendering_mode(TextRenderingMode::Invisible);
-        for word in &page.words {
+        for (i, word) in page.words.iter().enumerate() {
             let size = f64::from(word.height) * sy;
             let width = f64::from(word.width) * sx;
             let n = word.text.chars().count() as f64;
             let x = f64::from(word.left) * sx;
-            let baseline = page.size_pt.1 - f64::from(word.top + word.height) * sy;
+            let ascent = f64::from(ASCENT / UNITS_PER_EM);
+            let baseline = page.size_pt.1 - (f64::from(word.top) * sy + ascent * size);
+            let advance = f64::from(GLYPH_ADVANCE / UNITS_PER_EM) * size;
             content
-                .set_horizontal_scaling((100.0 * width / (n * size)) as f32)
+                .set_horizontal_scaling((100.0 * width / (n * advance)) as f32)
                 .set_text_matrix([1.0, 0.0, 0.0, 1.0, x as f32, baseline as f32]);
-            let codes: Vec<usize> = word.text.chars().map(|c| self.index[&c]).collect();
+            // A space after each word but a line's last, so that extraction breaks words whose
+            // boxes touch; it falls beyond the box, where it shows nothing.
+            let line_goes_on = page
+                .words
+                .get(i + 1)
+                .is_some_and(|next| next.line == word.line);
+            let space = line_goes_on.then_some(WORD_SPACE);
+            let codes: Vec<usize> = word
+                .text
+                .chars()
+                .chain(space)
+                .map(|c| self.index[&c])
+                .collect();
             for run in codes.chunk_by(|a, b| a / CODES_PER_FONT == b / CODES_PER_FONT) {
                 let bytes: Vec<u8> = run.iter().map(|i| (i % CODES_PER_FONT) as u8).collect();
                 content
-                    .set_font(Name(font_name(run[0] / CODES_PER_FONT).as_bytes()), size as f32)
+                    .set_font(
+                        Name(font_name(run[0] / CODES_PER_FONT).as_bytes()),
+                        size as f32,
+                    )
                     .show(Str(&bytes));
             }
         }

@@ -53,8 +53,8 @@ pub use locate::{CornersSource, Located, joint_focal, locate};
 pub use page::scan_located;
 pub use photo::{Photo, ms_since};
 pub use report::{
-    CameraReport, FocalReport, LOW_CONFIDENCE, OrientationReport, OutputReport, PlaneReport,
-    ScanReport, ScanWarning, Timing,
+    CameraReport, FocalReport, LOW_CONFIDENCE, OcrReport, OrientationReport, OutputReport,
+    PlaneReport, ScanReport, ScanWarning, Timing,
 };
 
 /// An error of a scan.
@@ -204,10 +204,22 @@ impl Default for ScanOptions {
 pub struct Scan {
     /// The flat page, enhanced and turned upright as the options say.
     pub page: Image,
+    /// With [`Mode::Bw`], the flattened grey page the black and white was made from, turned as
+    /// the page: what text recognition reads best ([`Scan::ocr_page`]).
+    pub flat_gray: Option<Image>,
     /// What was found and done (serializes to the `docam scan` report).
     pub report: ScanReport,
     /// What the caller should look at.
     pub warnings: Vec<ScanWarning>,
+}
+
+impl Scan {
+    /// The page to recognise the text of: the flattened page before binarization
+    /// ([`Scan::flat_gray`]) with [`Mode::Bw`], else the page.
+    #[must_use]
+    pub fn ocr_page(&self) -> &Image {
+        self.flat_gray.as_ref().unwrap_or(&self.page)
+    }
 }
 
 /// Scans the page in `photo`: [`locate`] (the page detector, unless `corners` are given, in any

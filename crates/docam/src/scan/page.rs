@@ -87,16 +87,18 @@ pub fn scan_located(
         }
         _ => warp::warp(image, &out_to_photo, width, height, &warp_options)?,
     };
-    let page = match options.mode {
-        Mode::Photo => page,
-        mode => enhance::enhance(
-            &page,
-            &EnhanceOptions {
-                mode,
-                threads: options.threads,
-                ..EnhanceOptions::default()
-            },
-        )?,
+    let enhance_in = |mode| EnhanceOptions {
+        mode,
+        threads: options.threads,
+        ..EnhanceOptions::default()
+    };
+    let (page, flat_gray) = match options.mode {
+        Mode::Photo => (page, None),
+        Mode::Bw => {
+            let flat = enhance::enhance(&page, &enhance_in(Mode::Gray))?;
+            (enhance::binarize(&flat, &enhance_in(Mode::Bw))?, Some(flat))
+        }
+        mode => (enhance::enhance(&page, &enhance_in(mode))?, None),
     };
     let detected = match options.orient {
         OrientPolicy::None => None,
@@ -104,6 +106,10 @@ pub fn scan_located(
     };
     let rotation = detected.and_then(|o| o.rotation).unwrap_or_default();
     let page = rotation.apply(page).map_err(ScanError::Rotate)?;
+    let flat_gray = flat_gray
+        .map(|g| rotation.apply(g))
+        .transpose()
+        .map_err(ScanError::Rotate)?;
     let (measured_aspect, paper) = if rotation.swaps_axes() {
         (1.0 / pose.aspect, paper.map(turned_quarter))
     } else {
@@ -153,10 +159,13 @@ pub fn scan_located(
             detect: located.detect_ms,
             rectify: ms_since(start),
             encode: 0.0,
+            ocr: 0.0,
         },
+        ocr: None,
     };
     Ok(Scan {
         page,
+        flat_gray,
         report,
         warnings,
     })

@@ -7,6 +7,7 @@ use serde::ser::{Serialize, SerializeStruct, Serializer};
 use super::{CornersSource, OrientPolicy};
 use crate::camera::{EulerZyz, LensCamera};
 use crate::enhance::Mode;
+use crate::ocr::OcrPage;
 use crate::orient::{PageOrientation, Rotation};
 use crate::rectify::{FocalSource, PageCorners, PaperFit};
 
@@ -47,8 +48,33 @@ pub struct ScanReport {
     pub output: OutputReport,
     /// The enhancement.
     pub mode: Mode,
+    /// What the text recognition found, when it ran (the caller's: [`OcrReport::of`]).
+    pub ocr: Option<OcrReport>,
     /// Milliseconds per stage.
     pub timing_ms: Timing,
+}
+
+/// What the text recognition ([`crate::ocr::recognize`]) found on the page.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OcrReport {
+    /// The languages asked for (Tesseract's codes joined by `+`).
+    pub languages: String,
+    /// The number of words recognised.
+    pub words: usize,
+    /// Their mean confidence (Tesseract's, 0–100); `None` without words.
+    pub mean_confidence: Option<f64>,
+}
+
+impl OcrReport {
+    /// The report of the words `page` recognised in `languages`.
+    #[must_use]
+    pub fn of(languages: &str, page: &OcrPage) -> Self {
+        Self {
+            languages: languages.to_owned(),
+            words: page.words.len(),
+            mean_confidence: page.mean_confidence(),
+        }
+    }
 }
 
 /// The focal length used, and where it came from.
@@ -121,6 +147,8 @@ pub struct Timing {
     pub rectify: f64,
     /// Encoding and writing the output (the caller's).
     pub encode: f64,
+    /// Recognising the text (the caller's; 0 without it).
+    pub ocr: f64,
 }
 
 /// Something the caller should look at; the page was made all the same.
@@ -198,6 +226,13 @@ struct Orientation {
 }
 
 #[derive(serde::Serialize)]
+struct Ocr<'a> {
+    languages: &'a str,
+    words: usize,
+    mean_confidence: Option<f64>,
+}
+
+#[derive(serde::Serialize)]
 struct Output<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     path: Option<&'a str>,
@@ -209,7 +244,7 @@ struct Output<'a> {
 
 impl Serialize for ScanReport {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut s = serializer.serialize_struct("ScanReport", 15)?;
+        let mut s = serializer.serialize_struct("ScanReport", 16)?;
         if let Some(input) = &self.input {
             s.serialize_field("input", input)?;
         } else {
@@ -291,6 +326,12 @@ impl Serialize for ScanReport {
             },
         )?;
         s.serialize_field("mode", self.mode.name())?;
+        let ocr = self.ocr.as_ref().map(|o| Ocr {
+            languages: &o.languages,
+            words: o.words,
+            mean_confidence: o.mean_confidence,
+        });
+        s.serialize_field("ocr", &ocr)?;
         s.serialize_field("timing_ms", &self.timing_ms)?;
         s.end()
     }
