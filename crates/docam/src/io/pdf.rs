@@ -18,6 +18,8 @@ use crate::rectify::MM_PER_INCH;
 const PRODUCER: &str = concat!("docam ", env!("CARGO_PKG_VERSION"));
 /// Grey levels below this are black on a bilevel page ([`PdfDocument::add_bilevel`]).
 pub const BILEVEL_THRESHOLD: u8 = 128;
+/// The zlib level of the pages' content streams (mostly the text layer).
+const CONTENT_COMPRESSION: u8 = 6;
 /// What separates the words of a line in the text layer.
 const WORD_SPACE: char = ' ';
 /// The character codes of one simple font (one byte each).
@@ -415,7 +417,9 @@ impl PdfDocument {
                 .x_object(image_name)
                 .restore_state();
             font.show_words(&mut content, page);
-            pdf.stream(content_id, &content.finish());
+            let content =
+                miniz_oxide::deflate::compress_to_vec_zlib(&content.finish(), CONTENT_COMPRESSION);
+            pdf.stream(content_id, &content).filter(Filter::FlateDecode);
         }
         Ok(pdf.finish())
     }

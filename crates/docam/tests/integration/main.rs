@@ -10,6 +10,7 @@ mod detect_regression;
 mod enhance;
 mod estimate;
 mod io;
+mod ocr;
 mod orient;
 mod real_photos;
 mod rectify;
