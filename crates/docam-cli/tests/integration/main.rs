@@ -6,4 +6,5 @@ mod common;
 mod enhance;
 mod lens;
 mod library;
+mod ocr;
 mod scan;

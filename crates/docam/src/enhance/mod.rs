@@ -277,6 +277,26 @@ mod tests {
     }
 
     #[test]
+    fn bw_is_the_binarized_gray_page() {
+        // Shaded paper with strokes.
+        let page = Image::from_fn(300, 200, PixelFormat::Rgb, |x, y, p| {
+            let light = 160 + (x + y) / 8;
+            let ink = (x / 7 + y / 11) % 5 == 0;
+            p.fill(if ink { 40 } else { light.min(255) as u8 });
+        })
+        .unwrap();
+        let with = |mode| EnhanceOptions {
+            mode,
+            ..EnhanceOptions::default()
+        };
+        let gray = enhance(&page, &with(Mode::Gray)).unwrap();
+        assert_eq!(
+            binarize(&gray, &with(Mode::Bw)).unwrap(),
+            enhance(&page, &with(Mode::Bw)).unwrap()
+        );
+    }
+
+    #[test]
     fn bw_options_that_cannot_work_are_refused() {
         let page = Image::filled(8, 8, PixelFormat::Gray, &[200]).unwrap();
         for k in [0.0, 1.0, f64::NAN] {
