@@ -21,8 +21,13 @@
 //! file: they write a temporary file in the destination directory and rename it over the
 //! destination, so a failure leaves an existing output as it was.
 //!
+//! PDF pages are JPEG (DCTDecode), lossless (FlateDecode) or bilevel: one bit per pixel in CCITT
+//! Group 4, docam's own encoder ([`encode_ccitt_g4`], ITU-T T.6); a page can carry recognised
+//! words as an invisible text layer ([`PdfDocument::add_text_layer`]).
+//!
 //! Crates: `jpeg-decoder` (decoding), `jpeg-encoder` (encoding, AVX2 at run time), `png`,
-//! `kamadak-exif` (the TIFF structure of EXIF), `pdf-writer`.
+//! `kamadak-exif` (the TIFF structure of EXIF), `pdf-writer`, `miniz_oxide` (the PDF's content
+//! streams).
 
 mod atomic;
 pub mod camera_file;

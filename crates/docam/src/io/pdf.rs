@@ -161,7 +161,11 @@ pub struct PdfInfo {
 /// size at a resolution ([`PageSize::Dpi`]). JPEG data is embedded as it is, with the DCTDecode
 /// filter: the encoded bytes are the image stream, not re-encoded ([`PdfDocument::add_jpeg`]).
 /// Other images are embedded losslessly with FlateDecode and PNG prediction; an alpha channel
-/// becomes a soft mask (/SMask) ([`PdfDocument::add_image`]). The document is held in memory
+/// becomes a soft mask (/SMask) ([`PdfDocument::add_image`]). Black and white pages take one bit
+/// per pixel in CCITT Group 4 ([`PdfDocument::add_bilevel`]). A page can carry recognised words
+/// as invisible text ([`PdfDocument::add_text_layer`]). The information dictionary names docam as
+/// the producer, and the title and creation date when set ([`PdfDocument::set_info`]). The
+/// document is held in memory
 /// until written: the pages' encoded data plus, while writing, the file.
 ///
 /// ```
