@@ -28,7 +28,7 @@ use crate::image::{Image, PixelFormat};
 pub const DEFAULT_LANGUAGE: &str = "eng";
 /// The least contrast (grey levels between a box's darkest and lightest pixel) for which
 /// [`OcrPage::fit_to_ink`] takes the box's ink for a word's.
-const MIN_INK_CONTRAST: u8 = 64;
+pub const MIN_INK_CONTRAST: u8 = 64;
 /// The Debian package of the `tesseract` command.
 pub const TESSERACT_PACKAGE: &str = "tesseract-ocr";
 

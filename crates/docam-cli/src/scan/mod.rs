@@ -102,7 +102,8 @@ pub struct Args {
           default_missing_value = ocr::DEFAULT_LANGUAGE)]
     ocr: Option<String>,
     /// Colour and grey pages of jpg and pdf output: the highest JPEG quality, at most --quality,
-    /// whose page takes at most this many kilobytes (1000 bytes).
+    /// whose image takes at most this many kilobytes (1000 bytes; a PDF page adds its text
+    /// layer and a few hundred bytes).
     #[arg(long, value_name = "KB", value_parser = clap::value_parser!(u32).range(1..))]
     max_page_kb: Option<u32>,
 }
