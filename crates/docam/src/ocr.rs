@@ -532,10 +532,10 @@ mod tests {
 
     #[test]
     fn boxes_shrink_to_their_ink_without_a_neighbours_glyph() {
-        // Paper 250; a word's ink (30) in columns 20..60, rows 12..30; the next word's first
-        // stroke from column 75.
+        // Paper 250; a word's ink (30) in columns 20..60 (blank between its letters), rows
+        // 12..30; the next word's first stroke from column 75.
         let page = Image::from_fn(120, 50, PixelFormat::Gray, |x, y, p| {
-            let word = (20..60).contains(&x) && (12..30).contains(&y) && x % 6 != 5;
+            let word = (20..60).contains(&x) && (12..30).contains(&y) && x % 6 != 1;
             let next = (75..80).contains(&x) && (14..30).contains(&y);
             p[0] = if word || next { 30 } else { 250 };
         })

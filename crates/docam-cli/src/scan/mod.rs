@@ -96,8 +96,8 @@ pub struct Args {
     orient: OrientArg,
     /// Recognise the text with Tesseract (LANG: its language codes, e.g. deu+eng; default eng):
     /// laid invisibly over each PDF page, searchable and selectable, or written beside a PNG or
-    /// JPEG page as INPUT-scan.txt. The environment variable DOCAM_TESSERACT names the command
-    /// (default: tesseract on PATH).
+    /// JPEG page, its name ending in .txt. The environment variable DOCAM_TESSERACT names the
+    /// command (default: tesseract on PATH).
     #[arg(long, value_name = "LANG", num_args = 0..=1, require_equals = true,
           default_missing_value = ocr::DEFAULT_LANGUAGE)]
     ocr: Option<String>,
