@@ -18,8 +18,9 @@ use crate::rectify::MM_PER_INCH;
 const PRODUCER: &str = concat!("docam ", env!("CARGO_PKG_VERSION"));
 /// Grey levels below this are black on a bilevel page ([`PdfDocument::add_bilevel`]).
 pub const BILEVEL_THRESHOLD: u8 = 128;
-/// The zlib level of the pages' content streams (mostly the text layer).
-const CONTENT_COMPRESSION: u8 = 6;
+/// The zlib level of the content stream of a page with a text layer (an image-only page's
+/// content, a few operators, is left uncompressed).
+const TEXT_COMPRESSION: u8 = 6;
 /// What separates the words of a line in the text layer.
 const WORD_SPACE: char = ' ';
 /// The character codes of one simple font (one byte each).
@@ -420,10 +421,16 @@ impl PdfDocument {
                 .transform(placement(orientation, w, h))
                 .x_object(image_name)
                 .restore_state();
-            font.show_words(&mut content, page);
-            let content =
-                miniz_oxide::deflate::compress_to_vec_zlib(&content.finish(), CONTENT_COMPRESSION);
-            pdf.stream(content_id, &content).filter(Filter::FlateDecode);
+            let content = if page.words.is_empty() {
+                content.finish().into_vec()
+            } else {
+                font.show_words(&mut content, page);
+                miniz_oxide::deflate::compress_to_vec_zlib(&content.finish(), TEXT_COMPRESSION)
+            };
+            let mut stream = pdf.stream(content_id, &content);
+            if !page.words.is_empty() {
+                stream.filter(Filter::FlateDecode);
+            }
         }
         Ok(pdf.finish())
     }
@@ -611,9 +618,6 @@ impl TextFont {
 
     /// The content that shows the page's words, invisible, each on its box.
     fn show_words(&self, content: &mut Content, page: &Page) {
-        if page.words.is_empty() {
-            return;
-        }
         let sx = page.size_pt.0 / f64::from(page.size_px.0);
         let sy = page.size_pt.1 / f64::from(page.size_px.1);
         content
