@@ -7,5 +7,6 @@ mod enhance;
 mod lens;
 mod library;
 mod limits;
+mod ocr;
 mod outputs;
 mod scan;

@@ -12,6 +12,7 @@ mod estimate;
 mod fuzz_regressions;
 mod io;
 mod limits;
+mod ocr;
 mod orient;
 mod real_photos;
 mod rectify;
