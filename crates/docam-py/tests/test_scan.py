@@ -15,7 +15,7 @@ import docam
 # The fields of one input's object in `docam scan --report` (CONVENTIONS.md, units of the reports).
 REPORT_FIELDS = {
     "input", "image", "corners", "corners_source", "detection", "focal", "camera", "aspect",
-    "measured_aspect", "paper", "plane", "orientation", "output", "mode", "timing_ms",
+    "measured_aspect", "paper", "plane", "orientation", "output", "mode", "ocr", "timing_ms",
 }
 
 
